@@ -1,0 +1,1 @@
+# External-system adapters (issue 9).

@@ -1,0 +1,25 @@
+# vti_add_library(<name> SOURCES ... DEPS ...)
+# One static library per module; include paths are rooted at the repository so that
+# headers are included as "core/geometry/se3.hpp".
+function(vti_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(${name} STATIC ${ARG_SOURCES})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PUBLIC ${ARG_DEPS})
+  target_compile_definitions(${name} PUBLIC VTI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endfunction()
+
+# vti_add_gtest(<name> SOURCES ... DEPS ... [LABELS ...] [TIMEOUT s])
+# Each GoogleTest case becomes its own CTest test, so the CTest summary counts real cases.
+function(vti_add_gtest name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} vti_testing GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${name}
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+    DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
+endfunction()

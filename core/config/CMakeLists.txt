@@ -1,0 +1,1 @@
+vti_add_library(vti_config SOURCES config.cpp DEPS vti_common)

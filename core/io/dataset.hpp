@@ -1,0 +1,45 @@
+#pragma once
+// A sequence on disk in the extended ASL layout (ARCHITECTURE.md, "Sequence format").
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/geometry/calibration.hpp"
+#include "core/io/trajectory.hpp"
+#include "core/io/types.hpp"
+
+namespace vti::io {
+
+class Dataset {
+ public:
+  /// Opens <root>: reads calib/ (or, failing that, mav0/cam*/sensor.yaml + defaults for the IMU),
+  /// every mav0/cam*/data.csv, imu0, and ground truth when present. Errors name the file.
+  static Dataset open(const std::string& root);
+
+  const std::string& root() const { return root_; }
+  const Calibration& calibration() const { return calibration_; }
+  /// Camera labels present, sorted ("cam0", "cam1", ...).
+  std::vector<std::string> camera_labels() const;
+  const std::vector<ImageRecord>& frames(const std::string& label) const;
+  const std::vector<ImuSample>& imu() const { return imu_; }
+  /// Exact ground truth (state_groundtruth_estimate0), empty if absent.
+  const std::vector<GroundTruthState>& groundtruth() const { return groundtruth_; }
+  /// mav0/lidar_gt/data.tum, if present.
+  std::optional<std::string> lidar_gt_path() const;
+  /// sequence.json, or an empty object.
+  const nlohmann::json& info() const { return info_; }
+  /// Depth map records for cam0/cam2 under mav0/depth/<label>/ (empty if none).
+  std::vector<ImageRecord> depth_frames(const std::string& label) const;
+
+ private:
+  std::string root_;
+  Calibration calibration_;
+  std::map<std::string, std::vector<ImageRecord>> frames_;
+  std::vector<ImuSample> imu_;
+  std::vector<GroundTruthState> groundtruth_;
+  nlohmann::json info_ = nlohmann::json::object();
+};
+
+}  // namespace vti::io

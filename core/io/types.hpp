@@ -1,0 +1,31 @@
+#pragma once
+// Plain records read from (and written to) the ASL/EuRoC layout.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/geometry/lie.hpp"
+
+namespace vti {
+
+struct ImageRecord {
+  int64_t t_ns = 0;
+  std::string path;  ///< absolute or relative to the process; already joined with the data/ folder
+};
+
+struct ImuSample {
+  int64_t t_ns = 0;
+  Vec3 gyro = Vec3::Zero();   ///< w_RS_S [rad/s], in the IMU (body) frame
+  Vec3 accel = Vec3::Zero();  ///< a_RS_S [m/s^2], specific force in the IMU frame
+};
+
+/// One row of state_groundtruth_estimate0/data.csv.
+struct GroundTruthState {
+  int64_t t_ns = 0;
+  SE3 T_w_b;
+  Vec3 v_w = Vec3::Zero();
+  Vec3 gyro_bias = Vec3::Zero();
+  Vec3 accel_bias = Vec3::Zero();
+};
+
+}  // namespace vti

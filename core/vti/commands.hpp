@@ -1,0 +1,24 @@
+#pragma once
+// Every `vti` subcommand is added by one function, defined in its own cmd_<name>.cpp in this
+// folder. Each file only parses arguments and calls its module's library: mains stay thin.
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace vti::cli {
+
+/// A subcommand's body. Throws vti::Error on bad input; returns the process exit code.
+using Action = std::function<int()>;
+
+/// Adds the subcommand to `app`; `*action` is set to its body when the subcommand is chosen.
+void add_version_command(CLI::App& app, Action* action);
+void add_generate_command(CLI::App& app, Action* action);    // sequences (issue 3)
+void add_eval_command(CLI::App& app, Action* action);        // eval (issue 4)
+void add_tables_command(CLI::App& app, Action* action);      // eval (issue 4)
+void add_srw_map_command(CLI::App& app, Action* action);     // srw (issue 5)
+void add_landscape_command(CLI::App& app, Action* action);   // srw (issue 5)
+void add_run_command(CLI::App& app, Action* action);         // estimator (issue 6)
+void add_match_eval_command(CLI::App& app, Action* action);  // matching (issue 7)
+void add_bench_command(CLI::App& app, Action* action);       // benchmark harness (issue 8)
+void add_baseline_command(CLI::App& app, Action* action);    // baseline adapters (issue 9)
+
+}  // namespace vti::cli

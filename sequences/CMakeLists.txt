@@ -1,0 +1,1 @@
+# vti_sequences: the synthetic sequence generator (issue 3).
