@@ -1,0 +1,66 @@
+#include "eval/bench/bench.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+
+#include "eval/bench/process.hpp"
+#include "eval/bench/sequence_cache.hpp"
+
+namespace fs = std::filesystem;
+
+namespace vti::bench {
+
+BenchSummary run_benchmark(const BenchOptions& o, Logger& log) {
+  BenchSummary summary;
+  const std::vector<Job> jobs = plan_jobs(o);
+  const std::string vti = o.vti_binary.empty() ? self_executable() : o.vti_binary;
+  if (jobs.empty()) {
+    log.warn("bench: no jobs (no configs or baselines selected)");
+  }
+  // Only sequences that some unfinished job needs are generated.
+  std::vector<std::string> needed;
+  for (const auto& j : jobs)
+    if ((o.force || !job_finished(j)) && std::find(needed.begin(), needed.end(), j.sequence) == needed.end())
+      needed.push_back(j.sequence);
+  ensure_sequences(vti, o.sequences_root, o.profile, needed, o.jobs, log);
+
+  RunnerOptions ro;
+  ro.jobs = o.jobs;
+  ro.force = o.force;
+  ro.timeout_s = o.job_timeout_s > 0 ? o.job_timeout_s : default_job_timeout_s(o.profile);
+  summary.outcomes = run_jobs(jobs, ro, evaluate_job, log);
+
+  std::map<std::string, int> counts;
+  for (const auto& out : summary.outcomes) ++counts[out.status];
+  std::string line;
+  for (const auto& [status, n] : counts) line += fmt::format("{}{}: {}", line.empty() ? "" : ", ", status, n);
+  log.info("bench: job statuses: {}", line.empty() ? "none" : line);
+
+  if (!o.tables) return summary;
+  const fs::path results = fs::absolute(fs::path(o.results_root) / o.profile);
+  summary.tables_dir = (results / "tables").string();
+  fs::create_directories(summary.tables_dir);
+  const std::string tables_log = (results / "tables.log").string();
+  fs::remove(tables_log);
+  const auto r = run_process({vti, "tables", "--results", results.string(), "--out", summary.tables_dir}, tables_log, 600);
+  std::ifstream tl(tables_log);
+  std::cerr << tl.rdbuf();
+  if (!r.ok()) {
+    log.error("bench: building tables failed ({}); see {}", r.describe(), tables_log);
+    summary.harness_ok = false;
+    return summary;
+  }
+  const fs::path main_table = fs::path(summary.tables_dir) / "main.md";
+  if (fs::exists(main_table)) {
+    summary.main_table = main_table.string();
+    std::ifstream in(main_table);
+    std::cout << in.rdbuf() << std::flush;
+  }
+  log.info("bench: tables written to {}", summary.tables_dir);
+  return summary;
+}
+
+}  // namespace vti::bench

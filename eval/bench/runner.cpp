@@ -1,0 +1,172 @@
+#include "eval/bench/runner.hpp"
+
+#include <algorithm>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <thread>
+
+#include "core/common/latency_stats.hpp"
+#include "core/config/config.hpp"
+#include "eval/bench/process.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace vti::bench {
+
+namespace {
+
+std::string fmt_duration(double s) {
+  const int t = static_cast<int>(s + 0.5);
+  char buf[32];
+  if (t >= 3600)
+    std::snprintf(buf, sizeof(buf), "%dh%02dm", t / 3600, (t / 60) % 60);
+  else
+    std::snprintf(buf, sizeof(buf), "%dm%02ds", t / 60, t % 60);
+  return buf;
+}
+
+std::string log_tail(const std::string& path, size_t max_bytes) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return "";
+  in.seekg(0, std::ios::end);
+  const auto size = static_cast<size_t>(in.tellg());
+  const size_t start = size > max_bytes ? size - max_bytes : 0;
+  in.seekg(static_cast<std::streamoff>(start));
+  std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return s;
+}
+
+json read_json_or_null(const std::string& path) {
+  if (!fs::exists(path)) return nullptr;
+  try {
+    return config::read_json_file(path);
+  } catch (const Error&) {
+    return nullptr;
+  }
+}
+
+}  // namespace
+
+bool job_finished(const Job& job) {
+  const json e = read_json_or_null((fs::path(job.run_dir) / "eval.json").string());
+  return e.is_object() && e.contains("status") && e["status"].is_string();
+}
+
+std::string finalize_status(const Job& job, bool timed_out, bool crashed, const std::string& how) {
+  const std::string path = (fs::path(job.run_dir) / "status.json").string();
+  json status = read_json_or_null(path);
+  const bool wrote_status = status.is_object() && status.contains("status") && status["status"].is_string();
+  if (!status.is_object()) status = json::object();
+  // A job that said "not available" (a baseline without a binary) is honest even with exit != 0.
+  const bool declared_na = wrote_status && status["status"] == "n/a";
+  if (timed_out || (crashed && !declared_na) || !wrote_status) {
+    if (wrote_status) status["reported_status"] = status["status"];
+    status["status"] = timed_out ? "timeout" : "crashed";
+    status["message"] = (!wrote_status && !timed_out && !crashed) ? "the job wrote no status.json (" + how + ")"
+                                                                   : "job " + how;
+    status["log_tail"] = log_tail((fs::path(job.run_dir) / "job.log").string(), 2000);
+  }
+  status["sequence"] = job.sequence;
+  status["config"] = job.config;
+  status["job_exit"] = how;
+  config::write_json_file(path, status);
+  return status["status"].get<std::string>();
+}
+
+std::vector<JobOutcome> run_jobs(const std::vector<Job>& jobs, const RunnerOptions& o, const EvaluateFn& evaluate,
+                                 Logger& log) {
+  std::vector<JobOutcome> outcomes(jobs.size());
+  std::deque<size_t> pending;
+  size_t done = 0, failed = 0, skipped = 0;
+  for (size_t i = 0; i < jobs.size(); ++i) {
+    outcomes[i].job = jobs[i];
+    if (!o.force && job_finished(jobs[i])) {
+      const json e = read_json_or_null((fs::path(jobs[i].run_dir) / "eval.json").string());
+      outcomes[i].status = e["status"].get<std::string>();
+      outcomes[i].skipped = true;
+      ++skipped;
+      continue;
+    }
+    pending.push_back(i);
+  }
+  if (skipped > 0) log.info("bench: {} of {} jobs already finished, skipped (use --force to rerun)", skipped, jobs.size());
+  const size_t to_run = pending.size();
+  const double start = now_ms();
+  double run_seconds_total = 0.0;
+  double last_report = start;
+
+  struct Active {
+    size_t index;
+    std::unique_ptr<ChildProcess> child;
+  };
+  std::vector<Active> active;
+  auto status_line = [&]() {
+    const double elapsed = (now_ms() - start) / 1000.0;
+    std::string eta = "?";
+    if (done > 0) {
+      const double per_job = run_seconds_total / static_cast<double>(done);
+      const double remaining = per_job * static_cast<double>(to_run - done) / std::max(1, o.jobs);
+      eta = fmt_duration(std::max(0.0, remaining));
+    }
+    return fmt::format("done {}/{}, running {}, failed {}, elapsed {}, ~{} left", done, to_run, active.size(), failed,
+                       fmt_duration(elapsed), eta);
+  };
+
+  while (!pending.empty() || !active.empty()) {
+    while (!pending.empty() && static_cast<int>(active.size()) < o.jobs) {
+      const size_t i = pending.front();
+      pending.pop_front();
+      const Job& job = jobs[i];
+      fs::remove_all(job.run_dir);
+      fs::create_directories(job.run_dir);
+      const std::string job_log = (fs::path(job.run_dir) / "job.log").string();
+      std::ofstream(job_log) << "$ " << shell_join(job.argv) << "\n";
+      if (!o.quiet) log.info("bench: start {}", job.id());
+      active.push_back({i, std::make_unique<ChildProcess>(job.argv, job_log, o.timeout_s)});
+    }
+    bool progressed = false;
+    for (size_t k = 0; k < active.size();) {
+      if (!active[k].child->poll()) {
+        ++k;
+        continue;
+      }
+      const size_t i = active[k].index;
+      const ProcessResult r = active[k].child->result();
+      active.erase(active.begin() + static_cast<long>(k));
+      JobOutcome& out = outcomes[i];
+      out.wall_s = r.wall_s;
+      run_seconds_total += r.wall_s;
+      out.status = finalize_status(jobs[i], r.timed_out, !r.ok(), r.describe());
+      try {
+        evaluate(jobs[i]);
+        const json e = read_json_or_null((fs::path(jobs[i].run_dir) / "eval.json").string());
+        if (e.is_object() && e.contains("status")) out.status = e["status"].get<std::string>();
+        if (e.is_object() && e.contains("message") && e["message"].is_string()) out.message = e["message"];
+      } catch (const std::exception& ex) {
+        out.message = std::string("evaluation failed: ") + ex.what();
+        log.error("bench: {}: {}", jobs[i].id(), out.message);
+      }
+      ++done;
+      const bool bad = out.status == "crashed" || out.status == "timeout";
+      if (bad) ++failed;
+      if (!o.quiet)
+        log.info("bench: [{}/{}] {} -> {} ({}, {:.1f} s) | {}", done, to_run, jobs[i].id(), out.status, r.describe(),
+                 r.wall_s, status_line());
+      progressed = true;
+    }
+    if (!progressed) {
+      if (!o.quiet && now_ms() - last_report > 30000) {
+        last_report = now_ms();
+        log.info("bench: {}", status_line());
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  }
+  if (!o.quiet) log.info("bench: finished: {}", status_line());
+  return outcomes;
+}
+
+}  // namespace vti::bench

@@ -1,0 +1,20 @@
+#pragma once
+// The generated-sequence cache, sequences/<profile>/<NAME>: generates what is missing, in
+// parallel child processes, into a temporary folder that is renamed into place only when complete
+// (so an interrupted generation never leaves a half sequence that looks finished).
+#include <string>
+#include <vector>
+
+#include "core/common/log.hpp"
+
+namespace vti::bench {
+
+/// A cached sequence is complete when its sequence.json and imu0/data.csv exist.
+bool sequence_complete(const std::string& dir);
+
+/// Generates every missing sequence of `names` with `vti generate`. Errors name the sequence and
+/// its generation log when one fails.
+void ensure_sequences(const std::string& vti_binary, const std::string& cache_root, const std::string& profile,
+                      const std::vector<std::string>& names, int jobs, Logger& log);
+
+}  // namespace vti::bench
