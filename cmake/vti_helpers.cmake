@@ -9,10 +9,14 @@ function(vti_add_library name)
   target_compile_definitions(${name} PUBLIC VTI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()
 
-# vti_add_gtest(<name> SOURCES ... DEPS ... [LABELS ...] [TIMEOUT s])
+# vti_add_gtest(<name> SOURCES ... DEPS ... [LABELS ...] [TIMEOUT s] [RUN_SERIAL])
 # Each GoogleTest case becomes its own CTest test, so the CTest summary counts real cases.
 function(vti_add_gtest name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "RUN_SERIAL" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  set(serial FALSE)
+  if(ARG_RUN_SERIAL)
+    set(serial TRUE)
+  endif()
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
@@ -21,5 +25,5 @@ function(vti_add_gtest name)
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
     DISCOVERY_TIMEOUT 60
-    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
+    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}" RUN_SERIAL ${serial})
 endfunction()

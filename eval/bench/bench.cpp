@@ -53,7 +53,7 @@ BenchSummary run_benchmark(const BenchOptions& o, Logger& log) {
     summary.harness_ok = false;
     return summary;
   }
-  const fs::path main_table = fs::path(summary.tables_dir) / "main.md";
+  const fs::path main_table = fs::path(summary.tables_dir) / "results.md";
   if (fs::exists(main_table)) {
     summary.main_table = main_table.string();
     std::ifstream in(main_table);

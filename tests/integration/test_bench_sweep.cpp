@@ -1,0 +1,166 @@
+// The CI ablation sweep: `vti bench --profile smoke` over all five sequences and every
+// configuration that exists, through the same code path as the README's main command.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "tests/support/test_support.hpp"
+
+namespace fs = std::filesystem;
+
+namespace vti {
+namespace {
+
+const std::vector<std::string> kSequences{"DAY-OUT", "NIGHT-OUT", "GLARE-OUT", "TIR-NOISE-IN", "INOUT-TRANS"};
+
+std::vector<std::string> existing_configs() {
+  std::vector<std::string> out;
+  for (const char* c : {"mono-rgb", "stereo-rgb", "stereo-tir", "cross", "cross-no-srw", "cross-no-priors",
+                        "cross-rgb-only"})
+    if (fs::exists(fs::path(VTI_SOURCE_DIR) / "configs" / (std::string(c) + ".json"))) out.push_back(c);
+  return out;
+}
+
+int run(const std::string& cmd) {
+  std::fprintf(stderr, "$ %s\n", cmd.c_str());
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : 128;
+}
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  bool quoted = false;
+  for (char c : line) {
+    if (c == '"') {
+      quoted = !quoted;
+    } else if (c == ',' && !quoted) {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+using Row = std::map<std::string, std::string>;
+
+std::map<std::string, Row> read_results_csv(const std::string& path) {
+  std::ifstream in(path);
+  std::map<std::string, Row> rows;
+  std::string line;
+  if (!std::getline(in, line)) return rows;
+  const auto header = split_csv_line(line);
+  while (std::getline(in, line)) {
+    const auto cells = split_csv_line(line);
+    Row r;
+    for (size_t i = 0; i < header.size() && i < cells.size(); ++i) r[header[i]] = cells[i];
+    rows[r["config"] + "/" + r["sequence"]] = r;
+  }
+  return rows;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class BenchSweep : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = new std::string(test::temp_dir("bench_sweep"));
+    // The sequence cache survives between test runs in the build folder; CI starts clean.
+    seq_root_ = new std::string((fs::path(VTI_BINARY_DIR) / "test_cache" / "sequences").string());
+    rc_ = run(test::vti_binary() + " bench --profile smoke --jobs 2 --out " + *root_ + "/results --seq-root " +
+              *seq_root_ + " > " + *root_ + "/bench.out 2> " + *root_ + "/bench.err");
+  }
+  static std::string* root_;
+  static std::string* seq_root_;
+  static int rc_;
+};
+std::string* BenchSweep::root_ = nullptr;
+std::string* BenchSweep::seq_root_ = nullptr;
+int BenchSweep::rc_ = -1;
+
+TEST_F(BenchSweep, EveryJobFinishedOrIsAnHonestFailure) {
+  ASSERT_EQ(rc_, 0) << slurp(*root_ + "/bench.err");
+  const auto configs = existing_configs();
+  ASSERT_FALSE(configs.empty()) << "no estimator configuration exists in configs/";
+  const auto rows = read_results_csv(*root_ + "/results/smoke/tables/results.csv");
+  for (const auto& c : configs)
+    for (const auto& s : kSequences) {
+      const auto it = rows.find(c + "/" + s);
+      ASSERT_NE(it, rows.end()) << "no result row for " << c << "/" << s;
+      const std::string status = it->second.at("status");
+      EXPECT_TRUE(status == "ok" || status == "TF" || status == "IF")
+          << c << "/" << s << " ended as '" << status << "': see " << *root_ << "/results/smoke/" << c << "/" << s
+          << "/job.log";
+    }
+}
+
+TEST_F(BenchSweep, EveryCellIsAFiniteNumberOrTfIf) {
+  ASSERT_EQ(rc_, 0);
+  const auto rows = read_results_csv(*root_ + "/results/smoke/tables/results.csv");
+  ASSERT_FALSE(rows.empty());
+  for (const auto& [id, r] : rows) {
+    const std::string cell = r.at("cell");
+    if (cell == "value") {
+      for (const char* k : {"ate_rot_rmse_deg", "ate_trans_rmse_m", "rte_rot_rmse_deg", "rte_trans_rmse_m"}) {
+        char* end = nullptr;
+        const double v = std::strtod(r.at(k).c_str(), &end);
+        EXPECT_TRUE(end != r.at(k).c_str() && std::isfinite(v) && v >= 0) << id << " " << k << " = " << r.at(k);
+      }
+    } else {
+      EXPECT_TRUE(cell == "TF" || cell == "IF") << id << " has cell '" << cell << "'";
+    }
+  }
+}
+
+TEST_F(BenchSweep, TablesNameEverySequenceAndConfiguration) {
+  ASSERT_EQ(rc_, 0);
+  const std::string md = slurp(*root_ + "/results/smoke/tables/results.md");
+  const std::string tex = slurp(*root_ + "/results/smoke/tables/results.tex");
+  ASSERT_FALSE(md.empty());
+  ASSERT_FALSE(tex.empty());
+  for (const auto& s : kSequences) {
+    EXPECT_NE(md.find(s), std::string::npos) << s << " missing from results.md";
+    EXPECT_NE(tex.find(s), std::string::npos) << s << " missing from results.tex";
+  }
+  const std::string csv = slurp(*root_ + "/results/smoke/tables/results.csv");
+  for (const auto& c : existing_configs()) EXPECT_NE(csv.find(c), std::string::npos) << c;
+  EXPECT_TRUE(fs::exists(*root_ + "/results/smoke/tables/runtime.md"));
+}
+
+TEST_F(BenchSweep, ListedJobReproducesTheSweepsResult) {
+  ASSERT_EQ(rc_, 0);
+  const auto configs = existing_configs();
+  ASSERT_FALSE(configs.empty());
+  const std::string dist = *root_ + "/distributed";
+  const std::string list_file = *root_ + "/jobs.txt";
+  ASSERT_EQ(run(test::vti_binary() + " bench --profile smoke --list-jobs --sequences DAY-OUT --configs " + configs[0] +
+                " --out " + dist + " --seq-root " + *seq_root_ + " > " + list_file),
+            0);
+  const std::string jobs = slurp(list_file);
+  ASSERT_EQ(std::count(jobs.begin(), jobs.end(), '\n'), 1) << jobs;
+  ASSERT_EQ(run("sh " + list_file + " > " + *root_ + "/job.out 2>&1"), 0) << slurp(*root_ + "/job.out");
+  ASSERT_EQ(run(test::vti_binary() + " tables --results " + dist + "/smoke --out " + dist + "/tables > /dev/null 2>&1"), 0);
+  const auto merged = read_results_csv(dist + "/tables/results.csv");
+  const auto sweep = read_results_csv(*root_ + "/results/smoke/tables/results.csv");
+  const std::string id = configs[0] + "/DAY-OUT";
+  ASSERT_TRUE(merged.count(id)) << "merged tables lack " << id;
+  // Blocking mode is deterministic, so the distributed job gives the same numbers.
+  for (const char* k : {"status", "cell", "ate_trans_rmse_m", "ate_rot_rmse_deg", "rte_trans_rmse_m"})
+    EXPECT_EQ(merged.at(id).at(k), sweep.at(id).at(k)) << k;
+}
+
+}  // namespace
+}  // namespace vti
