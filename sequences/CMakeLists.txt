@@ -1,1 +1,5 @@
 # vti_sequences: the synthetic sequence generator (issue 3).
+file(GLOB VTI_SEQUENCES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+vti_add_library(vti_sequences SOURCES ${VTI_SEQUENCES_SOURCES}
+  DEPS vti_common vti_config vti_geometry vti_io ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
+target_include_directories(vti_sequences PUBLIC ${OpenCV_INCLUDE_DIRS})

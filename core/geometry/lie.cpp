@@ -52,20 +52,37 @@ Mat3 right_jacobian(const Vec3& w) { return left_jacobian(-w); }
 
 Mat3 right_jacobian_inv(const Vec3& w) { return left_jacobian_inv(-w); }
 
+// Coefficients of Jl(w) = I + A W + B W^2, in forms that stay accurate for small angles:
+// 1 - cos(t) cancels catastrophically near 0, 2 sin^2(t/2) does not; t - sin(t) needs a series.
+namespace {
+double coeff_a(double t) {
+  if (t < 1e-8) return 0.5;
+  const double s = std::sin(0.5 * t) / (0.5 * t);
+  return 0.5 * s * s;
+}
+double coeff_b(double t) {
+  const double t2 = t * t;
+  if (t < 0.1) return 1.0 / 6.0 - t2 / 120.0 + t2 * t2 / 5040.0;
+  return (t - std::sin(t)) / (t2 * t);
+}
+// 1/t^2 - (1 + cos t) / (2 t sin t), the W^2 coefficient of Jl^-1.
+double coeff_inv(double t) {
+  const double t2 = t * t;
+  if (t < 0.1) return 1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0;
+  return 1.0 / t2 - (1.0 + std::cos(t)) / (2.0 * t * std::sin(t));
+}
+}  // namespace
+
 Mat3 left_jacobian(const Vec3& w) {
-  const double t2 = w.squaredNorm();
+  const double t = w.norm();
   const Mat3 W = hat(w);
-  if (t2 < 1e-10) return Mat3::Identity() + 0.5 * W + (1.0 / 6.0) * W * W;
-  const double t = std::sqrt(t2);
-  return Mat3::Identity() + (1.0 - std::cos(t)) / t2 * W + (t - std::sin(t)) / (t2 * t) * W * W;
+  return Mat3::Identity() + coeff_a(t) * W + coeff_b(t) * W * W;
 }
 
 Mat3 left_jacobian_inv(const Vec3& w) {
-  const double t2 = w.squaredNorm();
+  const double t = w.norm();
   const Mat3 W = hat(w);
-  if (t2 < 1e-10) return Mat3::Identity() - 0.5 * W + (1.0 / 12.0) * W * W;
-  const double t = std::sqrt(t2);
-  return Mat3::Identity() - 0.5 * W + (1.0 / t2 - (1.0 + std::cos(t)) / (2.0 * t * std::sin(t))) * W * W;
+  return Mat3::Identity() - 0.5 * W + coeff_inv(t) * W * W;
 }
 
 double angle(const Mat3& R) { return log(R).norm(); }
@@ -124,23 +141,27 @@ Mat6 SE3::adjoint() const {
 namespace se3 {
 
 namespace {
-// The Q block of the SE(3) left Jacobian (Barfoot, "State Estimation for Robotics", eq. 7.86).
+// The Q block of the SE(3) left Jacobian (Barfoot, "State Estimation for Robotics", eq. 7.86):
+// Q = V/2 + c1 (WV + VW + WVW) + c2 (WWV + VWW - 3WVW) + c3 (WVWW + WWVW), with V = hat(v),
+// W = hat(w). Below t = 0.1 the coefficients come from their Taylor series, since the closed
+// forms lose every digit to cancellation (c2's numerator is O(t^4) from O(1) terms).
 Mat3 q_block(const Vec3& v, const Vec3& w) {
   const Mat3 V = hat(v), W = hat(w);
   const double t2 = w.squaredNorm();
+  const double t = std::sqrt(t2);
   double c1, c2, c3;
-  if (t2 < 1e-8) {
-    c1 = 1.0 / 6.0;
-    c2 = 1.0 / 24.0;
-    c3 = 1.0 / 120.0;
+  if (t < 0.1) {
+    c1 = 1.0 / 6.0 - t2 / 120.0 + t2 * t2 / 5040.0;
+    c2 = 1.0 / 24.0 - t2 / 720.0 + t2 * t2 / 40320.0;
+    c3 = 1.0 / 120.0 - t2 / 2520.0 + t2 * t2 / 120960.0;
   } else {
-    const double t = std::sqrt(t2), s = std::sin(t), c = std::cos(t);
+    const double s = std::sin(t), c = std::cos(t);
     c1 = (t - s) / (t2 * t);
     c2 = (t2 + 2.0 * c - 2.0) / (2.0 * t2 * t2);
     c3 = (2.0 * t - 3.0 * s + t * c) / (2.0 * t2 * t2 * t);
   }
-  return 0.5 * V + c1 * (W * V + V * W + W * V * W) - c2 * (W * W * V + V * W * W - 3.0 * W * V * W) -
-         c3 * (W * V * W * W + W * W * V * W);
+  const Mat3 WV = W * V, VW = V * W, WVW = WV * W;
+  return 0.5 * V + c1 * (WV + VW + WVW) + c2 * (W * WV + VW * W - 3.0 * WVW) + c3 * (WVW * W + W * WVW);
 }
 }  // namespace
 

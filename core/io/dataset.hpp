@@ -12,13 +12,27 @@
 
 namespace vti::io {
 
+/// What to do with image rows whose file is absent (e.g. EuRoC excerpts that keep the full
+/// data.csv but only a few images).
+enum class MissingImages { kKeep, kDrop, kError };
+
+struct DatasetOptions {
+  MissingImages missing_images = MissingImages::kKeep;  ///< kKeep: no file-system check at open
+  bool require_imu = true;                              ///< imu0/data.csv must exist
+};
+
 class Dataset {
  public:
   /// Opens <root>: reads calib/ (or, failing that, mav0/cam*/sensor.yaml + defaults for the IMU),
   /// every mav0/cam*/data.csv, imu0, and ground truth when present. Errors name the file.
   static Dataset open(const std::string& root);
+  static Dataset open(const std::string& root, const DatasetOptions& options);
 
   const std::string& root() const { return root_; }
+  /// The mav0 folder (root/mav0, or root itself when it is the mav0 folder).
+  const std::string& mav0_dir() const { return mav0_; }
+  /// True when the calibration came from calib/*.yaml, false for the ASL sensor.yaml fallback.
+  bool has_kalibr_calibration() const { return kalibr_calibration_; }
   const Calibration& calibration() const { return calibration_; }
   /// Camera labels present, sorted ("cam0", "cam1", ...).
   std::vector<std::string> camera_labels() const;
@@ -35,6 +49,8 @@ class Dataset {
 
  private:
   std::string root_;
+  std::string mav0_;
+  bool kalibr_calibration_ = false;
   Calibration calibration_;
   std::map<std::string, std::vector<ImageRecord>> frames_;
   std::vector<ImuSample> imu_;

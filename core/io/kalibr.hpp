@@ -18,4 +18,7 @@ void write_kalibr(const std::string& camchain_path, const std::string& imu_path,
 CameraCalibration read_asl_camera_yaml(const std::string& sensor_yaml, const std::string& label);
 void write_asl_camera_yaml(const std::string& sensor_yaml, const CameraCalibration& cam);
 
+/// ASL imu0/sensor.yaml (noise densities, random walks, rate_hz), as in EuRoC mav0/imu0.
+ImuCalibration read_asl_imu_yaml(const std::string& sensor_yaml);
+
 }  // namespace vti::io

@@ -1,1 +1,9 @@
-# Module vti_srw: not built yet (see ARCHITECTURE.md for its owner and contract).
+# vti_srw: the Spectral Reliability Weight (point weight xi, frame weight HNR) and its pictures.
+vti_add_library(vti_srw SOURCES ewg.cpp hnr.cpp noise.cpp srw.cpp
+  DEPS vti_common ${OpenCV_LIBS})
+target_include_directories(vti_srw PUBLIC ${OpenCV_INCLUDE_DIRS})
+# sqrt in the Sobel loop vectorises only without errno semantics (its argument is never negative).
+target_compile_options(vti_srw PRIVATE -fno-math-errno)
+
+add_executable(bench_srw bench_srw.cpp)
+target_link_libraries(bench_srw PRIVATE vti_srw)

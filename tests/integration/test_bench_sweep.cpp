@@ -2,6 +2,9 @@
 // configuration that exists, through the same code path as the README's main command.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
