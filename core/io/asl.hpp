@@ -21,4 +21,16 @@ void write_imu_csv(const std::string& csv_path, const std::vector<ImuSample>& sa
 std::vector<GroundTruthState> read_asl_groundtruth(const std::string& csv_path);
 void write_asl_groundtruth(const std::string& csv_path, const std::vector<GroundTruthState>& states);
 
+/// cam*/exposure.csv: timestamp [ns], exposure_us, gain (exposure > 0, gain > 0).
+std::vector<ExposureRecord> read_exposure_csv(const std::string& csv_path);
+void write_exposure_csv(const std::string& csv_path, const std::vector<ExposureRecord>& records);
+
+/// cam2|3/nuc.csv: start [ns], end [ns]; start <= end, events ordered and not overlapping.
+std::vector<NucEvent> read_nuc_csv(const std::string& csv_path);
+void write_nuc_csv(const std::string& csv_path, const std::vector<NucEvent>& events);
+
+/// cam2|3/frozen.csv: one timestamp [ns] per row, strictly increasing (ground truth only).
+std::vector<int64_t> read_stamp_csv(const std::string& csv_path);
+void write_stamp_csv(const std::string& csv_path, const std::vector<int64_t>& stamps, const std::string& header);
+
 }  // namespace vti::io

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/geometry/calibration.hpp"
+#include "core/io/image_io.hpp"
 #include "core/io/trajectory.hpp"
 #include "core/io/types.hpp"
 
@@ -20,6 +21,10 @@ struct DatasetOptions {
   MissingImages missing_images = MissingImages::kKeep;  ///< kKeep: no file-system check at open
   bool require_imu = true;                              ///< imu0/data.csv must exist
 };
+
+/// What a camera's files must hold: its resolution, 8-bit for RGB (1 or 3 channels), 16-bit
+/// single-channel for thermal counts.
+ImageExpectation image_expectation(const CameraCalibration& cam);
 
 class Dataset {
  public:
@@ -37,6 +42,9 @@ class Dataset {
   /// Camera labels present, sorted ("cam0", "cam1", ...).
   std::vector<std::string> camera_labels() const;
   const std::vector<ImageRecord>& frames(const std::string& label) const;
+  /// Reads frame `index` of camera `label`, checked against image_expectation(): an image of the
+  /// wrong size or bit depth is a vti::Error naming the file.
+  cv::Mat read_frame(const std::string& label, size_t index) const;
   const std::vector<ImuSample>& imu() const { return imu_; }
   /// Exact ground truth (state_groundtruth_estimate0), empty if absent.
   const std::vector<GroundTruthState>& groundtruth() const { return groundtruth_; }
@@ -46,6 +54,13 @@ class Dataset {
   const nlohmann::json& info() const { return info_; }
   /// Depth map records for cam0/cam2 under mav0/depth/<label>/ (empty if none).
   std::vector<ImageRecord> depth_frames(const std::string& label) const;
+  /// mav0/<label>/exposure.csv (empty if absent).
+  std::vector<ExposureRecord> exposures(const std::string& label) const;
+  /// mav0/<label>/nuc.csv: the thermal stream's NUC pauses (empty if absent).
+  std::vector<NucEvent> nuc_events(const std::string& label) const;
+  /// mav0/<label>/frozen.csv: stamps whose image repeats a frozen frame. Ground truth for
+  /// evaluating freeze detection only; the estimator must not read it.
+  std::vector<int64_t> frozen_stamps(const std::string& label) const;
 
  private:
   std::string root_;

@@ -46,7 +46,10 @@ Trajectory read_tum(const std::string& path, const TumReadOptions& options) {
     if (std::abs(q.norm() - 1.0) > 1e-2) throw Error("quaternion norm " + std::to_string(q.norm()) + " is not 1", {path, line_no, "q"});
     p.T_w_b = SE3(q, Vec3(v[0], v[1], v[2]));
     if (options.require_sorted && !out.empty()) {
-      if (p.t_ns == out.back().t_ns) throw Error("duplicate timestamp " + stamp, {path, line_no, "timestamp"});
+      if (p.t_ns == out.back().t_ns) {
+        if (options.drop_duplicate_stamps) continue;
+        throw Error("duplicate timestamp " + stamp, {path, line_no, "timestamp"});
+      }
       if (p.t_ns < out.back().t_ns) throw Error("timestamp " + stamp + " is earlier than the previous row", {path, line_no, "timestamp"});
     }
     out.push_back(p);

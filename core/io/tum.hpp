@@ -9,6 +9,10 @@ namespace vti::io {
 struct TumReadOptions {
   bool require_sorted = true;      ///< strictly increasing stamps, else an error with the line number
   bool allow_empty = false;
+  /// Keep the first of rows with equal stamps and drop the rest, instead of an error. The real
+  /// TUM fr2_desk ground truth has one such pair; evo's nearest-stamp association (argmin) picks
+  /// the first of them too, so dropping the later row changes no metric.
+  bool drop_duplicate_stamps = false;
 };
 
 /// Reads a TUM file. Malformed rows, NaN/Inf values, unsorted or duplicate stamps are errors

@@ -28,4 +28,17 @@ struct GroundTruthState {
   Vec3 accel_bias = Vec3::Zero();
 };
 
+/// One row of cam*/exposure.csv ("#timestamp [ns],exposure_us,gain").
+struct ExposureRecord {
+  int64_t t_ns = 0;
+  double exposure_us = 0;
+  double gain = 1;
+};
+
+/// One row of cam2|3/nuc.csv ("#start [ns],end [ns]"): a pause of the thermal stream.
+struct NucEvent {
+  int64_t start_ns = 0;
+  int64_t end_ns = 0;
+};
+
 }  // namespace vti

@@ -1,0 +1,182 @@
+#include "core/io/image_io.hpp"
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <ImfOutputFile.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+#include "core/common/error.hpp"
+#include "core/io/csv.hpp"
+
+namespace fs = std::filesystem;
+
+namespace vti::io {
+
+namespace {
+
+enum class Format { kPng, kJpeg, kTiff, kExr, kUnknown };
+
+Format sniff(const std::vector<unsigned char>& b) {
+  auto starts = [&](std::initializer_list<unsigned char> m) {
+    if (b.size() < m.size()) return false;
+    size_t i = 0;
+    for (unsigned char c : m)
+      if (b[i++] != c) return false;
+    return true;
+  };
+  if (starts({0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'})) return Format::kPng;
+  if (starts({0xff, 0xd8, 0xff})) return Format::kJpeg;
+  if (starts({'I', 'I', 0x2a, 0x00}) || starts({'M', 'M', 0x00, 0x2a})) return Format::kTiff;
+  if (starts({0x76, 0x2f, 0x31, 0x01})) return Format::kExr;
+  return Format::kUnknown;
+}
+
+std::string depth_name(int depth) {
+  switch (depth) {
+    case CV_8U: return "8-bit";
+    case CV_16U: return "16-bit";
+    case CV_32F: return "32-bit float";
+    default: return "depth code " + std::to_string(depth);
+  }
+}
+
+std::vector<unsigned char> slurp(const std::string& path) {
+  require(fs::is_regular_file(path), "image file not found", {path});
+  std::ifstream in(path, std::ios::binary);
+  require(in.good(), "cannot open image file", {path});
+  return std::vector<unsigned char>(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+void check_expectation(const std::string& path, const cv::Mat& m, const ImageExpectation& e) {
+  if (e.width > 0 && m.cols != e.width)
+    throw Error("image is " + std::to_string(m.cols) + "x" + std::to_string(m.rows) + ", expected width " +
+                    std::to_string(e.width),
+                {path, 0, "width"});
+  if (e.height > 0 && m.rows != e.height)
+    throw Error("image is " + std::to_string(m.cols) + "x" + std::to_string(m.rows) + ", expected height " +
+                    std::to_string(e.height),
+                {path, 0, "height"});
+  if (e.depth >= 0 && m.depth() != e.depth)
+    throw Error("image is " + depth_name(m.depth()) + ", expected " + depth_name(e.depth), {path, 0, "bit depth"});
+  if (e.channels > 0 && m.channels() != e.channels)
+    throw Error("image has " + std::to_string(m.channels()) + " channels, expected " + std::to_string(e.channels),
+                {path, 0, "channels"});
+}
+
+}  // namespace
+
+cv::Mat read_image(const std::string& path, const ImageExpectation& expect) {
+  const std::vector<unsigned char> bytes = slurp(path);
+  const Format f = sniff(bytes);
+  if (f == Format::kUnknown) throw Error("unrecognised image content (not PNG, JPEG or TIFF)", {path});
+  if (f == Format::kExr) throw Error("an OpenEXR file; read it with read_exr_depth", {path});
+  // imdecode decides the codec from the bytes, so a PNG named .tiff decodes as the PNG it is.
+  cv::Mat m = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
+  if (m.empty()) throw Error("cannot decode image (corrupt or truncated file)", {path});
+  if (m.depth() != CV_8U && m.depth() != CV_16U)
+    throw Error("unsupported sample type " + depth_name(m.depth()) + " (8- or 16-bit expected)", {path, 0, "bit depth"});
+  if (m.channels() == 4) {
+    cv::Mat bgr;
+    cv::cvtColor(m, bgr, cv::COLOR_BGRA2BGR);  // alpha carries nothing for us
+    m = bgr;
+  } else if (m.channels() != 1 && m.channels() != 3) {
+    throw Error("unsupported channel count " + std::to_string(m.channels()), {path, 0, "channels"});
+  }
+  check_expectation(path, m, expect);
+  return m;
+}
+
+cv::Mat read_grey_float(const std::string& path, const ImageExpectation& expect) {
+  ImageExpectation e = expect;
+  const int want_channels = e.channels;
+  e.channels = 0;  // the caller's channel expectation applies to the file, checked below
+  cv::Mat m = read_image(path, e);
+  if (want_channels > 0 && m.channels() != want_channels)
+    throw Error("image has " + std::to_string(m.channels()) + " channels, expected " + std::to_string(want_channels),
+                {path, 0, "channels"});
+  if (m.channels() == 3) {
+    cv::Mat g;
+    cv::cvtColor(m, g, cv::COLOR_BGR2GRAY);
+    m = g;
+  }
+  cv::Mat f;
+  m.convertTo(f, CV_32F);  // 16-bit counts are kept as counts, no rescaling
+  return f;
+}
+
+void write_png(const std::string& path, const cv::Mat& image, int compression) {
+  require(!image.empty(), "refusing to write an empty image", {path});
+  require(image.depth() == CV_8U || image.depth() == CV_16U,
+          "PNG needs 8- or 16-bit samples, got " + depth_name(image.depth()), {path, 0, "bit depth"});
+  require(image.channels() == 1 || image.channels() == 3 || image.channels() == 4,
+          "PNG needs 1, 3 or 4 channels, got " + std::to_string(image.channels()), {path, 0, "channels"});
+  std::vector<unsigned char> buf;
+  const std::vector<int> params = {cv::IMWRITE_PNG_COMPRESSION, std::clamp(compression, 0, 9)};
+  require(cv::imencode(".png", image, buf, params), "PNG encoding failed", {path});
+  ensure_parent_dir(path);
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  require(out.good(), "cannot open file for writing", {path});
+  out.write(reinterpret_cast<const char*>(buf.data()), static_cast<std::streamsize>(buf.size()));
+  require(out.good(), "write failed", {path});
+}
+
+void write_exr_depth(const std::string& path, const cv::Mat& depth_f32) {
+  require(!depth_f32.empty(), "refusing to write an empty depth map", {path});
+  require(depth_f32.type() == CV_32FC1, "depth map must be single-channel float32", {path, 0, "type"});
+  ensure_parent_dir(path);
+  const cv::Mat m = depth_f32.isContinuous() ? depth_f32 : depth_f32.clone();
+  try {
+    Imf::Header header(m.cols, m.rows);
+    header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
+    header.compression() = Imf::ZIP_COMPRESSION;
+    Imf::OutputFile file(path.c_str(), header);
+    Imf::FrameBuffer fb;
+    fb.insert("Z", Imf::Slice(Imf::FLOAT, const_cast<char*>(reinterpret_cast<const char*>(m.ptr<float>())),
+                              sizeof(float), sizeof(float) * m.cols));
+    file.setFrameBuffer(fb);
+    file.writePixels(m.rows);
+  } catch (const std::exception& e) {
+    throw Error(std::string("OpenEXR write failed: ") + e.what(), {path});
+  }
+}
+
+cv::Mat read_exr_depth(const std::string& path) {
+  require(fs::is_regular_file(path), "depth file not found", {path});
+  try {
+    Imf::InputFile file(path.c_str());
+    const Imath::Box2i dw = file.header().dataWindow();
+    const int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
+    const Imf::ChannelList& channels = file.header().channels();
+    // Our writer names the channel "Z"; a single-channel file from another tool is read as depth too.
+    std::string name = "Z";
+    if (!channels.findChannel("Z")) {
+      int count = 0;
+      for (auto it = channels.begin(); it != channels.end(); ++it, ++count) name = it.name();
+      if (count != 1) throw Error("no 'Z' channel and not a single-channel file", {path, 0, "Z"});
+    }
+    cv::Mat m(h, w, CV_32FC1, cv::Scalar(0));
+    Imf::FrameBuffer fb;
+    // Slice base is offset so that the data window's origin lands on m(0, 0).
+    char* base = reinterpret_cast<char*>(m.ptr<float>()) -
+                 (static_cast<ptrdiff_t>(dw.min.x) + static_cast<ptrdiff_t>(dw.min.y) * w) * sizeof(float);
+    fb.insert(name, Imf::Slice(Imf::FLOAT, base, sizeof(float), sizeof(float) * w));
+    file.setFrameBuffer(fb);
+    file.readPixels(dw.min.y, dw.max.y);
+    return m;
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw Error(std::string("cannot read OpenEXR file: ") + e.what(), {path});
+  }
+}
+
+}  // namespace vti::io
