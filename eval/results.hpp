@@ -1,0 +1,43 @@
+#pragma once
+// A results tree <DIR>/<config>/<sequence>/{eval.json, status.json, stats.json}, gathered into
+// typed records. Every missing or malformed file becomes a warning (and is counted): nothing is
+// dropped silently.
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "eval/groups.hpp"
+
+namespace vti::eval {
+
+/// One run as the tables see it.
+struct RunRecord {
+  std::string config, sequence, dir;
+  std::string status = "n/a";  ///< ok | TF | IF | crashed | timeout | n/a
+  std::string method, group, label;
+  bool has_metrics = false;
+  double ate_rot_deg = 0, ate_trans_m = 0, rte_rot_deg = 0, rte_trans_m = 0;
+  size_t n_matched_poses = 0, n_rte_pairs = 0;
+  double delta = 0;
+  std::string delta_unit, align;
+  std::string gt_path, est_path;
+  nlohmann::json eval;                 ///< eval.json as read (empty when missing)
+  std::optional<nlohmann::json> stats;  ///< stats.json when present and valid
+  std::string note;                     ///< why a status-ok run has no metrics
+
+  /// The cell text for a metric: the number, or the status word (TF, IF, crash, timeout, n/a).
+  std::string status_cell() const;
+};
+
+struct ResultsSet {
+  std::vector<RunRecord> runs;
+  std::vector<std::string> warnings;  ///< one per missing/malformed file or unusable run
+  const RunRecord* find(const std::string& config, const std::string& sequence) const;
+  std::vector<std::string> sequences() const;  ///< paper order first
+};
+
+/// Reads every <dir>/<config>/<sequence>/ folder. Throws only when `dir` is not a directory.
+ResultsSet gather_results(const std::string& dir, GroupRegistry& registry);
+
+}  // namespace vti::eval

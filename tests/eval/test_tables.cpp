@@ -1,0 +1,149 @@
+#include <filesystem>
+#include <fstream>
+
+#include "core/config/config.hpp"
+#include "eval/report.hpp"
+#include "eval/results.hpp"
+#include "eval/tables.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace fs = std::filesystem;
+
+namespace vti::eval {
+
+namespace {
+
+void make_run(const std::string& root, const std::string& config, const std::string& seq, const std::string& status,
+              double ate_rot, double ate_trans, double rte_rot, double rte_trans, nlohmann::json extra_status = {}) {
+  const fs::path dir = fs::path(root) / config / seq;
+  fs::create_directories(dir);
+  nlohmann::json st = {{"status", status}, {"initialised", status != "IF"}, {"tracking_lost", status == "TF"},
+                       {"sequence", seq},  {"config", config},             {"message", ""}};
+  for (auto& [k, v] : extra_status.items()) st[k] = v;
+  config::write_json_file((dir / "status.json").string(), st);
+  nlohmann::json ev = {{"status", status}, {"evaluated", status == "ok"}};
+  if (status == "ok") {
+    ev.update({{"ate_rot_rmse_deg", ate_rot}, {"ate_trans_rmse_m", ate_trans}, {"rte_rot_rmse_deg", rte_rot},
+               {"rte_trans_rmse_m", rte_trans}, {"n_matched_poses", 500}, {"n_rte_pairs", 90}, {"delta", 1.0},
+               {"delta_unit", "m"}, {"align", "se3"}});
+  }
+  config::write_json_file((dir / "eval.json").string(), ev);
+  nlohmann::json lat = {{"count", 100}, {"mean_ms", 10.0}, {"median_ms", 9.0}, {"p95_ms", 20.0}, {"max_ms", 30.0}, {"min_ms", 1.0}};
+  nlohmann::json stats = {{"latency", {{"preprocess", lat}, {"frontend_tracking", lat}}}, {"fps", 25.0}, {"wall_s", 10.0}};
+  config::write_json_file((dir / "stats.json").string(), stats);
+}
+
+std::string read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string tree() {
+  const std::string root = vti::test::temp_dir("eval_tables_tree");
+  make_run(root, "mono-rgb", "DAY-OUT", "ok", 1.5, 0.300, 0.9, 0.050);
+  make_run(root, "stereo-rgb", "DAY-OUT", "ok", 1.0, 0.200, 0.5, 0.040);
+  make_run(root, "stereo-tir", "DAY-OUT", "TF", 0, 0, 0, 0);
+  make_run(root, "cross", "DAY-OUT", "ok", 0.5, 0.100, 0.5, 0.030);
+  make_run(root, "cross-no-srw", "DAY-OUT", "ok", 0.7, 0.150, 0.6, 0.035);
+  make_run(root, "mono-rgb", "NIGHT-OUT", "IF", 0, 0, 0, 0);
+  make_run(root, "cross", "NIGHT-OUT", "ok", 0.8, 0.120, 0.4, 0.020);
+  make_run(root, "orbslam3-stereo", "DAY-OUT", "ok", 2.0, 0.250, 1.0, 0.060,
+           {{"method", "ORB-SLAM3"}, {"group", "Stereo RGB"}});
+  make_run(root, "mystery", "DAY-OUT", "ok", 3.0, 0.500, 2.0, 0.090);
+  // Broken inputs: reported, not dropped.
+  fs::create_directories(fs::path(root) / "cross" / "GLARE-OUT");
+  std::ofstream(fs::path(root) / "cross" / "GLARE-OUT" / "eval.json") << "{ not json";
+  config::write_json_file((fs::path(root) / "cross" / "GLARE-OUT" / "status.json").string(), {{"status", "ok"}});
+  fs::create_directories(fs::path(root) / "stereo-rgb" / "NIGHT-OUT");
+  return root;
+}
+
+}  // namespace
+
+TEST(EvalTables, RankRowMarksBestAndSecondAtPrintedPrecision) {
+  EXPECT_EQ(rank_row({0.3, 0.1, 0.2, 0.5}, {true, true, true, true}, 3), (std::vector<int>{0, 1, 2, 0}));
+  // 0.1004 and 0.1001 print the same at 3 decimals: both best; the next value is second.
+  EXPECT_EQ(rank_row({0.1004, 0.1001, 0.2}, {true, true, true}, 3), (std::vector<int>{1, 1, 2}));
+  EXPECT_EQ(rank_row({9.0, 0.1, 0.2}, {false, true, false}, 3), (std::vector<int>{0, 1, 0}));
+}
+
+TEST(EvalTables, GatherReportsEveryBrokenInput) {
+  GroupRegistry reg = GroupRegistry::defaults();
+  const ResultsSet rs = gather_results(tree(), reg);
+  EXPECT_EQ(rs.runs.size(), 11u);
+  std::string all;
+  for (const auto& w : rs.warnings) all += w + "\n";
+  EXPECT_NE(all.find("malformed eval.json"), std::string::npos) << all;
+  EXPECT_NE(all.find("missing status.json"), std::string::npos) << all;
+  const RunRecord* orb = rs.find("orbslam3-stereo", "DAY-OUT");
+  ASSERT_NE(orb, nullptr);
+  EXPECT_EQ(orb->label, "ORB-SLAM3");
+  EXPECT_EQ(orb->group, "Stereo RGB");
+  EXPECT_EQ(rs.find("mystery", "DAY-OUT")->group, "Other");
+  EXPECT_EQ(rs.find("stereo-tir", "DAY-OUT")->status_cell(), "TF");
+  EXPECT_FALSE(rs.find("stereo-tir", "DAY-OUT")->has_metrics);
+}
+
+TEST(EvalTables, MarkdownAndLatexLayout) {
+  GroupRegistry reg = GroupRegistry::defaults();
+  const ResultsSet rs = gather_results(tree(), reg);
+  const MetricTable t = build_main_table(rs, reg);
+  // Columns grouped in the paper's order, "Other" last.
+  std::vector<std::string> cfgs;
+  for (const auto& c : t.columns) cfgs.push_back(c.config);
+  // Ablation variants (cross-no-srw) are left to the ablation table.
+  EXPECT_EQ(cfgs, (std::vector<std::string>{"mono-rgb", "stereo-rgb", "orbslam3-stereo", "stereo-tir", "cross",
+                                            "mystery"}));
+  EXPECT_EQ(t.sequences, (std::vector<std::string>{"DAY-OUT", "NIGHT-OUT", "GLARE-OUT"}));
+  const std::string md = render_markdown(t, rs, {});
+  // DAY-OUT: cross best, stereo-rgb second; TF for stereo-tir.
+  EXPECT_NE(md.find("| **DAY-OUT** | ATE Rot (deg) | 1.500 | <u>1.000</u> | 2.000 | TF | **0.500** | 3.000 |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| ATE Trans (m) | 0.300 | <u>0.200</u> | 0.250 | TF | **0.100** | 0.500 |"),
+            std::string::npos)
+      << md;
+  // RTE Rot tie between stereo-rgb and cross (0.5): both bold, the next value (0.9) second.
+  EXPECT_NE(md.find("| RTE Rot (deg) | <u>0.900</u> | **0.500** | 1.000 | TF | **0.500** | 2.000 |"),
+            std::string::npos)
+      << md;
+  // NIGHT-OUT: IF for mono, "-" for configs without a run, n/a for the empty stereo-rgb folder.
+  EXPECT_NE(md.find("| **NIGHT-OUT** | ATE Rot (deg) | IF | n/a | - | - | **0.800** | - |"), std::string::npos) << md;
+  const std::string tex = render_latex(t, rs, {});
+  EXPECT_NE(tex.find("\\multicolumn{2}{c}{Stereo RGB}"), std::string::npos) << tex;
+  EXPECT_NE(tex.find("\\textbf{0.100}"), std::string::npos);
+  EXPECT_NE(tex.find("\\underline{0.200}"), std::string::npos);
+  EXPECT_NE(tex.find("\\multirow{4}{*}{DAY-OUT}"), std::string::npos);
+  EXPECT_NE(tex.find(" & TF"), std::string::npos);
+  EXPECT_EQ(latex_escape("a_b & 5%"), "a\\_b \\& 5\\%");
+}
+
+TEST(EvalTables, ReportWritesAllFilesWithAblationRuntimeAndCsv) {
+  const std::string root = tree();
+  const std::string out = vti::test::temp_dir("eval_tables_out");
+  ReportOptions o;
+  o.plots = false;  // these runs have no trajectories; figures are tested in test_plot.cpp
+  const ReportSummary s = write_report(root, out, o);
+  EXPECT_EQ(s.n_runs, 11u);
+  EXPECT_EQ(s.n_with_metrics, 7u);
+  for (const char* f : {"results.md", "results.tex", "ablation.md", "ablation.tex", "runtime.md", "runtime.tex",
+                        "results.csv", "warnings.txt"})
+    EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
+  const std::string ab = read(out + "/ablation.md");
+  EXPECT_NE(ab.find("Full"), std::string::npos);
+  EXPECT_NE(ab.find("w/o SRW"), std::string::npos);
+  EXPECT_EQ(ab.find("w/o priors"), std::string::npos);  // that ablation did not run
+  const std::string rt = read(out + "/runtime.md");
+  EXPECT_NE(rt.find("| Frontend tracking | 10.00 | 9.00 | 20.00 | 100 | 1 |"), std::string::npos) << rt;
+  EXPECT_NE(rt.find("| Async RGB-TIR matching | n/a |"), std::string::npos) << rt;
+  const std::string csv = read(out + "/results.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 12);  // header + 11 runs
+  EXPECT_NE(csv.find("stereo-tir,Ours (stereo TIR),Stereo TIR,DAY-OUT,TF,TF,"), std::string::npos) << csv;
+  const std::string md = read(out + "/results.md");
+  EXPECT_NE(md.find(std::to_string(s.warnings.size()) + " input problem(s)"), std::string::npos);
+  EXPECT_GE(s.warnings.size(), 2u);
+}
+
+}  // namespace vti::eval
