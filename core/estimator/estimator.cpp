@@ -1,0 +1,480 @@
+#include "core/estimator/estimator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/core.hpp>
+
+#include "core/frontend/epipolar_search.hpp"
+#include "core/frontend/keyframe_policy.hpp"
+#include "core/imu/gravity_alignment.hpp"
+#include "core/imu/interpolation.hpp"
+#include "core/photometric/affine.hpp"
+#include "core/photometric/intensity.hpp"
+#include "core/photometric/pixel_selector.hpp"
+
+namespace vti::estimator {
+
+using init::InitState;
+
+namespace {
+bool finite(const SE3& T) { return T.translation().allFinite() && T.so3().coeffs().allFinite(); }
+double sec(Timestamp dt) { return ns_to_sec(dt); }
+}  // namespace
+
+namespace {
+// Blocking mode promises bit-identical output: no wall-clock limit may cut a solve short.
+EstimatorOptions effective_options(EstimatorOptions o, Mode mode) {
+  if (mode == Mode::kBlocking) o.window.max_solver_time_s = 1e6;
+  return o;
+}
+}  // namespace
+
+Estimator::Estimator(const Calibration& calib, const EstimatorOptions& options, Mode mode, Logger* log,
+                     LatencyRegistry* latency)
+    : o_(effective_options(options, mode)), mode_(mode), log_(log ? log : &Logger::silent()), lat_(latency), init_(log_) {
+  rig_ = make_rig(calib, o_.sensors, o_.preintegration.noise_scale);
+  window_ = std::make_unique<SlidingWindow>(rig_, o_, log_);
+  last_raw_.resize(rig_.cams.size());
+  if (mode_ == Mode::kRealtime) backend_ = std::thread([this] { backend_loop(); });
+}
+
+Estimator::~Estimator() {
+  {
+    std::lock_guard<std::mutex> lk(queue_mutex_);
+    stop_ = true;
+  }
+  queue_cv_.notify_all();
+  if (backend_.joinable()) backend_.join();
+}
+
+void Estimator::add_imu(const ImuSample& s) {
+  std::lock_guard<std::mutex> lk(imu_mutex_);
+  if (!imu_.empty() && s.t_ns <= imu_.back().t_ns) return;  // duplicates/out of order: ignore
+  imu_.push_back(s);
+}
+
+std::vector<ImuSample> Estimator::imu_copy(Timestamp t0, Timestamp t1) const {
+  std::lock_guard<std::mutex> lk(imu_mutex_);
+  auto lo = std::lower_bound(imu_.begin(), imu_.end(), t0, [](const ImuSample& s, Timestamp t) { return s.t_ns < t; });
+  auto hi = std::upper_bound(imu_.begin(), imu_.end(), t1, [](Timestamp t, const ImuSample& s) { return t < s.t_ns; });
+  if (lo != imu_.begin()) --lo;  // one neighbour each side, for interpolation at t0 and t1
+  if (hi != imu_.end()) ++hi;
+  return std::vector<ImuSample>(lo, hi);
+}
+
+PreparedFramePtr Estimator::preprocess(const FrameSet& fs) {
+  auto pf = std::make_shared<PreparedFrame>();
+  pf->t_ns = fs.t_ns;
+  pf->cams.resize(rig_.cams.size());
+  bool frozen_any = false;
+  for (size_t c = 0; c < rig_.cams.size(); ++c) {
+    if (c >= fs.images.size() || fs.images[c].empty()) continue;
+    const cv::Mat& raw = fs.images[c];
+    auto& pc = pf->cams[c];
+    // A thermal camera repeats its last frame during a NUC: an (almost) identical raw image is
+    // not a new measurement and must not pull the pose towards "no motion".
+    const bool thermal = rig_.cams[c].modality == Modality::kThermal;
+    if (thermal && !last_raw_[c].empty() && last_raw_[c].size() == raw.size() && last_raw_[c].type() == raw.type()) {
+      cv::Mat d;
+      cv::absdiff(raw, last_raw_[c], d);
+      const cv::Scalar m = cv::mean(d);
+      double mean = 0;
+      for (int k = 0; k < raw.channels(); ++k) mean += m[k];
+      if (mean / raw.channels() <= o_.tracking.freeze_threshold) {
+        pc.frozen = true;
+        frozen_any = true;
+        continue;
+      }
+    }
+    last_raw_[c] = raw;
+    const auto& cam = rig_.cams[c];
+    const cv::Mat intensity = photometric::to_intensity(raw, cam.modality, cam.bit_depth, o_.intensity);
+    pc.pyramid = photometric::ImagePyramid::build(cam.undistorter.apply(intensity));
+    pc.valid = true;
+  }
+  if (frozen_any) ++status_.frozen_frames;
+  return pf;
+}
+
+std::shared_ptr<const Estimator::Reference> Estimator::reference() const {
+  std::lock_guard<std::mutex> lk(ref_mutex_);
+  return ref_;
+}
+
+bool Estimator::imu_predict(const Reference& ref, Timestamp t, SE3* T_w_b) const {
+  if (t <= ref.t_ns) {
+    *T_w_b = ref.T_w_b;
+    return true;
+  }
+  const auto slice = imu_copy(ref.t_ns, t);
+  if (!imu::covers(slice, ref.t_ns, t)) return false;
+  const auto p = imu::preintegrate(slice, ref.t_ns, t, ref.bg, ref.ba, rig_.noise);
+  Vec3 v;
+  p.predict(ref.T_w_b, ref.v_w, ref.bg, ref.ba, T_w_b, &v);
+  return finite(*T_w_b);
+}
+
+void Estimator::mark_lost(Timestamp t, const std::string& why) {
+  if (status_.tracking_lost) return;
+  status_.tracking_lost = true;
+  status_.lost_time_s = sec(t - first_frame_t_);
+  status_.message = "tracking lost at t=" + format_seconds(t) + ": " + why;
+  log_->warn("{}", status_.message);
+}
+
+void Estimator::submit(KeyframeJob job) {
+  last_kf_submit_t_ = job.frame->t_ns;
+  ++status_.keyframes;
+  if (mode_ == Mode::kBlocking) {
+    process_job(job);
+    return;
+  }
+  {
+    std::lock_guard<std::mutex> lk(queue_mutex_);
+    queue_.push_back(std::move(job));
+  }
+  queue_cv_.notify_one();
+}
+
+void Estimator::backend_loop() {
+  for (;;) {
+    KeyframeJob job;
+    {
+      std::unique_lock<std::mutex> lk(queue_mutex_);
+      queue_cv_.wait(lk, [&] { return stop_ || !queue_.empty(); });
+      if (queue_.empty()) return;  // stop requested and nothing left
+      job = std::move(queue_.front());
+      queue_.pop_front();
+      busy_ = true;
+    }
+    try {
+      process_job(job);
+    } catch (const std::exception& e) {
+      // The frontend sees the flag and reports TF; a thread must not take the process down.
+      log_->error("window thread: {}", e.what());
+      corrupt_ = true;
+    }
+    {
+      std::lock_guard<std::mutex> lk(queue_mutex_);
+      busy_ = false;
+    }
+    idle_cv_.notify_all();
+  }
+}
+
+void Estimator::process_job(const KeyframeJob& job) {
+  std::optional<ScopedTimer> timer;
+  if (lat_) timer.emplace(*lat_, "window_optimisation");
+  const auto& cam0 = rig_.cams[0];
+  auto kf = std::make_unique<Keyframe>();
+  kf->id = next_kf_id_;
+  kf->t_ns = job.frame->t_ns;
+  kf->frame = job.frame;
+  kf->pose = backend::se3_to_block(job.T_w_b);
+  kf->speed_bias.setZero();
+  kf->speed_bias.head<3>() = job.v_w;
+  kf->speed_bias.segment<3>(3) = job.bg;
+  if (!window_->empty()) {
+    const Keyframe& prev = window_->newest();
+    kf->speed_bias = prev.speed_bias;
+    if (o_.sensors.use_imu) {
+      const auto slice = imu_copy(prev.t_ns, kf->t_ns);
+      if (imu::covers(slice, prev.t_ns, kf->t_ns)) {
+        kf->preint = std::make_shared<imu::Preintegration>(
+            imu::preintegrate(slice, prev.t_ns, kf->t_ns, prev.gyro_bias(), prev.accel_bias(), rig_.noise));
+        SE3 T_pred;
+        Vec3 v_pred;
+        kf->preint->predict(prev.T_w_b(), prev.velocity(), prev.gyro_bias(), prev.accel_bias(), &T_pred, &v_pred);
+        if (v_pred.allFinite()) kf->speed_bias.head<3>() = v_pred;
+      }
+    }
+    // Absolute affine from the tracked relative one: a_t = a_h + alpha, b_t = b + e^alpha b_h.
+    const Keyframe* ref = &prev;
+    for (size_t i = 0; i < window_->size(); ++i)
+      if (window_->at(i).id == job.ref_kf_id) ref = &window_->at(i);
+    kf->affine[0] = {ref->affine[0][0] + job.alpha, job.b + std::exp(job.alpha) * ref->affine[0][1]};
+    kf->affine[1] = {kf->affine[0][0] + ref->affine[1][0] - ref->affine[0][0],
+                     kf->affine[0][1] + ref->affine[1][1] - ref->affine[0][1]};
+  }
+  // New points: DSO pixel selection on camera 0, depth from the static stereo pair.
+  const auto& L0 = job.frame->cams[0].pyramid.level(0);
+  const auto selected = photometric::select_pixels(job.frame->cams[0].pyramid, o_.selector, 8);
+  std::vector<MapPoint> pts;
+  if (rig_.stereo() && job.frame->stereo_usable()) {
+    const auto& L1 = job.frame->cams[1].pyramid.level(0);
+    const auto aff = photometric::relative_affine(kf->affine[0].data(), kf->affine[1].data());
+    const SE3 T_c1_c0 = rig_.T_c1_c0();
+    for (const auto& s : selected) {
+      MapPoint p;
+      p.patch = photometric::make_host_patch(L0, Vec2(s.x, s.y), o_.photometric.gradient_c);
+      const auto r = frontend::epipolar_search(p.patch, cam0.K, rig_.cams[1].K, L1, T_c1_c0, o_.stereo.min_rho,
+                                               o_.stereo.max_rho, aff.a, aff.b, o_.stereo);
+      if (!r.ok) continue;
+      p.rho = r.rho;
+      p.from_stereo = true;
+      pts.push_back(std::move(p));
+    }
+  }
+  if (static_cast<int>(pts.size()) > o_.window.max_points_per_keyframe) {
+    std::vector<MapPoint> kept;
+    const double step = static_cast<double>(pts.size()) / o_.window.max_points_per_keyframe;
+    for (int i = 0; i < o_.window.max_points_per_keyframe; ++i) kept.push_back(pts[static_cast<size_t>(i * step)]);
+    pts = std::move(kept);
+  }
+  if (job.bootstrap && static_cast<int>(pts.size()) < o_.init.min_stereo_points) {
+    log_->info("bootstrap at t={}: only {} stereo points of {} candidates", format_seconds(kf->t_ns), pts.size(),
+               selected.size());
+    bootstrap_result_ = -1;
+    return;
+  }
+  ++next_kf_id_;
+  kf->points = std::move(pts);
+  const size_t npts = kf->points.size();
+  window_->add_keyframe(std::move(kf));
+  const auto st = window_->optimize();
+  for (size_t i = 0; i < window_->size(); ++i)
+    if (!finite(window_->at(i).T_w_b()) || !window_->at(i).speed_bias.allFinite()) corrupt_ = true;
+  log_->debug("kf {} t={} new_pts={} window={} residuals={} iters={} cost {:.1f}->{:.1f} outliers={}",
+              window_->newest().id, format_seconds(window_->newest().t_ns), npts, window_->size(), st.residual_blocks,
+              st.iterations, st.initial_cost, st.final_cost, st.outliers_removed);
+  auto gone = window_->marginalize();
+  marginalised_.insert(marginalised_.end(), gone.begin(), gone.end());
+  // Publish the newest keyframe as the tracking reference.
+  auto ref = std::make_shared<Reference>();
+  const Keyframe& nw = window_->newest();
+  ref->kf_id = nw.id;
+  ref->t_ns = nw.t_ns;
+  ref->T_w_b = nw.T_w_b();
+  ref->v_w = nw.velocity();
+  ref->bg = nw.gyro_bias();
+  ref->ba = nw.accel_bias();
+  ref->affine0 = nw.affine[0];
+  ref->frame = nw.frame;
+  ref->tracking = std::make_shared<frontend::TrackingReference>(
+      nw.frame->cams[0].pyramid, cam0.K, window_->depth_points_in_newest(o_.tracking.reference_max_points),
+      o_.tracking.coarse.max_levels);
+  {
+    std::lock_guard<std::mutex> lk(ref_mutex_);
+    ref_ = ref;
+  }
+  if (job.bootstrap) bootstrap_result_ = 1;
+}
+
+FrameEstimate Estimator::add_frame(const FrameSet& fs) {
+  const Timestamp t = fs.t_ns;
+  FrameEstimate est;
+  est.t_ns = t;
+  ++status_.frames;
+  if (first_frame_t_ < 0) first_frame_t_ = t;
+  PreparedFramePtr pf;
+  {
+    std::optional<ScopedTimer> timer;
+    if (lat_) timer.emplace(*lat_, "preprocess");
+    pf = preprocess(fs);
+  }
+  if (status_.tracking_lost || init_.state() == InitState::kFailed) return est;
+  if (corrupt_) {
+    mark_lost(t, "the window solve produced a non-finite state");
+    return est;
+  }
+
+  auto ref = reference();
+  // ---- Initialisation ------------------------------------------------------------------
+  if (!ref) {
+    if (bootstrap_pending_) {
+      if (bootstrap_result_ == -1) {
+        bootstrap_pending_ = false;
+        bootstrap_result_ = 0;
+        init_.transition(InitState::kWaitingForImu, t, "too few stereo matches; retrying");
+      } else {
+        return est;  // real-time: the backend is still building the first keyframe
+      }
+    }
+    if (sec(t - first_frame_t_) > o_.init.max_wait_s) {
+      init_.transition(InitState::kFailed, t, "not initialised within init.max_wait_s");
+      status_.init_failed = true;
+      status_.message = "initialisation failed: no usable start within " + std::to_string(o_.init.max_wait_s) + " s";
+      return est;
+    }
+    if (!rig_.stereo()) {
+      // The monocular path (visual bootstrap + IMU initialiser) is not built yet: it ends IF,
+      // and says why.
+      init_.transition(InitState::kFailed, t, "monocular initialisation is not implemented");
+      status_.init_failed = true;
+      status_.message = "monocular initialisation (visual bootstrap + IMU initialiser) is not implemented in this build";
+      return est;
+    }
+    if (!pf->stereo_usable()) return est;
+    SE3 T_w_b0;
+    Vec3 bg0 = Vec3::Zero();
+    std::string why = "no IMU: identity start";
+    if (o_.sensors.use_imu) {
+      const Timestamp t0 = t - static_cast<Timestamp>(o_.init.gravity_window_s * 1e9);
+      const auto slice = imu_copy(t0, t);
+      const auto g = imu::estimate_gravity_alignment(slice, t0, t, o_.init.gravity);
+      if (!g.valid) return est;
+      T_w_b0 = SE3(g.R_w_b, Vec3::Zero());
+      if (g.is_static) bg0 = g.gyro_mean;
+      why = fmt::format("gravity from {} accel samples (static={}, direction std {:.2f} deg)", g.num_samples,
+                        g.is_static, g.direction_std_rad * 180.0 / M_PI);
+    }
+    init_.transition(InitState::kStereoBootstrap, t, why);
+    KeyframeJob job;
+    job.frame = pf;
+    job.T_w_b = T_w_b0;
+    job.bootstrap = true;
+    job.bg = bg0;
+    bootstrap_pending_ = true;
+    bootstrap_result_ = 0;
+    submit(std::move(job));
+    if (mode_ == Mode::kBlocking) {
+      if (bootstrap_result_ != 1) {
+        bootstrap_pending_ = false;
+        bootstrap_result_ = 0;
+        init_.transition(InitState::kWaitingForImu, t, "too few stereo matches; retrying");
+        --status_.keyframes;
+        return est;
+      }
+      ref = reference();
+    } else {
+      return est;
+    }
+  }
+  if (init_.state() == InitState::kStereoBootstrap) {
+    bootstrap_pending_ = false;
+    init_.transition(InitState::kVisualInertialRefinement, t,
+                     fmt::format("first keyframe with metric stereo depth ({} points)", ref->tracking->num_points()));
+  }
+  if (init_.state() == InitState::kVisualInertialRefinement && ref->kf_id + 1 >= o_.init.refinement_keyframes)
+    init_.transition(InitState::kRunning, t, fmt::format("{} keyframes of visual-inertial refinement", ref->kf_id + 1));
+
+  // ---- Tracking --------------------------------------------------------------------------
+  if (ref->kf_id != tracked_ref_id_) {
+    tracked_ref_id_ = ref->kf_id;
+    alpha_ = b_ = 0;
+    first_rmse_ = -1;
+  }
+  const SE3& T_b_c = rig_.cams[0].T_b_c;
+  const SE3 T_c_b = T_b_c.inverse();
+  SE3 T_pred;
+  const bool have_pred = o_.sensors.use_imu && imu_predict(*ref, t, &T_pred);
+  auto to_rel = [&](const SE3& T_w_b) { return T_c_b * T_w_b.inverse() * ref->T_w_b * T_b_c; };
+  frontend::TrackingResult best;
+  if (pf->usable() && ref->t_ns != t) {
+    std::optional<ScopedTimer> timer;
+    if (lat_) timer.emplace(*lat_, "frontend_tracking");
+    std::vector<SE3> hyp;
+    if (have_pred) hyp.push_back(to_rel(T_pred));
+    if (last_pose_ && prev_pose_) hyp.push_back(to_rel(last_pose_->T_w_b * (prev_pose_->T_w_b.inverse() * last_pose_->T_w_b)));
+    if (last_pose_) hyp.push_back(to_rel(last_pose_->T_w_b));
+    hyp.push_back(SE3());
+    // DSO's small-rotation alternatives around the best motion guess.
+    const SE3 base = hyp.front();
+    for (int k = 0; k < 26 && static_cast<int>(hyp.size()) < o_.tracking.max_hypotheses; ++k) {
+      const int a = k % 3, sgn = (k / 3) % 2 ? 1 : -1;
+      Vec3 w = Vec3::Zero();
+      w[a] = sgn * 0.02;
+      hyp.push_back(SE3(so3::exp(w), Vec3::Zero()) * base);
+    }
+    frontend::CoarseTracker tracker(o_.tracking.coarse);
+    for (size_t i = 0; i < hyp.size() && static_cast<int>(i) < o_.tracking.max_hypotheses; ++i) {
+      const double abort = best.success ? best.coarsest_rmse * 1.5 : -1;
+      auto r = tracker.track(*ref->tracking, pf->cams[0].pyramid, hyp[i], alpha_, b_, abort);
+      if (r.success && have_pred) {
+        const SE3 T = ref->T_w_b * T_b_c * r.T_new_ref.inverse() * T_c_b;
+        const double dt_m = (T.translation() - T_pred.translation()).norm();
+        const double dr = so3::angle(T_pred.rotation().transpose() * T.rotation()) * 180.0 / M_PI;
+        if (dt_m > o_.tracking.max_imu_disagreement_m || dr > o_.tracking.max_imu_disagreement_deg) r.success = false;
+      }
+      if (r.success && (!best.success || r.rmse < best.rmse)) best = r;
+      if (best.success && (last_good_rmse_ < 0 || best.rmse < o_.tracking.hypothesis_accept_factor * last_good_rmse_))
+        break;
+    }
+  }
+  if (ref->t_ns == t) {
+    // This frame is the reference keyframe itself (bootstrap or a blocking-mode keyframe).
+    est.valid = true;
+    est.tracked = true;
+    est.T_w_b = ref->T_w_b;
+  } else if (best.success) {
+    const SE3 T_w_b = ref->T_w_b * T_b_c * best.T_new_ref.inverse() * T_c_b;
+    if (finite(T_w_b)) {
+      est.valid = true;
+      est.tracked = true;
+      est.T_w_b = T_w_b;
+      est.rmse = best.rmse;
+      alpha_ = best.alpha;
+      b_ = best.b;
+      if (first_rmse_ < 0) first_rmse_ = best.rmse;
+      last_good_rmse_ = best.rmse;
+      coast_start_t_ = -1;
+    }
+  }
+  if (!est.valid) {
+    if (pf->usable() && ref->t_ns != t) ++status_.tracking_failures;
+    if (!have_pred) {
+      mark_lost(t, "image alignment failed and there is no IMU prediction");
+      return est;
+    } else {
+      if (coast_start_t_ < 0) coast_start_t_ = t;
+      if (sec(t - coast_start_t_) > o_.tracking.max_coast_s) {
+        mark_lost(t, fmt::format("no image alignment for {:.2f} s (IMU coasting limit)", sec(t - coast_start_t_)));
+        return est;
+      }
+      est.valid = true;
+      est.T_w_b = T_pred;
+      ++status_.coasted_frames;
+    }
+  }
+  // ---- Keyframes -------------------------------------------------------------------------
+  bool backend_free = true;
+  if (mode_ == Mode::kRealtime) {
+    std::lock_guard<std::mutex> lk(queue_mutex_);
+    backend_free = queue_.empty() && !busy_;
+  }
+  const bool pending = last_kf_submit_t_ > ref->t_ns;  // submitted but not yet the reference
+  const bool stereo_ok = !rig_.stereo() || pf->stereo_usable();
+  if (backend_free && !pending && stereo_ok && pf->usable() && ref->t_ns != t) {
+    const auto& K = rig_.cams[0].K;
+    const double dt = sec(t - ref->t_ns);
+    // Tracking failed but the pair is fine: re-anchor with fresh stereo depth at the IMU pose.
+    const bool reanchor = !est.tracked && have_pred;
+    if (reanchor || (est.tracked && frontend::needs_keyframe(best, K.width, K.height, first_rmse_, dt, o_.keyframes))) {
+      KeyframeJob job;
+      job.frame = pf;
+      job.T_w_b = est.T_w_b;
+      job.alpha = est.tracked ? alpha_ : 0;
+      job.b = est.tracked ? b_ : 0;
+      job.ref_kf_id = ref->kf_id;
+      submit(std::move(job));
+      est.keyframe = true;
+    }
+  }
+  if (est.valid) {
+    prev_pose_ = last_pose_;
+    last_pose_ = StampedPose{t, est.T_w_b};
+  }
+  return est;
+}
+
+std::vector<StampedPose> Estimator::finish() {
+  if (mode_ == Mode::kRealtime) {
+    std::unique_lock<std::mutex> lk(queue_mutex_);
+    idle_cv_.wait(lk, [&] { return queue_.empty() && !busy_; });
+  }
+  std::vector<StampedPose> all = marginalised_;
+  const auto rest = window_->poses();
+  all.insert(all.end(), rest.begin(), rest.end());
+  std::sort(all.begin(), all.end(), [](const StampedPose& a, const StampedPose& b) { return a.t_ns < b.t_ns; });
+  return all;
+}
+
+EstimatorStatus Estimator::status() const {
+  EstimatorStatus s = status_;
+  s.initialised = init_.initialised();
+  if (init_.initialised_at() >= 0) s.init_time_s = sec(init_.initialised_at() - first_frame_t_);
+  if (!s.initialised) s.init_failed = true;
+  return s;
+}
+
+}  // namespace vti::estimator

@@ -1,0 +1,36 @@
+#pragma once
+// Frames as the estimator sees them: the input frame set (raw images of the cameras in use at
+// one trigger instant) and its preprocessed form (intensity pyramids on undistorted pinhole
+// images), shared read-only between the tracking and the window threads.
+#include <memory>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "core/common/time.hpp"
+#include "core/photometric/image_pyramid.hpp"
+
+namespace vti::estimator {
+
+/// Raw images in the order of SensorOptions::cameras; an empty Mat = no image from that camera
+/// (a thermal frame lost to a NUC).
+struct FrameSet {
+  Timestamp t_ns = 0;
+  std::vector<cv::Mat> images;
+};
+
+struct PreparedCamera {
+  bool valid = false;   ///< false: missing or frozen image
+  bool frozen = false;  ///< the image repeated the previous one (NUC freeze)
+  photometric::ImagePyramid pyramid;
+};
+
+struct PreparedFrame {
+  Timestamp t_ns = 0;
+  std::vector<PreparedCamera> cams;
+  bool usable() const { return !cams.empty() && cams[0].valid; }
+  bool stereo_usable() const { return cams.size() > 1 && cams[0].valid && cams[1].valid; }
+};
+
+using PreparedFramePtr = std::shared_ptr<const PreparedFrame>;
+
+}  // namespace vti::estimator

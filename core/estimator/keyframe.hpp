@@ -1,0 +1,48 @@
+#pragma once
+// Window state: keyframes with their parameter blocks (owned here, pointed to by Ceres) and the
+// points they host.
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "core/backend/parameter_blocks.hpp"
+#include "core/estimator/frame.hpp"
+#include "core/imu/preintegration.hpp"
+#include "core/photometric/photometric_cost.hpp"
+
+namespace vti::estimator {
+
+/// An active point: hosted in camera 0 of its keyframe, inverse depth rho (1/z, host camera).
+struct MapPoint {
+  photometric::HostPatch patch;
+  double rho = 0;               ///< a Ceres parameter block (1 double)
+  bool from_stereo = false;     ///< depth initialised from the static stereo pair
+  int good_residuals = 0;       ///< residuals kept after the last solve
+  bool dropped = false;
+  std::vector<int> outlier_targets;  ///< keyframe ids (-1 = stereo) whose residual was rejected
+  bool is_outlier_for(int target_id) const {
+    for (int t : outlier_targets)
+      if (t == target_id) return true;
+    return false;
+  }
+};
+
+struct Keyframe {
+  int id = 0;
+  Timestamp t_ns = 0;
+  PreparedFramePtr frame;
+  backend::PoseBlock pose;                       ///< T_w_b
+  backend::SpeedBiasBlock speed_bias;            ///< v_w, b_g, b_a
+  std::array<std::array<double, 2>, 2> affine{};  ///< per camera (a, b)
+  std::vector<MapPoint> points;
+  /// Preintegration from the previous keyframe in the window (null for the first).
+  std::shared_ptr<imu::Preintegration> preint;
+  bool pose_fixed = false;  ///< no IMU: the first keyframe fixes the gauge
+
+  SE3 T_w_b() const { return backend::block_to_se3(pose.data()); }
+  Vec3 velocity() const { return speed_bias.head<3>(); }
+  Vec3 gyro_bias() const { return speed_bias.segment<3>(3); }
+  Vec3 accel_bias() const { return speed_bias.tail<3>(); }
+};
+
+}  // namespace vti::estimator

@@ -1,0 +1,143 @@
+#pragma once
+// Every estimator setting, one struct per module, loaded from configs/*.json through the config
+// visit pattern. configs/default.json lists all defaults; sensor configurations override a few.
+#include <string>
+#include <vector>
+
+#include "core/backend/marginalization.hpp"
+#include "core/backend/state_prior_factor.hpp"
+#include "core/frontend/coarse_tracker.hpp"
+#include "core/frontend/epipolar_search.hpp"
+#include "core/frontend/keyframe_policy.hpp"
+#include "core/imu/gravity_alignment.hpp"
+#include "core/imu/imu_initializer.hpp"
+#include "core/imu/preintegration.hpp"
+#include "core/photometric/intensity.hpp"
+#include "core/photometric/pixel_selector.hpp"
+
+namespace vti::estimator {
+
+/// Which cameras feed the estimator, chosen by label (ARCHITECTURE.md's rig table).
+struct SensorOptions {
+  std::vector<std::string> cameras{"cam0", "cam1"};  ///< 1 = mono, 2 = stereo (left, right)
+  bool use_imu = true;
+  template <class V>
+  void visit(V& v) {
+    v.field("cameras", cameras, "camera labels: one (mono) or two (stereo: left, right)");
+    v.field("use_imu", use_imu, "fuse the IMU (prediction, factors, gravity)");
+  }
+};
+
+struct PhotometricOptions {
+  double gradient_c = 50.0;  ///< gradient weight constant (DSO)
+  double huber = 9.0;        ///< per-pixel Huber threshold in the window (DSO)
+  double outlier_th_base = 26.0;   ///< energy threshold TH = (0.5 base + 0.5 * factor * e)^2 ...
+  double outlier_th_factor = 1.5;  ///< ... with e the sqrt of the 70th percentile energy (DSO)
+  template <class V>
+  void visit(V& v) {
+    v.field("gradient_c", gradient_c, "gradient-dependent weight constant c", 1.0, 1000.0);
+    v.field("huber", huber, "per-pixel Huber threshold of window residuals", 0.5, 1000.0);
+    v.field("outlier_th_base", outlier_th_base, "base of the per-frame residual energy threshold", 1.0, 1000.0);
+    v.field("outlier_th_factor", outlier_th_factor, "factor on the 70th-percentile energy", 0.0, 100.0);
+  }
+};
+
+struct WindowOptions {
+  int max_keyframes = 7;            ///< window size (DSO/DM-VIO 5-7)
+  int max_points_per_keyframe = 250;  ///< active points hosted per keyframe in the window
+  int max_iterations = 6;           ///< Ceres LM iterations per window solve
+  double max_solver_time_s = 0.08;  ///< Ceres time cap per solve (0.08 s keeps the backend near camera rate)
+  double min_point_fraction = 0.05; ///< marginalise a keyframe keeping fewer of its points visible (DSO)
+  double max_affine_change = 0.7;   ///< or whose |log a| to the newest exceeds this (DSO)
+  double affine_prior_sigma_a = 1.0;  ///< weak prior on each (a, b): fixes the brightness gauge
+  double affine_prior_sigma_b = 50.0;
+  bool marginalize = true;          ///< keep a Schur-complement prior of what leaves the window
+  backend::MarginalizationOptions marginalization;
+  backend::StatePriorSigmas first_state_prior;
+  template <class V>
+  void visit(V& v) {
+    v.field("max_keyframes", max_keyframes, "keyframes in the sliding window", 2, 30);
+    v.field("max_points_per_keyframe", max_points_per_keyframe, "active points hosted per keyframe", 10, 5000);
+    v.field("max_iterations", max_iterations, "LM iterations per window solve", 1, 100);
+    v.field("max_solver_time_s", max_solver_time_s, "time cap of one window solve in realtime mode [s] (blocking mode has none: determinism)", 0.001, 10.0);
+    v.field("min_point_fraction", min_point_fraction, "marginalise a keyframe with fewer visible points", 0.0, 1.0);
+    v.field("max_affine_change", max_affine_change, "marginalise a keyframe with |log a_rel| above this", 0.0, 10.0);
+    v.field("affine_prior_sigma_a", affine_prior_sigma_a, "std of the weak prior on a", 1e-6, 1e6);
+    v.field("affine_prior_sigma_b", affine_prior_sigma_b, "std of the weak prior on b", 1e-6, 1e6);
+    v.field("marginalize", marginalize, "keep the marginalisation prior (off: drop old keyframes)");
+    v.section("marginalization", marginalization, "Schur-complement prior");
+    v.section("first_state_prior", first_state_prior, "prior on the first keyframe (gauge, biases)");
+  }
+};
+
+struct TrackingOptions {
+  frontend::CoarseTrackerOptions coarse;
+  int max_hypotheses = 6;             ///< IMU prediction, constant velocity, ... tried at most
+  double hypothesis_accept_factor = 1.5;  ///< stop trying once RMSE < factor * last good RMSE
+  double max_coast_s = 2.0;           ///< IMU-only pose output allowed for this long before TF
+  int reference_max_points = 3000;    ///< depth points in the tracking reference
+  double freeze_threshold = 0.01;     ///< mean |diff| of raw images under which a frame is frozen
+  double max_imu_disagreement_m = 0.5;  ///< reject a tracked pose this far from the IMU prediction
+  double max_imu_disagreement_deg = 10.0;
+  template <class V>
+  void visit(V& v) {
+    v.field("max_imu_disagreement_m", max_imu_disagreement_m, "reject tracking this far from the IMU prediction [m]", 0.0, 1000.0);
+    v.field("max_imu_disagreement_deg", max_imu_disagreement_deg, "... or this far in rotation [deg]", 0.0, 180.0);
+    v.section("coarse", coarse, "coarse-to-fine direct tracker");
+    v.field("max_hypotheses", max_hypotheses, "initial pose hypotheses tried per frame", 1, 40);
+    v.field("hypothesis_accept_factor", hypothesis_accept_factor, "accept a hypothesis under factor * last RMSE", 1.0, 10.0);
+    v.field("max_coast_s", max_coast_s, "IMU-only coasting allowed before tracking is lost [s]", 0.0, 60.0);
+    v.field("reference_max_points", reference_max_points, "depth points used by the tracker", 50, 50000);
+    v.field("freeze_threshold", freeze_threshold, "mean abs difference (raw units) that marks a frozen frame", 0.0, 1000.0);
+  }
+};
+
+struct InitOptions {
+  double gravity_window_s = 0.5;  ///< accelerometer window before the first frame
+  int refinement_keyframes = 5;   ///< keyframes of VI refinement before 'running'
+  double max_wait_s = 10.0;       ///< IF when not initialised within this time of the first frame
+  int min_stereo_points = 60;     ///< stereo bootstrap needs this many matched points
+  imu::GravityAlignmentOptions gravity;
+  imu::ImuInitializerOptions mono_imu;
+  double mono_initial_rho = 0.2;  ///< mono: prior inverse depth of new points [1/m]
+  template <class V>
+  void visit(V& v) {
+    v.field("gravity_window_s", gravity_window_s, "IMU window for gravity alignment [s]", 0.01, 10.0);
+    v.field("refinement_keyframes", refinement_keyframes, "keyframes of visual-inertial refinement", 0, 100);
+    v.field("max_wait_s", max_wait_s, "give up initialising after this long [s]", 0.1, 1000.0);
+    v.field("min_stereo_points", min_stereo_points, "stereo matches needed for the first keyframe", 5, 10000);
+    v.section("gravity", gravity, "static test for gravity alignment");
+    v.section("mono_imu", mono_imu, "mono IMU initialiser");
+    v.field("mono_initial_rho", mono_initial_rho, "mono: initial inverse depth of new points [1/m]", 1e-3, 10.0);
+  }
+};
+
+struct EstimatorOptions {
+  std::string name = "default";
+  SensorOptions sensors;
+  photometric::IntensityOptions intensity;
+  photometric::PixelSelectorOptions selector;
+  PhotometricOptions photometric;
+  frontend::EpipolarSearchOptions stereo;
+  TrackingOptions tracking;
+  frontend::KeyframePolicyOptions keyframes;
+  WindowOptions window;
+  imu::PreintegrationOptions preintegration;
+  InitOptions init;
+  template <class V>
+  void visit(V& v) {
+    v.field("name", name, "configuration name");
+    v.section("sensors", sensors, "cameras and IMU used");
+    v.section("intensity", intensity, "raw image to intensity");
+    v.section("selector", selector, "pixel selection");
+    v.section("photometric", photometric, "photometric residuals");
+    v.section("stereo", stereo, "epipolar depth search (stereo pair and immature points)");
+    v.section("tracking", tracking, "frame tracking");
+    v.section("keyframes", keyframes, "keyframe selection");
+    v.section("window", window, "sliding-window optimisation");
+    v.section("preintegration", preintegration, "IMU preintegration");
+    v.section("init", init, "initialisation");
+  }
+};
+
+}  // namespace vti::estimator

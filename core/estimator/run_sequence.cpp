@@ -1,0 +1,164 @@
+#include "core/estimator/run_sequence.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <thread>
+
+#include "core/common/error.hpp"
+#include "core/common/progress.hpp"
+#include "core/config/config.hpp"
+#include "core/io/dataset.hpp"
+#include "core/io/image_io.hpp"
+#include "core/io/kalibr.hpp"
+#include "core/io/tum.hpp"
+
+namespace vti::estimator {
+
+namespace fs = std::filesystem;
+
+double peak_rss_mb() {
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;  // kB
+  return 0;
+}
+
+RunSummary run_sequence(const RunOptions& ro) {
+  require(!ro.out_dir.empty(), "an output folder is required", {"", 0, "--out"});
+  const std::string config_path = config::resolve_config(ro.config, ro.config_dir);
+  const auto opts = config::load_file<EstimatorOptions>(config_path);
+  const io::Dataset ds = io::Dataset::open(ro.sequence_dir);
+  fs::create_directories(ro.out_dir);
+  Logger log(ro.console_level);
+  log.open_file((fs::path(ro.out_dir) / "log.txt").string(), LogLevel::kDebug);
+  const std::string seq_name = ds.info().value("name", fs::path(ro.sequence_dir).filename().string());
+  log.info("vti run: sequence {} config {} ({}) mode {}", seq_name, opts.name, config_path,
+           ro.mode == Mode::kBlocking ? "blocking" : "realtime");
+
+  // The frame list is camera 0's; other cameras join by exact stamp (hardware trigger). A
+  // missing row in camera 1 (thermal NUC) leaves its image empty for that frame set.
+  const auto& labels = opts.sensors.cameras;
+  for (const auto& l : labels)
+    require(ds.calibration().has_camera(l), "sequence has no camera '" + l + "'", {config_path, 0, "sensors.cameras"});
+  const auto& master = ds.frames(labels[0]);
+  std::vector<std::map<Timestamp, std::string>> others(labels.size());
+  for (size_t c = 1; c < labels.size(); ++c)
+    for (const auto& r : ds.frames(labels[c])) others[c][r.t_ns] = r.path;
+  const auto& imu = ds.imu();
+
+  LatencyRegistry lat;
+  RunSummary sum;
+  Trajectory traj;
+  std::vector<StampedPose> kfs;
+  EstimatorStatus st;
+  std::string crash;
+  const double wall0 = now_ms();
+  {
+    Estimator est(ds.calibration(), opts, ro.mode, &log, &lat);
+    const size_t n = ro.max_frames > 0 ? std::min<size_t>(master.size(), ro.max_frames) : master.size();
+    ProgressBar bar("vti run " + seq_name + " " + opts.name, n, !ro.progress);
+    size_t imu_i = 0;
+    double last_out_ms = -1;
+    const auto t_start = std::chrono::steady_clock::now();
+    try {
+      for (size_t i = 0; i < n; ++i) {
+        const Timestamp t = master[i].t_ns;
+        if (ro.mode == Mode::kRealtime) {
+          // Frames arrive at the camera rate: wait for this frame's wall-clock time.
+          std::this_thread::sleep_until(t_start + std::chrono::nanoseconds(t - master[0].t_ns));
+        }
+        while (imu_i < imu.size() && imu[imu_i].t_ns <= t) est.add_imu(imu[imu_i++]);
+        // One sample past the frame lets the IMU be interpolated exactly at the stamp.
+        if (imu_i < imu.size()) est.add_imu(imu[imu_i]);
+        FrameSet fsets;
+        fsets.t_ns = t;
+        {
+          ScopedTimer timer(lat, "image_io");
+          fsets.images.push_back(io::read_image(master[i].path));
+          for (size_t c = 1; c < labels.size(); ++c) {
+            auto it = others[c].find(t);
+            fsets.images.push_back(it == others[c].end() ? cv::Mat() : io::read_image(it->second));
+          }
+        }
+        const FrameEstimate e = est.add_frame(fsets);
+        if (e.valid) {
+          traj.push_back({t, e.T_w_b});
+          const double now = now_ms();
+          if (last_out_ms >= 0) lat.add("pose_output_period", now - last_out_ms);
+          last_out_ms = now;
+        }
+        bar.update(i + 1, e.valid ? (e.tracked ? "tracking" : "imu") : "no pose");
+        sum.frames = static_cast<int>(i + 1);
+      }
+    } catch (const std::exception& ex) {
+      // Recorded as a crash in status.json (the harness tables it), with the files written.
+      crash = ex.what();
+      log.error("estimator crashed: {}", crash);
+    }
+    kfs = est.finish();
+    st = est.status();
+    bar.finish();
+  }
+  sum.wall_s = (now_ms() - wall0) / 1000.0;
+  sum.fps = sum.wall_s > 0 ? sum.frames / sum.wall_s : 0;
+  sum.poses = static_cast<int>(traj.size());
+  sum.keyframes = static_cast<int>(kfs.size());
+  if (!crash.empty()) {
+    sum.status = "crashed";
+    sum.message = crash;
+  } else if (!st.initialised) {
+    sum.status = "IF";
+    sum.message = st.message.empty() ? "never initialised" : st.message;
+  } else if (st.tracking_lost) {
+    sum.status = "TF";
+    sum.message = st.message;
+  } else {
+    sum.status = "ok";
+    sum.message = st.message;
+  }
+
+  const fs::path out(ro.out_dir);
+  io::write_tum((out / "trajectory.tum").string(), traj);
+  io::write_tum((out / "keyframes.tum").string(), kfs);
+  config::json status = {{"status", sum.status},
+                         {"initialised", st.initialised},
+                         {"init_time_s", st.init_time_s ? config::json(*st.init_time_s) : config::json(nullptr)},
+                         {"tracking_lost", st.tracking_lost},
+                         {"lost_time_s", st.lost_time_s ? config::json(*st.lost_time_s) : config::json(nullptr)},
+                         {"frames_processed", sum.frames},
+                         {"sequence", seq_name},
+                         {"config", opts.name},
+                         {"message", sum.message},
+                         {"poses", sum.poses},
+                         {"keyframes", sum.keyframes},
+                         {"tracking_failures", st.tracking_failures},
+                         {"imu_coasted_frames", st.coasted_frames},
+                         {"frozen_frames", st.frozen_frames}};
+  config::write_json_file((out / "status.json").string(), status);
+  config::json latency = config::json::object();
+  const auto summaries = lat.summaries();
+  for (const char* k : {"preprocess", "frontend_tracking", "window_optimisation", "async_matching", "pose_output_period",
+                        "image_io"}) {
+    auto it = summaries.find(k);
+    latency[k] = it == summaries.end() ? LatencySummary{}.to_json() : it->second.to_json();
+  }
+  config::json stats = {{"latency", latency},
+                        {"fps", sum.fps},
+                        {"peak_rss_mb", peak_rss_mb()},
+                        {"wall_s", sum.wall_s},
+                        {"mode", ro.mode == Mode::kBlocking ? "blocking" : "realtime"}};
+  config::write_json_file((out / "stats.json").string(), stats);
+  sum.stats = stats;
+  config::write_json_file((out / "config.json").string(), config::to_json(opts));
+  fs::create_directories(out / "calibration");
+  io::write_kalibr((out / "calibration" / "camchain-imucam.yaml").string(), (out / "calibration" / "imu.yaml").string(),
+                   ds.calibration());
+  log.info("finished: status {} frames {} poses {} keyframes {} wall {:.1f} s ({:.1f} fps)", sum.status, sum.frames,
+           sum.poses, sum.keyframes, sum.wall_s, sum.fps);
+  return sum;
+}
+
+}  // namespace vti::estimator

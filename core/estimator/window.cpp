@@ -1,0 +1,273 @@
+#include "core/estimator/window.hpp"
+
+#include <ceres/solver.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/backend/state_prior_factor.hpp"
+#include "core/photometric/affine_prior_cost.hpp"
+
+namespace vti::estimator {
+
+SlidingWindow::SlidingWindow(const Rig& rig, const EstimatorOptions& options, Logger* log)
+    : rig_(rig), o_(options), log_(log) {}
+SlidingWindow::~SlidingWindow() = default;
+
+void SlidingWindow::add_keyframe(std::unique_ptr<Keyframe> kf) { kfs_.push_back(std::move(kf)); }
+
+bool SlidingWindow::projects_inside(const Keyframe& h, const MapPoint& p, const Keyframe& t) const {
+  const auto& cam = rig_.cams[0];
+  const Vec3 ray((p.patch.uv.x() - cam.K.cx) / cam.K.fx, (p.patch.uv.y() - cam.K.cy) / cam.K.fy, 1.0);
+  const SE3 T_ct_ch = cam.T_b_c.inverse() * t.T_w_b().inverse() * h.T_w_b() * cam.T_b_c;
+  const Vec3 q = T_ct_ch * (ray / p.rho);
+  if (q.z() <= 0.05) return false;
+  const double u = cam.K.fx * q.x() / q.z() + cam.K.cx, v = cam.K.fy * q.y() / q.z() + cam.K.cy;
+  return u >= 4 && v >= 4 && u < cam.K.width - 5 && v < cam.K.height - 5;
+}
+
+void SlidingWindow::build(ceres::Problem* problem, std::vector<std::unique_ptr<ceres::CostFunction>>* costs,
+                          std::vector<Residual>* residuals, bool only_oldest) {
+  const bool imu = o_.sensors.use_imu;
+  photometric::PhotometricResidualSettings s;
+  s.huber = o_.photometric.huber;
+  auto add = [&](ceres::CostFunction* c, const std::vector<double*>& blocks) {
+    costs->emplace_back(c);
+    problem->AddResidualBlock(c, nullptr, blocks);
+    return c;
+  };
+  const size_t n = kfs_.size();
+  for (size_t i = 0; i < n; ++i) {
+    Keyframe& kf = *kfs_[i];
+    problem->AddParameterBlock(kf.pose.data(), backend::kPoseSize, &pose_manifold_);
+    if (imu) problem->AddParameterBlock(kf.speed_bias.data(), backend::kSpeedBiasSize);
+    for (size_t c = 0; c < rig_.cams.size(); ++c) problem->AddParameterBlock(kf.affine[c].data(), 2);
+  }
+  // Factors touching only the oldest keyframe (for marginalisation) or all (for the solve).
+  for (size_t i = 0; i < n; ++i) {
+    Keyframe& kf = *kfs_[i];
+    if (only_oldest && i > 0) break;
+    for (size_t c = 0; c < rig_.cams.size(); ++c)
+      add(new photometric::AffinePriorCost(0, 0, o_.window.affine_prior_sigma_a, o_.window.affine_prior_sigma_b),
+          {kf.affine[c].data()});
+  }
+  if (first_prior_active_) {
+    Keyframe& kf = *kfs_[0];
+    if (imu) {
+      const auto W = backend::state_prior_sqrt_information(o_.window.first_state_prior, kf.T_w_b());
+      add(new backend::StatePriorFactor(kf.T_w_b(), kf.velocity(), kf.gyro_bias(), kf.accel_bias(), W),
+          {kf.pose.data(), kf.speed_bias.data()});
+    } else if (!only_oldest) {
+      problem->SetParameterBlockConstant(kf.pose.data());
+    }
+  }
+  if (imu)
+    for (size_t i = 1; i < n; ++i) {
+      if (only_oldest && i > 1) break;
+      if (!kfs_[i]->preint) continue;
+      add(new backend::ImuFactor(kfs_[i]->preint),
+          {kfs_[i - 1]->pose.data(), kfs_[i - 1]->speed_bias.data(), kfs_[i]->pose.data(), kfs_[i]->speed_bias.data()});
+    }
+  if (marg_factor_) {
+    problem->AddResidualBlock(marg_factor_.get(), nullptr, marg_blocks_);
+  }
+  const auto& cam0 = rig_.cams[0];
+  const SE3 T_c1_c0 = rig_.stereo() ? rig_.T_c1_c0() : SE3();
+  for (size_t h = 0; h < n; ++h) {
+    if (only_oldest && h > 0) break;
+    Keyframe& host = *kfs_[h];
+    for (size_t pi = 0; pi < host.points.size(); ++pi) {
+      MapPoint& p = host.points[pi];
+      if (p.dropped) continue;
+      bool added = false;
+      auto ensure_block = [&] {
+        if (!added) problem->AddParameterBlock(&p.rho, 1);
+        added = true;
+      };
+      for (size_t t = 0; t < n; ++t) {
+        if (t == h) continue;
+        Keyframe& tg = *kfs_[t];
+        if (!tg.frame->cams[0].valid || p.is_outlier_for(tg.id) || !projects_inside(host, p, tg)) continue;
+        ensure_block();
+        auto* c = add(new photometric::PhotometricCost(p.patch, cam0.K, cam0.K, &tg.frame->cams[0].pyramid.level(0),
+                                                       cam0.T_b_c, cam0.T_b_c, s),
+                      {host.pose.data(), tg.pose.data(), &p.rho, host.affine[0].data(), tg.affine[0].data()});
+        residuals->push_back({Residual::Kind::kPhoto, h, t, pi, c});
+      }
+      if (rig_.stereo() && host.frame->stereo_usable() && !p.is_outlier_for(-1)) {
+        ensure_block();
+        auto* c = add(new photometric::StaticStereoCost(p.patch, cam0.K, rig_.cams[1].K,
+                                                        &host.frame->cams[1].pyramid.level(0), T_c1_c0, s),
+                      {&p.rho, host.affine[0].data(), host.affine[1].data()});
+        residuals->push_back({Residual::Kind::kStereo, h, h, pi, c});
+      }
+      if (added) problem->SetParameterLowerBound(&p.rho, 0, 1e-4);
+    }
+  }
+}
+
+WindowSolveStats SlidingWindow::optimize() {
+  WindowSolveStats st;
+  if (kfs_.empty()) return st;
+  ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  std::vector<std::unique_ptr<ceres::CostFunction>> costs;
+  std::vector<Residual> residuals;
+  // Biases that moved beyond first-order validity: re-integrate about the current estimate.
+  if (o_.sensors.use_imu)
+    for (size_t i = 1; i < kfs_.size(); ++i) {
+      auto& pre = kfs_[i]->preint;
+      const Keyframe& prev = *kfs_[i - 1];
+      if (pre && pre->needs_repropagation(prev.gyro_bias(), prev.accel_bias(), o_.preintegration))
+        pre->repropagate(prev.gyro_bias(), prev.accel_bias());
+    }
+  build(&problem, &costs, &residuals, false);
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::SPARSE_SCHUR;
+  so.max_num_iterations = o_.window.max_iterations;
+  so.max_solver_time_in_seconds = o_.window.max_solver_time_s;
+  so.num_threads = 1;  // deterministic, and the tracking thread needs the other core
+  so.minimizer_progress_to_stdout = false;
+  so.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  st.ok = summary.IsSolutionUsable();
+  st.iterations = static_cast<int>(summary.iterations.size());
+  st.initial_cost = summary.initial_cost;
+  st.final_cost = summary.final_cost;
+  st.residual_blocks = problem.NumResidualBlocks();
+  // A solve that produced non-finite states is undone by the caller's NaN check; here we only
+  // reject outliers: per target frame, TH = (0.5 base + 0.5 factor e)^2 with e = sqrt of the
+  // 70th-percentile energy (FACTS.md A).
+  std::vector<std::vector<double>> energies(kfs_.size() + 1);
+  std::vector<double> e_of(residuals.size());
+  for (size_t i = 0; i < residuals.size(); ++i) {
+    const auto& r = residuals[i];
+    double res[8];
+    const Keyframe& host = *kfs_[r.host];
+    const MapPoint& p = host.points[r.point];
+    if (r.kind == Residual::Kind::kPhoto) {
+      const Keyframe& tg = *kfs_[r.target];
+      const double* params[5] = {host.pose.data(), tg.pose.data(), &p.rho, host.affine[0].data(), tg.affine[0].data()};
+      r.cost->Evaluate(params, res, nullptr);
+    } else {
+      const double* params[3] = {&p.rho, host.affine[0].data(), host.affine[1].data()};
+      r.cost->Evaluate(params, res, nullptr);
+    }
+    double e = 0;
+    for (double v : res) e += v * v;
+    e_of[i] = e;
+    energies[r.kind == Residual::Kind::kStereo ? kfs_.size() : r.target].push_back(e);
+  }
+  std::vector<double> th(energies.size(), 1e30);
+  for (size_t k = 0; k < energies.size(); ++k) {
+    auto v = energies[k];
+    if (v.size() < 10) continue;
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(0.7 * v.size()), v.end());
+    const double e = std::sqrt(v[static_cast<size_t>(0.7 * v.size())]);
+    const double t = 0.5 * o_.photometric.outlier_th_base + 0.5 * o_.photometric.outlier_th_factor * e;
+    // Energies are per 8-pixel pattern, as DSO's; never below its fixed 12^2 per pixel.
+    th[k] = std::max(t * t, 144.0 * photometric::kPatternSize);
+  }
+  for (auto& kf : kfs_)
+    for (auto& p : kf->points) p.good_residuals = 0;
+  for (size_t i = 0; i < residuals.size(); ++i) {
+    const auto& r = residuals[i];
+    MapPoint& p = kfs_[r.host]->points[r.point];
+    const size_t k = r.kind == Residual::Kind::kStereo ? kfs_.size() : r.target;
+    if (e_of[i] > th[k]) {
+      p.outlier_targets.push_back(r.kind == Residual::Kind::kStereo ? -1 : kfs_[r.target]->id);
+      ++st.outliers_removed;
+    } else {
+      ++p.good_residuals;
+    }
+  }
+  for (auto& kf : kfs_)
+    for (auto& p : kf->points) {
+      if (p.dropped) continue;
+      if (!(p.rho > 1e-4) || !std::isfinite(p.rho)) p.dropped = true;
+      // A point of an older keyframe with no residual left carries nothing; the newest keyframe's
+      // points have no targets yet and keep their stereo depth.
+      else if (p.good_residuals == 0 && kf.get() != kfs_.back().get()) p.dropped = true;
+      if (!p.dropped) ++st.points;
+    }
+  return st;
+}
+
+std::vector<StampedPose> SlidingWindow::marginalize() {
+  std::vector<StampedPose> out;
+  while (static_cast<int>(kfs_.size()) > o_.window.max_keyframes) {
+    Keyframe& old = *kfs_[0];
+    if (o_.window.marginalize && kfs_.size() > 1) {
+      ceres::Problem::Options po;
+      po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+      po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+      po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+      ceres::Problem problem(po);
+      std::vector<std::unique_ptr<ceres::CostFunction>> costs;
+      std::vector<Residual> residuals;
+      // Everything that touches the oldest keyframe's own states. Residuals of other points
+      // targeting it are dropped, not marginalised (DSO), so the prior holds no point.
+      build(&problem, &costs, &residuals, true);
+      std::vector<double*> drop = {old.pose.data()};
+      if (o_.sensors.use_imu) drop.push_back(old.speed_bias.data());
+      for (size_t c = 0; c < rig_.cams.size(); ++c) drop.push_back(old.affine[c].data());
+      for (auto& p : old.points)
+        if (problem.HasParameterBlock(&p.rho)) drop.push_back(&p.rho);
+      backend::MarginalizationInfo info(o_.window.marginalization);
+      info.add_from_problem(problem, drop);
+      std::unique_ptr<backend::MarginalizationFactor> next;
+      if (info.marginalize(drop)) {
+        next.reset(info.make_factor());
+        marg_blocks_ = info.kept_blocks();
+      } else {
+        marg_blocks_.clear();
+      }
+      marg_factor_ = std::move(next);
+    }
+    out.push_back({old.t_ns, old.T_w_b()});
+    kfs_.erase(kfs_.begin());
+    kfs_[0]->preint.reset();
+    first_prior_active_ = false;
+    if (!o_.sensors.use_imu && !o_.window.marginalize) first_prior_active_ = true;  // keeps a gauge
+  }
+  return out;
+}
+
+std::vector<frontend::DepthPoint> SlidingWindow::depth_points_in_newest(int max_points) const {
+  std::vector<frontend::DepthPoint> pts;
+  if (kfs_.empty()) return pts;
+  const auto& cam = rig_.cams[0];
+  const Keyframe& nw = *kfs_.back();
+  const SE3 T_c_w = cam.T_b_c.inverse() * nw.T_w_b().inverse();
+  for (const auto& kf : kfs_) {
+    const SE3 T_cn_ch = T_c_w * kf->T_w_b() * cam.T_b_c;
+    for (const auto& p : kf->points) {
+      if (p.dropped || !(p.rho > 0)) continue;
+      const Vec3 ray((p.patch.uv.x() - cam.K.cx) / cam.K.fx, (p.patch.uv.y() - cam.K.cy) / cam.K.fy, 1.0);
+      const Vec3 q = T_cn_ch * (ray / p.rho);
+      if (q.z() <= 0.05) continue;
+      const double u = cam.K.fx * q.x() / q.z() + cam.K.cx, v = cam.K.fy * q.y() / q.z() + cam.K.cy;
+      if (u < 2 || v < 2 || u > cam.K.width - 3 || v > cam.K.height - 3) continue;
+      pts.push_back({u, v, 1.0 / q.z()});
+    }
+  }
+  if (static_cast<int>(pts.size()) > max_points) {
+    std::vector<frontend::DepthPoint> kept;
+    const double step = static_cast<double>(pts.size()) / max_points;
+    for (int i = 0; i < max_points; ++i) kept.push_back(pts[static_cast<size_t>(i * step)]);
+    pts = std::move(kept);
+  }
+  return pts;
+}
+
+std::vector<StampedPose> SlidingWindow::poses() const {
+  std::vector<StampedPose> out;
+  for (const auto& kf : kfs_) out.push_back({kf->t_ns, kf->T_w_b()});
+  return out;
+}
+
+}  // namespace vti::estimator

@@ -1,0 +1,72 @@
+#pragma once
+// The Ceres sliding window over keyframes: pose, speed/bias and affine brightness per keyframe,
+// inverse depth per point; photometric residuals between keyframes, static stereo residuals
+// within a keyframe's pair, IMU factors between consecutive keyframes, weak affine priors, a
+// prior on the first state, and the Schur-complement prior of everything marginalised.
+#include <memory>
+#include <vector>
+
+#include <ceres/problem.h>
+
+#include "core/backend/imu_factor.hpp"
+#include "core/backend/marginalization.hpp"
+#include "core/backend/parameter_blocks.hpp"
+#include "core/common/log.hpp"
+#include "core/estimator/keyframe.hpp"
+#include "core/estimator/rig.hpp"
+#include "core/frontend/coarse_tracker.hpp"
+#include "core/io/trajectory.hpp"
+
+namespace vti::estimator {
+
+struct WindowSolveStats {
+  bool ok = false;
+  int iterations = 0;
+  int residual_blocks = 0;
+  int points = 0;
+  int outliers_removed = 0;
+  double initial_cost = 0, final_cost = 0;
+};
+
+class SlidingWindow {
+ public:
+  SlidingWindow(const Rig& rig, const EstimatorOptions& options, Logger* log);
+  ~SlidingWindow();
+
+  void add_keyframe(std::unique_ptr<Keyframe> kf);
+  /// One window solve, then outlier rejection (DSO's per-frame energy threshold).
+  WindowSolveStats optimize();
+  /// Marginalises (or drops) keyframes until the window fits; returns their final poses.
+  std::vector<StampedPose> marginalize();
+
+  bool empty() const { return kfs_.empty(); }
+  size_t size() const { return kfs_.size(); }
+  const Keyframe& newest() const { return *kfs_.back(); }
+  Keyframe& newest() { return *kfs_.back(); }
+  const Keyframe& at(size_t i) const { return *kfs_[i]; }
+  /// All window points projected into the newest keyframe's camera 0 (for tracking).
+  std::vector<frontend::DepthPoint> depth_points_in_newest(int max_points) const;
+  std::vector<StampedPose> poses() const;
+
+ private:
+  struct Residual {
+    enum class Kind { kPhoto, kStereo } kind;
+    size_t host, target;  // keyframe indices (target == host for stereo)
+    size_t point;
+    ceres::CostFunction* cost;
+  };
+  void build(ceres::Problem* problem, std::vector<std::unique_ptr<ceres::CostFunction>>* costs,
+             std::vector<Residual>* residuals, bool only_oldest);
+  bool projects_inside(const Keyframe& host, const MapPoint& p, const Keyframe& target) const;
+
+  const Rig& rig_;
+  const EstimatorOptions& o_;
+  Logger* log_;
+  backend::PoseManifold pose_manifold_;
+  std::vector<std::unique_ptr<Keyframe>> kfs_;
+  bool first_prior_active_ = true;
+  std::unique_ptr<backend::MarginalizationFactor> marg_factor_;
+  std::vector<double*> marg_blocks_;
+};
+
+}  // namespace vti::estimator

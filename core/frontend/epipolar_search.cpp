@@ -1,0 +1,156 @@
+#include "core/frontend/epipolar_search.hpp"
+
+#include <cmath>
+#include <vector>
+
+#include "core/photometric/affine.hpp"
+
+namespace vti::frontend {
+
+using photometric::kPattern;
+using photometric::kPatternSize;
+
+namespace {
+
+// Energy of the pattern with the target pixel of the pattern centre at (u, v): DSO's trace
+// shifts the host pattern rigidly, which is accurate for the small baselines it works at.
+double pattern_energy(const photometric::HostPatch& patch, const photometric::GradientImage& tg, double u, double v,
+                      double a, double b, double huber, bool* inside) {
+  double e = 0;
+  *inside = true;
+  for (int k = 0; k < kPatternSize; ++k) {
+    const double x = u + kPattern[k][0], y = v + kPattern[k][1];
+    if (!tg.inside(x, y, 1.0)) {
+      *inside = false;
+      return 1e30;
+    }
+    const double r = photometric::interpolate(tg, x, y)[0] - (a * patch.intensity[k] + b);
+    const double ar = std::fabs(r);
+    e += ar < huber ? r * r : huber * (2 * ar - huber);
+  }
+  return e;
+}
+
+bool project(const CameraModel& K, const Vec3& p, Vec2* uv) {
+  if (p.z() <= 1e-6) return false;
+  *uv = Vec2(K.fx * p.x() / p.z() + K.cx, K.fy * p.y() / p.z() + K.cy);
+  return true;
+}
+
+}  // namespace
+
+EpipolarResult epipolar_search(const photometric::HostPatch& patch, const CameraModel& Kh, const CameraModel& Kt,
+                               const photometric::GradientImage& tg, const SE3& T_t_h, double rho_lo, double rho_hi,
+                               double a, double b, const EpipolarSearchOptions& o) {
+  EpipolarResult res;
+  const Vec3 ray((patch.uv.x() - Kh.cx) / Kh.fx, (patch.uv.y() - Kh.cy) / Kh.fy, 1.0);
+  const Mat3 R = T_t_h.rotation();
+  const Vec3 t = T_t_h.translation();
+  // Projection at inverse depth rho: pi(R ray + rho t) (rho-scaled point, same pixel).
+  auto px_at = [&](double rho, Vec2* uv) { return project(Kt, R * ray + rho * t, uv); };
+  Vec2 u0, u1;
+  rho_lo = std::max(rho_lo, 1e-6);
+  if (!px_at(rho_lo, &u0) || !px_at(rho_hi, &u1)) {
+    // Clip the far end to something in front of the camera.
+    res.fail = EpipolarResult::Fail::kOutOfBounds;
+    return res;
+  }
+  const double len = (u1 - u0).norm();
+  res.pixel_length = len;
+  const int steps = std::clamp(static_cast<int>(std::ceil(len)), 1, o.max_steps);
+  std::vector<double> energies(steps + 1), rhos(steps + 1);
+  int best = -1;
+  double best_e = 1e30;
+  for (int i = 0; i <= steps; ++i) {
+    // Uniform in pixels along the segment: the inverse depth is not linear in pixels in general,
+    // so invert the projection along the line for each step.
+    const double f = static_cast<double>(i) / steps;
+    // For a ray through the target centre the pixel is a projective function of rho; we sample
+    // rho so that pixels are nearly uniform by linear interpolation in the homogeneous point.
+    const Vec3 q0 = R * ray + rho_lo * t, q1 = R * ray + rho_hi * t;
+    const Vec3 q = (1 - f) * q0 / q0.z() + f * q1 / q1.z();  // on the line, uniform in pixels
+    // Recover rho from q ~ R ray + rho t (least squares on the 2 image coordinates).
+    const Vec3 r0 = R * ray;
+    const Vec2 A(t.x() - q.x() * t.z(), t.y() - q.y() * t.z());
+    const Vec2 B(q.x() * r0.z() - r0.x(), q.y() * r0.z() - r0.y());
+    const double rho = A.squaredNorm() > 1e-18 ? A.dot(B) / A.squaredNorm() : rho_lo;
+    rhos[i] = rho;
+    Vec2 uv;
+    bool inside = false;
+    energies[i] = px_at(rho, &uv) ? pattern_energy(patch, tg, uv.x(), uv.y(), a, b, o.huber, &inside) : 1e30;
+    if (energies[i] < best_e) {
+      best_e = energies[i];
+      best = i;
+    }
+  }
+  if (best < 0 || best_e >= 1e29) {
+    res.fail = EpipolarResult::Fail::kOutOfBounds;
+    return res;
+  }
+  // Second best outside the +-2 step neighbourhood of the minimum.
+  double second = 1e30;
+  for (int i = 0; i <= steps; ++i)
+    if (std::abs(i - best) > 2 && energies[i] < second) second = energies[i];
+  res.quality = second / std::max(best_e, 1e-6);
+  // Gauss-Newton on rho around the best sample.
+  double rho = rhos[best];
+  for (int it = 0; it < o.gn_iterations; ++it) {
+    double H = 0, g = 0;
+    const Vec3 p = R * ray + rho * t;
+    if (p.z() <= 1e-6) break;
+    const double iz = 1.0 / p.z();
+    const Vec2 uv(Kt.fx * p.x() * iz + Kt.cx, Kt.fy * p.y() * iz + Kt.cy);
+    const Vec2 duv(Kt.fx * (t.x() - p.x() * iz * t.z()) * iz, Kt.fy * (t.y() - p.y() * iz * t.z()) * iz);
+    bool ok = true;
+    for (int k = 0; k < kPatternSize && ok; ++k) {
+      const double x = uv.x() + kPattern[k][0], y = uv.y() + kPattern[k][1];
+      if (!tg.inside(x, y, 1.0)) {
+        ok = false;
+        break;
+      }
+      const Eigen::Vector3d I = photometric::interpolate(tg, x, y);
+      const double r = I[0] - (a * patch.intensity[k] + b);
+      const double w = std::fabs(r) < o.huber ? 1.0 : o.huber / std::fabs(r);
+      const double J = I[1] * duv.x() + I[2] * duv.y();
+      H += w * J * J;
+      g += w * J * r;
+    }
+    if (!ok || H < 1e-12) break;
+    const double step = -g / H;
+    const double rho_new = std::clamp(rho + step, std::min(rhos.front(), rhos.back()), std::max(rhos.front(), rhos.back()));
+    rho = rho_new;
+    if (std::fabs(step) * duv.norm() < 0.01) break;
+  }
+  Vec2 uv;
+  bool inside = false;
+  res.energy = px_at(rho, &uv) ? pattern_energy(patch, tg, uv.x(), uv.y(), a, b, o.huber, &inside) : 1e30;
+  if (res.energy > energies[best]) {
+    rho = rhos[best];
+    res.energy = energies[best];
+  }
+  res.rho = rho;
+  // +-1 px interval along the line (the search resolution); the caller narrows it by re-tracing.
+  const double drho_px = steps > 0 ? std::fabs(rhos.back() - rhos.front()) / std::max(1.0, len) : 0;
+  res.rho_min = std::max(0.0, rho - drho_px);
+  res.rho_max = rho + drho_px;
+  if (res.energy > o.max_energy_per_px * kPatternSize) {
+    res.fail = EpipolarResult::Fail::kHighEnergy;
+    return res;
+  }
+  if (best == 0 || best == steps) {
+    // A minimum at the end of the segment is not a minimum; for stereo the far end (rho_lo)
+    // is legitimately the best for distant points, keep those as "far" only when unambiguous.
+    if (best == steps) {
+      res.fail = EpipolarResult::Fail::kNoMinimum;
+      return res;
+    }
+  }
+  if (res.quality < o.min_quality) {
+    res.fail = EpipolarResult::Fail::kAmbiguous;
+    return res;
+  }
+  res.ok = true;
+  return res;
+}
+
+}  // namespace vti::frontend

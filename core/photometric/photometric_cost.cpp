@@ -1,0 +1,163 @@
+#include "core/photometric/photometric_cost.hpp"
+
+#include "core/photometric/affine.hpp"
+
+namespace vti::photometric {
+
+HostPatch make_host_patch(const GradientImage& host, const Vec2& uv, double gradient_c) {
+  HostPatch p;
+  p.uv = uv;
+  for (int k = 0; k < kPatternSize; ++k) {
+    const double x = uv.x() + kPattern[k][0], y = uv.y() + kPattern[k][1];
+    const Eigen::Vector3d v = host.inside(x, y, 0.0) ? interpolate(host, x, y) : Eigen::Vector3d::Zero();
+    p.intensity[k] = v[0];
+    p.weight[k] = gradient_weight(v[1] * v[1] + v[2] * v[2], gradient_c);
+  }
+  return p;
+}
+
+int evaluate_pattern(const HostPatch& patch, const CameraModel& Kh, const CameraModel& Kt, const GradientImage& target,
+                     const SE3& T_ct_ch, double rho, const double* ab_host, const double* ab_target,
+                     const PhotometricResidualSettings& s, double* res,
+                     Eigen::Matrix<double, 8, 6, Eigen::RowMajor>* J_xi, double* J_rho,
+                     Eigen::Matrix<double, 8, 2, Eigen::RowMajor>* J_abh,
+                     Eigen::Matrix<double, 8, 2, Eigen::RowMajor>* J_abt) {
+  const AffineRelative aff = relative_affine(ab_host, ab_target, s.exposure_ratio);
+  const Mat3 R = T_ct_ch.rotation();
+  const Vec3& t = T_ct_ch.translation();
+  int inside = 0;
+  for (int k = 0; k < kPatternSize; ++k) {
+    auto zero_row = [&] {
+      res[k] = 0;
+      if (J_xi) J_xi->row(k).setZero();
+      if (J_rho) J_rho[k] = 0;
+      if (J_abh) J_abh->row(k).setZero();
+      if (J_abt) J_abt->row(k).setZero();
+    };
+    const Vec3 ray((patch.uv.x() + kPattern[k][0] - Kh.cx) / Kh.fx, (patch.uv.y() + kPattern[k][1] - Kh.cy) / Kh.fy, 1.0);
+    if (!(rho > 1e-9)) {
+      zero_row();
+      continue;
+    }
+    const Vec3 X = ray / rho;
+    const Vec3 p = R * X + t;
+    if (p.z() < 1e-6) {
+      zero_row();
+      continue;
+    }
+    const double iz = 1.0 / p.z();
+    const double u = Kt.fx * p.x() * iz + Kt.cx, v = Kt.fy * p.y() * iz + Kt.cy;
+    if (!target.inside(u, v, s.border)) {
+      zero_row();
+      continue;
+    }
+    ++inside;
+    const Eigen::Vector3d It = interpolate(target, u, v, s.exact_gradient);
+    const double raw = It[0] - (aff.a * patch.intensity[k] + aff.b);
+    const double sw = std::sqrt(patch.weight[k]);
+    double dh = 1;
+    res[k] = huber_residual(sw * raw, s.huber, &dh);
+    const double f = sw * dh;  // d res / d raw
+    if (J_xi || J_rho) {
+      // d raw / d p = grad I_t * d pi / d p.
+      Eigen::RowVector3d dr_dp(It[1] * Kt.fx * iz, It[2] * Kt.fy * iz,
+                               -(It[1] * Kt.fx * p.x() + It[2] * Kt.fy * p.y()) * iz * iz);
+      dr_dp *= f;
+      if (J_xi) {
+        // p(T Exp(xi)) = R (X + v + w x X) + t: dp/dv = R, dp/dw = -R hat(X).
+        const Eigen::RowVector3d a = dr_dp * R;
+        J_xi->block<1, 3>(k, 0) = a;
+        J_xi->block<1, 3>(k, 3) = -a * hat(X);
+      }
+      if (J_rho) J_rho[k] = dr_dp.dot(R * (-ray / (rho * rho)));
+    }
+    // raw = I_t - a I_h - b_t + a b_h with a = exp(a_t - a_h) e.
+    const double dA = aff.a * (patch.intensity[k] - ab_host[1]);
+    if (J_abh) {
+      (*J_abh)(k, 0) = f * dA;
+      (*J_abh)(k, 1) = f * aff.a;
+    }
+    if (J_abt) {
+      (*J_abt)(k, 0) = -f * dA;
+      (*J_abt)(k, 1) = -f;
+    }
+  }
+  return inside;
+}
+
+void lift_pose_jacobian_rows(const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>>& Jt,
+                             const double* pose, double* out) {
+  const Eigen::Map<const Quat> q(pose + 3);
+  const Mat3 R = q.normalized().toRotationMatrix();
+  // d q / d w for q * Exp(w) at 0: 0.5 * q (x) [w, 0]; its 4x3 block M has orthogonal columns of
+  // norm 0.5, so the left inverse is 4 M^T.
+  Eigen::Matrix<double, 4, 3> M;  // rows: x, y, z, w of the quaternion
+  const double x = q.x(), y = q.y(), z = q.z(), w = q.w();
+  M << w, -z, y,
+       z, w, -x,
+      -y, x, w,
+      -x, -y, -z;
+  M *= 0.5;
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 7, Eigen::RowMajor>> J(out, Jt.rows(), 7);
+  J.leftCols<3>() = Jt.leftCols<3>() * R.transpose();
+  J.rightCols<4>() = Jt.rightCols<3>() * (4.0 * M.transpose());
+}
+
+namespace {
+SE3 pose_from(const double* p) {
+  return SE3(Eigen::Map<const Quat>(p + 3), Eigen::Map<const Vec3>(p));
+}
+}  // namespace
+
+PhotometricCost::PhotometricCost(const HostPatch& patch, const CameraModel& K_host, const CameraModel& K_target,
+                                 const GradientImage* target, const SE3& T_b_ch, const SE3& T_b_ct,
+                                 const PhotometricResidualSettings& settings)
+    : patch_(patch), K_host_(K_host), K_target_(K_target), target_(target), T_b_ch_(T_b_ch),
+      T_ct_b_(T_b_ct.inverse()), s_(settings) {}
+
+bool PhotometricCost::Evaluate(double const* const* P, double* residuals, double** jac) const {
+  const SE3 T_w_bh = pose_from(P[0]), T_w_bt = pose_from(P[1]);
+  const SE3 T_ct_ch = T_ct_b_ * T_w_bt.inverse() * T_w_bh * T_b_ch_;
+  const bool want_pose = jac && (jac[0] || jac[1]);
+  Eigen::Matrix<double, 8, 6, Eigen::RowMajor> J_xi;
+  Eigen::Matrix<double, 8, 2, Eigen::RowMajor> J_abh, J_abt;
+  double J_rho[8];
+  evaluate_pattern(patch_, K_host_, K_target_, *target_, T_ct_ch, P[2][0], P[3], P[4], s_, residuals,
+                   want_pose ? &J_xi : nullptr, jac && jac[2] ? J_rho : nullptr, jac && jac[3] ? &J_abh : nullptr,
+                   jac && jac[4] ? &J_abt : nullptr);
+  if (!jac) return true;
+  if (jac[0]) {
+    // T_w_bh Exp(d): T_ct_ch Exp(Adj(T_ch_bh) d).
+    const Eigen::Matrix<double, 8, 6, Eigen::RowMajor> Jh = J_xi * T_b_ch_.inverse().adjoint();
+    lift_pose_jacobian_rows(Jh, P[0], jac[0]);
+  }
+  if (jac[1]) {
+    // T_w_bt Exp(d): T_ct_ch Exp(-Adj(T_ch_bt) d), T_ch_bt = T_ch_ct T_ct_b.
+    const SE3 T_ch_bt = T_ct_ch.inverse() * T_ct_b_;
+    const Eigen::Matrix<double, 8, 6, Eigen::RowMajor> Jt = -J_xi * T_ch_bt.adjoint();
+    lift_pose_jacobian_rows(Jt, P[1], jac[1]);
+  }
+  if (jac[2]) std::copy(J_rho, J_rho + 8, jac[2]);
+  if (jac[3]) Eigen::Map<Eigen::Matrix<double, 8, 2, Eigen::RowMajor>>{jac[3]} = J_abh;
+  if (jac[4]) Eigen::Map<Eigen::Matrix<double, 8, 2, Eigen::RowMajor>>{jac[4]} = J_abt;
+  return true;
+}
+
+StaticStereoCost::StaticStereoCost(const HostPatch& patch, const CameraModel& K_host, const CameraModel& K_target,
+                                   const GradientImage* target, const SE3& T_ct_ch,
+                                   const PhotometricResidualSettings& settings)
+    : patch_(patch), K_host_(K_host), K_target_(K_target), target_(target), T_ct_ch_(T_ct_ch), s_(settings) {}
+
+bool StaticStereoCost::Evaluate(double const* const* P, double* residuals, double** jac) const {
+  Eigen::Matrix<double, 8, 2, Eigen::RowMajor> J_abh, J_abt;
+  double J_rho[8];
+  evaluate_pattern(patch_, K_host_, K_target_, *target_, T_ct_ch_, P[0][0], P[1], P[2], s_, residuals, nullptr,
+                   jac && jac[0] ? J_rho : nullptr, jac && jac[1] ? &J_abh : nullptr, jac && jac[2] ? &J_abt : nullptr);
+  if (!jac) return true;
+  if (jac[0]) std::copy(J_rho, J_rho + 8, jac[0]);
+  if (jac[1]) Eigen::Map<Eigen::Matrix<double, 8, 2, Eigen::RowMajor>>{jac[1]} = J_abh;
+  if (jac[2]) Eigen::Map<Eigen::Matrix<double, 8, 2, Eigen::RowMajor>>{jac[2]} = J_abt;
+  return true;
+}
+
+}  // namespace vti::photometric

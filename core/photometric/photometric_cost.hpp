@@ -1,0 +1,91 @@
+#pragma once
+// Ceres cost functions for DSO's photometric residual of one point's 8-pixel pattern.
+//
+//   r_k = sqrt(w_k) * (I_t[pi(T_ct_ch * X_k(rho))] - (a_th * I_h[p_k] + b_th)),   k = 1..8
+//
+// then the per-pixel Huber transform (affine.hpp). X_k(rho) = K_h^-1 [p_k, 1] / rho is the host
+// camera point of pattern pixel p_k at inverse depth rho (1/z in the host camera). w_k is the
+// gradient weight of the host pixel (c = 50), fixed at construction. Pattern pixels whose
+// projection leaves the target image contribute r = 0 with zero Jacobian (DSO drops them).
+//
+// Parameter blocks (see core/backend/parameter_blocks.hpp):
+//   PhotometricCost:   T_w_bh (7), T_w_bt (7), rho (1), ab_host (2), ab_target (2)
+//   StaticStereoCost:  rho (1), ab_host (2), ab_target (2); host and target are two cameras of the
+//                      rig at the same instant, so only the fixed extrinsic T_ct_ch enters.
+// Pose Jacobians are computed for the right perturbation T * Exp(delta) and lifted to the
+// 7-vector by the left inverse of the manifold's PlusJacobian.
+#include <ceres/sized_cost_function.h>
+
+#include <array>
+
+#include "core/geometry/camera.hpp"
+#include "core/photometric/gradient_image.hpp"
+#include "core/photometric/pattern.hpp"
+
+namespace vti::photometric {
+
+/// What the host image contributes: fixed once the point is created.
+struct HostPatch {
+  Vec2 uv = Vec2::Zero();                        ///< pattern centre, level-0 pinhole pixel
+  std::array<double, kPatternSize> intensity{};  ///< I_h at the pattern pixels
+  std::array<double, kPatternSize> weight{};     ///< gradient weights w_k
+};
+
+/// Reads the host patch (intensities and gradient weights) around uv.
+HostPatch make_host_patch(const GradientImage& host, const Vec2& uv, double gradient_c);
+
+/// Fixed settings of one residual.
+struct PhotometricResidualSettings {
+  double huber = 9.0;           ///< per-pixel Huber threshold (0..255 scale)
+  double exposure_ratio = 1.0;  ///< t_target / t_host; 1 when unknown (thermal)
+  bool exact_gradient = false;  ///< see interpolate(); tests only
+  double border = 2.0;          ///< pixels from the image edge a projection must keep
+};
+
+/// Evaluates the pattern for a given host->target camera transform. Shared by both costs and by
+/// energy evaluation outside Ceres. Outputs the 8 residuals; if `J_p` is non-null, d r_k / d p_ct
+/// (8x3, one row per pixel, zero rows for dropped pixels) and d r / d rho, d r / d ab (8x2 each).
+/// Returns the number of pattern pixels that projected inside.
+int evaluate_pattern(const HostPatch& patch, const CameraModel& K_host, const CameraModel& K_target,
+                     const GradientImage& target, const SE3& T_ct_ch, double rho, const double* ab_host,
+                     const double* ab_target, const PhotometricResidualSettings& s, double* residuals,
+                     Eigen::Matrix<double, 8, 6, Eigen::RowMajor>* J_pose_ct_ch, double* J_rho,
+                     Eigen::Matrix<double, 8, 2, Eigen::RowMajor>* J_ab_host,
+                     Eigen::Matrix<double, 8, 2, Eigen::RowMajor>* J_ab_target);
+
+class PhotometricCost : public ceres::SizedCostFunction<8, 7, 7, 1, 2, 2> {
+ public:
+  /// Host camera h of body frame bh, target camera t of body frame bt. Images are pinhole.
+  PhotometricCost(const HostPatch& patch, const CameraModel& K_host, const CameraModel& K_target,
+                  const GradientImage* target, const SE3& T_b_ch, const SE3& T_b_ct,
+                  const PhotometricResidualSettings& settings);
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+ private:
+  HostPatch patch_;
+  CameraModel K_host_, K_target_;
+  const GradientImage* target_;
+  SE3 T_b_ch_, T_ct_b_;
+  PhotometricResidualSettings s_;
+};
+
+class StaticStereoCost : public ceres::SizedCostFunction<8, 1, 2, 2> {
+ public:
+  StaticStereoCost(const HostPatch& patch, const CameraModel& K_host, const CameraModel& K_target,
+                   const GradientImage* target, const SE3& T_ct_ch, const PhotometricResidualSettings& settings);
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+ private:
+  HostPatch patch_;
+  CameraModel K_host_, K_target_;
+  const GradientImage* target_;
+  SE3 T_ct_ch_;
+  PhotometricResidualSettings s_;
+};
+
+/// Tangent (right-perturbation) Jacobian r x 6 -> ambient r x 7 for a [t, q xyzw] pose block:
+/// multiplies by the left inverse of PlusJacobian = [[R, 0], [0, 0.5 * Q(q) * [I; 0]]].
+void lift_pose_jacobian_rows(const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>>& tangent,
+                             const double* pose, double* ambient_rowmajor);
+
+}  // namespace vti::photometric

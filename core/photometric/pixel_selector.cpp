@@ -1,0 +1,154 @@
+#include "core/photometric/pixel_selector.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vti::photometric {
+
+std::vector<float> block_thresholds(const GradientImage& g, int bs, double offset, int* nbx_out, int* nby_out) {
+  const int nbx = std::max(1, g.w / bs), nby = std::max(1, g.h / bs);
+  std::vector<float> th(static_cast<size_t>(nbx) * nby);
+  std::vector<int> hist(51);
+  for (int by = 0; by < nby; ++by)
+    for (int bx = 0; bx < nbx; ++bx) {
+      // Histogram of gradient magnitudes clamped to 50, as DSO does: the median is robust to edges.
+      std::fill(hist.begin(), hist.end(), 0);
+      int n = 0;
+      const int x1 = bx == nbx - 1 ? g.w : (bx + 1) * bs, y1 = by == nby - 1 ? g.h : (by + 1) * bs;
+      for (int y = by * bs; y < y1; ++y)
+        for (int x = bx * bs; x < x1; ++x) {
+          const int m = std::min(50, static_cast<int>(std::sqrt(g.grad_sq(x, y))));
+          ++hist[m];
+          ++n;
+        }
+      int acc = 0, med = 50;
+      for (int i = 0; i <= 50; ++i) {
+        acc += hist[i];
+        if (2 * acc >= n) {
+          med = i;
+          break;
+        }
+      }
+      th[static_cast<size_t>(by) * nbx + bx] = static_cast<float>(med + offset);
+    }
+  std::vector<float> sm(th.size());
+  for (int by = 0; by < nby; ++by)
+    for (int bx = 0; bx < nbx; ++bx) {
+      double s = 0;
+      int c = 0;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int x = bx + dx, y = by + dy;
+          if (x < 0 || y < 0 || x >= nbx || y >= nby) continue;
+          s += th[static_cast<size_t>(y) * nbx + x];
+          ++c;
+        }
+      sm[static_cast<size_t>(by) * nbx + bx] = static_cast<float>(s / c);
+    }
+  if (nbx_out) *nbx_out = nbx;
+  if (nby_out) *nby_out = nby;
+  return sm;
+}
+
+namespace {
+
+std::vector<SelectedPixel> select_once(const ImagePyramid& pyr, const std::vector<float>& th, int nbx, int nby,
+                                       int bs, int d, double fallback, int border) {
+  const GradientImage& g0 = pyr.level(0);
+  const int L = std::min(3, pyr.levels());
+  std::vector<SelectedPixel> out;
+  auto thr = [&](int x, int y) {
+    const int bx = std::min(nbx - 1, x / bs), by = std::min(nby - 1, y / bs);
+    return th[static_cast<size_t>(by) * nbx + bx];
+  };
+  // Best pixel of a level-0 region above the squared threshold * factor^2 at pyramid level `lvl`.
+  auto best_in = [&](int x0, int y0, int size, int lvl, double factor, SelectedPixel* sel) {
+    const GradientImage& g = pyr.level(lvl);
+    const int s = 1 << lvl;
+    double best = 0;
+    bool found = false;
+    for (int y = y0 / s; y < (y0 + size) / s; ++y)
+      for (int x = x0 / s; x < (x0 + size) / s; ++x) {
+        const int X = x * s + s / 2, Y = y * s + s / 2;  // representative level-0 pixel
+        if (X < border || Y < border || X >= g0.w - border || Y >= g0.h - border) continue;
+        if (x >= g.w || y >= g.h) continue;
+        const double t = thr(X, Y) * factor;
+        const double gs = g.grad_sq(x, y);
+        if (gs > t * t && gs > best) {
+          best = gs;
+          sel->x = X;
+          sel->y = Y;
+          sel->level = lvl;
+          sel->grad = std::sqrt(g0.grad_sq(X, Y));
+          found = true;
+        }
+      }
+    return found;
+  };
+  for (int y2 = 0; y2 < g0.h; y2 += 4 * d)
+    for (int x2 = 0; x2 < g0.w; x2 += 4 * d) {
+      bool any2 = false;
+      std::vector<SelectedPixel> cand2;
+      for (int y1 = y2; y1 < y2 + 4 * d; y1 += 2 * d)
+        for (int x1 = x2; x1 < x2 + 4 * d; x1 += 2 * d) {
+          bool any1 = false;
+          for (int y0 = y1; y0 < y1 + 2 * d; y0 += d)
+            for (int x0 = x1; x0 < x1 + 2 * d; x0 += d) {
+              SelectedPixel s;
+              if (best_in(x0, y0, d, 0, 1.0, &s)) {
+                out.push_back(s);
+                any1 = true;
+              }
+            }
+          if (!any1 && L > 1) {
+            SelectedPixel s;
+            if (best_in(x1, y1, 2 * d, 1, fallback, &s)) {
+              out.push_back(s);
+              any1 = true;
+            }
+          }
+          any2 = any2 || any1;
+        }
+      if (!any2 && L > 2) {
+        SelectedPixel s;
+        if (best_in(x2, y2, 4 * d, 2, fallback * fallback, &s)) out.push_back(s);
+      }
+    }
+  return out;
+}
+
+}  // namespace
+
+std::vector<SelectedPixel> select_pixels(const ImagePyramid& pyr, const PixelSelectorOptions& o, int border) {
+  const GradientImage& g0 = pyr.level(0);
+  int nbx = 0, nby = 0;
+  const auto th = block_thresholds(g0, o.block_size, o.threshold_offset, &nbx, &nby);
+  // Start from the cell size a uniform spread would need, then adapt as DSO does: the count
+  // scales roughly with 1/d^2.
+  double d = std::sqrt(static_cast<double>(g0.w) * g0.h / std::max(1, o.target_points)) * 0.6;
+  std::vector<SelectedPixel> best;
+  for (int it = 0; it < o.iterations; ++it) {
+    const int di = std::max(1, static_cast<int>(std::lround(d)));
+    auto sel = select_once(pyr, th, nbx, nby, o.block_size, di, o.fallback_factor, border);
+    best = std::move(sel);
+    const double ratio = static_cast<double>(best.size()) / o.target_points;
+    if (ratio > 0.8 && ratio < 1.25) break;
+    if (best.empty()) {
+      d *= 0.5;
+      if (d < 1) break;
+      continue;
+    }
+    d *= std::sqrt(ratio);
+    if (d < 1) d = 1;
+  }
+  // Too many: keep an evenly spread subset (deterministic stride), strongest first would cluster.
+  if (static_cast<int>(best.size()) > o.target_points) {
+    std::vector<SelectedPixel> kept;
+    const double step = static_cast<double>(best.size()) / o.target_points;
+    for (int i = 0; i < o.target_points; ++i) kept.push_back(best[static_cast<size_t>(i * step)]);
+    best = std::move(kept);
+  }
+  return best;
+}
+
+}  // namespace vti::photometric

@@ -1,0 +1,25 @@
+#pragma once
+// Resamples a distorted image into an ideal pinhole image with the same fx, fy, cx, cy, so that
+// all photometric code works with a plain pinhole model (as DSO does after its undistorter).
+#include <opencv2/core.hpp>
+
+#include "core/geometry/camera.hpp"
+
+namespace vti::photometric {
+
+class Undistorter {
+ public:
+  Undistorter() = default;
+  explicit Undistorter(const CameraModel& distorted);
+  /// Bilinear remap of a single-channel float image (identity copy when there is no distortion).
+  cv::Mat apply(const cv::Mat& img_f32) const;
+  /// The pinhole model of the output images.
+  const CameraModel& pinhole() const { return pinhole_; }
+
+ private:
+  CameraModel pinhole_;
+  cv::Mat map_x_, map_y_;
+  bool identity_ = true;
+};
+
+}  // namespace vti::photometric

@@ -1,0 +1,106 @@
+// End to end on a generated smoke-profile DAY-OUT: runs blocking twice (bit-identical output)
+// and checks the SE(3)-aligned ATE against the exact ground truth.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/estimator/run_sequence.hpp"
+#include "core/io/dataset.hpp"
+#include "core/io/tum.hpp"
+#include "sequences/generate.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace vti::estimator {
+namespace {
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// SE(3) Umeyama alignment (no scale) on associated positions; returns the translation RMSE.
+double ate_rmse(const Trajectory& est, const std::vector<GroundTruthState>& gt, int* matched) {
+  std::vector<Vec3> a, b;
+  size_t j = 0;
+  for (const auto& p : est) {
+    while (j + 1 < gt.size() && std::llabs(gt[j + 1].t_ns - p.t_ns) <= std::llabs(gt[j].t_ns - p.t_ns)) ++j;
+    if (std::llabs(gt[j].t_ns - p.t_ns) > 10'000'000) continue;
+    a.push_back(p.T_w_b.translation());
+    b.push_back(gt[j].T_w_b.translation());
+  }
+  *matched = static_cast<int>(a.size());
+  if (a.size() < 3) return 1e9;
+  Eigen::Matrix3Xd A(3, a.size()), B(3, b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    A.col(i) = a[i];
+    B.col(i) = b[i];
+  }
+  const Eigen::Matrix4d T = Eigen::umeyama(A, B, false);
+  double s = 0;
+  for (size_t i = 0; i < a.size(); ++i) s += ((T.topLeftCorner<3, 3>() * A.col(i) + T.topRightCorner<3, 1>()) - B.col(i)).squaredNorm();
+  return std::sqrt(s / a.size());
+}
+
+class EndToEnd : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = vti::test::temp_dir("estimator_e2e");
+    auto spec = sequences::sequence_spec("DAY-OUT");
+    auto profile = sequences::profile_by_name("smoke", "DAY-OUT");
+    profile.max_duration_s = 3.0;  // keeps the test short: ~75 frame sets, ~2 s of motion
+    const auto r = sequences::generate(spec, profile, root_, 7, Logger::silent(), true);
+    seq_ = r.path;
+  }
+  static std::string root_, seq_;
+};
+std::string EndToEnd::root_, EndToEnd::seq_;
+
+TEST_F(EndToEnd, StereoRgbBlockingIsDeterministicAndAccurate) {
+  RunOptions o;
+  o.sequence_dir = seq_;
+  o.config = "stereo-rgb";
+  o.progress = false;
+  o.out_dir = root_ + "/run_a";
+  const auto a = run_sequence(o);
+  o.out_dir = root_ + "/run_b";
+  const auto b = run_sequence(o);
+  EXPECT_EQ(a.status, "ok") << a.message;
+  EXPECT_EQ(slurp(root_ + "/run_a/trajectory.tum"), slurp(root_ + "/run_b/trajectory.tum"));
+  EXPECT_EQ(slurp(root_ + "/run_a/keyframes.tum"), slurp(root_ + "/run_b/keyframes.tum"));
+  const auto ds = io::Dataset::open(seq_);
+  const auto traj = io::read_tum(root_ + "/run_a/trajectory.tum");
+  EXPECT_GT(traj.size(), 0.8 * ds.frames("cam0").size());
+  int matched = 0;
+  const double ate = ate_rmse(traj, ds.groundtruth(), &matched);
+  double length = 0;
+  for (size_t i = 1; i < ds.groundtruth().size(); ++i)
+    length += (ds.groundtruth()[i].T_w_b.translation() - ds.groundtruth()[i - 1].T_w_b.translation()).norm();
+  std::printf("stereo-rgb smoke: ATE %.4f m over %d poses, path %.2f m (%.2f%%)\n", ate, matched, length,
+              100.0 * ate / std::max(length, 1e-9));
+  EXPECT_LT(ate, std::max(0.05 * length, 0.05));
+  // The run folder is complete.
+  for (const char* f : {"trajectory.tum", "keyframes.tum", "status.json", "stats.json", "config.json", "log.txt",
+                        "calibration/camchain-imucam.yaml", "calibration/imu.yaml"})
+    EXPECT_TRUE(std::filesystem::exists(root_ + "/run_a/" + f)) << f;
+}
+
+TEST_F(EndToEnd, StereoTirRunsWithoutCrashAndReportsHonestly) {
+  RunOptions o;
+  o.sequence_dir = seq_;
+  o.config = "stereo-tir";
+  o.progress = false;
+  o.out_dir = root_ + "/run_tir";
+  o.max_frames = 40;
+  const auto s = run_sequence(o);
+  EXPECT_TRUE(s.status == "ok" || s.status == "TF" || s.status == "IF") << s.status << " " << s.message;
+  const auto traj = io::read_tum(root_ + "/run_tir/trajectory.tum", {true, true});
+  for (const auto& p : traj) ASSERT_TRUE(p.T_w_b.translation().allFinite());
+}
+
+}  // namespace
+}  // namespace vti::estimator

@@ -1,0 +1,99 @@
+// Direct tracking recovers a known motion; stereo epipolar search recovers known depth.
+#include <gtest/gtest.h>
+
+#include "core/frontend/coarse_tracker.hpp"
+#include "core/frontend/epipolar_search.hpp"
+#include "core/frontend/keyframe_policy.hpp"
+#include "core/photometric/pixel_selector.hpp"
+#include "plane_scene.hpp"
+
+namespace vti::frontend {
+namespace {
+
+struct Pair {
+  CameraModel K = vti::test::test_camera();
+  vti::test::PlaneScene scene;
+  SE3 T_w_ref;
+  cv::Mat depth;
+  photometric::ImagePyramid ref;
+  std::vector<DepthPoint> points;
+  Pair() {
+    ref = photometric::ImagePyramid::build(scene.render(K, T_w_ref, &depth));
+    photometric::PixelSelectorOptions o;
+    o.target_points = 1200;
+    for (const auto& s : photometric::select_pixels(ref, o))
+      points.push_back({double(s.x), double(s.y), 1.0 / depth.at<float>(s.y, s.x)});
+  }
+};
+
+TEST(CoarseTracker, RecoversKnownMotionFromIdentity) {
+  Pair p;
+  ASSERT_GT(p.points.size(), 500u);
+  const SE3 T_ref_new(so3::exp(Vec3(0.01, -0.015, 0.02)), Vec3(0.12, -0.05, 0.15));
+  const auto img = photometric::ImagePyramid::build(p.scene.render(p.K, p.T_w_ref * T_ref_new));
+  // Brightness change between the frames: the affine model must absorb it.
+  cv::Mat brighter = img.image(0) * 1.1 + 5.0;
+  const auto frame = photometric::ImagePyramid::build(brighter);
+  TrackingReference ref(p.ref, p.K, p.points, 5);
+  CoarseTracker tracker;
+  const auto r = tracker.track(ref, frame, SE3(), 0, 0);
+  ASSERT_TRUE(r.success) << "rmse " << r.rmse;
+  const SE3 err = r.T_new_ref * T_ref_new;  // identity when exact
+  EXPECT_LT(err.translation().norm(), 0.005);
+  EXPECT_LT(so3::angle(err.rotation()) * 180 / M_PI, 0.05);
+  EXPECT_NEAR(std::exp(r.alpha), 1.1, 0.01);
+  EXPECT_NEAR(r.b, 5.0, 1.5);
+  EXPECT_LT(r.rmse, 3.0);
+  EXPECT_GT(r.flow_t, 1.0);
+}
+
+TEST(CoarseTracker, ReportsFailureOnUnrelatedImage) {
+  Pair p;
+  TrackingReference ref(p.ref, p.K, p.points, 5);
+  const auto other = photometric::ImagePyramid::build(vti::test::render_texture(320, 256, 11));
+  CoarseTracker tracker;
+  const auto r = tracker.track(ref, other, SE3(), 0, 0);
+  // Either declared failed, or a large residual that the caller can reject: never a silent "fine".
+  EXPECT_TRUE(!r.success || r.rmse > 10.0) << r.rmse;
+}
+
+TEST(EpipolarSearch, StereoDepthMatchesTruth) {
+  Pair p;
+  const SE3 T_c0_c1(so3::exp(Vec3(0.002, -0.003, 0.001)), Vec3(0.3, 0.0, 0.0));  // right camera, 0.3 m baseline
+  const auto right = photometric::ImagePyramid::build(p.scene.render(p.K, p.T_w_ref * T_c0_c1));
+  EpipolarSearchOptions o;
+  int ok = 0, good = 0;
+  for (size_t i = 0; i < p.points.size(); i += 5) {
+    const auto& pt = p.points[i];
+    const auto patch = photometric::make_host_patch(p.ref.level(0), Vec2(pt.u, pt.v), 50.0);
+    const auto r = epipolar_search(patch, p.K, p.K, right.level(0), T_c0_c1.inverse(), o.min_rho, o.max_rho, 1.0, 0.0, o);
+    if (!r.ok) continue;
+    ++ok;
+    if (std::abs(r.rho - pt.rho) / pt.rho < 0.02) ++good;
+  }
+  const int tried = static_cast<int>((p.points.size() + 4) / 5);
+  EXPECT_GT(ok, tried / 2);
+  EXPECT_GT(good, static_cast<int>(0.9 * ok));
+}
+
+TEST(KeyframePolicy, FlowAndBrightnessTriggerKeyframes) {
+  KeyframePolicyOptions o;
+  TrackingResult r;
+  r.rmse = 5;
+  r.flow_t = 1;
+  r.flow_full = 1;
+  EXPECT_FALSE(needs_keyframe(r, 640, 480, 5, 0.1, o));
+  r.flow_t = 30 * 30;  // 30 px translational flow: 0.04 * 30 > 1
+  EXPECT_TRUE(needs_keyframe(r, 640, 480, 5, 0.1, o));
+  r.flow_t = 1;
+  r.alpha = 0.6;       // brightness change: 2 * 0.6 > 1
+  EXPECT_TRUE(needs_keyframe(r, 640, 480, 5, 0.1, o));
+  r.alpha = 0;
+  r.rmse = 11;         // RMSE doubled
+  EXPECT_TRUE(needs_keyframe(r, 640, 480, 5, 0.1, o));
+  r.rmse = 5;
+  EXPECT_TRUE(needs_keyframe(r, 640, 480, 5, o.max_interval_s + 0.01, o));
+}
+
+}  // namespace
+}  // namespace vti::frontend

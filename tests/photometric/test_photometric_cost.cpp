@@ -1,0 +1,216 @@
+// Numeric-vs-analytic Jacobians of the photometric and static-stereo cost functions.
+#include <gtest/gtest.h>
+
+#include "core/photometric/affine.hpp"
+#include "core/photometric/affine_prior_cost.hpp"
+#include "core/photometric/image_pyramid.hpp"
+#include "core/photometric/photometric_cost.hpp"
+#include "synthetic_images.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace vti::photometric {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+CameraModel pinhole(int w, int h) {
+  CameraModel c;
+  c.width = w;
+  c.height = h;
+  c.fx = 150;
+  c.fy = 150;
+  c.cx = w / 2.0 - 0.5;
+  c.cy = h / 2.0 - 0.5;
+  return c;
+}
+
+VectorXd pose_vec(const SE3& T) {
+  VectorXd v(7);
+  v.head<3>() = T.translation();
+  v.tail<4>() = T.so3().coeffs();
+  return v;
+}
+VectorXd pose_plus(const VectorXd& x, const VectorXd& d) {
+  const SE3 T(Quat(x[6], x[3], x[4], x[5]), Vec3(x.head<3>()));
+  return pose_vec(T * SE3::exp(Vec6(d)));
+}
+// PlusJacobian, numerically: independent of the lift code under test.
+MatrixXd plus_jacobian(const VectorXd& x) {
+  return vti::test::numeric_jacobian([&](const VectorXd& d) { return pose_plus(x, d); }, VectorXd::Zero(6), 1e-7);
+}
+
+struct Fixture {
+  cv::Mat target_img = vti::test::render_texture(200, 160, 1);
+  cv::Mat host_img = vti::test::render_texture(200, 160, 2);
+  GradientImage target = make_gradient_image(target_img);
+  GradientImage host = make_gradient_image(host_img);
+  CameraModel K = pinhole(200, 160);
+  PhotometricResidualSettings s;
+  Fixture() {
+    s.exact_gradient = true;  // makes the chain rule checkable to 1e-5
+    s.huber = 9.0;
+  }
+};
+
+TEST(PhotometricCost, JacobiansMatchNumeric) {
+  Fixture f;
+  const SE3 T_b_c(so3::exp(Vec3(0.01, -0.02, 0.015)), Vec3(0.05, 0.01, -0.02));
+  const SE3 T_w_bh(so3::exp(Vec3(0.1, 0.2, -0.1)), Vec3(1, 2, 0.5));
+  const SE3 T_w_bt = T_w_bh * SE3(so3::exp(Vec3(0.02, -0.03, 0.01)), Vec3(0.1, -0.05, 0.08));
+  const HostPatch patch = make_host_patch(f.host, Vec2(93.3, 77.6), 50.0);
+  PhotometricCost cost(patch, f.K, f.K, &f.target, T_b_c, T_b_c, f.s);
+
+  std::vector<VectorXd> x = {pose_vec(T_w_bh), pose_vec(T_w_bt), VectorXd::Constant(1, 0.4),
+                             (VectorXd(2) << 0.1, 3.0).finished(), (VectorXd(2) << -0.05, -2.0).finished()};
+  auto eval = [&](const std::vector<VectorXd>& xs, std::vector<MatrixXd>* J) {
+    const double* p[5] = {xs[0].data(), xs[1].data(), xs[2].data(), xs[3].data(), xs[4].data()};
+    VectorXd r(8);
+    const int sizes[5] = {7, 7, 1, 2, 2};
+    std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jr(5);
+    double* jp[5];
+    for (int i = 0; i < 5; ++i) {
+      Jr[i].resize(8, sizes[i]);
+      jp[i] = Jr[i].data();
+    }
+    EXPECT_TRUE(cost.Evaluate(p, r.data(), J ? jp : nullptr));
+    if (J)
+      for (int i = 0; i < 5; ++i) J->push_back(Jr[i]);
+    return r;
+  };
+  std::vector<MatrixXd> J;
+  const VectorXd r0 = eval(x, &J);
+  int nonzero = 0;
+  for (int k = 0; k < 8; ++k) nonzero += std::abs(r0[k]) > 1e-9;
+  ASSERT_GE(nonzero, 6) << "the pattern should mostly land inside the target";
+
+  for (int b = 0; b < 5; ++b) {
+    const bool is_pose = b < 2;
+    auto f_b = [&](const VectorXd& xb) {
+      auto xs = x;
+      xs[b] = xb;
+      return eval(xs, nullptr);
+    };
+    MatrixXd numeric, analytic;
+    if (is_pose) {
+      numeric = vti::test::numeric_jacobian(f_b, x[b], 1e-7, pose_plus, 6);
+      analytic = J[b] * plus_jacobian(x[b]);
+    } else {
+      numeric = vti::test::numeric_jacobian(f_b, x[b], 1e-7);
+      analytic = J[b];
+    }
+    EXPECT_TRUE(vti::test::jacobians_match(analytic, numeric, 1e-4, 1e-4)) << "block " << b;
+    EXPECT_GT(analytic.norm(), 1e-3) << "block " << b << " Jacobian should not vanish";
+  }
+}
+
+TEST(PhotometricCost, HuberTransformIsExactHuber) {
+  // 0.5 * r'^2 must equal the Huber loss on both sides of the threshold.
+  for (double r : {-30.0, -9.5, -3.0, 0.0, 2.0, 9.0, 15.0, 100.0}) {
+    double d = 0;
+    const double t = vti::photometric::huber_residual(r, 9.0, &d);
+    const double huber = std::abs(r) <= 9 ? 0.5 * r * r : 9 * std::abs(r) - 40.5;
+    EXPECT_NEAR(0.5 * t * t, huber, 1e-9) << r;
+    double dn = (vti::photometric::huber_residual(r + 1e-6, 9.0, &d) - vti::photometric::huber_residual(r - 1e-6, 9.0, &d)) / 2e-6;
+    vti::photometric::huber_residual(r, 9.0, &d);
+    EXPECT_NEAR(d, dn, 1e-5) << r;
+  }
+}
+
+TEST(StaticStereoCost, JacobiansMatchNumeric) {
+  Fixture f;
+  const SE3 T_cr_cl(so3::exp(Vec3(0.005, 0.01, -0.004)), Vec3(-0.3, 0.002, 0.001));
+  const HostPatch patch = make_host_patch(f.host, Vec2(120.4, 60.2), 50.0);
+  StaticStereoCost cost(patch, f.K, f.K, &f.target, T_cr_cl, f.s);
+  std::vector<VectorXd> x = {VectorXd::Constant(1, 0.25), (VectorXd(2) << 0.02, 1.0).finished(),
+                             (VectorXd(2) << 0.1, -4.0).finished()};
+  auto eval = [&](const std::vector<VectorXd>& xs, std::vector<MatrixXd>* J) {
+    const double* p[3] = {xs[0].data(), xs[1].data(), xs[2].data()};
+    VectorXd r(8);
+    Eigen::Matrix<double, 8, 1> J0;
+    Eigen::Matrix<double, 8, 2, Eigen::RowMajor> J1, J2;
+    double* jp[3] = {J0.data(), J1.data(), J2.data()};
+    EXPECT_TRUE(cost.Evaluate(p, r.data(), J ? jp : nullptr));
+    if (J) *J = {J0, J1, J2};
+    return r;
+  };
+  std::vector<MatrixXd> J;
+  eval(x, &J);
+  for (int b = 0; b < 3; ++b) {
+    auto f_b = [&](const VectorXd& xb) {
+      auto xs = x;
+      xs[b] = xb;
+      return eval(xs, nullptr);
+    };
+    const MatrixXd numeric = vti::test::numeric_jacobian(f_b, x[b], 1e-7);
+    EXPECT_TRUE(vti::test::jacobians_match(J[b], numeric, 1e-4, 1e-4)) << "block " << b;
+    EXPECT_GT(J[b].norm(), 1e-3);
+  }
+}
+
+TEST(PhotometricCost, ZeroResidualAtTruth) {
+  // A target rendered from the host by the exact warp of a fronto-parallel plane gives ~0 residual
+  // at the true pose and inverse depth, and a clearly larger one at a wrong depth.
+  const int w = 200, h = 160;
+  CameraModel K = pinhole(w, h);
+  const double depth = 4.0;
+  const SE3 T_t_h(so3::exp(Vec3(0.0, 0.01, 0.0)), Vec3(0.2, 0.0, 0.0));
+  cv::Mat host_img(h, w, CV_32FC1), target_img(h, w, CV_32FC1);
+  // Texture painted on the plane z = depth in host coordinates, indexed by metric (X, Y).
+  auto plane_tex = [&](double X, double Y) { return vti::test::texture_value(X * 40, Y * 40, 3); };
+  const SE3 T_h_t = T_t_h.inverse();
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const Vec3 ray((x - K.cx) / K.fx, (y - K.cy) / K.fy, 1);
+      host_img.at<float>(y, x) = plane_tex(ray.x() * depth, ray.y() * depth);
+      // Intersect the target ray with the plane in host coordinates.
+      const Vec3 o = T_h_t.translation(), d = T_h_t.rotation() * ray;
+      const double s = (depth - o.z()) / d.z();
+      const Vec3 P = o + s * d;
+      target_img.at<float>(y, x) = plane_tex(P.x(), P.y());
+    }
+  const GradientImage host = make_gradient_image(host_img), target = make_gradient_image(target_img);
+  PhotometricResidualSettings s;
+  const double ab0[2] = {0, 0};
+  double res_true[8], res_wrong[8];
+  const HostPatch patch = make_host_patch(host, Vec2(100, 80), 50.0);
+  evaluate_pattern(patch, K, K, target, T_t_h, 1.0 / depth, ab0, ab0, s, res_true, nullptr, nullptr, nullptr, nullptr);
+  evaluate_pattern(patch, K, K, target, T_t_h, 1.0 / (0.6 * depth), ab0, ab0, s, res_wrong, nullptr, nullptr, nullptr,
+                   nullptr);
+  double e_true = 0, e_wrong = 0;
+  for (int k = 0; k < 8; ++k) {
+    e_true += res_true[k] * res_true[k];
+    e_wrong += res_wrong[k] * res_wrong[k];
+  }
+  EXPECT_LT(e_true, 1.0);
+  EXPECT_GT(e_wrong, 20.0 * (e_true + 1e-3));
+}
+
+}  // namespace
+}  // namespace vti::photometric
+
+namespace vti::photometric {
+namespace {
+
+TEST(AffinePriorCost, JacobianMatchesNumeric) {
+  AffinePriorCost cost(0.1, -2.0, 0.5, 20.0);
+  Eigen::VectorXd x(2);
+  x << 0.3, 5.0;
+  auto f = [&](const Eigen::VectorXd& v) {
+    const double* p[1] = {v.data()};
+    Eigen::VectorXd r(2);
+    cost.Evaluate(p, r.data(), nullptr);
+    return r;
+  };
+  const double* p[1] = {x.data()};
+  Eigen::Vector2d r;
+  Eigen::Matrix<double, 2, 2, Eigen::RowMajor> J;
+  double* jp[1] = {J.data()};
+  ASSERT_TRUE(cost.Evaluate(p, r.data(), jp));
+  EXPECT_NEAR(r[0], 0.4, 1e-12);
+  EXPECT_NEAR(r[1], 0.35, 1e-12);
+  EXPECT_TRUE(vti::test::jacobians_match(J, vti::test::numeric_jacobian(f, x), 1e-8, 1e-6));
+}
+
+}  // namespace
+}  // namespace vti::photometric
