@@ -3,7 +3,8 @@
 vti_add_library(vti_matching
   SOURCES types.hpp stereo_rectifier.cpp dense_descriptor.cpp cpu_matcher.cpp matcher_registry.cpp
           builtin_matchers.cpp triangulation.cpp async_matcher.cpp registered_pair_eval.cpp
-  DEPS vti_common vti_config vti_geometry ${OpenCV_LIBS} Threads::Threads)
+          matching_options.cpp match_eval.cpp
+  DEPS vti_common vti_config vti_geometry vti_io vti_thermal ${OpenCV_LIBS} Threads::Threads)
 target_include_directories(vti_matching PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 # Figures for README.md (LLVIP accuracy, one-core latency); built into build/bin.

@@ -1,0 +1,63 @@
+#pragma once
+// The built-in CPU cross-spectral matcher. Sparse: candidates are the strongest-gradient pixel
+// of each grid cell of the rectified RGB image; each is searched along its row of the rectified
+// TIR image over the disparity range implied by the depth range, with a modality-robust dense
+// descriptor (dense_descriptor.hpp), parabolic sub-pixel refinement, a uniqueness ratio and a
+// left-right consistency check.
+#include <string>
+#include <vector>
+
+#include "core/matching/dense_descriptor.hpp"
+#include "core/matching/matcher.hpp"
+
+namespace vti::matching {
+
+struct CpuMatcherOptions {
+  std::string descriptor = "ngf";   // chosen by measurement, see core/matching/README.md
+  int grid_cell_px = 12;            // one candidate per cell of the rectified RGB image
+  double min_gradient = 6.0;        // candidate gradient floor (0..255 scale, Sobel/8)
+  double min_score = 0.55;          // cosine similarity floor of the best match
+  double uniqueness_ratio = 1.4;    // second-best cost / best cost, cost = 1 - similarity
+  double lr_tolerance_px = 1.0;     // left-right consistency on integer disparities
+  double min_depth_m = 0.0;         // 0 = from PairGeometry
+  double max_depth_m = 0.0;         // 0 = from PairGeometry
+
+  template <class V>
+  void visit(V& v) {
+    v.choice("descriptor", descriptor, "modality-robust descriptor", {"goh", "ngf", "lss"});
+    v.field("grid_cell_px", grid_cell_px, "candidate grid cell size in the rectified RGB image [px]", 4, 128);
+    v.field("min_gradient", min_gradient, "minimum RGB gradient of a candidate (0..255 scale)", 0.0, 255.0);
+    v.field("min_score", min_score, "minimum descriptor similarity of an accepted match", -1.0, 1.0);
+    v.field("uniqueness_ratio", uniqueness_ratio, "second-best cost over best cost must reach this", 1.0, 10.0);
+    v.field("lr_tolerance_px", lr_tolerance_px, "left-right consistency tolerance [px]", 0.0, 10.0);
+    v.field("min_depth_m", min_depth_m, "nearest searched depth [m]; 0 = the pipeline's depth range", 0.0, 1000.0);
+    v.field("max_depth_m", max_depth_m, "farthest searched depth [m]; 0 = the pipeline's depth range", 0.0, 10000.0);
+  }
+};
+
+/// A match in the rectified pair: right.x = left.x - disparity, right.y = left.y.
+struct RectifiedMatch {
+  Vec2 left = Vec2::Zero();
+  Vec2 right = Vec2::Zero();
+  double disparity = 0;
+  double score = 0;
+  double uniqueness = 0;
+};
+
+/// The matching core on an already rectified 8-bit pair, disparities in [d_min, d_max] (may be
+/// negative: used on the registered LLVIP pairs, where the truth is 0).
+std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& right, double d_min, double d_max,
+                                            const CpuMatcherOptions& options, int* candidates = nullptr);
+
+class CpuMatcher : public Matcher {
+ public:
+  explicit CpuMatcher(CpuMatcherOptions options = {}) : options_(std::move(options)) {}
+  std::string name() const override { return "cpu-" + options_.descriptor; }
+  MatchSet match(const MatchRequest& request, const PairGeometry& geometry) override;
+  const CpuMatcherOptions& options() const { return options_; }
+
+ private:
+  CpuMatcherOptions options_;
+};
+
+}  // namespace vti::matching

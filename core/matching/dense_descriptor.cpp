@@ -1,0 +1,208 @@
+#include "core/matching/dense_descriptor.hpp"
+
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "core/common/error.hpp"
+
+namespace vti::matching {
+
+DescriptorKind parse_descriptor_kind(const std::string& name) {
+  if (name == "goh") return DescriptorKind::kGoh;
+  if (name == "ngf") return DescriptorKind::kNgf;
+  if (name == "lss") return DescriptorKind::kLss;
+  throw Error("unknown descriptor '" + name + "' (known: goh, ngf, lss)", {"", 0, "descriptor"});
+}
+
+std::string descriptor_kind_name(DescriptorKind k) {
+  switch (k) {
+    case DescriptorKind::kGoh: return "goh";
+    case DescriptorKind::kNgf: return "ngf";
+    case DescriptorKind::kLss: return "lss";
+  }
+  return "?";
+}
+
+namespace {
+
+cv::Mat to_float_smoothed(const cv::Mat& image, double sigma) {
+  require(image.channels() == 1, "descriptor input must be single-channel");
+  cv::Mat f;
+  image.convertTo(f, CV_32F);
+  if (sigma > 0) cv::GaussianBlur(f, f, cv::Size(0, 0), sigma, sigma, cv::BORDER_REPLICATE);
+  return f;
+}
+
+// atan2 to about 0.01 rad, several times faster than std::atan2 (orientation binning only).
+inline float fast_atan2(float y, float x) {
+  const float ax = std::abs(x), ay = std::abs(y);
+  const float mx = std::max(ax, ay), mn = std::min(ax, ay);
+  if (mx < 1e-30f) return 0.f;
+  const float a = mn / mx, s = a * a;
+  float r = ((-0.0464964749f * s + 0.15931422f) * s - 0.327622764f) * s * a + a;
+  if (ay > ax) r = 1.57079637f - r;
+  if (x < 0) r = 3.14159274f - r;
+  return y < 0 ? -r : r;
+}
+
+void gradients(const cv::Mat& f, cv::Mat* gx, cv::Mat* gy) {
+  cv::Sobel(f, *gx, CV_32F, 1, 0, 3, 1.0 / 8.0, 0, cv::BORDER_REPLICATE);
+  cv::Sobel(f, *gy, CV_32F, 0, 1, 3, 1.0 / 8.0, 0, cv::BORDER_REPLICATE);
+}
+
+void interleave(const std::vector<cv::Mat>& planes, std::vector<float>* field) {
+  const int C = static_cast<int>(planes.size());
+  const int H = planes[0].rows, W = planes[0].cols;
+  field->assign(static_cast<size_t>(H) * W * C, 0.f);
+  for (int c = 0; c < C; ++c)
+    for (int y = 0; y < H; ++y) {
+      const float* src = planes[c].ptr<float>(y);
+      float* dst = field->data() + (static_cast<size_t>(y) * W) * C + c;
+      for (int x = 0; x < W; ++x) dst[static_cast<size_t>(x) * C] = src[x];
+    }
+}
+
+// 4x4 cells of 4 px around the pixel (SIFT-like layout): cell centres at -6, -2, 2, 6.
+std::vector<cv::Point> cell_grid_4x4() {
+  std::vector<cv::Point> o;
+  for (int cy : {-6, -2, 2, 6})
+    for (int cx : {-6, -2, 2, 6}) o.emplace_back(cx, cy);
+  return o;
+}
+
+}  // namespace
+
+DenseDescriptor::DenseDescriptor(const cv::Mat& image, DescriptorKind kind) {
+  width_ = image.cols;
+  height_ = image.rows;
+  std::vector<cv::Point> offsets;
+  std::vector<cv::Mat> planes;
+  const cv::Size pool(5, 5);  // cell pooling window (slightly overlapping 4-px cells)
+
+  if (kind == DescriptorKind::kGoh) {
+    const int bins = 8;
+    cv::Mat f = to_float_smoothed(image, 1.0), gx, gy;
+    gradients(f, &gx, &gy);
+    // One interleaved 8-channel image, pooled by a single multi-channel box filter.
+    cv::Mat hist = cv::Mat::zeros(f.size(), CV_32FC(bins));
+    for (int y = 0; y < f.rows; ++y) {
+      const float* px = gx.ptr<float>(y);
+      const float* py = gy.ptr<float>(y);
+      float* h = hist.ptr<float>(y);
+      for (int x = 0; x < f.cols; ++x) {
+        const float m = std::sqrt(px[x] * px[x] + py[x] * py[x]);
+        if (m < 1e-3f) continue;
+        // Orientation modulo pi = half the angle of the doubled vector; a polarity flip
+        // (g -> -g) leaves the doubled vector unchanged.
+        const float t2 = fast_atan2(2.f * px[x] * py[x], px[x] * px[x] - py[x] * py[x]);  // (-pi, pi]
+        const float pos = (t2 + static_cast<float>(M_PI)) / static_cast<float>(2 * M_PI) * bins - 0.5f;
+        const int b0 = static_cast<int>(std::floor(pos));
+        const float w1 = pos - b0;
+        h[x * bins + (b0 + bins) % bins] += (1 - w1) * m;
+        h[x * bins + (b0 + 1 + bins) % bins] += w1 * m;
+      }
+    }
+    cv::boxFilter(hist, hist, CV_32F, pool, cv::Point(-1, -1), true, cv::BORDER_REPLICATE);
+    channels_ = bins;
+    field_.assign(hist.ptr<float>(), hist.ptr<float>() + static_cast<size_t>(f.rows) * f.cols * bins);
+    offsets = cell_grid_4x4();
+    radius_ = 6 + 2 + 2;
+  } else if (kind == DescriptorKind::kNgf) {
+    cv::Mat f = to_float_smoothed(image, 1.0), gx, gy;
+    gradients(f, &gx, &gy);
+    const float eps2 = 4.0f * 4.0f;  // edge scale on the 0..255 gradient scale
+    cv::Mat c2(f.size(), CV_32F), s2(f.size(), CV_32F);
+    for (int y = 0; y < f.rows; ++y) {
+      const float* px = gx.ptr<float>(y);
+      const float* py = gy.ptr<float>(y);
+      float* pc = c2.ptr<float>(y);
+      float* ps = s2.ptr<float>(y);
+      for (int x = 0; x < f.cols; ++x) {
+        const float g2 = px[x] * px[x] + py[x] * py[x];
+        const float inv = 1.0f / (g2 + eps2);
+        pc[x] = (px[x] * px[x] - py[x] * py[x]) * inv;  // doubled angle: invariant to g -> -g
+        ps[x] = 2.0f * px[x] * py[x] * inv;
+      }
+    }
+    planes = {c2, s2};
+    for (auto& p : planes) cv::boxFilter(p, p, CV_32F, pool, cv::Point(-1, -1), true, cv::BORDER_REPLICATE);
+    offsets = cell_grid_4x4();
+    radius_ = 6 + 2 + 2;
+  } else {
+    cv::Mat f = to_float_smoothed(image, 1.0);
+    // 16 self-similarity offsets on two rings (radius 3 and 6, 8 directions each).
+    std::vector<cv::Point> ss;
+    for (int r : {3, 6})
+      for (int k = 0; k < 8; ++k) {
+        const double a = k * M_PI / 4.0 + (r == 6 ? M_PI / 8.0 : 0.0);
+        ss.emplace_back(static_cast<int>(std::lround(r * std::cos(a))), static_cast<int>(std::lround(r * std::sin(a))));
+      }
+    const int pad = 6;
+    cv::Mat padded;
+    cv::copyMakeBorder(f, padded, pad, pad, pad, pad, cv::BORDER_REPLICATE);
+    cv::Mat sum = cv::Mat::zeros(f.size(), CV_32F);
+    for (const auto& o : ss) {
+      cv::Mat shifted = padded(cv::Rect(pad + o.x, pad + o.y, f.cols, f.rows));
+      cv::Mat d = f - shifted;
+      cv::Mat d2 = d.mul(d);
+      cv::boxFilter(d2, d2, CV_32F, cv::Size(3, 3), cv::Point(-1, -1), true, cv::BORDER_REPLICATE);
+      planes.push_back(d2);
+      sum += d2;
+    }
+    // v(p): the mean self-dissimilarity, floored by a noise level, so the descriptor is
+    // invariant to local contrast as well as to polarity.
+    const float noise = 4.0f;
+    cv::Mat v = sum / static_cast<double>(ss.size());
+    cv::max(v, noise, v);
+    for (auto& p : planes) {
+      cv::divide(p, v, p);
+      p = -p;
+      cv::exp(p, p);
+    }
+    for (int cy : {-4, 0, 4})
+      for (int cx : {-4, 0, 4}) offsets.emplace_back(cx, cy);
+    radius_ = 4 + 6 + 1 + 1;
+    zero_mean_ = true;
+  }
+  if (!planes.empty()) {
+    channels_ = static_cast<int>(planes.size());
+    interleave(planes, &field_);
+  }
+  for (const auto& o : offsets) offsets_.push_back((o.y * width_ + o.x) * channels_);
+  // SIFT-style clipping only for the histogram kind: one dominant edge should not own the vector.
+  clip_ = kind == DescriptorKind::kGoh ? 0.2f : 0.0f;
+}
+
+float DenseDescriptor::extract(int x, int y, float* out) const {
+  const float* base = field_.data() + (static_cast<size_t>(y) * width_ + x) * channels_;
+  const int n = size();
+  int k = 0;
+  for (int off : offsets_)
+    for (int c = 0; c < channels_; ++c) out[k++] = base[off + c];
+  if (zero_mean_) {
+    float mean = 0;
+    for (int i = 0; i < n; ++i) mean += out[i];
+    mean /= n;
+    for (int i = 0; i < n; ++i) out[i] -= mean;
+  }
+  float e = 0;
+  for (int i = 0; i < n; ++i) e += out[i] * out[i];
+  if (e <= 1e-12f) {
+    for (int i = 0; i < n; ++i) out[i] = 0;
+    return 0;
+  }
+  float inv = 1.0f / std::sqrt(e);
+  for (int i = 0; i < n; ++i) out[i] *= inv;
+  if (clip_ > 0) {
+    float e2 = 0;
+    for (int i = 0; i < n; ++i) {
+      out[i] = std::min(out[i], clip_);
+      e2 += out[i] * out[i];
+    }
+    inv = 1.0f / std::sqrt(std::max(e2, 1e-12f));
+    for (int i = 0; i < n; ++i) out[i] *= inv;
+  }
+  return e;
+}
+
+}  // namespace vti::matching

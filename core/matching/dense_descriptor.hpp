@@ -1,0 +1,50 @@
+#pragma once
+// Dense, modality-robust descriptors for cross-spectral matching. Each kind turns an 8-bit
+// image into a multi-channel float field; the descriptor of a pixel is the concatenation of the
+// field's channels at a fixed set of offsets around it, then normalised. All kinds are invariant
+// to a contrast polarity flip (I -> 255 - I) by construction:
+//
+//  - kGoh: histogram of gradient orientation modulo pi (8 bins, soft assignment), magnitude
+//    weighted, pooled in 4x4-pixel cells on a 4x4 cell grid (a HOG/SIFT layout, but with
+//    orientation folded to [0, pi) so a flipped edge falls in the same bin).
+//  - kNgf: normalised gradient field in the doubled-angle form (cos 2t, sin 2t) * g^2/(g^2+eps^2)
+//    (Haber & Modersitzki 2006), pooled in the same cells: 2 channels, cheap.
+//  - kLss: local self-similarity (Shechtman & Irani 2007, in the dense spirit of DASC): channel k
+//    is exp(-SSD(patch(p), patch(p + o_k)) / v(p)), comparing the image with itself, so it
+//    carries structure but no intensity or polarity; sampled on a 3x3 grid, zero-mean, L2.
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+namespace vti::matching {
+
+enum class DescriptorKind { kGoh, kNgf, kLss };
+DescriptorKind parse_descriptor_kind(const std::string& name);  // "goh" | "ngf" | "lss"
+std::string descriptor_kind_name(DescriptorKind k);
+
+class DenseDescriptor {
+ public:
+  /// `image` is CV_8UC1 (or CV_32FC1 on a 0..255 scale).
+  DenseDescriptor(const cv::Mat& image, DescriptorKind kind);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  int size() const { return static_cast<int>(offsets_.size()) * channels_; }
+  /// Pixels nearer the border than this have no full descriptor.
+  int radius() const { return radius_; }
+  bool valid(int x, int y) const {
+    return x >= radius_ && y >= radius_ && x < width_ - radius_ && y < height_ - radius_;
+  }
+  /// Writes the normalised descriptor at (x, y) into out[0..size()). Returns its energy before
+  /// normalisation (0 = featureless, the descriptor is then all zeros).
+  float extract(int x, int y, float* out) const;
+
+ private:
+  int width_ = 0, height_ = 0, channels_ = 0, radius_ = 0;
+  bool zero_mean_ = false;
+  float clip_ = 0.f;
+  std::vector<float> field_;  // height x width x channels, interleaved
+  std::vector<int> offsets_;  // as linear offsets into field_ / channels_
+};
+
+}  // namespace vti::matching

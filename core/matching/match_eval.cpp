@@ -1,0 +1,230 @@
+#include "core/matching/match_eval.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <opencv2/imgproc.hpp>
+#include <set>
+
+#include "core/common/error.hpp"
+#include "core/common/latency_stats.hpp"
+#include "core/common/progress.hpp"
+#include "core/config/config.hpp"
+#include "core/io/dataset.hpp"
+#include "core/io/image_io.hpp"
+
+namespace vti::matching {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  const size_t n = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + n, v.end());
+  if (v.size() % 2) return v[n];
+  const double hi = v[n];
+  return 0.5 * (hi + *std::max_element(v.begin(), v.begin() + n));
+}
+
+nlohmann::json num_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+std::set<int64_t> read_frozen(const std::string& path) {
+  std::set<int64_t> out;
+  std::ifstream f(path);
+  std::string line;
+  while (std::getline(f, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    out.insert(std::stoll(line));
+  }
+  return out;
+}
+
+// Ground-truth depth at the nearest pixel (no interpolation across depth edges); 0 = none.
+double gt_depth(const cv::Mat& depth, const Vec2& uv) {
+  const int x = static_cast<int>(std::lround(uv.x())), y = static_cast<int>(std::lround(uv.y()));
+  if (x < 0 || y < 0 || x >= depth.cols || y >= depth.rows) return 0;
+  const float z = depth.at<float>(y, x);
+  return std::isfinite(z) && z > 0 ? z : 0;
+}
+
+cv::Scalar error_colour(double rel) {  // BGR
+  if (!std::isfinite(rel)) return {255, 128, 0};  // no ground truth (sky): blue
+  if (rel < 0.02) return {0, 200, 0};
+  if (rel < 0.05) return {0, 220, 255};
+  return {0, 0, 255};
+}
+
+}  // namespace
+
+nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string& out_dir,
+                              const MatchingOptions& options, const MatchEvalOptions& eval, Logger& log) {
+  const io::Dataset ds = io::Dataset::open(sequence_dir);
+  const Calibration& calib = ds.calibration();
+  require(calib.has_camera("cam0") && calib.has_camera("cam3"), "sequence needs cam0 (RGB) and cam3 (TIR)",
+          {sequence_dir + "/calib/camchain-imucam.yaml", 0, "cam0/cam3"});
+  const auto depth = ds.depth_frames("cam0");
+  require(!depth.empty(), "no ground-truth depth", {sequence_dir + "/mav0/depth/cam0/data.csv", 0, ""});
+  std::map<int64_t, std::string> rgb, tir;
+  for (const auto& r : ds.frames("cam0")) rgb[r.t_ns] = r.path;
+  for (const auto& r : ds.frames("cam3")) tir[r.t_ns] = r.path;
+  const std::set<int64_t> frozen = read_frozen(sequence_dir + "/mav0/cam3/frozen.csv");
+
+  // Keyframe-rate pairs: frames with depth, a TIR image (none during a NUC) that is not a repeat.
+  std::vector<ImageRecord> pairs;
+  int skipped_tir = 0;
+  for (size_t i = 0; i < depth.size(); ++i) {
+    const int64_t t = depth[i].t_ns;
+    if (!rgb.count(t)) continue;
+    if (!tir.count(t) || frozen.count(t)) { ++skipped_tir; continue; }
+    pairs.push_back(depth[i]);
+  }
+  std::vector<ImageRecord> chosen;
+  for (size_t i = 0; i < pairs.size(); i += static_cast<size_t>(std::max(1, eval.every))) {
+    chosen.push_back(pairs[i]);
+    if (eval.max_pairs > 0 && static_cast<int>(chosen.size()) >= eval.max_pairs) break;
+  }
+  require(!chosen.empty(), "no synchronised RGB/TIR pair with depth", {sequence_dir, 0, ""});
+
+  auto geometry = std::make_shared<PairGeometry>(calib.camera("cam0"), calib.camera("cam3"));
+  geometry->min_depth_m = options.triangulation.min_depth_m;
+  geometry->max_depth_m = options.triangulation.max_depth_m;
+  const MatcherRegistry registry = builtin_matchers();
+  std::unique_ptr<Matcher> matcher = make_matcher(registry, options);
+  thermal::Fieldscale fieldscale(options.fieldscale);
+  log.info("match-eval: {} pairs of {} (every {}), matcher {}, rectified {}x{} f={:.1f} B={:.3f} m", chosen.size(),
+           sequence_dir, eval.every, matcher->name(), geometry->rectifier.rectified().width,
+           geometry->rectifier.rectified().height, geometry->rectifier.focal_px(), geometry->rectifier.baseline_m());
+
+  fs::create_directories(out_dir);
+  const int g = std::max(1, eval.spread_grid);
+  const CameraModel& cam0 = calib.camera("cam0").model;
+  nlohmann::json jpairs = nlohmann::json::array();
+  std::vector<double> all_rel, latencies, fs_ms, per_pair_priors;
+  std::vector<double> seed_rel, signed_rel;
+  size_t all_inliers = 0, all_with_gt = 0;
+  std::map<std::string, size_t> reasons_total;
+  ProgressBar bar("match-eval", chosen.size(), eval.quiet);
+  const size_t show = chosen.size() / 2;  // the pair drawn in the PNG
+  for (size_t k = 0; k < chosen.size(); ++k) {
+    const int64_t t = chosen[k].t_ns;
+    MatchRequest req;
+    req.keyframe_id = static_cast<int64_t>(k);
+    req.t_ns = t;
+    const cv::Mat bgr = io::read_image(rgb[t]);
+    if (bgr.channels() == 3) cv::cvtColor(bgr, req.rgb_grey, cv::COLOR_BGR2GRAY);
+    else req.rgb_grey = bgr;
+    if (req.rgb_grey.depth() != CV_8U) req.rgb_grey.convertTo(req.rgb_grey, CV_8U, 1.0 / 256.0);
+    const double t_fs = now_ms();
+    req.tir_8u = fieldscale.process(io::read_image(tir[t]));
+    fs_ms.push_back(now_ms() - t_fs);
+    const cv::Mat depth_gt = io::read_exr_depth(chosen[k].path);
+    require(depth_gt.cols == cam0.width && depth_gt.rows == cam0.height, "depth map size differs from cam0",
+            {chosen[k].path, 0, "resolution"});
+
+    const MatchOutput out = run_match_pipeline(*matcher, *geometry, options.triangulation, req);
+    latencies.push_back(out.compute_ms);
+    std::vector<double> rel;
+    std::vector<int> cells(g * g, 0);
+    size_t inliers = 0;
+    std::vector<double> prior_rel(out.priors.size(), NAN);
+    for (size_t i = 0; i < out.priors.size(); ++i) {
+      const MatchPoint& p = out.priors[i];
+      const int cx = std::clamp(static_cast<int>(p.uv_rgb.x() * g / cam0.width), 0, g - 1);
+      const int cy = std::clamp(static_cast<int>(p.uv_rgb.y() * g / cam0.height), 0, g - 1);
+      ++cells[cy * g + cx];
+      const double z = gt_depth(depth_gt, p.uv_rgb);
+      if (z <= 0) continue;
+      const double rho_gt = 1.0 / z;
+      const double e = std::abs(p.rho_hat - rho_gt) / rho_gt;
+      prior_rel[i] = e;
+      rel.push_back(e);
+      signed_rel.push_back(p.rho_hat / rho_gt - 1.0);
+      if (e < eval.inlier_rel) ++inliers;
+    }
+    std::map<std::string, int> reasons;
+    for (const auto& s : out.seeds) {
+      ++reasons[reject_reason_name(s.reason)];
+      ++reasons_total[reject_reason_name(s.reason)];
+      const double z = gt_depth(depth_gt, s.uv_rgb);
+      if (z > 0 && s.rho_hat > 0) seed_rel.push_back(std::abs(s.rho_hat - 1.0 / z) * z);
+    }
+    const double spread = out.priors.empty() ? NAN : *std::max_element(cells.begin(), cells.end()) / double(out.priors.size());
+    all_rel.insert(all_rel.end(), rel.begin(), rel.end());
+    all_inliers += inliers;
+    all_with_gt += rel.size();
+    per_pair_priors.push_back(static_cast<double>(out.priors.size()));
+    jpairs.push_back({{"t_ns", t},
+                      {"candidates", out.candidates},
+                      {"n_priors", out.priors.size()},
+                      {"n_seeds", out.seeds.size()},
+                      {"seed_reasons", reasons},
+                      {"n_priors_with_gt", rel.size()},
+                      {"inlier_rate", rel.empty() ? nlohmann::json(nullptr) : nlohmann::json(inliers / double(rel.size()))},
+                      {"median_rel_depth_error", num_or_null(median(rel))},
+                      {"spread_max_cell_fraction", num_or_null(spread)},
+                      {"latency_ms", out.compute_ms},
+                      {"fieldscale_ms", fs_ms.back()}});
+
+    if (k == show) {
+      // Matches coloured by error: left the RGB image (priors), right the rectified TIR.
+      cv::Mat canvas;
+      cv::cvtColor(req.rgb_grey, canvas, cv::COLOR_GRAY2BGR);
+      cv::Mat tir_bgr;
+      cv::cvtColor(req.tir_8u, tir_bgr, cv::COLOR_GRAY2BGR);
+      for (const auto& s : out.seeds)
+        cv::circle(canvas, cv::Point2d(s.uv_rgb.x(), s.uv_rgb.y()), 1, {160, 160, 160}, -1, cv::LINE_AA);
+      for (size_t i = 0; i < out.priors.size(); ++i) {
+        const auto& p = out.priors[i];
+        cv::circle(canvas, cv::Point2d(p.uv_rgb.x(), p.uv_rgb.y()), 3, error_colour(prior_rel[i]), -1, cv::LINE_AA);
+        cv::circle(tir_bgr, cv::Point2d(p.uv_tir.x(), p.uv_tir.y()), 3, error_colour(prior_rel[i]), -1, cv::LINE_AA);
+      }
+      cv::Mat both(std::max(canvas.rows, tir_bgr.rows), canvas.cols + tir_bgr.cols, CV_8UC3, cv::Scalar(0, 0, 0));
+      canvas.copyTo(both(cv::Rect(0, 0, canvas.cols, canvas.rows)));
+      tir_bgr.copyTo(both(cv::Rect(canvas.cols, 0, tir_bgr.cols, tir_bgr.rows)));
+      cv::putText(both, "priors: green <2%, yellow <5%, red >=5% rel. depth error, blue no GT; grey: seeds",
+                  {8, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {255, 255, 255}, 1, cv::LINE_AA);
+      io::write_png(out_dir + "/match_eval.png", both);
+    }
+    bar.update(k + 1);
+  }
+  bar.finish();
+
+  nlohmann::json spreads = nlohmann::json::array();
+  std::vector<double> sp;
+  for (const auto& p : jpairs)
+    if (!p["spread_max_cell_fraction"].is_null()) sp.push_back(p["spread_max_cell_fraction"].get<double>());
+  nlohmann::json j = {
+      {"sequence", ds.info().value("name", fs::path(sequence_dir).filename().string())},
+      {"matcher", matcher->name()},
+      {"pairs_evaluated", chosen.size()},
+      {"pairs_skipped_no_tir", skipped_tir},
+      {"every", eval.every},
+      {"priors_per_pair_median", num_or_null(median(per_pair_priors))},
+      {"prior_inlier_rate", all_with_gt ? nlohmann::json(all_inliers / double(all_with_gt)) : nlohmann::json(nullptr)},
+      {"prior_inlier_threshold_rel", eval.inlier_rel},
+      {"median_rel_depth_error", num_or_null(median(all_rel))},
+      {"median_signed_rel_inverse_depth_error", num_or_null(median(signed_rel))},  // bias check
+      {"seed_median_rel_depth_error", num_or_null(median(seed_rel))},
+      {"seed_reasons", reasons_total},
+      {"latency_ms_median", num_or_null(median(latencies))},
+      {"latency", summarize_latency(latencies).to_json()},
+      {"fieldscale_ms_median", num_or_null(median(fs_ms))},
+      {"spread_grid", g},
+      {"spread_max_cell_fraction_median", num_or_null(median(sp))},
+      {"spread_max_cell_fraction_max", sp.empty() ? nlohmann::json(nullptr) : nlohmann::json(*std::max_element(sp.begin(), sp.end()))},
+      {"rectified", {{"width", geometry->rectifier.rectified().width}, {"height", geometry->rectifier.rectified().height},
+                     {"focal_px", geometry->rectifier.focal_px()}, {"baseline_m", geometry->rectifier.baseline_m()}}},
+      {"config", config::to_json(options)},
+      {"pairs", jpairs}};
+  config::write_json_file(out_dir + "/match_eval.json", j);
+  log.info("match-eval: priors/pair median {}, inlier rate {:.3f} ({} of {} with GT), median rel err {:.4f}, latency median {:.1f} ms",
+           median(per_pair_priors), all_with_gt ? all_inliers / double(all_with_gt) : NAN, all_inliers, all_with_gt,
+           median(all_rel), median(latencies));
+  return j;
+}
+
+}  // namespace vti::matching

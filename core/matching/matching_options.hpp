@@ -1,0 +1,34 @@
+#pragma once
+// The matching module's configuration (configs/matching.json): which matcher, its options, the
+// triangulation gates and the asynchronous queue.
+#include <string>
+
+#include "core/matching/async_matcher.hpp"
+#include "core/matching/cpu_matcher.hpp"
+#include "core/matching/triangulation.hpp"
+#include "core/thermal/fieldscale.hpp"
+
+namespace vti::matching {
+
+struct MatchingOptions {
+  std::string matcher = "cpu-ngf";  // registry name; see core/matching/README.md for the choice
+  CpuMatcherOptions cpu;            // used by the cpu-* matchers (descriptor follows the name)
+  TriangulationOptions triangulation;
+  AsyncMatcherOptions async;
+  thermal::FieldscaleOptions fieldscale;  // the 8-bit TIR matching stream
+
+  template <class V>
+  void visit(V& v) {
+    v.field("matcher", matcher, "matcher name in the registry (cpu-goh, cpu-ngf, cpu-lss)");
+    v.section("cpu", cpu, "options of the built-in CPU matcher");
+    v.section("triangulation", triangulation, "gates turning matches into priors or seeds");
+    v.section("async", async, "asynchronous worker");
+    v.section("fieldscale", fieldscale, "Fieldscale for the thermal matching stream");
+  }
+};
+
+/// Builds the configured matcher from `registry`. For cpu-* names the `cpu` section applies
+/// (its descriptor is taken from the name).
+std::unique_ptr<Matcher> make_matcher(const MatcherRegistry& registry, const MatchingOptions& options);
+
+}  // namespace vti::matching

@@ -1,0 +1,35 @@
+#include "core/matching/registered_pair_eval.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "core/common/error.hpp"
+#include "core/common/latency_stats.hpp"
+
+namespace vti::matching {
+
+RegisteredPairStats evaluate_registered_pair(const cv::Mat& visible, const cv::Mat& thermal, double scale,
+                                             int search_px, const CpuMatcherOptions& options) {
+  require(visible.size() == thermal.size(), "registered pair images differ in size");
+  cv::Mat l = visible, r = thermal;
+  if (scale != 1.0) {
+    cv::resize(visible, l, cv::Size(), scale, scale, cv::INTER_AREA);
+    cv::resize(thermal, r, cv::Size(), scale, scale, cv::INTER_AREA);
+  }
+  RegisteredPairStats s;
+  const double t0 = now_ms();
+  const auto m = match_rectified(l, r, -search_px, search_px, options, &s.candidates);
+  s.ms = now_ms() - t0;
+  s.matches = static_cast<int>(m.size());
+  if (m.empty()) return s;
+  std::vector<double> err;
+  for (const auto& x : m) err.push_back(std::abs(x.disparity));
+  s.within_1px = std::count_if(err.begin(), err.end(), [](double e) { return e <= 1.0; }) / double(err.size());
+  s.within_2px = std::count_if(err.begin(), err.end(), [](double e) { return e <= 2.0; }) / double(err.size());
+  std::nth_element(err.begin(), err.begin() + err.size() / 2, err.end());
+  s.median_error_px = err[err.size() / 2];
+  return s;
+}
+
+}  // namespace vti::matching
