@@ -1,5 +1,6 @@
 // vti generate: writes the synthetic sequences (issue 3). Parsing only; the work is in sequences/.
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 

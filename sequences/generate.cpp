@@ -1,0 +1,376 @@
+#include "sequences/generate.hpp"
+
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "core/common/error.hpp"
+#include "core/common/latency_stats.hpp"
+#include "core/common/progress.hpp"
+#include "core/io/asl.hpp"
+#include "core/io/image_io.hpp"
+#include "core/io/kalibr.hpp"
+#include "core/io/tum.hpp"
+#include "sequences/figures.hpp"
+#include "sequences/imu_sim.hpp"
+#include "sequences/materials.hpp"
+#include "sequences/noise.hpp"
+#include "sequences/nuc.hpp"
+#include "sequences/render.hpp"
+#include "sequences/rgb_sensor.hpp"
+#include "sequences/rig.hpp"
+#include "sequences/route.hpp"
+#include "sequences/scene.hpp"
+#include "sequences/tir_sensor.hpp"
+#include "sequences/trajectory.hpp"
+
+namespace fs = std::filesystem;
+
+namespace vti::sequences {
+
+namespace {
+
+constexpr int64_t kEpochNs = 1'000'000'000;  // stamps start at 1 s (no zero stamps)
+constexpr int64_t kFrameNs = 40'000'000;     // 25 Hz hardware trigger
+
+std::ofstream open_text(const std::string& path) {
+  std::ofstream f(path);
+  require(f.good(), "cannot open file for writing", {path});
+  return f;
+}
+
+// Mean of a list, 0 when empty.
+double mean_of(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? 0.0 : s / v.size();
+}
+
+cv::Mat thermal_preview(const cv::Mat& counts16, cv::Size size) {
+  cv::Mat f;
+  counts16.convertTo(f, CV_32F);
+  std::vector<float> v(f.begin<float>(), f.end<float>());
+  std::sort(v.begin(), v.end());
+  const float lo = v[v.size() / 100], hi = std::max(lo + 1.f, v[v.size() * 99 / 100]);
+  cv::Mat g;
+  f.convertTo(g, CV_8U, 255.0 / (hi - lo), -lo * 255.0 / (hi - lo));
+  cv::equalizeHist(g, g);  // preview only: the cold sky would otherwise squeeze the scene
+  cv::Mat bgr, out;
+  cv::cvtColor(g, bgr, cv::COLOR_GRAY2BGR);
+  cv::resize(bgr, out, size, 0, 0, cv::INTER_AREA);
+  return out;
+}
+
+// "LiDAR" ground truth: one pose every ~100 ms, stamped at the nearest camera trigger, with
+// 1 cm per-axis translation noise and 0.06 deg per-axis rotation noise (about 0.1 deg in angle).
+Trajectory lidar_groundtruth(const PlatformTrajectory& traj, uint64_t seed) {
+  Trajectory out;
+  SeqRng rng(hash_combine(seed, 0x11DA));
+  int64_t last = -1;
+  for (double t = 0; t <= traj.duration_s(); t += 0.1) {
+    const int64_t k = std::llround(t / 0.04);
+    if (k == last || k * 0.04 > traj.duration_s()) continue;
+    last = k;
+    const double tk = k * 0.04;
+    SE3 T = traj.state(tk).T_w_b;
+    const Vec3 dp(rng.normal(), rng.normal(), rng.normal());
+    const Vec3 dr(rng.normal(), rng.normal(), rng.normal());
+    T = SE3(T.so3() * so3::exp_quat(dr * (0.06 * M_PI / 180.0)), T.translation() + 0.01 * dp);
+    out.push_back({kEpochNs + k * kFrameNs, T});
+  }
+  return out;
+}
+
+struct SegmentFigures {
+  std::vector<double> saturated, dark_mean, low_texture_grad, stripe, all_grad;
+};
+
+}  // namespace
+
+GenerateResult generate(const std::string& name, const std::string& profile, const std::string& out_root,
+                        uint64_t seed, Logger& log, bool quiet) {
+  return generate(sequence_spec(name), profile_by_name(profile, name), out_root, seed, log, quiet);
+}
+
+GenerateResult generate(const SequenceSpec& spec_full, const Profile& profile, const std::string& out_root,
+                        uint64_t seed, Logger& log, bool quiet) {
+  const double t_start_ms = now_ms();
+  const SequenceSpec spec = scaled_spec(spec_full, profile);
+  const Route route = Route::build(spec);
+  const PlatformTrajectory traj(spec, profile, route, seed);
+  const Scene scene = build_scene(spec, route, seed);
+  const ImuNoise imu_noise;
+  const Calibration calib = make_rig(profile.image_scale, imu_noise);
+  const std::vector<NucEvent> nucs = schedule_nucs(profile, traj, seed);
+
+  GenerateResult result;
+  result.path = (fs::path(out_root) / spec.name).string();
+  const fs::path root(result.path);
+  std::error_code ec;
+  fs::remove_all(root, ec);
+  for (const char* d : {"calib", "mav0/cam0/data", "mav0/cam1/data", "mav0/cam2/data", "mav0/cam3/data", "mav0/imu0",
+                        "mav0/state_groundtruth_estimate0", "mav0/lidar_gt", "mav0/depth/cam0/data",
+                        "mav0/depth/cam2/data"}) {
+    fs::create_directories(root / d, ec);
+    require(!ec, "cannot create directory: " + ec.message(), {(root / d).string()});
+  }
+  log.info("generate {} ({} profile, seed {}): {:.1f} m route, {:.1f} s, {} primitives, {} lights, {} NUCs",
+           spec.name, profile.name, seed, route.length(), traj.duration_s(), scene.primitives.size(),
+           scene.lights.size(), nucs.size());
+
+  // IMU and ground truth.
+  const ImuSimulation imu = simulate_imu(traj, kEpochNs, imu_noise, seed);
+  io::write_imu_csv((root / "mav0/imu0/data.csv").string(), imu.samples);
+  io::write_asl_groundtruth((root / "mav0/state_groundtruth_estimate0/data.csv").string(), imu.groundtruth);
+  io::write_tum((root / "mav0/lidar_gt/data.tum").string(), lidar_groundtruth(traj, seed));
+  io::write_kalibr((root / "calib/camchain-imucam.yaml").string(), (root / "calib/imu.yaml").string(), calib);
+  for (const auto& c : calib.cameras) io::write_asl_camera_yaml((root / "mav0" / c.label / "sensor.yaml").string(), c);
+
+  // Sensors.
+  std::vector<CameraRenderer> renderers;
+  for (const auto& c : calib.cameras) renderers.emplace_back(c);
+  const RgbSensorOptions rgb_opts;
+  const RgbSensor rgb0(calib.cameras[0].model, rgb_opts), rgb1(calib.cameras[1].model, rgb_opts);
+  const TirSensorOptions tir_opts = spec.fpn ? TirSensorOptions::strong_fpn() : TirSensorOptions();
+  TirSensor tir2(calib.cameras[2].model, tir_opts, profile.image_scale, hash_combine(seed, 2));
+  TirSensor tir3(calib.cameras[3].model, tir_opts, profile.image_scale, hash_combine(seed, 3));
+  int tir_epoch = 0;
+
+  const int n_frames = static_cast<int>(std::floor(traj.duration_s() / 0.04 + 1e-9)) + 1;
+  std::vector<ImageRecord> rec[4], depth_rec[2];
+  std::ofstream exposure_csv[2] = {open_text((root / "mav0/cam0/exposure.csv").string()),
+                                   open_text((root / "mav0/cam1/exposure.csv").string())};
+  for (auto& f : exposure_csv) f << "#timestamp [ns],exposure_us,gain\n";
+  std::ofstream frozen_csv[2] = {open_text((root / "mav0/cam2/frozen.csv").string()),
+                                 open_text((root / "mav0/cam3/frozen.csv").string())};
+  for (auto& f : frozen_csv) f << "#timestamp [ns]\n";
+
+  std::vector<int> sheet_frames;
+  for (int i = 0; i < profile.contact_sheet_times; ++i)
+    sheet_frames.push_back(std::min(n_frames - 1, static_cast<int>((i + 0.5) * n_frames / profile.contact_sheet_times)));
+  std::vector<cv::Mat> sheet_rows;
+
+  SegmentFigures fig;
+  std::vector<ThermalStats> tstats;
+  Exposure exposure;
+  cv::Mat last_tir[2];
+  int frozen_left = 0;
+  int supersampled = 0;
+  double render_ms = 0, sensor_ms = 0, write_ms = 0;
+  ProgressBar bar("generate " + spec.name, n_frames, quiet);
+  RenderOutput ro[4];  // reused across frames: no per-frame allocation of the big buffers
+
+  for (int k = 0; k < n_frames; ++k) {
+    const double t = k * 0.04;
+    const int64_t t_ns = kEpochNs + k * kFrameNs;
+    const BodyState st = traj.state(t);
+    const LightingContext lighting = make_lighting(scene, st.T_w_b.translation(), seed);
+    const RoutePoint rp = route.at(traj.route_s(t));
+    const Segment& seg = spec.segments[std::min<int>(rp.segment, static_cast<int>(spec.segments.size()) - 1)];
+    const std::string name = std::to_string(t_ns) + ".png";
+
+    // NUC state of the thermal pair.
+    bool in_nuc = false, frozen = false;
+    for (const auto& e : nucs) {
+      if (t >= e.start_s && t < e.end_s) in_nuc = true;
+      if (t >= e.end_s && t < e.end_s + e.frozen_frames * 0.04 - 1e-9) frozen = true;
+    }
+    double last_end = 0;
+    const int epoch = nuc_epoch(nucs, t, &last_end);
+    if (epoch != tir_epoch) {
+      tir2.nuc(epoch);
+      tir3.nuc(epoch);
+      tir_epoch = epoch;
+    }
+    (void)frozen_left;
+
+    cv::Mat images[4];
+    bool rendered[4] = {false, false, false, false};
+    double t0 = now_ms();
+    for (int c = 0; c < 4; ++c) {
+      if (c >= 2 && (in_nuc || (frozen && !last_tir[c - 2].empty()))) continue;
+      rendered[c] = true;
+      const SE3 T_w_c = st.T_w_b * calib.cameras[c].T_b_c;
+      renderers[c].render(scene, lighting, T_w_c, profile.supersample, &ro[c]);
+      supersampled += ro[c].supersampled_pixels;
+    }
+    double t1 = now_ms();
+    render_ms += t1 - t0;
+    if (k == 0) {
+      // The camera has been running before the recording starts: converge the exposure.
+      for (int i = 0; i < 40; ++i) exposure = auto_exposure_step(exposure, rgb0.predicted_mean(ro[0].radiance, exposure), rgb_opts);
+    }
+    const uint64_t key = hash3(seed, 0xF7A3E, static_cast<uint64_t>(k));
+    images[0] = rgb0.capture(ro[0].radiance, exposure, hash_combine(key, 0));
+    images[1] = rgb1.capture(ro[1].radiance, exposure, hash_combine(key, 1));
+    for (int c = 2; c < 4; ++c) {
+      if (in_nuc) continue;
+      if (frozen && !last_tir[c - 2].empty()) {
+        images[c] = last_tir[c - 2];
+        frozen_csv[c - 2] << t_ns << '\n';
+      } else {
+        images[c] = (c == 2 ? tir2 : tir3).capture(ro[c].radiance, t - last_end, hash_combine(key, c));
+        last_tir[c - 2] = images[c];
+      }
+    }
+    double t2 = now_ms();
+    sensor_ms += t2 - t1;
+
+    // Write: the four images in parallel (PNG encoding dominates), then depth.
+    cv::parallel_for_(cv::Range(0, 4), [&](const cv::Range& r) {
+      for (int c = r.start; c < r.end; ++c)
+        if (!images[c].empty())
+          io::write_png((root / "mav0" / calib.cameras[c].label / "data" / name).string(), images[c], 1);
+    });
+    for (int c = 0; c < 4; ++c)
+      if (!images[c].empty()) rec[c].push_back({t_ns, name});
+    for (int i = 0; i < 2; ++i)
+      exposure_csv[i] << t_ns << ',' << fmt::format("{:.3f}", exposure.exposure_s * 1e6) << ','
+                      << fmt::format("{:.4f}", exposure.gain) << '\n';
+    if (k % profile.depth_every == 0) {
+      const std::string dname = std::to_string(t_ns) + ".exr";
+      for (int i = 0; i < 2; ++i) {
+        const int c = i == 0 ? 0 : 2;
+        if (!rendered[c]) {  // thermal not rendered (NUC/frozen): depth is ground truth anyway
+          const SE3 T_w_c = st.T_w_b * calib.cameras[c].T_b_c;
+          renderers[c].render(scene, lighting, T_w_c, false, &ro[c]);
+        }
+        io::write_exr_depth((root / "mav0/depth" / calib.cameras[c].label / "data" / dname).string(), ro[c].depth);
+        depth_rec[i].push_back({t_ns, dname});
+      }
+    }
+    write_ms += now_ms() - t2;
+
+    // Challenge figures, per segment kind.
+    if (seg.glare) fig.saturated.push_back(saturated_fraction(images[0]));
+    if (seg.dark) fig.dark_mean.push_back(mean_intensity(images[0]));
+    if (k % 5 == 0) {
+      const double gd = gradient_density(images[0]);
+      fig.all_grad.push_back(gd);
+      if (seg.low_texture) fig.low_texture_grad.push_back(gd);
+    }
+    if (k % 10 == 0 && !images[2].empty()) {
+      fig.stripe.push_back(column_stripe_amplitude(images[2]));
+      if (k % 50 == 0) tstats.push_back(thermal_stats(images[2]));
+    }
+    // Contact-sheet rows: the first frame at or after each chosen time that has a thermal image.
+    if (sheet_rows.size() < sheet_frames.size() && k >= sheet_frames[sheet_rows.size()] &&
+        (!images[2].empty() || k == n_frames - 1)) {
+      const cv::Size sz(320, 256);
+      cv::Mat left, right, row;
+      cv::resize(images[0], left, sz, 0, 0, cv::INTER_AREA);
+      right = images[2].empty() ? cv::Mat(sz, CV_8UC3, cv::Scalar(40, 0, 40)) : thermal_preview(images[2], sz);
+      cv::hconcat(left, right, row);
+      cv::putText(row, fmt::format("t={:.1f}s {}", t, seg.label), {6, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                  cv::Scalar(0, 255, 255), 1);
+      sheet_rows.push_back(row);
+    }
+    // Auto-exposure reacts to this frame for the next one (the lag).
+    exposure = auto_exposure_step(exposure, mean_intensity(images[0]), rgb_opts);
+    bar.update(k + 1);
+  }
+  bar.finish();
+
+  for (int c = 0; c < 4; ++c)
+    io::write_camera_csv((root / "mav0" / calib.cameras[c].label / "data.csv").string(), rec[c]);
+  for (int i = 0; i < 2; ++i)
+    io::write_camera_csv((root / "mav0/depth" / (i == 0 ? "cam0" : "cam2") / "data.csv").string(), depth_rec[i]);
+  for (const char* cam : {"cam2", "cam3"}) {
+    auto f = open_text((root / "mav0" / cam / "nuc.csv").string());
+    f << "#start [ns],end [ns]\n";
+    for (const auto& e : nucs)
+      f << kEpochNs + std::llround(e.start_s * 1e9) << ',' << kEpochNs + std::llround(e.end_s * 1e9) << '\n';
+  }
+  if (!sheet_rows.empty()) {
+    cv::Mat sheet;
+    cv::vconcat(sheet_rows, sheet);
+    io::write_png((root / "contact_sheet.png").string(), sheet, 3);
+  }
+
+  // sequence.json
+  nlohmann::json figures;
+  const Challenges ch = spec.challenges();
+  if (!fig.saturated.empty()) figures["glare_saturated_fraction"] = mean_of(fig.saturated);
+  if (!fig.dark_mean.empty()) figures["dark_mean_intensity"] = mean_of(fig.dark_mean);
+  if (!fig.low_texture_grad.empty()) figures["low_texture_gradient_density"] = mean_of(fig.low_texture_grad);
+  figures["gradient_density"] = mean_of(fig.all_grad);
+  figures["tir_column_stripe_amplitude"] = mean_of(fig.stripe);
+  if (!tstats.empty()) {
+    ThermalStats m;
+    for (const auto& s : tstats) {
+      m.min += s.min, m.max += s.max, m.p1 += s.p1, m.p50 += s.p50, m.p99 += s.p99;
+      m.grad_p50 += s.grad_p50, m.grad_p90 += s.grad_p90, m.grad_p99 += s.grad_p99;
+      m.stripe_amplitude += s.stripe_amplitude;
+    }
+    const double n = static_cast<double>(tstats.size());
+    m.min /= n, m.max /= n, m.p1 /= n, m.p50 /= n, m.p99 /= n, m.grad_p50 /= n, m.grad_p90 /= n, m.grad_p99 /= n;
+    m.stripe_amplitude /= n;
+    figures["tir_stats_cam2"] = m.to_json();
+  }
+  result.length_m = traj.travelled_length();
+  result.duration_s = traj.duration_s();
+  result.frames = n_frames;
+  result.tir_frames = static_cast<int>(rec[2].size());
+  result.figures = figures;
+
+  nlohmann::json info;
+  info["name"] = spec.name;
+  info["length_m"] = result.length_m;
+  info["route_length_m"] = route.length();
+  info["table_length_m"] = spec.table_length_m;
+  info["duration_s"] = result.duration_s;
+  info["profile"] = profile.name;
+  info["seed"] = seed;
+  info["generator_version"] = kGeneratorVersion;
+  info["platform"] = platform_name(spec.platform);
+  info["speed_mps"] = spec.speed_mps;
+  info["challenges"] = ch.to_json();
+  info["nuc_events"] = nlohmann::json::array();
+  for (const auto& e : nucs)
+    info["nuc_events"].push_back({{"start_ns", kEpochNs + std::llround(e.start_s * 1e9)},
+                                  {"end_ns", kEpochNs + std::llround(e.end_s * 1e9)},
+                                  {"frozen_frames", e.frozen_frames},
+                                  {"in_fast_turn", e.in_fast_turn}});
+  info["segments"] = nlohmann::json::array();
+  for (int i = 0; i < static_cast<int>(spec.segments.size()); ++i) {
+    const auto& s = spec.segments[i];
+    // Times at which the platform enters and leaves the segment.
+    double t_in = -1, t_out = traj.duration_s();
+    for (double t = 0; t <= traj.duration_s(); t += 0.02) {
+      const double s_t = traj.route_s(t);
+      if (t_in < 0 && s_t >= route.segment_start(i) - 1e-9) t_in = t;
+      if (s_t > route.segment_end(i)) { t_out = t; break; }
+    }
+    info["segments"].push_back({{"label", s.label},
+                                {"length_m", s.length_m},
+                                {"turn_deg", s.turn_deg},
+                                {"indoor", s.indoor},
+                                {"dark", s.dark},
+                                {"glare", s.glare},
+                                {"low_texture", s.low_texture},
+                                {"start_ns", kEpochNs + std::llround(std::max(0.0, t_in) * 1e9)},
+                                {"end_ns", kEpochNs + std::llround(t_out * 1e9)}});
+  }
+  info["figures"] = figures;
+  info["rates_hz"] = {{"camera", 25}, {"imu", imu_noise.rate_hz}, {"lidar_gt", 10}};
+  info["depth_every_n_frames"] = profile.depth_every;
+  {
+    auto f = open_text((root / "sequence.json").string());
+    f << info.dump(2) << '\n';
+  }
+  result.wall_s = (now_ms() - t_start_ms) / 1000.0;
+  log.info("generate {}: {} frames ({} TIR), {:.1f} m, {:.1f} s wall ({:.1f} ms/frame set: render {:.1f}, sensor {:.1f}, "
+           "write {:.1f}); {:.1f}% RGB pixels supersampled",
+           spec.name, n_frames, result.tir_frames, result.length_m, result.wall_s, 1000.0 * result.wall_s / n_frames,
+           render_ms / n_frames, sensor_ms / n_frames, write_ms / n_frames,
+           100.0 * supersampled / (2.0 * n_frames * calib.cameras[0].model.width * calib.cameras[0].model.height));
+  log.info("figures {}: {}", spec.name, figures.dump());
+  return result;
+}
+
+}  // namespace vti::sequences

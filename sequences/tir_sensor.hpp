@@ -1,0 +1,46 @@
+#pragma once
+// The thermal camera (FLIR A65 class): radiometric signal -> optics blur -> per-pixel gain and
+// offset, column and row stripes, an offset that drifts with time since the last NUC ->
+// temporal noise at the NETD -> 14-bit counts.
+//
+//   y_ij = g_ij * S_ij + O + o_ij + c_j + r_i + drift_ij(t - t_nuc) + n,   n ~ N(0, NETD * dS/dT)
+//
+// A NUC (flat-field correction) re-estimates the offsets: the residual pattern is re-drawn and
+// the drift restarts from zero.
+#include <opencv2/core.hpp>
+
+#include "sequences/render.hpp"
+
+namespace vti::sequences {
+
+struct TirSensorOptions {
+  double blur_sigma_px = 0.9;       ///< optics + detector footprint at 640x512 (RGB is sharper)
+  double netd_k = 0.050;            ///< temporal noise [K]
+  double gain_sigma = 0.006;        ///< per-pixel gain non-uniformity after NUC
+  double offset_sigma = 1.5;        ///< residual per-pixel offset after NUC [counts]
+  double column_sigma = 1.0;        ///< residual column stripes after NUC [counts]
+  double row_sigma = 0.3;
+  double drift_rate = 0.4;          ///< global offset drift [counts/s since NUC]
+  double drift_column_rate = 0.06;  ///< growth of the column-stripe amplitude [counts/s]
+  double drift_radial_rate = 0.3;   ///< housing-induced radial offset growth [counts/s at the corners]
+  /// The strong-FPN variant (sequences with the FPN factor).
+  static TirSensorOptions strong_fpn();
+};
+
+class TirSensor {
+ public:
+  TirSensor(const CameraModel& model, const TirSensorOptions& options, double image_scale, uint64_t seed);
+  /// Starts a new NUC epoch: re-draws the residual offsets.
+  void nuc(int epoch);
+  /// Signal (CV_32F, from the renderer) -> CV_16U counts in [0, 16383].
+  cv::Mat capture(const cv::Mat& signal, double seconds_since_nuc, uint64_t noise_key) const;
+
+ private:
+  TirSensorOptions o_;
+  Radiometry radiometry_;
+  double blur_px_;
+  uint64_t seed_;
+  cv::Mat gain_, offset_, drift_pattern_, column_drift_;  // CV_32F maps
+};
+
+}  // namespace vti::sequences
