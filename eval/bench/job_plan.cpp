@@ -128,7 +128,8 @@ std::vector<Job> plan_jobs(const BenchOptions& o) {
       j.sequence = s;
       j.sequence_dir = (seq_root / s).string();
       j.run_dir = (res_root / j.config / s).string();
-      j.argv = {vti, "baseline", "--name", name, "--setup", setup, "--sequence", j.sequence_dir, "--out", j.run_dir};
+      j.argv = {vti,           "baseline", "--name", name, "--setup", setup, "--sequence", j.sequence_dir,
+                "--out",       j.run_dir,  "--config", (fs::path(o.configs_dir) / "baselines.json").string()};
       jobs.push_back(j);
     }
   return jobs;
