@@ -73,6 +73,9 @@ ReportSummary write_report(const std::string& results_dir, const std::string& ou
   for (const auto& r : results.runs) summary.n_with_metrics += r.has_metrics ? 1 : 0;
   fs::create_directories(out_dir);
   const fs::path out(out_dir);
+  // Marks this folder as table output, so a later gather of a results tree that contains it
+  // (results/<profile>/tables) does not mistake it for a configuration.
+  write_text(out / kTablesMarker, "written by vti tables\n");
   auto emit = [&](const std::string& name, const std::string& text) {
     write_text(out / name, text);
     summary.files.push_back(name);

@@ -83,8 +83,10 @@ ResultsSet gather_results(const std::string& dir, GroupRegistry& registry) {
   require(fs::is_directory(dir), "results folder does not exist", {dir});
   ResultsSet out;
   std::vector<fs::path> configs;
+  // Hidden folders (the sequence cache's temporaries) and table output folders are not configs.
   for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_directory()) configs.push_back(e.path());
+    if (e.is_directory() && e.path().filename().string()[0] != '.' && !fs::exists(e.path() / kTablesMarker))
+      configs.push_back(e.path());
   std::sort(configs.begin(), configs.end());
   for (const auto& cdir : configs) {
     std::vector<fs::path> seqs;

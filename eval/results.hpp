@@ -11,6 +11,11 @@
 
 namespace vti::eval {
 
+/// File that write_report leaves in its output folder; gather_results skips folders holding it,
+/// so results/<profile>/tables is never mistaken for a configuration.
+constexpr const char* kTablesMarker = ".vti-tables";
+
+
 /// One run as the tables see it.
 struct RunRecord {
   std::string config, sequence, dir;

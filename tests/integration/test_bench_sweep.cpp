@@ -80,8 +80,18 @@ std::string slurp(const std::string& path) {
 class BenchSweep : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    root_ = new std::string(test::temp_dir("bench_sweep"));
-    // The sequence cache survives between test runs in the build folder; CI starts clean.
+    // CTest runs each case in its own process. The first one runs the sweep; the others reuse its
+    // results through the bench's own resume, as long as they come from the same vti binary (a
+    // rebuilt binary starts over). The sequence cache survives in the build folder; CI starts clean.
+    const fs::path root = fs::path(VTI_BINARY_DIR) / "test_tmp" / "bench_sweep";
+    const fs::path stamp_file = root / "vti_binary.stamp";
+    const std::string stamp =
+        std::to_string(fs::last_write_time(test::vti_binary()).time_since_epoch().count());
+    if (slurp(stamp_file.string()) != stamp) {
+      test::temp_dir("bench_sweep");
+      std::ofstream(stamp_file) << stamp;
+    }
+    root_ = new std::string(root.string());
     seq_root_ = new std::string((fs::path(VTI_BINARY_DIR) / "test_cache" / "sequences").string());
     rc_ = run(test::vti_binary() + " bench --profile smoke --jobs 2 --out " + *root_ + "/results --seq-root " +
               *seq_root_ + " > " + *root_ + "/bench.out 2> " + *root_ + "/bench.err");
