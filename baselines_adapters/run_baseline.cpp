@@ -17,6 +17,7 @@
 #include "core/io/dataset.hpp"
 #include "core/io/kalibr.hpp"
 #include "core/io/tum.hpp"
+#include "core/common/source_dir.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -34,10 +35,8 @@ std::vector<BaselineJob> list_jobs() {
 
 std::string default_options_path() {
   if (fs::exists("configs/baselines.json")) return "configs/baselines.json";
-#ifdef VTI_SOURCE_DIR
-  const std::string p = std::string(VTI_SOURCE_DIR) + "/configs/baselines.json";
+  const std::string p = vti::source_dir() + "/configs/baselines.json";
   if (fs::exists(p)) return p;
-#endif
   return "";
 }
 

@@ -6,7 +6,6 @@ function(vti_add_library name)
   add_library(${name} STATIC ${ARG_SOURCES})
   target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PUBLIC ${ARG_DEPS})
-  target_compile_definitions(${name} PUBLIC VTI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()
 
 # vti_add_gtest(<name> SOURCES ... DEPS ... [LABELS ...] [TIMEOUT s] [RUN_SERIAL])

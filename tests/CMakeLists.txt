@@ -2,8 +2,9 @@
 add_library(vti_testing STATIC support/test_support.cpp)
 target_include_directories(vti_testing PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vti_testing PUBLIC vti_common Eigen3::Eigen GTest::gtest)
-target_compile_definitions(vti_testing PUBLIC VTI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  VTI_BINARY_DIR="${CMAKE_BINARY_DIR}")
+# Paths are defined for one file only: the other test objects stay valid when the checkout moves.
+set_source_files_properties(support/test_support.cpp PROPERTIES
+  COMPILE_DEFINITIONS VTI_BINARY_DIR="${CMAKE_BINARY_DIR}")
 
 # One folder per module; each holds its own CMakeLists.txt.
 file(GLOB VTI_TEST_DIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)

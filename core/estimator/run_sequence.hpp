@@ -6,13 +6,14 @@
 
 #include "core/common/log.hpp"
 #include "core/estimator/estimator.hpp"
+#include "core/common/source_dir.hpp"
 
 namespace vti::estimator {
 
 struct RunOptions {
   std::string sequence_dir;
   std::string config;        ///< name ("stereo-rgb") or path
-  std::string config_dir = std::string(VTI_SOURCE_DIR) + "/configs";
+  std::string config_dir = vti::source_dir() + "/configs";
   std::string out_dir;
   Mode mode = Mode::kBlocking;
   bool progress = true;

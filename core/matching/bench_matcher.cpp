@@ -13,6 +13,7 @@
 #include "core/common/latency_stats.hpp"
 #include "core/matching/async_matcher.hpp"
 #include "core/matching/registered_pair_eval.hpp"
+#include "core/common/source_dir.hpp"
 
 using namespace vti;
 using namespace vti::matching;
@@ -102,7 +103,7 @@ int run_latency(const std::string& desc, int runs, const CpuMatcherOptions& base
 int main(int argc, char** argv) {
   CLI::App app{"bench_matcher: cross-spectral matcher figures"};
   app.require_subcommand(1);
-  std::string data = std::string(VTI_SOURCE_DIR) + "/../shared/data/rgb_thermal_pairs/llvip_registered";
+  std::string data = vti::source_dir() + "/../shared/data/rgb_thermal_pairs/llvip_registered";
   std::string desc = "all";
   double scale = 0.5;
   int search = 16, runs = 10;

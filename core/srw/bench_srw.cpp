@@ -16,13 +16,14 @@
 #include "core/srw/ewg.hpp"
 #include "core/srw/noise.hpp"
 #include "core/srw/srw.hpp"
+#include "core/common/source_dir.hpp"
 
 namespace fs = std::filesystem;
 using namespace vti;
 
 namespace {
 
-std::string shared_dir() { return (fs::path(VTI_SOURCE_DIR).parent_path() / "shared" / "data").string(); }
+std::string shared_dir() { return (fs::path(vti::source_dir()).parent_path() / "shared" / "data").string(); }
 
 cv::Mat load(const std::string& path) {
   cv::Mat m = cv::imread(path, cv::IMREAD_UNCHANGED);  // decodes by content (PNGs named .tiff)

@@ -9,6 +9,7 @@
 #include "core/common/log.hpp"
 #include "core/vti/commands.hpp"
 #include "eval/bench/bench.hpp"
+#include "core/common/source_dir.hpp"
 
 namespace fs = std::filesystem;
 
@@ -54,9 +55,9 @@ void add_bench_command(CLI::App& app, Action* action) {
       o.configs = split_list(args->configs);
       o.baselines = split_list(args->baselines);
       o.jobs = args->jobs > 0 ? args->jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-      o.results_root = args->out.empty() ? (fs::path(VTI_SOURCE_DIR) / "results").string() : args->out;
-      o.sequences_root = args->seq_root.empty() ? (fs::path(VTI_SOURCE_DIR) / "sequences").string() : args->seq_root;
-      o.configs_dir = args->config_dir.empty() ? (fs::path(VTI_SOURCE_DIR) / "configs").string() : args->config_dir;
+      o.results_root = args->out.empty() ? (fs::path(vti::source_dir()) / "results").string() : args->out;
+      o.sequences_root = args->seq_root.empty() ? (fs::path(vti::source_dir()) / "sequences").string() : args->seq_root;
+      o.configs_dir = args->config_dir.empty() ? (fs::path(vti::source_dir()) / "configs").string() : args->config_dir;
       o.force = args->force;
       o.job_timeout_s = args->timeout;
       o.tables = !args->no_tables;

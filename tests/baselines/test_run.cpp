@@ -22,6 +22,7 @@
 #include "tests/support/test_support.hpp"
 #ifdef VTI_HAVE_EVAL
 #include "eval/run_eval.hpp"
+#include "core/common/source_dir.hpp"
 #endif
 
 namespace fs = std::filesystem;
@@ -46,7 +47,7 @@ class BaselineRun : public ::testing::Test {
     seq_ = new test::SyntheticSequence(test::write_synthetic_sequence(dir + "/SYNTH", 60));
     // The stand-in must be executable for the default templates ("{binary} ..."): copy it.
     standin_ = dir + "/standin_vio.py";
-    fs::copy_file(std::string(VTI_SOURCE_DIR) + "/tests/baselines/standin_vio.py", standin_,
+    fs::copy_file(vti::source_dir() + "/tests/baselines/standin_vio.py", standin_,
                   fs::copy_options::overwrite_existing);
     ::chmod(standin_.c_str(), 0755);
   }
@@ -270,7 +271,7 @@ TEST(BaselineStatus, ClassificationAndSnapping) {
 }
 
 TEST(BaselineOptions, ShippedConfigLoadsAndMatchesTheDefaults) {
-  const std::string path = std::string(VTI_SOURCE_DIR) + "/configs/baselines.json";
+  const std::string path = vti::source_dir() + "/configs/baselines.json";
   ASSERT_TRUE(fs::exists(path));
   const BaselinesOptions loaded = load_options(path);
   const BaselinesOptions defaults;

@@ -4,11 +4,12 @@
 #include "core/config/config.hpp"
 #include "core/estimator/options.hpp"
 #include "core/init/init_state_machine.hpp"
+#include "core/common/source_dir.hpp"
 
 namespace vti::estimator {
 namespace {
 
-const std::string kConfigs = std::string(VTI_SOURCE_DIR) + "/configs";
+const std::string kConfigs = vti::source_dir() + "/configs";
 
 TEST(EstimatorConfig, DefaultFileListsEveryDefault) {
   // configs/default.json must be exactly the in-code defaults (so the file documents them).

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "tests/support/test_support.hpp"
+#include "core/common/source_dir.hpp"
 
 namespace fs = std::filesystem;
 
@@ -25,7 +26,7 @@ std::vector<std::string> existing_configs() {
   std::vector<std::string> out;
   for (const char* c : {"mono-rgb", "stereo-rgb", "stereo-tir", "cross", "cross-no-srw", "cross-no-priors",
                         "cross-rgb-only"})
-    if (fs::exists(fs::path(VTI_SOURCE_DIR) / "configs" / (std::string(c) + ".json"))) out.push_back(c);
+    if (fs::exists(fs::path(vti::source_dir()) / "configs" / (std::string(c) + ".json"))) out.push_back(c);
   return out;
 }
 
@@ -83,7 +84,7 @@ class BenchSweep : public ::testing::Test {
     // CTest runs each case in its own process. The first one runs the sweep; the others reuse its
     // results through the bench's own resume, as long as they come from the same vti binary (a
     // rebuilt binary starts over). The sequence cache survives in the build folder; CI starts clean.
-    const fs::path root = fs::path(VTI_BINARY_DIR) / "test_tmp" / "bench_sweep";
+    const fs::path root = fs::path(vti::test::build_dir()) / "test_tmp" / "bench_sweep";
     const fs::path stamp_file = root / "vti_binary.stamp";
     const std::string stamp =
         std::to_string(fs::last_write_time(test::vti_binary()).time_since_epoch().count());
@@ -92,7 +93,7 @@ class BenchSweep : public ::testing::Test {
       std::ofstream(stamp_file) << stamp;
     }
     root_ = new std::string(root.string());
-    seq_root_ = new std::string((fs::path(VTI_BINARY_DIR) / "test_cache" / "sequences").string());
+    seq_root_ = new std::string((fs::path(vti::test::build_dir()) / "test_cache" / "sequences").string());
     rc_ = run(test::vti_binary() + " bench --profile smoke --jobs 2 --out " + *root_ + "/results --seq-root " +
               *seq_root_ + " > " + *root_ + "/bench.out 2> " + *root_ + "/bench.err");
   }

@@ -14,6 +14,7 @@
 #include "core/srw/srw_render.hpp"
 #include "tests/srw/srw_reference.hpp"
 #include "tests/support/test_support.hpp"
+#include "core/common/source_dir.hpp"
 
 namespace vti::srw {
 namespace {
@@ -254,7 +255,7 @@ TEST(Srw, FigureHasThreeByTwoPanelsAndDogIgnoresFlatImages) {
 }
 
 TEST(Srw, ShippedConfigEqualsTheDocumentedDefaults) {
-  const SrwOptions file = config::load_file<SrwOptions>(std::string(VTI_SOURCE_DIR) + "/configs/srw.json");
+  const SrwOptions file = config::load_file<SrwOptions>(vti::source_dir() + "/configs/srw.json");
   EXPECT_EQ(config::to_json(file), config::to_json(SrwOptions{}));
 }
 

@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
+#include "core/common/source_dir.hpp"
 
 namespace fs = std::filesystem;
 
@@ -12,7 +13,7 @@ std::string shared_data_dir() {
   if (const char* env = std::getenv("VTI_SHARED_DATA")) {
     if (fs::is_directory(env)) return env;
   }
-  const fs::path p = fs::path(VTI_SOURCE_DIR).parent_path() / "shared" / "data";
+  const fs::path p = fs::path(vti::source_dir()).parent_path() / "shared" / "data";
   return fs::is_directory(p) ? p.string() : std::string();
 }
 
@@ -23,6 +24,7 @@ std::string shared_data(const std::string& relative) {
   return fs::exists(p) ? p.string() : std::string();
 }
 
+std::string build_dir() { return VTI_BINARY_DIR; }
 std::string vti_binary() { return (fs::path(VTI_BINARY_DIR) / "bin" / "vti").string(); }
 
 std::string temp_dir(const std::string& name) {

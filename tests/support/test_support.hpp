@@ -17,6 +17,8 @@ std::string shared_data(const std::string& relative);
 
 /// The `vti` program built alongside the tests.
 std::string vti_binary();
+/// The CMake build folder (bin/, test caches).
+std::string build_dir();
 
 /// A fresh, empty temporary directory for one test (removed at process exit is not promised).
 std::string temp_dir(const std::string& name);
