@@ -1,5 +1,6 @@
 #include "baselines_adapters/common/native_rows.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
@@ -127,6 +128,21 @@ Trajectory camera_to_body(const Trajectory& T_w_c, const SE3& T_b_c) {
   out.reserve(T_w_c.size());
   for (const auto& p : T_w_c) out.push_back({p.t_ns, p.T_w_b * T_c_b});
   return out;
+}
+
+}  // namespace vti::baselines
+
+namespace vti::baselines {
+
+Trajectory parse_pose_table(const std::string& path, const std::string& delims, const PoseColumns& c) {
+  const size_t min_fields = *std::max_element(c.index.begin(), c.index.end()) + 1;
+  return parse_native_trajectory(path, delims, min_fields, [&](const NativeRow& r) {
+    double v[8];
+    for (size_t k = 1; k < 8; ++k) v[k] = field_number(r, c.index[k], path, c.name[k]);
+    const int64_t t = c.time == PoseColumns::Time::kNanoseconds ? field_ns(r, c.index[0], path, c.name[0])
+                                                                 : field_seconds(r, c.index[0], path, c.name[0]);
+    return StampedPose{t, pose_from(v[1], v[2], v[3], v[4], v[5], v[6], v[7], path, r.line)};
+  });
 }
 
 }  // namespace vti::baselines

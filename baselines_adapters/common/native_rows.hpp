@@ -4,6 +4,7 @@
 // is lenient about layout but strict about values: every number must parse and be finite, and
 // a short or garbled row is an error naming file and line -- except the very last row, which a
 // process killed mid-write leaves cut short; that one is dropped.
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -35,6 +36,22 @@ int64_t field_seconds(const NativeRow& row, size_t i, const std::string& path, c
 /// one whose parse throws, is an error unless it is the last row (then it is dropped).
 Trajectory parse_native_trajectory(const std::string& path, const std::string& delims, size_t min_fields,
                                    const std::function<StampedPose(const NativeRow&)>& parse);
+
+/// Where a system's trajectory file keeps stamp, position and quaternion, and the names its
+/// documentation gives those columns (used in error messages). One table per output format is
+/// all an adapter needs to describe.
+struct PoseColumns {
+  enum class Time { kNanoseconds, kSeconds };
+  Time time = Time::kSeconds;
+  std::array<size_t, 8> index{0, 1, 2, 3, 4, 5, 6, 7};  ///< t, tx, ty, tz, qx, qy, qz, qw (Hamilton)
+  std::array<const char*, 8> name{"timestamp [s]", "tx", "ty", "tz", "qx", "qy", "qz", "qw"};
+};
+
+/// TUM layout: "t[s] tx ty tz qx qy qz qw" (ov_eval, ORB-SLAM3's TUM, DM-VIO, ROVTIO).
+inline const PoseColumns kTumColumns{};
+
+/// The whole file through `columns` (see parse_native_trajectory for the row rules).
+Trajectory parse_pose_table(const std::string& path, const std::string& delims, const PoseColumns& columns);
 
 /// Pose from position and a Hamilton quaternion; a zero or non-finite quaternion is an error.
 SE3 pose_from(double tx, double ty, double tz, double qx, double qy, double qz, double qw, const std::string& path,

@@ -121,13 +121,7 @@ class DmvioAdapter : public Adapter {
                                Setup setup) const override {
     require(format == "scaled" || format == "dso", "unsupported DM-VIO output format '" + format + "'",
             {path, 0, "format"});
-    const Trajectory poses = parse_native_trajectory(path, " \t", 8, [&](const NativeRow& r) {
-      return StampedPose{field_seconds(r, 0, path, "timestamp [s]"),
-                         pose_from(field_number(r, 1, path, "x"), field_number(r, 2, path, "y"),
-                                   field_number(r, 3, path, "z"), field_number(r, 4, path, "qx"),
-                                   field_number(r, 5, path, "qy"), field_number(r, 6, path, "qz"),
-                                   field_number(r, 7, path, "qw"), path, r.line)};
-    });
+    const Trajectory poses = parse_pose_table(path, " \t", kTumColumns);
     if (format == "scaled") return poses;  // metric T_w_imu already
     // result.txt: camToFirst of cam0 in DSO's (unscaled) frame.
     return camera_to_body(poses, calib.camera(setup_cameras(setup)[0]).T_b_c);

@@ -84,13 +84,9 @@ class Okvis2Adapter : public Adapter {
                                Setup) const override {
     require(format == "okvis_csv", "unsupported OKVIS2 output format '" + format + "'", {path, 0, "format"});
     // T_WS with T_BS = identity (our config): S is the body/IMU frame already.
-    return parse_native_trajectory(path, ",", 8, [&](const NativeRow& r) {
-      return StampedPose{field_ns(r, 0, path, "timestamp"),
-                         pose_from(field_number(r, 1, path, "p_WS_W_x"), field_number(r, 2, path, "p_WS_W_y"),
-                                   field_number(r, 3, path, "p_WS_W_z"), field_number(r, 4, path, "q_WS_x"),
-                                   field_number(r, 5, path, "q_WS_y"), field_number(r, 6, path, "q_WS_z"),
-                                   field_number(r, 7, path, "q_WS_w"), path, r.line)};
-    });
+    return parse_pose_table(path, ",", {PoseColumns::Time::kNanoseconds, {0, 1, 2, 3, 4, 5, 6, 7},
+                                        {"timestamp", "p_WS_W_x", "p_WS_W_y", "p_WS_W_z", "q_WS_x", "q_WS_y",
+                                         "q_WS_z", "q_WS_w"}});
   }
 };
 

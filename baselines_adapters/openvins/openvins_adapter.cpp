@@ -104,22 +104,12 @@ class OpenVinsAdapter : public Adapter {
                                Setup) const override {
     if (format == "total_state") {
       // t q_GtoI(JPL x y z w) p_IinG ...; JPL q_GtoI has the components of Hamilton q_ItoG.
-      return parse_native_trajectory(path, " \t", 8, [&](const NativeRow& r) {
-        return StampedPose{field_seconds(r, 0, path, "timestamp(s)"),
-                           pose_from(field_number(r, 5, path, "p_IinG_x"), field_number(r, 6, path, "p_IinG_y"),
-                                     field_number(r, 7, path, "p_IinG_z"), field_number(r, 1, path, "q_GtoI_x"),
-                                     field_number(r, 2, path, "q_GtoI_y"), field_number(r, 3, path, "q_GtoI_z"),
-                                     field_number(r, 4, path, "q_GtoI_w"), path, r.line)};
-      });
+      return parse_pose_table(path, " \t", {PoseColumns::Time::kSeconds, {0, 5, 6, 7, 1, 2, 3, 4},
+                                             {"timestamp(s)", "p_IinG_x", "p_IinG_y", "p_IinG_z", "q_GtoI_x",
+                                              "q_GtoI_y", "q_GtoI_z", "q_GtoI_w"}});
     }
     require(format == "ov_eval", "unsupported OpenVINS output format '" + format + "'", {path, 0, "format"});
-    return parse_native_trajectory(path, " \t", 8, [&](const NativeRow& r) {
-      return StampedPose{field_seconds(r, 0, path, "timestamp(s)"),
-                         pose_from(field_number(r, 1, path, "tx"), field_number(r, 2, path, "ty"),
-                                   field_number(r, 3, path, "tz"), field_number(r, 4, path, "qx"),
-                                   field_number(r, 5, path, "qy"), field_number(r, 6, path, "qz"),
-                                   field_number(r, 7, path, "qw"), path, r.line)};
-    });
+    return parse_pose_table(path, " \t", kTumColumns);
   }
 };
 

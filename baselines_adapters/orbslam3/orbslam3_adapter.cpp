@@ -89,21 +89,15 @@ class OrbSlam3Adapter : public Adapter {
 
   Trajectory import_trajectory(const std::string& path, const std::string& format, const Calibration& calib,
                                Setup setup) const override {
-    auto row_pose = [&](const NativeRow& r) {
-      return pose_from(field_number(r, 1, path, "tx"), field_number(r, 2, path, "ty"), field_number(r, 3, path, "tz"),
-                       field_number(r, 4, path, "qx"), field_number(r, 5, path, "qy"), field_number(r, 6, path, "qz"),
-                       field_number(r, 7, path, "qw"), path, r.line);
-    };
     if (format == "euroc") {
       // Stereo-inertial: Twb, stamps 1e9*t printed fixed -> ns.
-      return parse_native_trajectory(path, " \t", 8, [&](const NativeRow& r) {
-        return StampedPose{field_ns(r, 0, path, "timestamp [ns]"), row_pose(r)};
-      });
+      PoseColumns euroc = kTumColumns;
+      euroc.time = PoseColumns::Time::kNanoseconds;
+      euroc.name[0] = "timestamp [ns]";
+      return parse_pose_table(path, " \t", euroc);
     }
     require(format == "tum", "unsupported ORB-SLAM3 output format '" + format + "'", {path, 0, "format"});
-    const Trajectory T_w_c = parse_native_trajectory(path, " \t", 8, [&](const NativeRow& r) {
-      return StampedPose{field_seconds(r, 0, path, "timestamp [s]"), row_pose(r)};
-    });
+    const Trajectory T_w_c = parse_pose_table(path, " \t", kTumColumns);
     return camera_to_body(T_w_c, calib.camera(setup_cameras(setup)[0]).T_b_c);
   }
 };

@@ -127,13 +127,7 @@ class RovtioAdapter : public Adapter {
   Trajectory import_trajectory(const std::string& path, const std::string& format, const Calibration&,
                                Setup) const override {
     require(format == "tum", "unsupported ROVTIO output format '" + format + "'", {path, 0, "format"});
-    return parse_native_trajectory(path, " \t", 8, [&](const NativeRow& r) {
-      return StampedPose{field_seconds(r, 0, path, "timestamp [s]"),
-                         pose_from(field_number(r, 1, path, "x"), field_number(r, 2, path, "y"),
-                                   field_number(r, 3, path, "z"), field_number(r, 4, path, "qx"),
-                                   field_number(r, 5, path, "qy"), field_number(r, 6, path, "qz"),
-                                   field_number(r, 7, path, "qw"), path, r.line)};
-    });
+    return parse_pose_table(path, " \t", kTumColumns);
   }
 };
 

@@ -84,13 +84,9 @@ class VinsFusionAdapter : public Adapter {
   Trajectory import_trajectory(const std::string& path, const std::string& format, const Calibration&,
                                Setup) const override {
     require(format == "vio_csv", "unsupported VINS-Fusion output format '" + format + "'", {path, 0, "format"});
-    return parse_native_trajectory(path, ",", 8, [&](const NativeRow& r) {
-      return StampedPose{field_ns(r, 0, path, "timestamp [ns]"),
-                         pose_from(field_number(r, 1, path, "px"), field_number(r, 2, path, "py"),
-                                   field_number(r, 3, path, "pz"), field_number(r, 5, path, "qx"),
-                                   field_number(r, 6, path, "qy"), field_number(r, 7, path, "qz"),
-                                   field_number(r, 4, path, "qw"), path, r.line)};
-    });
+    // Rows are "t px py pz qw qx qy qz ...": w comes first.
+    return parse_pose_table(path, ",", {PoseColumns::Time::kNanoseconds, {0, 1, 2, 3, 5, 6, 7, 4},
+                                        {"timestamp [ns]", "px", "py", "pz", "qx", "qy", "qz", "qw"}});
   }
 };
 

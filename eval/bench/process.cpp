@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <thread>
@@ -87,6 +88,36 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::strin
   ChildProcess child(argv, log_path, timeout_s);
   while (!child.poll()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   return child.result();
+}
+
+void ProcessPool::run(size_t count, int width, const Launch& launch, const Finished& finished, const Idle& idle) {
+  struct Active {
+    size_t index;
+    std::unique_ptr<ChildProcess> child;
+  };
+  std::vector<Active> active;
+  size_t next = 0;
+  while (next < count || !active.empty()) {
+    while (next < count && static_cast<int>(active.size()) < std::max(1, width)) {
+      active.push_back({next, launch(next)});
+      ++next;
+    }
+    bool progressed = false;
+    for (size_t k = 0; k < active.size();) {
+      if (!active[k].child->poll()) {
+        ++k;
+        continue;
+      }
+      Active a = std::move(active[k]);
+      active.erase(active.begin() + static_cast<long>(k));
+      finished(a.index, a.child->result());
+      progressed = true;
+    }
+    if (!progressed) {
+      if (idle) idle(active.size());
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  }
 }
 
 std::string shell_quote(const std::string& arg) {

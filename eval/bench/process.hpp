@@ -3,6 +3,8 @@
 // a hang is contained, recorded and killed without touching the other jobs.
 #include <sys/types.h>
 
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -39,6 +41,16 @@ class ChildProcess {
   double timeout_s_ = 0.0;
   bool done_ = false;
   ProcessResult result_;
+};
+
+/// Runs `count` child processes, at most `width` at a time, in index order; blocks until all
+/// have finished. `launch(i)` prepares and starts item i; `finished(i, result)` is called from
+/// this thread as each one ends (in completion order); `idle(running)` while nothing ended.
+struct ProcessPool {
+  using Launch = std::function<std::unique_ptr<ChildProcess>(size_t)>;
+  using Finished = std::function<void(size_t, const ProcessResult&)>;
+  using Idle = std::function<void(size_t running)>;
+  static void run(size_t count, int width, const Launch& launch, const Finished& finished, const Idle& idle = {});
 };
 
 /// Runs to completion (blocking), for single commands such as generation or tables.

@@ -1,11 +1,9 @@
 #include "eval/bench/runner.hpp"
 
 #include <algorithm>
-#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <memory>
-#include <thread>
 
 #include "core/common/latency_stats.hpp"
 #include "core/config/config.hpp"
@@ -79,7 +77,7 @@ std::string finalize_status(const Job& job, bool timed_out, bool crashed, const 
 std::vector<JobOutcome> run_jobs(const std::vector<Job>& jobs, const RunnerOptions& o, const EvaluateFn& evaluate,
                                  Logger& log) {
   std::vector<JobOutcome> outcomes(jobs.size());
-  std::deque<size_t> pending;
+  std::vector<size_t> pending;
   size_t done = 0, failed = 0, skipped = 0;
   for (size_t i = 0; i < jobs.size(); ++i) {
     outcomes[i].job = jobs[i];
@@ -98,11 +96,7 @@ std::vector<JobOutcome> run_jobs(const std::vector<Job>& jobs, const RunnerOptio
   double run_seconds_total = 0.0;
   double last_report = start;
 
-  struct Active {
-    size_t index;
-    std::unique_ptr<ChildProcess> child;
-  };
-  std::vector<Active> active;
+  size_t running = 0;
   auto status_line = [&]() {
     const double elapsed = (now_ms() - start) / 1000.0;
     std::string eta = "?";
@@ -111,60 +105,49 @@ std::vector<JobOutcome> run_jobs(const std::vector<Job>& jobs, const RunnerOptio
       const double remaining = per_job * static_cast<double>(to_run - done) / std::max(1, o.jobs);
       eta = fmt_duration(std::max(0.0, remaining));
     }
-    return fmt::format("done {}/{}, running {}, failed {}, elapsed {}, ~{} left", done, to_run, active.size(), failed,
+    return fmt::format("done {}/{}, running {}, failed {}, elapsed {}, ~{} left", done, to_run, running, failed,
                        fmt_duration(elapsed), eta);
   };
-
-  while (!pending.empty() || !active.empty()) {
-    while (!pending.empty() && static_cast<int>(active.size()) < o.jobs) {
-      const size_t i = pending.front();
-      pending.pop_front();
-      const Job& job = jobs[i];
-      fs::remove_all(job.run_dir);
-      fs::create_directories(job.run_dir);
-      const std::string job_log = (fs::path(job.run_dir) / "job.log").string();
-      std::ofstream(job_log) << "$ " << shell_join(job.argv) << "\n";
-      if (!o.quiet) log.info("bench: start {}", job.id());
-      active.push_back({i, std::make_unique<ChildProcess>(job.argv, job_log, o.timeout_s)});
+  auto launch = [&](size_t k) {
+    const Job& job = jobs[pending[k]];
+    fs::remove_all(job.run_dir);
+    fs::create_directories(job.run_dir);
+    const std::string job_log = (fs::path(job.run_dir) / "job.log").string();
+    std::ofstream(job_log) << "$ " << shell_join(job.argv) << "\n";
+    if (!o.quiet) log.info("bench: start {}", job.id());
+    ++running;
+    return std::make_unique<ChildProcess>(job.argv, job_log, o.timeout_s);
+  };
+  auto finished = [&](size_t k, const ProcessResult& r) {
+    --running;
+    const size_t i = pending[k];
+    JobOutcome& out = outcomes[i];
+    out.wall_s = r.wall_s;
+    run_seconds_total += r.wall_s;
+    out.status = finalize_status(jobs[i], r.timed_out, !r.ok(), r.describe());
+    try {
+      evaluate(jobs[i]);
+      const json e = read_json_or_null((fs::path(jobs[i].run_dir) / "eval.json").string());
+      if (e.is_object() && e.contains("status")) out.status = e["status"].get<std::string>();
+      if (e.is_object() && e.contains("message") && e["message"].is_string()) out.message = e["message"];
+    } catch (const std::exception& ex) {
+      out.message = std::string("evaluation failed: ") + ex.what();
+      log.error("bench: {}: {}", jobs[i].id(), out.message);
     }
-    bool progressed = false;
-    for (size_t k = 0; k < active.size();) {
-      if (!active[k].child->poll()) {
-        ++k;
-        continue;
-      }
-      const size_t i = active[k].index;
-      const ProcessResult r = active[k].child->result();
-      active.erase(active.begin() + static_cast<long>(k));
-      JobOutcome& out = outcomes[i];
-      out.wall_s = r.wall_s;
-      run_seconds_total += r.wall_s;
-      out.status = finalize_status(jobs[i], r.timed_out, !r.ok(), r.describe());
-      try {
-        evaluate(jobs[i]);
-        const json e = read_json_or_null((fs::path(jobs[i].run_dir) / "eval.json").string());
-        if (e.is_object() && e.contains("status")) out.status = e["status"].get<std::string>();
-        if (e.is_object() && e.contains("message") && e["message"].is_string()) out.message = e["message"];
-      } catch (const std::exception& ex) {
-        out.message = std::string("evaluation failed: ") + ex.what();
-        log.error("bench: {}: {}", jobs[i].id(), out.message);
-      }
-      ++done;
-      const bool bad = out.status == "crashed" || out.status == "timeout";
-      if (bad) ++failed;
-      if (!o.quiet)
-        log.info("bench: [{}/{}] {} -> {} ({}, {:.1f} s) | {}", done, to_run, jobs[i].id(), out.status, r.describe(),
-                 r.wall_s, status_line());
-      progressed = true;
+    ++done;
+    const bool bad = out.status == "crashed" || out.status == "timeout";
+    if (bad) ++failed;
+    if (!o.quiet)
+      log.info("bench: [{}/{}] {} -> {} ({}, {:.1f} s) | {}", done, to_run, jobs[i].id(), out.status, r.describe(),
+               r.wall_s, status_line());
+  };
+  auto idle = [&](size_t) {
+    if (!o.quiet && now_ms() - last_report > 30000) {
+      last_report = now_ms();
+      log.info("bench: {}", status_line());
     }
-    if (!progressed) {
-      if (!o.quiet && now_ms() - last_report > 30000) {
-        last_report = now_ms();
-        log.info("bench: {}", status_line());
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-  }
+  };
+  ProcessPool::run(pending.size(), o.jobs, launch, finished, idle);
   if (!o.quiet) log.info("bench: finished: {}", status_line());
   return outcomes;
 }

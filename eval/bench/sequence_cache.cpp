@@ -4,7 +4,6 @@
 
 #include <filesystem>
 #include <memory>
-#include <thread>
 
 #include "core/common/error.hpp"
 #include "eval/bench/process.hpp"
@@ -26,52 +25,32 @@ void ensure_sequences(const std::string& vti, const std::string& cache_root, con
   if (missing.empty()) return;
   fs::create_directories(root / ".logs");
   log.info("bench: generating {} missing {} sequence(s) into {}", missing.size(), profile, root.string());
-  struct Gen {
-    std::string name;
-    fs::path tmp;
-    std::string log_path;
-    std::unique_ptr<ChildProcess> child;
+  auto tmp_dir = [&](size_t k) { return root / (".tmp-" + missing[k] + "-" + std::to_string(::getpid())); };
+  auto log_path = [&](size_t k) { return (root / ".logs" / (missing[k] + ".log")).string(); };
+  size_t finished = 0;
+  auto launch = [&](size_t k) {
+    fs::remove_all(tmp_dir(k));
+    fs::create_directories(tmp_dir(k));
+    fs::remove(log_path(k));
+    // Generation has no timeout of its own: its speed is benchmarked separately.
+    return std::make_unique<ChildProcess>(
+        std::vector<std::string>{vti, "generate", "--sequence", missing[k], "--profile", profile, "--out",
+                                 tmp_dir(k).string()},
+        log_path(k), 0.0);
   };
-  std::vector<Gen> active;
-  size_t next = 0, finished = 0;
-  while (next < missing.size() || !active.empty()) {
-    while (next < missing.size() && static_cast<int>(active.size()) < std::max(1, jobs)) {
-      Gen g;
-      g.name = missing[next++];
-      g.tmp = root / (".tmp-" + g.name + "-" + std::to_string(::getpid()));
-      fs::remove_all(g.tmp);
-      fs::create_directories(g.tmp);
-      g.log_path = (root / ".logs" / (g.name + ".log")).string();
-      fs::remove(g.log_path);
-      // Generation has no timeout of its own: its speed is benchmarked separately.
-      g.child = std::make_unique<ChildProcess>(
-          std::vector<std::string>{vti, "generate", "--sequence", g.name, "--profile", profile, "--out", g.tmp.string()},
-          g.log_path, 0.0);
-      active.push_back(std::move(g));
+  auto done = [&](size_t k, const ProcessResult& r) {
+    const fs::path produced = tmp_dir(k) / missing[k];
+    if (!r.ok() || !sequence_complete(produced.string())) {
+      fs::remove_all(tmp_dir(k));
+      throw Error("generating " + missing[k] + " failed (" + r.describe() + "); see its log", {log_path(k)});
     }
-    bool progressed = false;
-    for (size_t k = 0; k < active.size();) {
-      if (!active[k].child->poll()) {
-        ++k;
-        continue;
-      }
-      Gen g = std::move(active[k]);
-      active.erase(active.begin() + static_cast<long>(k));
-      const auto r = g.child->result();
-      const fs::path produced = g.tmp / g.name;
-      if (!r.ok() || !sequence_complete(produced.string())) {
-        fs::remove_all(g.tmp);
-        throw Error("generating " + g.name + " failed (" + r.describe() + "); see its log", {g.log_path});
-      }
-      fs::remove_all(root / g.name);
-      fs::rename(produced, root / g.name);
-      fs::remove_all(g.tmp);
-      ++finished;
-      log.info("bench: generated {} ({}/{}) in {:.1f} s", g.name, finished, missing.size(), r.wall_s);
-      progressed = true;
-    }
-    if (!progressed) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
+    fs::remove_all(root / missing[k]);
+    fs::rename(produced, root / missing[k]);
+    fs::remove_all(tmp_dir(k));
+    ++finished;
+    log.info("bench: generated {} ({}/{}) in {:.1f} s", missing[k], finished, missing.size(), r.wall_s);
+  };
+  ProcessPool::run(missing.size(), jobs, launch, done);
 }
 
 }  // namespace vti::bench

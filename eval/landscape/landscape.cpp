@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/common/error.hpp"
+#include "core/photometric/image_pyramid.hpp"
 #include "core/photometric/pattern.hpp"
 #include "core/srw/srw.hpp"
 
@@ -42,29 +43,15 @@ struct Point {
   double depth;
 };
 
-std::vector<Point> select_points(const cv::Mat& img, const cv::Mat& depth, const LandscapeOptions& opt) {
-  cv::Mat gx, gy, mag;
-  cv::Sobel(img, gx, CV_32F, 1, 0, 3, 0.125);  // scaled to intensity per pixel
-  cv::Sobel(img, gy, CV_32F, 0, 1, 3, 0.125);
-  cv::magnitude(gx, gy, mag);
-  const int border = photometric::kPatternRadius + 2;
+std::vector<Point> select_points(const ModalityView& view, const LandscapeOptions& opt) {
+  const Modality modality = view.bit_depth > 8 ? Modality::kThermal : Modality::kRgb;
+  const cv::Mat intensity = photometric::to_intensity(view.host_raw, modality, view.bit_depth, opt.intensity);
+  const auto pyramid = photometric::ImagePyramid::build(intensity);
   std::vector<Point> pts;
-  for (int cy = border; cy + opt.cell <= img.rows - border; cy += opt.cell)
-    for (int cx = border; cx + opt.cell <= img.cols - border; cx += opt.cell) {
-      float best = static_cast<float>(opt.min_gradient);
-      int bu = -1, bv = -1;
-      for (int y = cy; y < cy + opt.cell; ++y)
-        for (int x = cx; x < cx + opt.cell; ++x) {
-          const float d = depth.at<float>(y, x);
-          if (!(d > 0.f) || !std::isfinite(d)) continue;
-          if (mag.at<float>(y, x) > best) {
-            best = mag.at<float>(y, x);
-            bu = x;
-            bv = y;
-          }
-        }
-      if (bu >= 0) pts.push_back({bu, bv, depth.at<float>(bv, bu)});
-    }
+  for (const auto& s : photometric::select_pixels(pyramid, opt.selector, photometric::kPatternRadius + 2)) {
+    const float d = view.host_depth.at<float>(s.y, s.x);
+    if (d > 0.f && std::isfinite(d)) pts.push_back({s.x, s.y, d});
+  }
   return pts;
 }
 
@@ -91,7 +78,7 @@ ViewEnergies evaluate_view(const ModalityView& view, const SE3& T_w_bh, const SE
   const cv::Mat host = normalise(host_unit);
   const cv::Mat target = normalise(srw::to_unit(view.target_raw, view.bit_depth));
   const srw::SrwMap weights = srw::compute_srw_unit(host_unit, view.bit_depth, opt.srw);
-  const std::vector<Point> pts = select_points(host, view.host_depth, opt);
+  const std::vector<Point> pts = select_points(view, opt);
   const SE3 T_w_ch = T_w_bh * view.T_b_c;
   std::vector<SE3> T_ct_ch;
   for (double y : yaw_rad) T_ct_ch.push_back((perturb_yaw(T_w_bt, y) * view.T_b_c).inverse() * T_w_ch);

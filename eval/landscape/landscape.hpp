@@ -8,7 +8,8 @@
 // into the target. Intensities are z-scored per image (zero mean, unit deviation on the
 // full-scale [0,1] image), which removes a global gain/offset between frames and puts RGB and
 // raw 14-bit TIR on one scale. Per point, e = mean over the pattern of Huber(r), r = I_t - I_h.
-// Four curves, each a weighted mean of e over all pairs' points:
+// Points are the estimator's: its raw-to-intensity mapping and DSO pixel selector on the host
+// image, kept where the ground-truth depth exists. Four curves, each a weighted mean of e over all pairs' points:
 //   rgb:   RGB points, uniform;     tir: TIR points, uniform;
 //   naive: RGB + TIR points, uniform;
 //   srw:   RGB + TIR points, weighted by SRW = HNR(host frame) * xi(point) of their own image.
@@ -21,6 +22,8 @@
 
 #include "core/geometry/camera.hpp"
 #include "core/geometry/lie.hpp"
+#include "core/photometric/intensity.hpp"
+#include "core/photometric/pixel_selector.hpp"
 #include "core/srw/srw_options.hpp"
 
 namespace vti::landscape {
@@ -30,8 +33,8 @@ struct LandscapeOptions {
   int frame_gap = 2;            ///< target = host + frame_gap (camera frames)
   double yaw_range_deg = 5.0;   ///< offsets span [-range, +range]
   int steps = 41;               ///< number of offsets (odd, so 0 is sampled)
-  int cell = 8;                 ///< point selection: strongest gradient per cell x cell block
-  double min_gradient = 0.2;    ///< and at least this gradient (z-scored intensity per pixel)
+  photometric::IntensityOptions intensity;     ///< raw -> intensity for selection, as the estimator
+  photometric::PixelSelectorOptions selector;  ///< the estimator's DSO pixel selector
   double huber = 1.0;           ///< Huber threshold on z-scored residuals
   srw::SrwOptions srw;
 
@@ -41,8 +44,8 @@ struct LandscapeOptions {
     v.field("frame_gap", frame_gap, "target frame index minus host frame index", 1, 100);
     v.field("yaw_range_deg", yaw_range_deg, "yaw offsets span [-range, range] degrees", 0.01, 90.0);
     v.field("steps", steps, "number of yaw offsets (odd so that 0 is one of them)", 3, 2001);
-    v.field("cell", cell, "point selection cell size in pixels", 2, 128);
-    v.field("min_gradient", min_gradient, "minimum gradient magnitude (z-scored intensity / px) of a point", 0.0, 100.0);
+    v.section("intensity", intensity, "raw image to intensity for point selection (estimator's mapping)");
+    v.section("selector", selector, "point selection (the estimator's pixel selector)");
     v.field("huber", huber, "Huber threshold of the per-pixel residual (z-scored intensity)", 1e-6, 100.0);
     v.section("srw", srw, "SRW weights for the srw curve");
   }

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/imu/preintegration.hpp"
-#include "tests/imu/euroc_csv.hpp"
+#include "core/io/asl.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace vti::imu {
@@ -11,46 +11,38 @@ namespace {
 
 struct EurocData {
   std::vector<ImuSample> imu;
-  std::vector<int64_t> gt_t;
-  std::vector<std::vector<double>> gt;  // p(3) q_wxyz(4) v(3) bw(3) ba(3)
+  std::vector<GroundTruthState> gt;
 };
 
 EurocData load(const std::string& mav0) {
-  EurocData d;
-  d.imu = test::read_euroc_imu(mav0 + "/imu0/data.csv");
-  d.gt = test::read_numeric_csv(mav0 + "/gt0/data.csv", &d.gt_t);
-  return d;
+  return {io::read_imu_csv(mav0 + "/imu0/data.csv"), io::read_asl_groundtruth(mav0 + "/gt0/data.csv")};
 }
-
-Mat3 gt_rotation(const std::vector<double>& r) { return Quat(r[3], r[4], r[5], r[6]).normalized().toRotationMatrix(); }
 
 TEST(EurocPreintegration, RelativeRotationOver1sWithinBoundAfterBiasCorrection) {
   VTI_REQUIRE_SHARED_DATA(mav0, "euroc/V1_02_imu_gt/mav0");
   const EurocData d = load(mav0);
   ASSERT_GT(d.imu.size(), 1000u);
   ASSERT_GT(d.gt.size(), 100u);
-  ASSERT_EQ(d.gt[0].size(), 16u);
   ImuNoise noise;  // EuRoC's ADIS16448 values are the defaults
   double worst = 0, worst_uncorrected = 1e9, sum = 0, worst_v = 0;
   int windows = 0;
   for (size_t i = 0; i < d.gt.size(); i += 40) {  // one window per second
-    const int64_t ti = d.gt_t[i];
+    const int64_t ti = d.gt[i].t_ns;
     size_t j = i;
-    while (j < d.gt.size() && d.gt_t[j] < ti + 1'000'000'000) ++j;
+    while (j < d.gt.size() && d.gt[j].t_ns < ti + 1'000'000'000) ++j;
     if (j >= d.gt.size()) break;
-    const int64_t tj = d.gt_t[j];
+    const int64_t tj = d.gt[j].t_ns;
     if (ti < d.imu.front().t_ns || tj > d.imu.back().t_ns) continue;
-    const Vec3 bg(d.gt[i][10], d.gt[i][11], d.gt[i][12]);
-    const Vec3 ba(d.gt[i][13], d.gt[i][14], d.gt[i][15]);
+    const Vec3 bg = d.gt[i].gyro_bias, ba = d.gt[i].accel_bias;
     const auto p = preintegrate(d.imu, ti, tj, bg, ba, noise);
     const auto p0 = preintegrate(d.imu, ti, tj, Vec3::Zero(), Vec3::Zero(), noise);
-    const Mat3 Ri = gt_rotation(d.gt[i]), Rj = gt_rotation(d.gt[j]);
+    const Mat3 Ri = d.gt[i].T_w_b.rotation(), Rj = d.gt[j].T_w_b.rotation();
     const Mat3 dR_gt = Ri.transpose() * Rj;
     const double err = so3::angle(Mat3(p.dR().transpose() * dR_gt));
     const double err0 = so3::angle(Mat3(p0.dR().transpose() * dR_gt));
     // Velocity: dv = R_i^T (v_j - v_i - g dt).
     const double dt = p.dt();
-    const Vec3 vi(d.gt[i][7], d.gt[i][8], d.gt[i][9]), vj(d.gt[j][7], d.gt[j][8], d.gt[j][9]);
+    const Vec3 vi = d.gt[i].v_w, vj = d.gt[j].v_w;
     const Vec3 dv_gt = Ri.transpose() * (vj - vi - noise.gravity_w() * dt);
     worst_v = std::max(worst_v, (p.dv() - dv_gt).norm());
     worst = std::max(worst, err);

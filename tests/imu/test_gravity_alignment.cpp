@@ -4,7 +4,7 @@
 #include <random>
 
 #include "core/imu/gravity_alignment.hpp"
-#include "tests/imu/euroc_csv.hpp"
+#include "core/io/asl.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace vti::imu {
@@ -53,33 +53,26 @@ TEST(GravityAlignment, EurocStaticStartMatchesGroundTruthTilt) {
   // V1_01: the platform rests over the image window of the micro dataset.
   VTI_REQUIRE_SHARED_DATA(micro, "euroc/V1_01_micro/mav0");
   VTI_REQUIRE_SHARED_DATA(gt_csv, "euroc/V1_01_gt_kalibr/V1_01_easy.csv");
-  const auto imu = test::read_euroc_imu(micro + "/imu0/data.csv");
-  std::vector<int64_t> cam_t;
-  {
-    std::ifstream in(micro + "/cam0/data.csv");
-    std::string line;
-    while (std::getline(in, line))
-      if (!line.empty() && line[0] != '#') cam_t.push_back(std::stoll(line.substr(0, line.find(','))));
-  }
-  ASSERT_GE(cam_t.size(), 2u);
-  std::vector<int64_t> gt_t;
-  const auto gt = test::read_numeric_csv(gt_csv, &gt_t);  // p(3) q_wxyz(4) v(3) bw(3) ba(3)
+  const auto imu = io::read_imu_csv(micro + "/imu0/data.csv");
+  const auto cams = io::read_camera_csv(micro + "/cam0/data.csv");
+  ASSERT_GE(cams.size(), 2u);
+  const auto gt = io::read_asl_groundtruth(gt_csv);
   size_t k = 0;
-  while (k < gt_t.size() && gt_t[k] < cam_t.front()) ++k;
-  ASSERT_LT(k, gt_t.size());
-  const Mat3 R_w_b_gt = Quat(gt[k][3], gt[k][4], gt[k][5], gt[k][6]).normalized().toRotationMatrix();
-  const auto g = estimate_gravity_alignment(imu, cam_t.front(), cam_t.back());
+  while (k < gt.size() && gt[k].t_ns < cams.front().t_ns) ++k;
+  ASSERT_LT(k, gt.size());
+  const Mat3 R_w_b_gt = gt[k].T_w_b.rotation();
+  const auto g = estimate_gravity_alignment(imu, cams.front().t_ns, cams.back().t_ns);
   ASSERT_TRUE(g.valid);
   EXPECT_TRUE(g.is_static) << "accel std " << g.accel_std << ", gyro std " << g.gyro_std;
   // Remove the ground-truth accel bias, then compare the up vectors in the body frame.
-  const Vec3 up_est = (g.accel_mean - Vec3(gt[k][13], gt[k][14], gt[k][15])).normalized();
+  const Vec3 up_est = (g.accel_mean - gt[k].accel_bias).normalized();
   const Vec3 up_gt = R_w_b_gt.transpose() * Vec3::UnitZ();
   const double err_deg = std::acos(std::min(1.0, up_est.dot(up_gt))) * 180 / M_PI;
   std::printf("EuRoC V1_01 static start: %zu samples, tilt error %.3f deg, |a| %.4f, accel std %.4f, gyro std %.4f rad/s\n",
               g.num_samples, err_deg, g.accel_norm, g.accel_std, g.gyro_std);
   EXPECT_LT(err_deg, 0.5);
   // The gyro mean over a static window estimates the gyro bias.
-  EXPECT_LT((g.gyro_mean - Vec3(gt[k][10], gt[k][11], gt[k][12])).norm(), 5e-3);
+  EXPECT_LT((g.gyro_mean - gt[k].gyro_bias).norm(), 5e-3);
 }
 
 }  // namespace
