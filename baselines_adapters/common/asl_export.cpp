@@ -126,4 +126,8 @@ std::vector<ImuSample> imu_with_samples_at(const std::vector<ImuSample>& imu, co
   return out;
 }
 
+AslExport export_setup_asl(const ExportContext& ctx, ExportResult* result) {
+  return export_asl(ctx, ctx.work_dir, tir_window_for(ctx, result));
+}
+
 }  // namespace vti::baselines

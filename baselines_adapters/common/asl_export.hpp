@@ -39,6 +39,9 @@ struct AslExport {
 /// <root>/mav0/cam<i>/{data/<ns>.png, data.csv, sensor.yaml} for native camera i = the set-up's
 /// i-th camera, and <root>/mav0/imu0/data.csv (linked to the sequence's file).
 AslExport export_asl(const ExportContext& ctx, const std::string& root, const std::optional<TirWindow>& window);
+/// What most adapters start with: the set-up's TIR window (noted in `result`), then the ASL
+/// folder under ctx.work_dir.
+AslExport export_setup_asl(const ExportContext& ctx, ExportResult* result);
 
 /// The IMU stream with a sample linearly interpolated at every stamp in `stamps` that has none
 /// (DM-VIO requires an IMU sample at each image time). Stamps outside the IMU span are skipped.

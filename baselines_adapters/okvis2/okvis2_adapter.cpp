@@ -28,8 +28,7 @@ class Okvis2Adapter : public Adapter {
 
   ExportResult export_inputs(const ExportContext& ctx) const override {
     ExportResult res;
-    const auto window = tir_window_for(ctx, &res);
-    const AslExport asl = export_asl(ctx, ctx.work_dir, window);
+    const AslExport asl = export_setup_asl(ctx, &res);
     const Calibration& calib = ctx.dataset->calibration();
     const auto labels = setup_cameras(ctx.setup);
     std::string y = "%YAML:1.0\n# Written by vti baseline (okvis2 adapter) from the sequence's Kalibr calibration.\n";

@@ -43,8 +43,7 @@ class VinsFusionAdapter : public Adapter {
 
   ExportResult export_inputs(const ExportContext& ctx) const override {
     ExportResult res;
-    const auto window = tir_window_for(ctx, &res);
-    const AslExport asl = export_asl(ctx, ctx.work_dir, window);
+    const AslExport asl = export_setup_asl(ctx, &res);
     const Calibration& calib = ctx.dataset->calibration();
     const auto labels = setup_cameras(ctx.setup);
     const std::string dir = ctx.work_dir + "/vins_fusion";
