@@ -1,9 +1,10 @@
 cmake_minimum_required(VERSION 3.20)
 project(vti_harness VERSION 0.1.0 LANGUAGES CXX)
 
-# Release with debug info by default: fast enough for benchmarks, still debuggable.
+# Release (-O3) by default: benchmarks need the optimised inner loops, and without debug info
+# the Eigen/Ceres-heavy files compile in half the time. RelWithDebInfo (also -O3) to debug.
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
-  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
