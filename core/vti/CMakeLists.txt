@@ -10,3 +10,5 @@ foreach(lib vti_geometry vti_io vti_imu vti_photometric vti_srw vti_thermal vti_
     target_link_libraries(vti PRIVATE ${lib})
   endif()
 endforeach()
+# CLI11 is header-only and every cmd_*.cpp includes it: parse it once.
+target_precompile_headers(vti PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <string> <vector>)
