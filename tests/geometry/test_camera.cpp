@@ -6,6 +6,7 @@
 
 #include "core/common/error.hpp"
 #include "core/geometry/camera.hpp"
+#include "tests/geometry/rig_fixture.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace vti {
@@ -17,28 +18,10 @@ using test::numeric_jacobian;
 
 // EuRoC cam0 (radtan), a FLIR-A65-like thermal lens with fisheye coefficients, and a plain pinhole.
 std::vector<CameraModel> test_cameras() {
-  CameraModel radtan;
-  radtan.width = 752;
-  radtan.height = 480;
-  radtan.fx = 458.654;
-  radtan.fy = 457.296;
-  radtan.cx = 367.215;
-  radtan.cy = 248.375;
-  radtan.distortion = Distortion::kRadtan;
-  radtan.coeffs = {-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05};
-  CameraModel equi;
-  equi.width = 640;
-  equi.height = 512;
-  equi.fx = 410.0;
-  equi.fy = 411.5;
-  equi.cx = 322.1;
-  equi.cy = 254.7;
-  equi.distortion = Distortion::kEquidistant;
-  equi.coeffs = {-0.012, 0.041, -0.035, 0.009};
-  CameraModel none = radtan;
+  CameraModel none = test::rgb_like_camera();
   none.distortion = Distortion::kNone;
   none.coeffs = {0, 0, 0, 0};
-  return {radtan, equi, none};
+  return {test::rgb_like_camera(), test::tir_like_camera(), none};
 }
 
 std::vector<Vec3> test_points() {
