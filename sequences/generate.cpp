@@ -3,11 +3,17 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <tbb/parallel_pipeline.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
 
 #include "core/common/error.hpp"
 #include "core/common/latency_stats.hpp"
@@ -87,7 +93,82 @@ Trajectory lidar_groundtruth(const PlatformTrajectory& traj, uint64_t seed) {
 }
 
 struct SegmentFigures {
-  std::vector<double> saturated, dark_mean, low_texture_grad, stripe, all_grad;
+  std::vector<double> saturated, dark_mean, low_texture_grad, textured_grad, stripe, all_grad;
+};
+
+// Frames the pipeline works on at once: enough to keep two cores busy around the in-order
+// sensor stage, few enough to bound memory (about 25 MB each at 640x512).
+constexpr int kFramesInFlight = 4;
+
+// What is known about a frame before rendering: time, NUC state, segment.
+struct FramePlan {
+  double t = 0;
+  bool in_nuc = false;          ///< thermal stream paused: no cam2/cam3 frame
+  bool frozen = false;          ///< thermal frame repeats the last one before the NUC
+  int epoch = 0;                ///< NUC epoch (FPN offsets re-drawn at each)
+  double last_nuc_end_s = 0;    ///< drift restarts here
+  const Segment* segment = nullptr;
+};
+
+std::vector<FramePlan> plan_frames(int n_frames, const std::vector<NucEvent>& nucs, const PlatformTrajectory& traj,
+                                   const Route& route, const SequenceSpec& spec) {
+  std::vector<FramePlan> plan(n_frames);
+  bool had_tir = false;  // a frozen frame needs an earlier image to repeat
+  for (int k = 0; k < n_frames; ++k) {
+    FramePlan& p = plan[k];
+    p.t = k * 0.04;
+    bool frozen = false;
+    for (const auto& e : nucs) {
+      if (p.t >= e.start_s && p.t < e.end_s) p.in_nuc = true;
+      if (p.t >= e.end_s && p.t < e.end_s + e.frozen_frames * 0.04 - 1e-9) frozen = true;
+    }
+    p.frozen = !p.in_nuc && frozen && had_tir;
+    had_tir |= !p.in_nuc;
+    p.epoch = nuc_epoch(nucs, p.t, &p.last_nuc_end_s);
+    const RoutePoint rp = route.at(traj.route_s(p.t));
+    p.segment = &spec.segments[std::min<int>(rp.segment, static_cast<int>(spec.segments.size()) - 1)];
+  }
+  return plan;
+}
+
+// Per-frame challenge figures, filled by the parallel write stage.
+struct FrameFigures {
+  std::optional<double> saturated, dark_mean, grad, stripe;
+  std::optional<ThermalStats> tstats;
+};
+
+// One frame set in flight. Reused through the pool so the big buffers are not reallocated.
+struct FrameJob {
+  int k = 0;
+  RenderOutput ro[4];
+  bool rendered[4] = {false, false, false, false};
+  bool depth_frame = false;
+  cv::Mat images[4];
+  std::string name, depth_name;
+  double mean_rgb = 0;
+};
+
+class JobPool {
+ public:
+  FrameJob* get() {
+    std::lock_guard<std::mutex> lock(m_);
+    if (free_.empty()) {
+      all_.push_back(std::make_unique<FrameJob>());
+      return all_.back().get();
+    }
+    FrameJob* j = free_.back();
+    free_.pop_back();
+    return j;
+  }
+  void put(FrameJob* j) {
+    std::lock_guard<std::mutex> lock(m_);
+    free_.push_back(j);
+  }
+
+ private:
+  std::mutex m_;
+  std::vector<std::unique_ptr<FrameJob>> all_;
+  std::vector<FrameJob*> free_;
 };
 
 }  // namespace
@@ -142,6 +223,7 @@ GenerateResult generate(const SequenceSpec& spec_full, const Profile& profile, c
   int tir_epoch = 0;
 
   const int n_frames = static_cast<int>(std::floor(traj.duration_s() / 0.04 + 1e-9)) + 1;
+  const std::vector<FramePlan> plan = plan_frames(n_frames, nucs, traj, route, spec);
   std::vector<ImageRecord> rec[4], depth_rec[2];
   std::ofstream exposure_csv[2] = {open_text((root / "mav0/cam0/exposure.csv").string()),
                                    open_text((root / "mav0/cam1/exposure.csv").string())};
@@ -155,126 +237,156 @@ GenerateResult generate(const SequenceSpec& spec_full, const Profile& profile, c
     sheet_frames.push_back(std::min(n_frames - 1, static_cast<int>((i + 0.5) * n_frames / profile.contact_sheet_times)));
   std::vector<cv::Mat> sheet_rows;
 
-  SegmentFigures fig;
-  std::vector<ThermalStats> tstats;
+  std::vector<FrameFigures> frame_figures(n_frames);
   Exposure exposure;
   cv::Mat last_tir[2];
-  int frozen_left = 0;
   int supersampled = 0;
-  double render_ms = 0, sensor_ms = 0, write_ms = 0;
+  std::atomic<int64_t> render_us{0}, write_us{0};
+  double sensor_ms = 0;
   ProgressBar bar("generate " + spec.name, n_frames, quiet);
-  RenderOutput ro[4];  // reused across frames: no per-frame allocation of the big buffers
+  JobPool pool;
 
-  for (int k = 0; k < n_frames; ++k) {
-    const double t = k * 0.04;
-    const int64_t t_ns = kEpochNs + k * kFrameNs;
-    const BodyState st = traj.state(t);
+  // Frames go through a pipeline so that both cores stay busy: rendering and writing run for
+  // several frames at once; the sensor stage runs in frame order because auto-exposure reacts
+  // to the previous frame and the thermal FPN changes at NUCs. Every random draw is keyed by the
+  // frame index, so the bytes do not depend on the schedule.
+  int next_k = 0;
+  auto input = [&](tbb::flow_control& fc) -> FrameJob* {
+    if (next_k >= n_frames) {
+      fc.stop();
+      return nullptr;
+    }
+    FrameJob* job = pool.get();
+    job->k = next_k++;
+    return job;
+  };
+  auto render = [&](FrameJob* job) -> FrameJob* {
+    const double t0 = now_ms();
+    const FramePlan& fp = plan[job->k];
+    const BodyState st = traj.state(fp.t);
     const LightingContext lighting = make_lighting(scene, st.T_w_b.translation(), seed);
-    const RoutePoint rp = route.at(traj.route_s(t));
-    const Segment& seg = spec.segments[std::min<int>(rp.segment, static_cast<int>(spec.segments.size()) - 1)];
-    const std::string name = std::to_string(t_ns) + ".png";
-
-    // NUC state of the thermal pair.
-    bool in_nuc = false, frozen = false;
-    for (const auto& e : nucs) {
-      if (t >= e.start_s && t < e.end_s) in_nuc = true;
-      if (t >= e.end_s && t < e.end_s + e.frozen_frames * 0.04 - 1e-9) frozen = true;
-    }
-    double last_end = 0;
-    const int epoch = nuc_epoch(nucs, t, &last_end);
-    if (epoch != tir_epoch) {
-      tir2.nuc(epoch);
-      tir3.nuc(epoch);
-      tir_epoch = epoch;
-    }
-    (void)frozen_left;
-
-    cv::Mat images[4];
-    bool rendered[4] = {false, false, false, false};
-    double t0 = now_ms();
+    job->depth_frame = job->k % profile.depth_every == 0;
     for (int c = 0; c < 4; ++c) {
-      if (c >= 2 && (in_nuc || (frozen && !last_tir[c - 2].empty()))) continue;
-      rendered[c] = true;
+      job->rendered[c] = !(c >= 2 && (fp.in_nuc || fp.frozen));
+      // A thermal camera in a NUC still needs depth on depth frames: ground truth, not an image.
+      const bool depth_only = !job->rendered[c] && job->depth_frame && c == 2;
+      if (!job->rendered[c] && !depth_only) continue;
       const SE3 T_w_c = st.T_w_b * calib.cameras[c].T_b_c;
-      renderers[c].render(scene, lighting, T_w_c, profile.supersample, &ro[c]);
-      supersampled += ro[c].supersampled_pixels;
+      renderers[c].render(scene, lighting, T_w_c, job->rendered[c] && profile.supersample, &job->ro[c]);
     }
-    double t1 = now_ms();
-    render_ms += t1 - t0;
+    render_us += static_cast<int64_t>(1000 * (now_ms() - t0));
+    return job;
+  };
+  auto sense = [&](FrameJob* job) -> FrameJob* {
+    const double t0 = now_ms();
+    const int k = job->k;
+    const FramePlan& fp = plan[k];
+    const int64_t t_ns = kEpochNs + k * kFrameNs;
+    job->name = std::to_string(t_ns) + ".png";
+    if (fp.epoch != tir_epoch) {
+      tir2.nuc(fp.epoch);
+      tir3.nuc(fp.epoch);
+      tir_epoch = fp.epoch;
+    }
     if (k == 0) {
       // The camera has been running before the recording starts: converge the exposure.
-      for (int i = 0; i < 40; ++i) exposure = auto_exposure_step(exposure, rgb0.predicted_mean(ro[0].radiance, exposure), rgb_opts);
+      for (int i = 0; i < 40; ++i)
+        exposure = auto_exposure_step(exposure, rgb0.predicted_mean(job->ro[0].radiance, exposure), rgb_opts);
     }
+    for (int c = 0; c < 4; ++c) supersampled += job->rendered[c] && c < 2 ? job->ro[c].supersampled_pixels : 0;
     const uint64_t key = hash3(seed, 0xF7A3E, static_cast<uint64_t>(k));
-    images[0] = rgb0.capture(ro[0].radiance, exposure, hash_combine(key, 0));
-    images[1] = rgb1.capture(ro[1].radiance, exposure, hash_combine(key, 1));
+    job->images[0] = rgb0.capture(job->ro[0].radiance, exposure, hash_combine(key, 0));
+    job->images[1] = rgb1.capture(job->ro[1].radiance, exposure, hash_combine(key, 1));
     for (int c = 2; c < 4; ++c) {
-      if (in_nuc) continue;
-      if (frozen && !last_tir[c - 2].empty()) {
-        images[c] = last_tir[c - 2];
+      job->images[c].release();
+      if (fp.in_nuc) continue;
+      if (fp.frozen) {
+        job->images[c] = last_tir[c - 2];
         frozen_csv[c - 2] << t_ns << '\n';
       } else {
-        images[c] = (c == 2 ? tir2 : tir3).capture(ro[c].radiance, t - last_end, hash_combine(key, c));
-        last_tir[c - 2] = images[c];
+        job->images[c] = (c == 2 ? tir2 : tir3).capture(job->ro[c].radiance, fp.t - fp.last_nuc_end_s, hash_combine(key, c));
+        last_tir[c - 2] = job->images[c];
       }
     }
-    double t2 = now_ms();
-    sensor_ms += t2 - t1;
-
-    // Write: the four images in parallel (PNG encoding dominates), then depth.
-    cv::parallel_for_(cv::Range(0, 4), [&](const cv::Range& r) {
-      for (int c = r.start; c < r.end; ++c)
-        if (!images[c].empty())
-          io::write_png((root / "mav0" / calib.cameras[c].label / "data" / name).string(), images[c], 1);
-    });
     for (int c = 0; c < 4; ++c)
-      if (!images[c].empty()) rec[c].push_back({t_ns, name});
+      if (!job->images[c].empty()) rec[c].push_back({t_ns, job->name});
     for (int i = 0; i < 2; ++i)
       exposure_csv[i] << t_ns << ',' << fmt::format("{:.3f}", exposure.exposure_s * 1e6) << ','
                       << fmt::format("{:.4f}", exposure.gain) << '\n';
-    if (k % profile.depth_every == 0) {
-      const std::string dname = std::to_string(t_ns) + ".exr";
-      for (int i = 0; i < 2; ++i) {
-        const int c = i == 0 ? 0 : 2;
-        if (!rendered[c]) {  // thermal not rendered (NUC/frozen): depth is ground truth anyway
-          const SE3 T_w_c = st.T_w_b * calib.cameras[c].T_b_c;
-          renderers[c].render(scene, lighting, T_w_c, false, &ro[c]);
-        }
-        io::write_exr_depth((root / "mav0/depth" / calib.cameras[c].label / "data" / dname).string(), ro[c].depth);
-        depth_rec[i].push_back({t_ns, dname});
-      }
-    }
-    write_ms += now_ms() - t2;
-
-    // Challenge figures, per segment kind.
-    if (seg.glare) fig.saturated.push_back(saturated_fraction(images[0]));
-    if (seg.dark) fig.dark_mean.push_back(mean_intensity(images[0]));
-    if (k % 5 == 0) {
-      const double gd = gradient_density(images[0]);
-      fig.all_grad.push_back(gd);
-      if (seg.low_texture) fig.low_texture_grad.push_back(gd);
-    }
-    if (k % 10 == 0 && !images[2].empty()) {
-      fig.stripe.push_back(column_stripe_amplitude(images[2]));
-      if (k % 50 == 0) tstats.push_back(thermal_stats(images[2]));
+    if (job->depth_frame) {
+      job->depth_name = std::to_string(t_ns) + ".exr";
+      for (int i = 0; i < 2; ++i) depth_rec[i].push_back({t_ns, job->depth_name});
     }
     // Contact-sheet rows: the first frame at or after each chosen time that has a thermal image.
     if (sheet_rows.size() < sheet_frames.size() && k >= sheet_frames[sheet_rows.size()] &&
-        (!images[2].empty() || k == n_frames - 1)) {
+        (!job->images[2].empty() || k == n_frames - 1)) {
       const cv::Size sz(320, 256);
       cv::Mat left, right, row;
-      cv::resize(images[0], left, sz, 0, 0, cv::INTER_AREA);
-      right = images[2].empty() ? cv::Mat(sz, CV_8UC3, cv::Scalar(40, 0, 40)) : thermal_preview(images[2], sz);
+      cv::resize(job->images[0], left, sz, 0, 0, cv::INTER_AREA);
+      right = job->images[2].empty() ? cv::Mat(sz, CV_8UC3, cv::Scalar(40, 0, 40)) : thermal_preview(job->images[2], sz);
       cv::hconcat(left, right, row);
-      cv::putText(row, fmt::format("t={:.1f}s {}", t, seg.label), {6, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
+      cv::putText(row, fmt::format("t={:.1f}s {}", fp.t, fp.segment->label), {6, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
                   cv::Scalar(0, 255, 255), 1);
       sheet_rows.push_back(row);
     }
     // Auto-exposure reacts to this frame for the next one (the lag).
-    exposure = auto_exposure_step(exposure, mean_intensity(images[0]), rgb_opts);
+    job->mean_rgb = mean_intensity(job->images[0]);
+    exposure = auto_exposure_step(exposure, job->mean_rgb, rgb_opts);
     bar.update(k + 1);
-  }
+    sensor_ms += now_ms() - t0;
+    return job;
+  };
+  auto write = [&](FrameJob* job) {
+    const double t0 = now_ms();
+    const int k = job->k;
+    const Segment& seg = *plan[k].segment;
+    cv::parallel_for_(cv::Range(0, 4), [&](const cv::Range& r) {
+      for (int c = r.start; c < r.end; ++c)
+        if (!job->images[c].empty())
+          io::write_png((root / "mav0" / calib.cameras[c].label / "data" / job->name).string(), job->images[c], 1);
+    });
+    if (job->depth_frame)
+      for (int i = 0; i < 2; ++i) {
+        const int c = i == 0 ? 0 : 2;
+        io::write_exr_depth((root / "mav0/depth" / calib.cameras[c].label / "data" / job->depth_name).string(),
+                            job->ro[c].depth);
+      }
+    // Challenge figures, per segment kind (aggregated in frame order after the pipeline).
+    FrameFigures& f = frame_figures[k];
+    if (seg.glare) f.saturated = saturated_fraction(job->images[0]);
+    if (seg.dark) f.dark_mean = job->mean_rgb;
+    if (k % 5 == 0) f.grad = gradient_density(job->images[0]);
+    if (k % 10 == 0 && !job->images[2].empty()) {
+      f.stripe = column_stripe_amplitude(job->images[2]);
+      if (k % 50 == 0) f.tstats = thermal_stats(job->images[2]);
+    }
+    for (auto& im : job->images) im.release();
+    write_us += static_cast<int64_t>(1000 * (now_ms() - t0));
+    pool.put(job);
+  };
+  tbb::parallel_pipeline(
+      kFramesInFlight,
+      tbb::make_filter<void, FrameJob*>(tbb::filter_mode::serial_in_order, input) &
+          tbb::make_filter<FrameJob*, FrameJob*>(tbb::filter_mode::parallel, render) &
+          tbb::make_filter<FrameJob*, FrameJob*>(tbb::filter_mode::serial_in_order, sense) &
+          tbb::make_filter<FrameJob*, void>(tbb::filter_mode::parallel, write));
   bar.finish();
+  const double render_ms = render_us.load() / 1000.0, write_ms = write_us.load() / 1000.0;
+
+  SegmentFigures fig;
+  std::vector<ThermalStats> tstats;
+  for (int k = 0; k < n_frames; ++k) {
+    const FrameFigures& f = frame_figures[k];
+    const Segment& seg = *plan[k].segment;
+    if (f.saturated) fig.saturated.push_back(*f.saturated);
+    if (f.dark_mean) fig.dark_mean.push_back(*f.dark_mean);
+    if (f.grad) {
+      fig.all_grad.push_back(*f.grad);
+      (seg.low_texture ? fig.low_texture_grad : fig.textured_grad).push_back(*f.grad);
+    }
+    if (f.stripe) fig.stripe.push_back(*f.stripe);
+    if (f.tstats) tstats.push_back(*f.tstats);
+  }
 
   for (int c = 0; c < 4; ++c)
     io::write_camera_csv((root / "mav0" / calib.cameras[c].label / "data.csv").string(), rec[c]);
@@ -297,7 +409,10 @@ GenerateResult generate(const SequenceSpec& spec_full, const Profile& profile, c
   const Challenges ch = spec.challenges();
   if (!fig.saturated.empty()) figures["glare_saturated_fraction"] = mean_of(fig.saturated);
   if (!fig.dark_mean.empty()) figures["dark_mean_intensity"] = mean_of(fig.dark_mean);
-  if (!fig.low_texture_grad.empty()) figures["low_texture_gradient_density"] = mean_of(fig.low_texture_grad);
+  if (!fig.low_texture_grad.empty()) {
+    figures["low_texture_gradient_density"] = mean_of(fig.low_texture_grad);
+    figures["textured_gradient_density"] = mean_of(fig.textured_grad);  // the rest of the same sequence
+  }
   figures["gradient_density"] = mean_of(fig.all_grad);
   figures["tir_column_stripe_amplitude"] = mean_of(fig.stripe);
   if (!tstats.empty()) {
