@@ -201,6 +201,20 @@ Surface surface_rgb(const Scene& scene, const Primitive* pr, const Hit& h, doubl
   return s;
 }
 
+// Fine-scale thermal structure that the RGB print does not carry: aggregate, porosity, moisture,
+// dirt and wear change a surface's temperature and emissivity at centimetre to decimetre scale.
+// A rough spectrum (amplitude 0.75 per octave instead of fbm's usual 0.5) keeps that structure
+// down to the pixel footprint, where the prefilter fades each octave out. Its own seeds: it shares
+// nothing with the albedo noise.
+double rough(uint64_t seed, double x, double y, double base_wavelength, int octaves, double fp) {
+  return fbm(seed, x, y, base_wavelength, octaves, fp, 0.75);
+}
+
+// Floor slabs conduct heat out of (or, by day, into) a building: a band along each floor line of
+// a facade that is warmer than the wall at night and slightly warmer by day. Geometry of the
+// building, absent in the RGB texture (which has windows but no slab lines).
+double slab_band(double v, double fp) { return filtered_pulse(v - 2.85, 3.0, 0.35 / 3.0, fp); }
+
 }  // namespace
 
 LightingContext make_lighting(const Scene& scene, const Vec3& p_w, uint64_t seed) {
@@ -289,28 +303,35 @@ ThermalSample shade_thermal(const LightingContext& ctx, const Hit& h, double fp)
   t.emissivity = 0.93;
   switch (m) {
     case Material::kGround:
-      // Grass and soil: patchy at metres, plus blade/clod-scale variation of its own.
+      // Grass and soil: patchy at metres, plus blade/clod-scale variation of its own (dry soil
+      // versus green blades also differ in emissivity).
       t.temperature_k = air + (scene.night ? 0.5 : 3.0) + 14.0 * sun + 1.2 * fbm(ts + 1, h.p.x(), h.p.y(), 5.0, 3, fp) +
-                        (scene.night ? 0.4 : 1.5) * fbm(ts + 11, h.p.x(), h.p.y(), 0.4, 4, fp);
-      t.emissivity = 0.95;
+                        (scene.night ? 0.4 : 1.5) * rough(ts + 11, h.p.x(), h.p.y(), 0.4, 5, fp);
+      t.emissivity = 0.95 + 0.02 * rough(ts + 21, h.p.x(), h.p.y(), 0.3, 4, fp);
       break;
     case Material::kAsphalt:
     case Material::kMarking:
+      // Patches at metres; aggregate stones against binder at centimetres, whose contrast grows
+      // with the solar load; worn and oily patches change the emissivity.
       t.temperature_k = air + (scene.night ? 3.0 : 5.0) + 16.0 * sun + 0.6 * fbm(ts + 2, h.p.x(), h.p.y(), 4.0, 3, fp) +
-                        (scene.night ? 0.2 : 0.7) * fbm(ts + 12, h.p.x(), h.p.y(), 0.3, 4, fp);  // aggregate, patches
-      t.emissivity = m == Material::kMarking ? 0.93 : 0.96;
+                        (scene.night ? 0.3 : 0.5 + 1.5 * sun) * rough(ts + 12, h.p.x(), h.p.y(), 0.2, 5, fp);
+      t.emissivity = (m == Material::kMarking ? 0.93 : 0.96) + 0.015 * rough(ts + 22, h.p.x(), h.p.y(), 0.6, 5, fp);
       if (m == Material::kMarking) t.temperature_k -= 0.4;
       break;
     case Material::kPavement:
-      t.temperature_k = air + (scene.night ? 1.5 : 3.0) + 12.0 * sun + 0.4 * fbm(ts + 3, h.p.x(), h.p.y(), 3.0, 3, fp);
-      t.emissivity = 0.94;
+      t.temperature_k = air + (scene.night ? 1.5 : 3.0) + 12.0 * sun + 0.4 * fbm(ts + 3, h.p.x(), h.p.y(), 3.0, 3, fp) +
+                        (scene.night ? 0.2 : 0.3 + 1.0 * sun) * rough(ts + 13, h.p.x(), h.p.y(), 0.25, 5, fp);
+      t.emissivity = 0.94 + 0.015 * rough(ts + 23, h.p.x(), h.p.y(), 0.5, 4, fp);
       break;
     case Material::kBrickFacade:
     case Material::kPlasterFacade: {
+      // Moisture and thermal mass at metres, surface roughness at centimetres, rain streaks (run
+      // down the wall: stretched vertically) in the emissivity, and the floor slabs.
       t.temperature_k = air + prim_offset + 10.0 * sun + 0.6 * fbm(ps, h.u, h.v, 6.0, 3, fp) +
-                        (scene.night ? 0.1 : 0.35) * fbm(ps + 7, h.u, h.v, 0.6, 3, fp);  // moisture, mass
-      t.emissivity = m == Material::kBrickFacade ? 0.93 : 0.91;
+                        (scene.night ? 0.15 : 0.25 + 0.8 * sun) * rough(ps + 7, h.u, h.v, 0.3, 5, fp);
+      t.emissivity = (m == Material::kBrickFacade ? 0.93 : 0.91) + 0.02 * rough(ps + 17, 4.0 * h.u, 0.5 * h.v, 1.0, 4, fp);
       if (vertical) {
+        t.temperature_k += (scene.night ? 1.2 : 0.5) * slab_band(h.v, fp);
         const WindowCell w = windows(h.u, h.v, fp, ps);
         // Glass: opaque in LWIR, emissivity ~0.85, warm from the rooms behind at night.
         const double glass_t = air + (scene.night ? 3.5 : 1.0) + (hash_to_unit(w.key) - 0.5);
@@ -322,7 +343,7 @@ ThermalSample shade_thermal(const LightingContext& ctx, const Hit& h, double fp)
     case Material::kCar: {
       const bool cabin = pr->half.z() < 0.3;
       t.temperature_k = air + 14.0 * sun + prim_offset * 0.5;
-      t.emissivity = 0.9;
+      t.emissivity = 0.9 + 0.015 * rough(ps + 5, h.u, h.v, 0.4, 4, fp);  // dirt film on the paint
       if (cabin && vertical) {
         const double glass = filtered_pulse(h.v - 0.08, 100.0, 0.36 / 100.0, fp);
         t.emissivity = glass * 0.85 + (1 - glass) * 0.9;
@@ -336,14 +357,18 @@ ThermalSample shade_thermal(const LightingContext& ctx, const Hit& h, double fp)
       break;
     }
     case Material::kMetalPole:
-      t.emissivity = 0.35;  // galvanised steel mirrors the cold sky
+      // Galvanised steel mirrors the cold sky; oxidised patches emit more.
+      t.emissivity = 0.35 + 0.08 * rough(ps + 5, h.u, h.v, 0.3, 4, fp);
       t.temperature_k = air + 6.0 * sun;
       break;
     case Material::kLampHead:
       t.temperature_k = scene.night ? 322.0 : air + 10.0 * sun;
       t.emissivity = 0.9;
       break;
-    case Material::kTrunk: t.temperature_k = air + 0.5 + 3.0 * sun; t.emissivity = 0.95; break;
+    case Material::kTrunk:
+      t.temperature_k = air + 0.5 + 3.0 * sun + (scene.night ? 0.2 : 0.6) * rough(ps + 5, 3.0 * h.u, h.v, 0.3, 4, fp);  // bark
+      t.emissivity = 0.95;
+      break;
     case Material::kFoliage:
       // Leaves sit near air temperature; transpiration keeps sunlit ones only slightly warmer.
       t.temperature_k = air - 0.8 + 2.5 * sun + 0.8 * fbm(ps + 9, h.p.x(), h.p.z(), 1.5, 3, fp) +

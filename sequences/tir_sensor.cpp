@@ -13,6 +13,7 @@ namespace vti::sequences {
 TirSensorOptions TirSensorOptions::strong_fpn() {
   TirSensorOptions o;
   o.gain_sigma = 0.015;
+  o.column_gain_sigma = 0.008;
   o.offset_sigma = 3.0;
   o.column_sigma = 5.0;
   o.row_sigma = 0.8;
@@ -45,13 +46,14 @@ void TirSensor::nuc(int epoch) {
   // Gain non-uniformity is stable (factory calibration); offsets are re-estimated at every NUC.
   const CounterRng g(seed_, 0x6A1);
   const CounterRng off(hash_combine(seed_, static_cast<uint64_t>(epoch)), 0x0FF);
-  std::vector<double> col(w), row(h);
+  std::vector<double> col(w), row(h), col_gain(w);
+  for (int u = 0; u < w; ++u) col_gain[u] = o_.column_gain_sigma * g.normal(3000000 + u);
   for (int u = 0; u < w; ++u) col[u] = o_.column_sigma * off.normal(1000000 + u);
   for (int v = 0; v < h; ++v) row[v] = o_.row_sigma * off.normal(2000000 + v);
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u) {
       const uint64_t i = static_cast<uint64_t>(v) * w + u;
-      gain_.at<float>(v, u) = static_cast<float>(1.0 + o_.gain_sigma * g.normal(i));
+      gain_.at<float>(v, u) = static_cast<float>(1.0 + o_.gain_sigma * g.normal(i) + col_gain[u]);
       offset_.at<float>(v, u) = static_cast<float>(o_.offset_sigma * off.normal(i) + col[u] + row[v]);
     }
 }

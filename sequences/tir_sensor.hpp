@@ -3,8 +3,16 @@
 // offset, column and row stripes, an offset that drifts with time since the last NUC ->
 // temporal noise at the NETD -> 14-bit counts.
 //
-//   y_ij = g_ij * S_ij + O + o_ij + c_j + r_i + drift_ij(t - t_nuc) + n,   n ~ N(0, NETD * dS/dT)
+//   y_ij = S_ij + (g_ij + k_j - 1) (S_ij - S_ref) + O + o_ij + c_j + r_i + drift_ij(t - t_nuc) + n,
+//   n ~ N(0, NETD * dS/dT)
 //
+// The gain errors act on the difference to the NUC shutter's signal S_ref (the flat field the
+// camera calibrates on), so the pattern is weak on scenes near the camera's own temperature and
+// strong on the cold sky: per-pixel gain g_ij and per-column readout gain k_j. That is what the
+// real raw frames show (../shared/data/thermal_raw/fieldscale/thermal_14bit.png, measured with
+// the horizontal second difference): about 22 counts pixel-to-pixel noise and 11 counts column
+// stripes in the sky (about 2000 counts below the shutter), 7 and 3 counts on the road (about 800
+// counts above it), i.e. about 1 % pixel gain and 0.5 % column gain spread.
 // A NUC (flat-field correction) re-estimates the offsets: the residual pattern is re-drawn and
 // the drift restarts from zero.
 #include <opencv2/core.hpp>
@@ -14,9 +22,12 @@
 namespace vti::sequences {
 
 struct TirSensorOptions {
-  double blur_sigma_px = 0.9;       ///< optics + detector footprint at 640x512 (RGB is sharper)
+  /// Optics blur at 640x512 (RGB is sharper). With the pixel aperture this gives a 10-90 % edge
+  /// width of about 3 px, as measured on the roof/sky edge of the real raw frame.
+  double blur_sigma_px = 1.1;
   double netd_k = 0.050;            ///< temporal noise [K]
-  double gain_sigma = 0.006;        ///< per-pixel gain non-uniformity after NUC
+  double gain_sigma = 0.010;        ///< per-pixel gain non-uniformity (relative, on S - S_ref)
+  double column_gain_sigma = 0.004; ///< per-column readout gain non-uniformity (relative)
   double offset_sigma = 1.5;        ///< residual per-pixel offset after NUC [counts]
   double column_sigma = 1.0;        ///< residual column stripes after NUC [counts]
   double row_sigma = 0.3;
@@ -40,7 +51,7 @@ class TirSensor {
   Radiometry radiometry_;
   double blur_px_;
   uint64_t seed_;
-  cv::Mat gain_, offset_, drift_pattern_, column_drift_;  // CV_32F maps
+  cv::Mat gain_, offset_, drift_pattern_, column_drift_;  // CV_32F maps (gain_ includes the column gain)
 };
 
 }  // namespace vti::sequences
