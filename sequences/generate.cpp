@@ -343,7 +343,7 @@ GenerateResult generate(const SequenceSpec& spec_full, const Profile& profile, c
     cv::parallel_for_(cv::Range(0, 4), [&](const cv::Range& r) {
       for (int c = r.start; c < r.end; ++c)
         if (!job->images[c].empty())
-          io::write_png((root / "mav0" / calib.cameras[c].label / "data" / job->name).string(), job->images[c], 1);
+          io::write_png((root / "mav0" / calib.cameras[c].label / "data" / job->name).string(), job->images[c], io::kPngFast);
     });
     if (job->depth_frame)
       for (int i = 0; i < 2; ++i) {

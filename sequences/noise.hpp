@@ -65,41 +65,54 @@ class SeqRng {
   uint64_t i_;
 };
 
-/// Lattice value in [-1, 1] at integer coordinates (one mix per lookup: this is the hot path).
-inline float lattice(uint64_t seed, int64_t x, int64_t y) {
-  const uint64_t h = mix64(seed ^ (static_cast<uint64_t>(x) * 0x9E3779B97F4A7C15ULL) ^
-                           (static_cast<uint64_t>(y) * 0xC2B2AE3D27D4EB4FULL));
-  return static_cast<float>(hash_to_unit(h) * 2.0 - 1.0);
+/// floor() as an integer without the libm call (the baseline x86-64 target has no roundsd).
+inline int64_t fast_floor(double x) {
+  const int64_t i = static_cast<int64_t>(x);
+  return i - (static_cast<double>(i) > x);
 }
 
-
-
-/// Smooth 2D value noise in [-1, 1] (quintic fade, C2 inside cells).
-inline float value_noise(uint64_t seed, double x, double y) {
-  const double fx = std::floor(x), fy = std::floor(y);
-  const int64_t ix = static_cast<int64_t>(fx), iy = static_cast<int64_t>(fy);
-  const double tx = x - fx, ty = y - fy;
-  const double sx = tx * tx * tx * (tx * (tx * 6 - 15) + 10);
-  const double sy = ty * ty * ty * (ty * (ty * 6 - 15) + 10);
-  const double a = lattice(seed, ix, iy), b = lattice(seed, ix + 1, iy);
-  const double c = lattice(seed, ix, iy + 1), d = lattice(seed, ix + 1, iy + 1);
-  return static_cast<float>((a + (b - a) * sx) + ((c + (d - c) * sx) - (a + (b - a) * sx)) * sy);
+/// Lattice value in [-1, 1] at integer coordinates under a pre-mixed key: one multiply-xorshift
+/// round (this is the renderer's hottest code; the key carries the strong mixing).
+inline float lattice(uint64_t key, int64_t x, int64_t y) {
+  uint64_t h = key ^ (static_cast<uint64_t>(x) * 0x9E3779B97F4A7C15ULL) ^ (static_cast<uint64_t>(y) * 0xC2B2AE3D27D4EB4FULL);
+  h ^= h >> 31;
+  h *= 0xD6E8FEB86659FD93ULL;
+  h ^= h >> 29;
+  return static_cast<float>(static_cast<int64_t>(h >> 40)) * (2.0f / 16777216.0f) - 1.0f;
 }
+
+/// Smooth 2D value noise in [-1, 1] (quintic fade, C2 inside cells) under a pre-mixed key.
+inline float value_noise_keyed(uint64_t key, double x, double y) {
+  const int64_t ix = fast_floor(x), iy = fast_floor(y);
+  const float tx = static_cast<float>(x - static_cast<double>(ix)), ty = static_cast<float>(y - static_cast<double>(iy));
+  const float sx = tx * tx * tx * (tx * (tx * 6 - 15) + 10);
+  const float sy = ty * ty * ty * (ty * (ty * 6 - 15) + 10);
+  const float a = lattice(key, ix, iy), b = lattice(key, ix + 1, iy);
+  const float c = lattice(key, ix, iy + 1), d = lattice(key, ix + 1, iy + 1);
+  const float ab = a + (b - a) * sx, cd = c + (d - c) * sx;
+  return ab + (cd - ab) * sy;
+}
+
+/// Smooth 2D value noise in [-1, 1] for a seed.
+inline float value_noise(uint64_t seed, double x, double y) { return value_noise_keyed(mix64(seed), x, y); }
 
 /// Band-limited fractal noise: octaves whose wavelength is below two pixel footprints are
 /// dropped (prefiltering), which is what keeps distant texture from aliasing.
 inline float fbm(uint64_t seed, double x, double y, double base_wavelength, int octaves, double footprint,
                  double gain = 0.5) {
-  double sum = 0, amp = 1, norm = 0, wl = base_wavelength;
+  double sum = 0, amp = 1, norm = 0, wl = base_wavelength, inv = 1.0 / base_wavelength;
   octaves = octaves < 6 ? octaves : 6;  // finer octaves cost more than they show at 640x512
+  const double fp2 = 2.0 * footprint;
   for (int o = 0; o < octaves; ++o) {
     norm += amp;
-    if (wl > 2.0 * footprint) {
-      const double fade = std::fmin(1.0, (wl - 2.0 * footprint) / (2.0 * footprint));
-      sum += amp * fade * value_noise(seed + static_cast<uint64_t>(o) * 7919, x / wl, y / wl);
+    if (wl > fp2) {
+      const double f = (wl - fp2) / fp2;
+      const double fade = f < 1.0 ? f : 1.0;
+      sum += amp * fade * value_noise(seed + static_cast<uint64_t>(o) * 7919, x * inv, y * inv);
     }
     amp *= gain;
     wl *= 0.5;
+    inv *= 2.0;
   }
   return static_cast<float>(norm > 0 ? sum / norm : 0.0);
 }
@@ -107,11 +120,12 @@ inline float fbm(uint64_t seed, double x, double y, double base_wavelength, int 
 /// Smoothly filtered square pulse train: 1 inside [0, duty*period) of each period, else 0;
 /// the edge is widened to the pixel footprint (box-filtered step) to avoid aliasing.
 inline double filtered_pulse(double x, double period, double duty, double footprint) {
-  const double w = std::fmax(footprint, 1e-6);
+  const double w = footprint > 1e-6 ? footprint : 1e-6;
   auto integral = [&](double t) {  // integral of the pulse from 0 to t
-    const double n = std::floor(t / period);
+    const double n = static_cast<double>(fast_floor(t / period));
     const double r = t - n * period;
-    return n * duty * period + std::fmin(r, duty * period);
+    const double on = duty * period;
+    return n * on + (r < on ? r : on);
   };
   return (integral(x + 0.5 * w) - integral(x - 0.5 * w)) / w;
 }
