@@ -258,6 +258,18 @@ void CameraRenderer::render(const Scene& scene, const LightingContext& lighting,
     }
   };
 
+  // Which surface a pixel centre sees, for the supersampling decision below: primitive and face
+  // (a box's faces meet at a geometric edge), with continuous surfaces built from chunks (road,
+  // pavements, floors, walls, ceilings) counted as one surface: their chunk seams are not edges.
+  auto surface_key = [&](const Hit& hit) -> int64_t {
+    if (hit.prim < 0) return hit.prim;
+    const Material m = scene.primitives[hit.prim].material;
+    const bool chunked = m == Material::kAsphalt || m == Material::kPavement || m == Material::kConcreteFloor ||
+                         m == Material::kCeiling || m == Material::kWall || m == Material::kPlainWall ||
+                         m == Material::kMarking;
+    return 8 * (chunked ? 1000000 + static_cast<int64_t>(m) : static_cast<int64_t>(hit.prim)) + hit.face;
+  };
+  std::vector<int64_t> edge_key(thermal_ ? 0 : static_cast<size_t>(w_) * h_);
   cv::parallel_for_(cv::Range(0, h_), [&](const cv::Range& rows) {
     for (int v = rows.start; v < rows.end; ++v) {
       float* depth = out->depth.ptr<float>(v);
@@ -271,6 +283,7 @@ void CameraRenderer::render(const Scene& scene, const LightingContext& lighting,
         sample(rx_[i], ry_[i], tile, &hit, &rgb, &tir);
         depth[u] = hit.prim == -2 ? 0.f : static_cast<float>(hit.t);
         prim[u] = hit.prim;
+        if (!thermal_) edge_key[static_cast<size_t>(v) * w_ + u] = surface_key(hit);
         if (thermal_) out->radiance.ptr<float>(v)[u] = static_cast<float>(tir);
         else out->radiance.ptr<cv::Vec3f>(v)[u] = cv::Vec3f(rgb.x(), rgb.y(), rgb.z());
       }
@@ -279,24 +292,16 @@ void CameraRenderer::render(const Scene& scene, const LightingContext& lighting,
 
   out->supersampled_pixels = 0;
   if (thermal_ || !supersample) return;
-  // Adaptive 2x2 supersampling where the centre samples disagree: primitive edges and strong
-  // texture contrast. Decisions read only the first pass, so the result is thread-independent.
+  // Adaptive 2x2 supersampling at geometric edges: where a neighbour's centre sample sees another
+  // surface (or face), or where the radiance jumps by more than 4x (the sun's disc, lamp faces).
+  // Texture needs none: every texture is prefiltered to the pixel footprint. Decisions read only
+  // the first pass, so the result is thread-independent.
   cv::Mat fine = out->radiance.clone();
   std::vector<int> count(h_, 0);
-  // Continuous surfaces built from chunks (road, pavements, floors, walls, ceilings) count as one
-  // surface: their chunk seams are not edges.
-  auto key = [&](int id) {
-    if (id < 0) return id;
-    const Material m = scene.primitives[id].material;
-    const bool chunked = m == Material::kAsphalt || m == Material::kPavement || m == Material::kConcreteFloor ||
-                         m == Material::kCeiling || m == Material::kWall || m == Material::kPlainWall ||
-                         m == Material::kMarking;
-    return chunked ? 1000000 + static_cast<int>(m) : id;
-  };
   cv::parallel_for_(cv::Range(0, h_), [&](const cv::Range& rows) {
     for (int v = rows.start; v < rows.end; ++v) {
       for (int u = 0; u < w_; ++u) {
-        const int id = key(out->prim.ptr<int>(v)[u]);
+        const int64_t id = edge_key[static_cast<size_t>(v) * w_ + u];
         const cv::Vec3f c = out->radiance.ptr<cv::Vec3f>(v)[u];
         const float lc = c[0] + c[1] + c[2];
         bool edge = false;
@@ -304,10 +309,10 @@ void CameraRenderer::render(const Scene& scene, const LightingContext& lighting,
         for (int k = 0; k < 4 && !edge; ++k) {
           const int uu = u + du[k], vv = v + dv[k];
           if (uu < 0 || vv < 0 || uu >= w_ || vv >= h_) continue;
-          if (key(out->prim.ptr<int>(vv)[uu]) != id) edge = true;
+          if (edge_key[static_cast<size_t>(vv) * w_ + uu] != id) edge = true;
           const cv::Vec3f n = out->radiance.ptr<cv::Vec3f>(vv)[uu];
           const float ln = n[0] + n[1] + n[2];
-          if (std::abs(ln - lc) > 0.6f * std::max(1e-6f, std::min(ln, lc)) + 1e-5f) edge = true;
+          if (std::abs(ln - lc) > 3.0f * std::max(1e-6f, std::min(ln, lc)) + 1e-5f) edge = true;
         }
         if (!edge) continue;
         Vec3 acc = Vec3::Zero();
