@@ -204,8 +204,10 @@ void build_indoor(Builder& b, const Segment& seg, double s0, double s1, bool las
     if (!seg.low_texture && !corridor && static_cast<int>(std::floor(s / 2.5)) % 2 == 0)
       b.box(f, 0, -2.4, step, 0.1, 0.0, 0.024, Material::kParkingLine, 0);
   }
-  // Ceiling fixtures: sparse and dim in a dark garage, bright (and in view: glare) otherwise.
-  const double spacing = seg.dark ? 16.0 : 5.0;
+  // Ceiling fixtures: sparse and dim in a dark garage, bright (and in view: glare) otherwise;
+  // farther apart in plain (low-texture) stretches, where each lamp and its halo would otherwise
+  // be most of the image structure.
+  const double spacing = seg.dark ? 16.0 : (seg.low_texture ? 8.0 : 5.0);
   for (double s = s0 + rng.uniform(1, 3); s < s1; s += spacing) {
     const auto f = b.frame(s);
     const double z = seg.glare ? ceiling - 0.45 : ceiling - 0.05;
@@ -217,22 +219,28 @@ void build_indoor(Builder& b, const Segment& seg, double s0, double s1, bool las
     }
   }
   if (!corridor) {
-    for (double s = s0 + rng.uniform(0, 2); s < s1; s += 6.0) {
+    // Pillars; a plain hall has them only every other bay (its structure is the room itself).
+    int bay = 0;
+    for (double s = s0 + rng.uniform(0, 2); s < s1; s += 6.0, ++bay) {
       const auto f = b.frame(s);
-      for (int side : {-1, 1}) b.box(f, 0, side * 3.6, 0.5, 0.5, 0.0, ceiling, Material::kPillar, 2.5);
+      if (!seg.low_texture || bay % 2 == 0)
+        for (int side : {-1, 1}) b.box(f, 0, side * 3.6, 0.5, 0.5, 0.0, ceiling, Material::kPillar, 2.5);
       if (!seg.low_texture)
         for (int side : {-1, 1})
           if (rng.chance(0.6))
             b.box(f, 3.0, side * 5.3, 1.8, 4.3, 0.18, 1.35, Material::kCar, 3.0, rng.uniform(-0.06, 0.06));
     }
   }
-  // Indoor glare: big bright panels (windows onto daylight, light boxes) on the walls.
-  if (seg.glare)
-    for (double s = s0 + 4; s < s1; s += 8.0) {
+  // Indoor glare: big bright panels (windows onto daylight, light boxes) on the walls. In plain
+  // stretches they are fewer and wider: large saturated areas with little edge per area.
+  if (seg.glare) {
+    const double panel = seg.low_texture ? 6.0 : 2.5, every = seg.low_texture ? 10.0 : 8.0;
+    for (double s = s0 + 4; s < s1; s += every) {
       const auto f = b.frame(s);
-      b.box(f, 0, (rng.chance(0.5) ? -1 : 1) * (half_width - 0.02), 2.5, 0.06, 0.9, ceiling - 0.4,
+      b.box(f, 0, (rng.chance(0.5) ? -1 : 1) * (half_width - 0.02), panel, 0.06, 0.6, ceiling - 0.3,
             Material::kLightPanel, half_width - 0.6);
     }
+  }
   if (last) {  // an end wall closes the building beyond the lead-out
     const auto f = b.frame(s1 - 0.5);
     b.box(f, 0, 0, 0.4, 2 * half_width + 0.8, 0.0, ceiling, wall, 0);

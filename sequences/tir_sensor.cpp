@@ -14,7 +14,7 @@ TirSensorOptions TirSensorOptions::strong_fpn() {
   TirSensorOptions o;
   o.gain_sigma = 0.015;
   o.column_gain_sigma = 0.008;
-  o.offset_sigma = 3.0;
+  o.offset_sigma = 8.0;
   o.column_sigma = 5.0;
   o.row_sigma = 0.8;
   o.drift_rate = 1.2;

@@ -9,10 +9,10 @@
 // The gain errors act on the difference to the NUC shutter's signal S_ref (the flat field the
 // camera calibrates on), so the pattern is weak on scenes near the camera's own temperature and
 // strong on the cold sky: per-pixel gain g_ij and per-column readout gain k_j. That is what the
-// real raw frames show (../shared/data/thermal_raw/fieldscale/thermal_14bit.png, measured with
-// the horizontal second difference): about 22 counts pixel-to-pixel noise and 11 counts column
-// stripes in the sky (about 2000 counts below the shutter), 7 and 3 counts on the road (about 800
-// counts above it), i.e. about 1 % pixel gain and 0.5 % column gain spread.
+// real raw frames show: in the mean of the 50 video frames of ../shared/data/thermal_raw/fieldscale
+// (temporal noise averaged out), the sky about 2060 counts below the shutter level carries about
+// 12 counts of pixel-to-pixel pattern and 9 counts of column stripes (horizontal and vertical
+// second differences), i.e. about 0.6 % pixel and 0.45 % column gain spread.
 // A NUC (flat-field correction) re-estimates the offsets: the residual pattern is re-drawn and
 // the drift restarts from zero.
 #include <opencv2/core.hpp>
@@ -25,10 +25,14 @@ struct TirSensorOptions {
   /// Optics blur at 640x512 (RGB is sharper). With the pixel aperture this gives a 10-90 % edge
   /// width of about 3 px, as measured on the roof/sky edge of the real raw frame.
   double blur_sigma_px = 1.1;
-  double netd_k = 0.050;            ///< temporal noise [K]
-  double gain_sigma = 0.010;        ///< per-pixel gain non-uniformity (relative, on S - S_ref)
-  double column_gain_sigma = 0.004; ///< per-column readout gain non-uniformity (relative)
-  double offset_sigma = 1.5;        ///< residual per-pixel offset after NUC [counts]
+  /// Temporal noise [K] (A65 specification; the static car bonnet in the real video shows about
+  /// 4.5 counts frame to frame, about 70 mK at its temperature).
+  double netd_k = 0.050;
+  double gain_sigma = 0.006;         ///< per-pixel gain non-uniformity (relative, on S - S_ref)
+  double column_gain_sigma = 0.0045; ///< per-column readout gain non-uniformity (relative)
+  /// Residual per-pixel offset after NUC [counts]: the same 50-frame mean shows about 4.4 counts
+  /// (robust, per 16x16 block) where the scene is near the shutter level and gain errors vanish.
+  double offset_sigma = 4.4;
   double column_sigma = 1.0;        ///< residual column stripes after NUC [counts]
   double row_sigma = 0.3;
   double drift_rate = 0.4;          ///< global offset drift [counts/s since NUC]

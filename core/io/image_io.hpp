@@ -20,8 +20,8 @@ cv::Mat read_image(const std::string& path, const ImageExpectation& expect = {})
 cv::Mat read_grey_float(const std::string& path, const ImageExpectation& expect = {});
 
 /// Writes a PNG (8- or 16-bit). `compression` 0..9; low levels are much faster for noisy images.
-/// kPngFast (-1): the fastest encoding that still compresses (one "sub" filter, run-length
-/// deflate at level 1) for bulk output such as synthetic sequences; any PNG reader reads it.
+/// kPngFast (-1): the fastest encoding that still compresses (one "sub" filter, Huffman-only
+/// deflate) for bulk output such as synthetic sequences; any PNG reader reads it.
 constexpr int kPngFast = -1;
 void write_png(const std::string& path, const cv::Mat& image, int compression = 1);
 

@@ -58,10 +58,13 @@ TEST(Figures, ChallengeFactorsShowInTheImages) {
   // FPN: column stripes well above the normal camera's.
   EXPECT_GT(tir["tir_column_stripe_amplitude"].get<double>(), 2.0 * day["tir_column_stripe_amplitude"].get<double>());
   EXPECT_GT(night["tir_column_stripe_amplitude"].get<double>(), 2.0 * day["tir_column_stripe_amplitude"].get<double>());
-  // Low texture: fewer gradient pixels than the street. (At this test's 160x128 the lamps, their
-  // bloom and the corridor's own edges keep the margin small; see the quick-profile figures.)
+  // Low texture: well under the street's gradient density even at this test's 160x128, where
+  // every edge covers a large share of the pixels (0.65x the street before the plain stretches
+  // lost their clutter; about 0.45x now).
   ASSERT_TRUE(tir.contains("low_texture_gradient_density"));
-  EXPECT_LT(tir["low_texture_gradient_density"].get<double>(), day["gradient_density"].get<double>());
+  EXPECT_LT(tir["low_texture_gradient_density"].get<double>(), 0.6 * day["gradient_density"].get<double>());
+  // ... and not featureless: edges of the room and the lamps remain to track.
+  EXPECT_GT(tir["low_texture_gradient_density"].get<double>(), 0.05 * day["gradient_density"].get<double>());
   EXPECT_LT(night["gradient_density"].get<double>(), 0.5 * day["gradient_density"].get<double>());
 }
 
@@ -70,6 +73,7 @@ TEST(Figures, SyntheticThermalResemblesRealRawFrames) {
   const cv::Mat real = io::read_image(real_path, {640, 512, CV_16U, 1});
   const ThermalStats r = thermal_stats(real);
 
+  // Several instants of the quick DAY-OUT street (not one chosen view), averaged.
   const std::string name = "DAY-OUT";
   const Profile profile = profile_by_name("quick", name);
   const SequenceSpec spec = scaled_spec(sequence_spec(name), profile);
@@ -78,11 +82,19 @@ TEST(Figures, SyntheticThermalResemblesRealRawFrames) {
   const Scene scene = build_scene(spec, route, 1);
   const Calibration calib = make_rig(1.0);
   CameraRenderer renderer(calib.cameras[2]);
-  const SE3 T = traj.state(9.0).T_w_b * calib.cameras[2].T_b_c;
-  RenderOutput out;
-  renderer.render(scene, make_lighting(scene, T.translation(), 1), T, false, &out);
   TirSensor sensor(calib.cameras[2].model, TirSensorOptions(), 1.0, 9);
-  const ThermalStats s = thermal_stats(sensor.capture(out.radiance, 5.0, 1));
+  ThermalStats s;
+  const std::vector<double> times = {4.0, 9.0, 14.0, 19.0};
+  for (double t : times) {
+    const SE3 T = traj.state(t).T_w_b * calib.cameras[2].T_b_c;
+    RenderOutput out;
+    renderer.render(scene, make_lighting(scene, T.translation(), 1), T, false, &out);
+    const ThermalStats f = thermal_stats(sensor.capture(out.radiance, 5.0, static_cast<uint64_t>(t)));
+    s.min += f.min / times.size(), s.max = std::max(s.max, f.max), s.p1 += f.p1 / times.size();
+    s.p50 += f.p50 / times.size(), s.p99 += f.p99 / times.size();
+    s.grad_p50 += f.grad_p50 / times.size(), s.grad_p90 += f.grad_p90 / times.size();
+    s.grad_p99 += f.grad_p99 / times.size(), s.stripe_amplitude += f.stripe_amplitude / times.size();
+  }
   std::printf("real      %s\nsynthetic %s\n", r.to_json().dump().c_str(), s.to_json().dump().c_str());
   EXPECT_LT(s.max, 16384);
   // Same radiometric range (the Planck constants of the real camera) ...
@@ -91,7 +103,10 @@ TEST(Figures, SyntheticThermalResemblesRealRawFrames) {
   EXPECT_GT(s.p50, 0.5 * r.p50);
   EXPECT_LT(s.p50, 2.0 * r.p50);
   // ... strong edges of the same size and stripes of the same order of magnitude. The median
-  // gradient is NOT matched: the synthetic scene is smoother than the real frame (reported).
+  // gradient is only roughly matched (README): the real frame is a hotter scene with a quarter
+  // of noisy cold sky; before the fine-scale thermal structure it was 0.24x the real one.
+  EXPECT_GT(s.grad_p50, 0.3 * r.grad_p50);
+  EXPECT_GT(s.grad_p90, 0.2 * r.grad_p90);
   EXPECT_GT(s.grad_p99, 0.25 * r.grad_p99);
   EXPECT_LT(s.grad_p99, 4.0 * r.grad_p99);
   EXPECT_GT(s.stripe_amplitude, 0.2 * r.stripe_amplitude);
