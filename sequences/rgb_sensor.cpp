@@ -15,14 +15,6 @@ double response_curve(double x) {
   return x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1.0 / 2.4) - 0.055;
 }
 
-double ResponseLut::operator()(double x) const {
-  if (x <= 0) return 0.0;
-  if (x >= 1) return 255.0;
-  const double f = x * (kSize - 1);
-  const int i = static_cast<int>(f);
-  return table_[i] + (f - i) * (table_[i + 1] - table_[i]);
-}
-
 ResponseLut::ResponseLut() {
   for (int i = 0; i < kSize; ++i) table_[i] = 255.0 * response_curve(static_cast<double>(i) / (kSize - 1));
 }

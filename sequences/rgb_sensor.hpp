@@ -35,7 +35,14 @@ struct Exposure {
 class ResponseLut {
  public:
   ResponseLut();
-  double operator()(double x) const;
+  /// Inline: it runs three times per pixel.
+  double operator()(double x) const {
+    if (x <= 0) return 0.0;
+    if (x >= 1) return 255.0;
+    const double f = x * (kSize - 1);
+    const int i = static_cast<int>(f);
+    return table_[i] + (f - i) * (table_[i + 1] - table_[i]);
+  }
 
  private:
   static constexpr int kSize = 16385;
