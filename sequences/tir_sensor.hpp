@@ -22,8 +22,8 @@
 namespace vti::sequences {
 
 struct TirSensorOptions {
-  /// Optics blur at 640x512 (RGB is sharper). With the pixel aperture this gives a 10-90 % edge
-  /// width of about 3 px, as measured on the roof/sky edge of the real raw frame.
+  /// Optics blur at 640x512 (RGB is sharper): a 10-90 % edge width of 2.56 sigma = 2.8 px, as the
+  /// roof/sky edge of the real raw frame shows (about 3 px).
   double blur_sigma_px = 1.1;
   /// Temporal noise [K] (A65 specification; the static car bonnet in the real video shows about
   /// 4.5 counts frame to frame, about 70 mK at its temperature).
