@@ -31,7 +31,12 @@ EstimatorOptions effective_options(EstimatorOptions o, Mode mode) {
 
 Estimator::Estimator(const Calibration& calib, const EstimatorOptions& options, Mode mode, Logger* log,
                      LatencyRegistry* latency)
-    : o_(effective_options(options, mode)), mode_(mode), log_(log ? log : &Logger::silent()), lat_(latency), init_(log_) {
+    : o_(effective_options(options, mode)),
+      mode_(mode),
+      log_(log ? log : &Logger::silent()),
+      lat_(latency),
+      init_(log_),
+      health_(o_.health, o_.window.first_state_prior, o_.sensors.use_imu) {
   rig_ = make_rig(calib, o_.sensors, o_.preintegration.noise_scale);
   window_ = std::make_unique<SlidingWindow>(rig_, o_, log_);
   last_raw_.resize(rig_.cams.size());
@@ -228,15 +233,27 @@ void Estimator::process_job(const KeyframeJob& job) {
     return;
   }
   ++next_kf_id_;
+  if (window_->empty()) health_.set_bias_prior(kf->gyro_bias(), kf->accel_bias());
   kf->points = std::move(pts);
   const size_t npts = kf->points.size();
   window_->add_keyframe(std::move(kf));
   const auto st = window_->optimize();
   for (size_t i = 0; i < window_->size(); ++i)
     if (!finite(window_->at(i).T_w_b()) || !window_->at(i).speed_bias.allFinite()) corrupt_ = true;
-  log_->debug("kf {} t={} new_pts={} window={} residuals={} iters={} cost {:.1f}->{:.1f} outliers={}",
-              window_->newest().id, format_seconds(window_->newest().t_ns), npts, window_->size(), st.residual_blocks,
-              st.iterations, st.initial_cost, st.final_cost, st.outliers_removed);
+  log_->debug(
+      "kf {} t={} new_pts={} window={} residuals={} iters={} cost {:.1f}->{:.1f} outliers={} inliers={}/{} rms={:.2f} "
+      "imu: rot {:.3f} deg pos {:.3f} m chi2 {:.1f} |bg| {:.4f} |ba| {:.3f}",
+      window_->newest().id, format_seconds(window_->newest().t_ns), npts, window_->size(), st.residual_blocks,
+      st.iterations, st.initial_cost, st.final_cost, st.outliers_removed, st.inlier_residuals, st.photometric_residuals,
+      st.inlier_rms, st.imu_rotation_error_deg, st.imu_position_error_m, st.imu_chi2,
+      window_->newest().gyro_bias().norm(), window_->newest().accel_bias().norm());
+  {
+    const std::string why = health_.update(st, window_->newest().gyro_bias(), window_->newest().accel_bias());
+    if (!why.empty()) {
+      std::lock_guard<std::mutex> lk(health_mutex_);
+      if (inconsistent_.empty()) inconsistent_ = why;
+    }
+  }
   auto gone = window_->marginalize();
   marginalised_.insert(marginalised_.end(), gone.begin(), gone.end());
   // Publish the newest keyframe as the tracking reference.
@@ -276,6 +293,13 @@ FrameEstimate Estimator::add_frame(const FrameSet& fs) {
   if (corrupt_) {
     mark_lost(t, "the window solve produced a non-finite state");
     return est;
+  }
+  {
+    std::lock_guard<std::mutex> lk(health_mutex_);
+    if (!inconsistent_.empty()) {
+      mark_lost(t, inconsistent_);
+      return est;
+    }
   }
 
   auto ref = reference();
@@ -426,6 +450,12 @@ FrameEstimate Estimator::add_frame(const FrameSet& fs) {
       ++status_.coasted_frames;
     }
   }
+  if (have_pred && est.tracked && ref->t_ns != t)
+    log_->debug("frame t={} rmse {:.2f} inl {:.2f} vs imu: {:.3f} m {:.2f} deg", format_seconds(t), best.rmse,
+                best.inlier_fraction, (est.T_w_b.translation() - T_pred.translation()).norm(),
+                so3::angle(T_pred.rotation().transpose() * est.T_w_b.rotation()) * 180.0 / M_PI);
+  else if (ref->t_ns != t)
+    log_->debug("frame t={} not tracked (usable={})", format_seconds(t), pf->usable());
   // ---- Keyframes -------------------------------------------------------------------------
   bool backend_free = true;
   if (mode_ == Mode::kRealtime) {

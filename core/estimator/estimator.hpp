@@ -17,6 +17,7 @@
 
 #include "core/common/latency_stats.hpp"
 #include "core/common/log.hpp"
+#include "core/estimator/health.hpp"
 #include "core/estimator/options.hpp"
 #include "core/estimator/rig.hpp"
 #include "core/estimator/window.hpp"
@@ -117,8 +118,11 @@ class Estimator {
   int next_kf_id_ = 0;
   mutable std::mutex ref_mutex_;
   std::shared_ptr<const Reference> ref_;
-  std::atomic<int> bootstrap_result_{0};
-  std::atomic<bool> corrupt_{false};  ///< a window solve produced non-finite states  ///< 0 pending/none, 1 ok, -1 failed
+  std::atomic<int> bootstrap_result_{0};  ///< 0 pending/none, 1 ok, -1 failed
+  std::atomic<bool> corrupt_{false};  ///< a window solve produced non-finite states
+  HealthMonitor health_;
+  mutable std::mutex health_mutex_;
+  std::string inconsistent_;  ///< set by the backend when the window solution fails a health test
 
   // Real-time hand-off.
   std::thread backend_;

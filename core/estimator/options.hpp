@@ -6,6 +6,7 @@
 
 #include "core/backend/marginalization.hpp"
 #include "core/backend/state_prior_factor.hpp"
+#include "core/estimator/health_options.hpp"
 #include "core/frontend/coarse_tracker.hpp"
 #include "core/frontend/epipolar_search.hpp"
 #include "core/frontend/keyframe_policy.hpp"
@@ -124,6 +125,7 @@ struct EstimatorOptions {
   WindowOptions window;
   imu::PreintegrationOptions preintegration;
   InitOptions init;
+  HealthOptions health;
   template <class V>
   void visit(V& v) {
     v.field("name", name, "configuration name");
@@ -137,6 +139,7 @@ struct EstimatorOptions {
     v.section("window", window, "sliding-window optimisation");
     v.section("preintegration", preintegration, "IMU preintegration");
     v.section("init", init, "initialisation");
+    v.section("health", health, "consistency checks that declare TF instead of emitting garbage");
   }
 };
 

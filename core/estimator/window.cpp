@@ -174,6 +174,7 @@ WindowSolveStats SlidingWindow::optimize() {
   }
   for (auto& kf : kfs_)
     for (auto& p : kf->points) p.good_residuals = 0;
+  double inlier_energy = 0;
   for (size_t i = 0; i < residuals.size(); ++i) {
     const auto& r = residuals[i];
     MapPoint& p = kfs_[r.host]->points[r.point];
@@ -183,7 +184,21 @@ WindowSolveStats SlidingWindow::optimize() {
       ++st.outliers_removed;
     } else {
       ++p.good_residuals;
+      ++st.inlier_residuals;
+      inlier_energy += e_of[i];
     }
+  }
+  st.photometric_residuals = static_cast<int>(residuals.size());
+  st.inlier_rms = st.inlier_residuals > 0 ? std::sqrt(inlier_energy / (st.inlier_residuals * photometric::kPatternSize)) : 0;
+  if (o_.sensors.use_imu && kfs_.size() >= 2 && kfs_.back()->preint) {
+    const Keyframe& a = *kfs_[kfs_.size() - 2];
+    const Keyframe& b = *kfs_.back();
+    const backend::ImuFactor f(b.preint);
+    const double* params[4] = {a.pose.data(), a.speed_bias.data(), b.pose.data(), b.speed_bias.data()};
+    const backend::Vec15 raw = f.raw_residual(params);
+    st.imu_rotation_error_deg = raw.head<3>().norm() * 180.0 / M_PI;
+    st.imu_position_error_m = raw.segment<3>(6).norm();
+    st.imu_chi2 = (f.sqrt_information() * raw).squaredNorm();
   }
   for (auto& kf : kfs_)
     for (auto& p : kf->points) {

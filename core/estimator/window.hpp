@@ -26,6 +26,14 @@ struct WindowSolveStats {
   int points = 0;
   int outliers_removed = 0;
   double initial_cost = 0, final_cost = 0;
+  // Health of the solution, read by the estimator's consistency checks (health.hpp).
+  int photometric_residuals = 0;  ///< photometric + static stereo residual blocks evaluated after the solve
+  int inlier_residuals = 0;       ///< of those, kept by the outlier rejection
+  double inlier_rms = 0;          ///< RMS per pattern pixel of the kept residuals (0..255 scale)
+  /// The newest keyframe interval, solution against the preintegrated IMU (< 0: no IMU factor):
+  double imu_rotation_error_deg = -1;  ///< |Log(dR(b_g)^T R_i^T R_j)|
+  double imu_position_error_m = -1;    ///< |r_p|, in keyframe i's body frame
+  double imu_chi2 = -1;                ///< whitened squared norm of the 15-d IMU residual
 };
 
 class SlidingWindow {
