@@ -209,22 +209,32 @@ void Estimator::process_job(const KeyframeJob& job) {
     const auto& L1 = job.frame->cams[1].pyramid.level(0);
     const auto aff = photometric::relative_affine(kf->affine[0].data(), kf->affine[1].data());
     const SE3 T_c1_c0 = rig_.T_c1_c0();
-    for (const auto& s : selected) {
-      MapPoint p;
-      p.patch = photometric::make_host_patch(L0, Vec2(s.x, s.y), o_.photometric.gradient_c);
-      const auto r = frontend::epipolar_search(p.patch, cam0.K, rig_.cams[1].K, L1, T_c1_c0, o_.stereo.min_rho,
-                                               o_.stereo.max_rho, aff.a, aff.b, o_.stereo);
-      if (!r.ok) continue;
-      p.rho = r.rho;
-      p.from_stereo = true;
-      pts.push_back(std::move(p));
+    // Only max_points_per_keyframe points are kept, so search the candidates in strided passes
+    // (each pass spread over the whole image) and stop once enough depths are found, instead
+    // of searching every candidate and discarding most of them.
+    const size_t cap = static_cast<size_t>(o_.window.max_points_per_keyframe);
+    const size_t stride = std::max<size_t>(1, selected.size() / std::max<size_t>(1, cap));
+    for (size_t pass = 0; pass < stride && pts.size() < cap; ++pass) {
+      std::vector<MapPoint> found;
+      for (size_t i = pass; i < selected.size(); i += stride) {
+        const auto& s = selected[i];
+        MapPoint p;
+        p.patch = photometric::make_host_patch(L0, Vec2(s.x, s.y), o_.photometric.gradient_c);
+        const auto r = frontend::epipolar_search(p.patch, cam0.K, rig_.cams[1].K, L1, T_c1_c0, o_.stereo.min_rho,
+                                                 o_.stereo.max_rho, aff.a, aff.b, o_.stereo);
+        if (!r.ok) continue;
+        p.rho = r.rho;
+        p.from_stereo = true;
+        found.push_back(std::move(p));
+      }
+      const size_t room = cap - pts.size();
+      if (found.size() <= room) {
+        for (auto& p : found) pts.push_back(std::move(p));
+      } else {
+        const double step = static_cast<double>(found.size()) / room;  // evenly over this pass
+        for (size_t k = 0; k < room; ++k) pts.push_back(std::move(found[static_cast<size_t>(k * step)]));
+      }
     }
-  }
-  if (static_cast<int>(pts.size()) > o_.window.max_points_per_keyframe) {
-    std::vector<MapPoint> kept;
-    const double step = static_cast<double>(pts.size()) / o_.window.max_points_per_keyframe;
-    for (int i = 0; i < o_.window.max_points_per_keyframe; ++i) kept.push_back(pts[static_cast<size_t>(i * step)]);
-    pts = std::move(kept);
   }
   if (job.bootstrap && static_cast<int>(pts.size()) < o_.init.min_stereo_points) {
     log_->info("bootstrap at t={}: only {} stereo points of {} candidates", format_seconds(kf->t_ns), pts.size(),

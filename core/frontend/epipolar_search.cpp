@@ -57,7 +57,7 @@ EpipolarResult epipolar_search(const photometric::HostPatch& patch, const Camera
   }
   const double len = (u1 - u0).norm();
   res.pixel_length = len;
-  const int steps = std::clamp(static_cast<int>(std::ceil(len)), 1, o.max_steps);
+  const int steps = std::clamp(static_cast<int>(std::ceil(len / o.step_px)), 1, o.max_steps);
   std::vector<double> energies(steps + 1), rhos(steps + 1);
   int best = -1;
   double best_e = 1e30;

@@ -11,7 +11,12 @@
 namespace vti::frontend {
 
 struct EpipolarSearchOptions {
-  int max_steps = 99;               ///< 1-px steps at most (DSO)
+  /// Samples along the segment at most. DSO's 99 suits its immature-point trace, whose interval
+  /// is narrow; a static stereo search spans the whole inverse-depth range (229 px for the
+  /// 320x256 thermal pair, 458 px at 640x512), where 99 samples would step 2-5 px and miss
+  /// the minimum on smooth images. The sample spacing is `step_px`, capped by this.
+  int max_steps = 1000;
+  double step_px = 1.0;             ///< sample spacing along the segment [px] (DSO: 1)
   int gn_iterations = 3;            ///< Gauss-Newton refinement steps (DSO)
   double min_quality = 3.0;         ///< second-best / best energy needed to accept (DSO)
   double max_energy_per_px = 144.0; ///< mean squared residual per pattern pixel to accept (12^2)
@@ -20,7 +25,8 @@ struct EpipolarSearchOptions {
   double huber = 9.0;
   template <class V>
   void visit(V& v) {
-    v.field("max_steps", max_steps, "epipolar search steps (1 px each) at most", 5, 1000);
+    v.field("max_steps", max_steps, "epipolar search samples at most", 5, 5000);
+    v.field("step_px", step_px, "sample spacing along the epipolar segment [px]", 0.1, 10.0);
     v.field("gn_iterations", gn_iterations, "Gauss-Newton steps after the search", 0, 20);
     v.field("min_quality", min_quality, "second-best / best energy to accept a match", 1.0, 100.0);
     v.field("max_energy_per_px", max_energy_per_px, "accepted mean squared residual per pixel", 1.0, 1e5);
