@@ -202,6 +202,8 @@ void Estimator::process_job(const KeyframeJob& job) {
                      kf->affine[0][1] + ref->affine[1][1] - ref->affine[0][1]};
   }
   // New points: DSO pixel selection on camera 0, depth from the static stereo pair.
+  std::optional<ScopedTimer> points_timer;
+  if (lat_) points_timer.emplace(*lat_, "window_new_points");
   const auto& L0 = job.frame->cams[0].pyramid.level(0);
   const auto selected = photometric::select_pixels(job.frame->cams[0].pyramid, o_.selector, 8);
   std::vector<MapPoint> pts;
@@ -242,12 +244,16 @@ void Estimator::process_job(const KeyframeJob& job) {
     bootstrap_result_ = -1;
     return;
   }
+  points_timer.reset();
   ++next_kf_id_;
   if (window_->empty()) health_.set_bias_prior(kf->gyro_bias(), kf->accel_bias());
   kf->points = std::move(pts);
   const size_t npts = kf->points.size();
   window_->add_keyframe(std::move(kf));
+  std::optional<ScopedTimer> solve_timer;
+  if (lat_) solve_timer.emplace(*lat_, "window_solve");
   const auto st = window_->optimize();
+  solve_timer.reset();
   for (size_t i = 0; i < window_->size(); ++i)
     if (!finite(window_->at(i).T_w_b()) || !window_->at(i).speed_bias.allFinite()) corrupt_ = true;
   log_->debug(
@@ -264,7 +270,10 @@ void Estimator::process_job(const KeyframeJob& job) {
       if (inconsistent_.empty()) inconsistent_ = why;
     }
   }
+  std::optional<ScopedTimer> marg_timer;
+  if (lat_) marg_timer.emplace(*lat_, "window_marginalisation");
   auto gone = window_->marginalize();
+  marg_timer.reset();
   marginalised_.insert(marginalised_.end(), gone.begin(), gone.end());
   // Publish the newest keyframe as the tracking reference.
   auto ref = std::make_shared<Reference>();

@@ -15,24 +15,23 @@ std::string HealthMonitor::update(const WindowSolveStats& st, const Vec3& bg, co
       return fmt::format(
           "accel bias estimate |{:.3f}| m/s^2 is {:.1f} prior sigmas off (vision contradicts the accelerometer)",
           (ba - ba0_).norm(), sa);
-    if (st.imu_rotation_error_deg > o_.max_imu_rotation_error_deg) {
-      if (++rotation_strikes_ >= o_.max_inconsistent_keyframes)
-        return fmt::format("vision and gyro rotation disagree by {:.2f} deg over a keyframe interval ({} in a row)",
-                           st.imu_rotation_error_deg, rotation_strikes_);
-    } else {
-      rotation_strikes_ = 0;
-    }
   }
-  if (st.photometric_residuals > 0) {
-    const double f = static_cast<double>(st.inlier_residuals) / st.photometric_residuals;
-    if (f < o_.min_inlier_fraction) {
-      if (++support_strikes_ >= o_.max_inconsistent_keyframes)
-        return fmt::format("only {:.0f}% of the window's photometric residuals are inliers ({} keyframes in a row)",
-                           100.0 * f, support_strikes_);
-    } else {
-      support_strikes_ = 0;
-    }
-  }
+  std::string why;
+  if (imu_ && st.imu_rotation_error_deg > o_.max_imu_rotation_error_deg)
+    why = fmt::format("vision and gyro rotation disagree by {:.2f} deg over a keyframe interval", st.imu_rotation_error_deg);
+  else if (imu_ && st.imu_position_error_m > o_.max_imu_position_error_m)
+    why = fmt::format("vision and IMU position disagree by {:.3f} m over a keyframe interval", st.imu_position_error_m);
+  else if (st.photometric_residuals > 0 &&
+           st.inlier_residuals < o_.min_inlier_fraction * st.photometric_residuals)
+    why = fmt::format("only {:.0f}% of the window's photometric residuals are inliers",
+                      100.0 * st.inlier_residuals / st.photometric_residuals);
+  recent_.push_back(!why.empty());
+  while (static_cast<int>(recent_.size()) > o_.recent_keyframes) recent_.pop_front();
+  int failed = 0;
+  for (bool b : recent_) failed += b;
+  if (failed >= o_.max_inconsistent_keyframes)
+    return fmt::format("{} ({} of the last {} keyframes inconsistent)", why.empty() ? "window inconsistent" : why,
+                       failed, recent_.size());
   return {};
 }
 

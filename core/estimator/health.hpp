@@ -6,10 +6,15 @@
 // any visual rotation error we accept. The tests, after every window solve:
 // - biases: an estimate beyond `max_bias_sigmas` standard deviations of its prior
 //   (window.first_state_prior) is not an IMU property but vision error absorbed by the bias;
-// - rotation: the newest keyframe interval's rotation disagrees with the bias-corrected gyro by
-//   more than `max_imu_rotation_error_deg`, for `max_inconsistent_keyframes` keyframes in a row;
+// - IMU agreement: the newest keyframe interval's rotation disagrees with the bias-corrected
+//   gyro by more than `max_imu_rotation_error_deg`, or its position with the preintegrated
+//   accelerometer by more than `max_imu_position_error_m` (healthy smoke runs stay under 0.11 deg
+//   and 0.03 m);
 // - support: fewer than `min_inlier_fraction` of the window's photometric residuals survive the
-//   outlier rejection, for `max_inconsistent_keyframes` keyframes in a row.
+//   outlier rejection.
+// A keyframe failing either of the last two counts once; `max_inconsistent_keyframes` of them among
+// the last `recent_keyframes` end the track (one bad keyframe is tolerated, a pattern is not).
+#include <deque>
 #include <string>
 
 #include "core/backend/state_prior_factor.hpp"
@@ -36,7 +41,7 @@ class HealthMonitor {
   backend::StatePriorSigmas prior_;
   bool imu_;
   Vec3 bg0_ = Vec3::Zero(), ba0_ = Vec3::Zero();
-  int rotation_strikes_ = 0, support_strikes_ = 0;
+  std::deque<bool> recent_;  ///< per recent keyframe: failed a counted test
 };
 
 }  // namespace vti::estimator

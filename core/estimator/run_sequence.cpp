@@ -140,8 +140,9 @@ RunSummary run_sequence(const RunOptions& ro) {
   config::write_json_file((out / "status.json").string(), status);
   config::json latency = config::json::object();
   const auto summaries = lat.summaries();
+  // window_optimisation is the whole keyframe job; the window_* entries after it are its parts.
   for (const char* k : {"preprocess", "frontend_tracking", "window_optimisation", "async_matching", "pose_output_period",
-                        "image_io"}) {
+                        "image_io", "window_new_points", "window_solve", "window_marginalisation"}) {
     auto it = summaries.find(k);
     latency[k] = it == summaries.end() ? LatencySummary{}.to_json() : it->second.to_json();
   }

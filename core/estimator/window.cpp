@@ -113,6 +113,7 @@ WindowSolveStats SlidingWindow::optimize() {
   po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  po.disable_all_safety_checks = true;  // the blocks are built here, consistently, every solve
   ceres::Problem problem(po);
   std::vector<std::unique_ptr<ceres::CostFunction>> costs;
   std::vector<Residual> residuals;
@@ -126,7 +127,12 @@ WindowSolveStats SlidingWindow::optimize() {
     }
   build(&problem, &costs, &residuals, false);
   ceres::Solver::Options so;
-  so.linear_solver_type = ceres::SPARSE_SCHUR;
+  // Points (1-d inverse depths) are eliminated first; what remains is the reduced keyframe system
+  // of at most max_keyframes * (6 + 9 + 2 * cameras) unknowns, dense and tiny: DENSE_SCHUR avoids
+  // the sparse Cholesky and its per-cell locking. Ceres finds the elimination ordering itself, in
+  // program order: an explicit ParameterBlockOrdering sorts blocks by address, which differs
+  // between runs and would break blocking mode's bit-identical output.
+  so.linear_solver_type = ceres::DENSE_SCHUR;
   so.max_num_iterations = o_.window.max_iterations;
   so.max_solver_time_in_seconds = o_.window.max_solver_time_s;
   so.num_threads = 1;  // deterministic, and the tracking thread needs the other core

@@ -7,7 +7,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/config/config.hpp"
 #include "core/estimator/run_sequence.hpp"
+#include "core/io/image_io.hpp"
+#include "core/common/source_dir.hpp"
 #include "core/io/dataset.hpp"
 #include "core/io/tum.hpp"
 #include "sequences/generate.hpp"
@@ -100,6 +103,51 @@ TEST_F(EndToEnd, StereoTirRunsWithoutCrashAndReportsHonestly) {
   EXPECT_TRUE(s.status == "ok" || s.status == "TF" || s.status == "IF") << s.status << " " << s.message;
   const auto traj = io::read_tum(root_ + "/run_tir/trajectory.tum", {true, true});
   for (const auto& p : traj) ASSERT_TRUE(p.T_w_b.translation().allFinite());
+}
+
+
+// A camera stream that gets stuck (a driver repeating its last frame set while the platform keeps
+// moving) is inconsistent input: the images say "still", the IMU says "moving". The estimator
+// must declare the track lost soon after, not keep emitting poses.
+TEST_F(EndToEnd, StuckCameraStreamIsDeclaredLost) {
+  const auto ds = io::Dataset::open(seq_);
+  const auto opts = config::load_file<EstimatorOptions>(vti::source_dir() + "/configs/stereo-rgb.json");
+  Logger log(LogLevel::kOff);
+  log.open_file(root_ + "/stuck.log", LogLevel::kDebug);  // for diagnosis when this fails
+  Estimator est(ds.calibration(), opts, Mode::kBlocking, &log, nullptr);
+  const auto& f0 = ds.frames("cam0");
+  const auto& f1 = ds.frames("cam1");
+  ASSERT_EQ(f0.size(), f1.size());
+  const auto& imu = ds.imu();
+  const size_t stuck = f0.size() * 6 / 10;  // well into the motion
+  std::vector<cv::Mat> held;
+  size_t imu_i = 0;
+  int poses_after_stuck = 0;
+  for (size_t i = 0; i < f0.size(); ++i) {
+    const Timestamp t = f0[i].t_ns;
+    while (imu_i < imu.size() && imu[imu_i].t_ns <= t) est.add_imu(imu[imu_i++]);
+    if (imu_i < imu.size()) est.add_imu(imu[imu_i]);
+    FrameSet fs;
+    fs.t_ns = t;
+    if (i <= stuck) {
+      fs.images = {io::read_image(f0[i].path), io::read_image(f1[i].path)};
+      if (i == stuck) held = fs.images;
+    } else {
+      fs.images = held;  // the same pixels again, with the new stamp
+    }
+    const auto e = est.add_frame(fs);
+    if (i > stuck && e.valid) ++poses_after_stuck;
+  }
+  est.finish();
+  const auto st = est.status();
+  ASSERT_TRUE(st.initialised) << st.message;
+  const double t_stuck = ns_to_sec(f0[stuck].t_ns - f0[0].t_ns);
+  std::printf("stream stuck at %.2f s (%zu of %zu frames): %s, %d poses after\n", t_stuck, stuck, f0.size(),
+              st.message.c_str(), poses_after_stuck);
+  EXPECT_TRUE(st.tracking_lost) << "the stuck stream was tracked to the end: " << st.message;
+  ASSERT_TRUE(st.lost_time_s.has_value());
+  // Within the IMU coasting allowance (tracking.max_coast_s = 2 s) plus a keyframe or two.
+  EXPECT_LT(*st.lost_time_s - t_stuck, opts.tracking.max_coast_s + 0.5);
 }
 
 }  // namespace
