@@ -47,6 +47,7 @@ struct WindowOptions {
   int max_keyframes = 7;            ///< window size (DSO/DM-VIO 5-7)
   int max_points_per_keyframe = 250;  ///< active points hosted per keyframe in the window
   int max_iterations = 6;           ///< Ceres LM iterations per window solve
+  double function_tolerance = 1e-6; ///< stop a solve once the relative cost decrease is below this (Ceres)
   double max_solver_time_s = 0.08;  ///< Ceres time cap per solve (0.08 s keeps the backend near camera rate)
   double min_point_fraction = 0.05; ///< marginalise a keyframe keeping fewer of its points visible (DSO)
   double max_affine_change = 0.7;   ///< or whose |log a| to the newest exceeds this (DSO)
@@ -60,6 +61,7 @@ struct WindowOptions {
     v.field("max_keyframes", max_keyframes, "keyframes in the sliding window", 2, 30);
     v.field("max_points_per_keyframe", max_points_per_keyframe, "active points hosted per keyframe", 10, 5000);
     v.field("max_iterations", max_iterations, "LM iterations per window solve", 1, 100);
+    v.field("function_tolerance", function_tolerance, "converged when the relative cost decrease is below this", 1e-12, 0.1);
     v.field("max_solver_time_s", max_solver_time_s, "time cap of one window solve in realtime mode [s] (blocking mode has none: determinism)", 0.001, 10.0);
     v.field("min_point_fraction", min_point_fraction, "marginalise a keyframe with fewer visible points", 0.0, 1.0);
     v.field("max_affine_change", max_affine_change, "marginalise a keyframe with |log a_rel| above this", 0.0, 10.0);

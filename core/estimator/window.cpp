@@ -134,6 +134,7 @@ WindowSolveStats SlidingWindow::optimize() {
   // between runs and would break blocking mode's bit-identical output.
   so.linear_solver_type = ceres::DENSE_SCHUR;
   so.max_num_iterations = o_.window.max_iterations;
+  so.function_tolerance = o_.window.function_tolerance;
   so.max_solver_time_in_seconds = o_.window.max_solver_time_s;
   so.num_threads = 1;  // deterministic, and the tracking thread needs the other core
   so.minimizer_progress_to_stdout = false;

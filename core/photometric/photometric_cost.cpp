@@ -12,6 +12,7 @@ HostPatch make_host_patch(const GradientImage& host, const Vec2& uv, double grad
     const Eigen::Vector3d v = host.inside(x, y, 0.0) ? interpolate(host, x, y) : Eigen::Vector3d::Zero();
     p.intensity[k] = v[0];
     p.weight[k] = gradient_weight(v[1] * v[1] + v[2] * v[2], gradient_c);
+    p.sqrt_weight[k] = std::sqrt(p.weight[k]);  // once here, not in every Ceres evaluation
   }
   return p;
 }
@@ -54,7 +55,7 @@ int evaluate_pattern(const HostPatch& patch, const CameraModel& Kh, const Camera
     ++inside;
     const Eigen::Vector3d It = interpolate(target, u, v, s.exact_gradient);
     const double raw = It[0] - (aff.a * patch.intensity[k] + aff.b);
-    const double sw = std::sqrt(patch.weight[k]);
+    const double sw = patch.sqrt_weight[k];
     double dh = 1;
     res[k] = huber_residual(sw * raw, s.huber, &dh);
     const double f = sw * dh;  // d res / d raw
