@@ -11,7 +11,10 @@
 namespace vti::estimator {
 
 SlidingWindow::SlidingWindow(const Rig& rig, const EstimatorOptions& options, Logger* log)
-    : rig_(rig), o_(options), log_(log) {}
+    : rig_(rig), o_(options), log_(log) {
+  if (o_.photometric.window_weight != 1.0)
+    photo_loss_ = std::make_unique<ceres::ScaledLoss>(nullptr, o_.photometric.window_weight, ceres::DO_NOT_TAKE_OWNERSHIP);
+}
 SlidingWindow::~SlidingWindow() = default;
 
 void SlidingWindow::add_keyframe(std::unique_ptr<Keyframe> kf) { kfs_.push_back(std::move(kf)); }
@@ -31,9 +34,9 @@ void SlidingWindow::build(ceres::Problem* problem, std::vector<std::unique_ptr<c
   const bool imu = o_.sensors.use_imu;
   photometric::PhotometricResidualSettings s;
   s.huber = o_.photometric.huber;
-  auto add = [&](ceres::CostFunction* c, const std::vector<double*>& blocks) {
+  auto add = [&](ceres::CostFunction* c, const std::vector<double*>& blocks, ceres::LossFunction* loss = nullptr) {
     costs->emplace_back(c);
-    problem->AddResidualBlock(c, nullptr, blocks);
+    problem->AddResidualBlock(c, loss, blocks);
     return c;
   };
   const size_t n = kfs_.size();
@@ -91,14 +94,15 @@ void SlidingWindow::build(ceres::Problem* problem, std::vector<std::unique_ptr<c
         ensure_block();
         auto* c = add(new photometric::PhotometricCost(p.patch, cam0.K, cam0.K, &tg.frame->cams[0].pyramid.level(0),
                                                        cam0.T_b_c, cam0.T_b_c, s),
-                      {host.pose.data(), tg.pose.data(), &p.rho, host.affine[0].data(), tg.affine[0].data()});
+                      {host.pose.data(), tg.pose.data(), &p.rho, host.affine[0].data(), tg.affine[0].data()},
+                      photo_loss_.get());
         residuals->push_back({Residual::Kind::kPhoto, h, t, pi, c});
       }
       if (rig_.stereo() && host.frame->stereo_usable() && !p.is_outlier_for(-1)) {
         ensure_block();
         auto* c = add(new photometric::StaticStereoCost(p.patch, cam0.K, rig_.cams[1].K,
                                                         &host.frame->cams[1].pyramid.level(0), T_c1_c0, s),
-                      {&p.rho, host.affine[0].data(), host.affine[1].data()});
+                      {&p.rho, host.affine[0].data(), host.affine[1].data()}, photo_loss_.get());
         residuals->push_back({Residual::Kind::kStereo, h, h, pi, c});
       }
       if (added) problem->SetParameterLowerBound(&p.rho, 0, 1e-4);

@@ -6,6 +6,7 @@
 #include <memory>
 #include <vector>
 
+#include <ceres/loss_function.h>
 #include <ceres/problem.h>
 
 #include "core/backend/imu_factor.hpp"
@@ -71,6 +72,7 @@ class SlidingWindow {
   const EstimatorOptions& o_;
   Logger* log_;
   backend::PoseManifold pose_manifold_;
+  std::unique_ptr<ceres::LossFunction> photo_loss_;  ///< photometric.window_weight, null when 1
   std::vector<std::unique_ptr<Keyframe>> kfs_;
   bool first_prior_active_ = true;
   std::unique_ptr<backend::MarginalizationFactor> marg_factor_;
