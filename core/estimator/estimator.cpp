@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <opencv2/core.hpp>
 
 #include "core/frontend/epipolar_search.hpp"
@@ -167,9 +168,27 @@ void Estimator::backend_loop() {
   }
 }
 
+namespace {
+// CPU time of the calling thread: the window's cost without the time other processes took the
+// core (wall-clock latencies on a shared machine mostly measure the load).
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+struct CpuTimer {
+  LatencyRegistry* lat;
+  double t0 = thread_cpu_ms();
+  ~CpuTimer() {
+    if (lat) lat->add("window_optimisation_cpu", thread_cpu_ms() - t0);
+  }
+};
+}  // namespace
+
 void Estimator::process_job(const KeyframeJob& job) {
   std::optional<ScopedTimer> timer;
   if (lat_) timer.emplace(*lat_, "window_optimisation");
+  const CpuTimer cpu_timer{lat_};
   const auto& cam0 = rig_.cams[0];
   auto kf = std::make_unique<Keyframe>();
   kf->id = next_kf_id_;
@@ -451,6 +470,20 @@ FrameEstimate Estimator::add_frame(const FrameSet& fs) {
       if (first_rmse_ < 0) first_rmse_ = best.rmse;
       last_good_rmse_ = best.rmse;
       coast_start_t_ = -1;
+    }
+  }
+  if (pf->usable() && ref->t_ns != t) {
+    // Intermittent failures never reach the coasting limit (each re-anchor resets it), so the
+    // share of failed alignments over the recent frames is tested as well.
+    recent_alignments_.push_back({t, !est.valid});
+    while (sec(t - recent_alignments_.front().first) > o_.tracking.failure_window_s) recent_alignments_.pop_front();
+    int failed = 0;
+    for (const auto& a : recent_alignments_) failed += a.second;
+    const bool spans = sec(t - recent_alignments_.front().first) >= 0.9 * o_.tracking.failure_window_s;
+    if (spans && failed > o_.tracking.max_failed_fraction * recent_alignments_.size()) {
+      mark_lost(t, fmt::format("image alignment failed on {} of the last {} frames ({:.1f} s)", failed,
+                               recent_alignments_.size(), o_.tracking.failure_window_s));
+      return FrameEstimate{t};
     }
   }
   if (!est.valid) {

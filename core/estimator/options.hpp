@@ -35,12 +35,14 @@ struct PhotometricOptions {
   double outlier_th_base = 26.0;   ///< energy threshold TH = (0.5 base + 0.5 * factor * e)^2 ...
   double outlier_th_factor = 1.5;  ///< ... with e the sqrt of the 70th percentile energy (DSO)
   /// Weight of the photometric and static stereo residuals in the window, against the IMU factors:
-  /// 1 / sigma^2 for the per-pixel intensity noise sigma. Unit weight treats every pixel as an
-  /// independent 1-grey-level measurement, which lets thousands of residuals override the IMU
-  /// entirely (vision errors then flow into the biases). The inlier RMS per pixel measured after
-  /// the window solves is 3-6 grey levels on every smoke sequence and camera, so sigma = 4.
-  /// Measured: quick DAY-OUT stereo-rgb ATE 0.026 -> 0.021 m; smoke GLARE-OUT stereo-tir TF -> ok.
-  double window_weight = 1.0 / 16.0;
+  /// 1 / sigma^2 for a per-pixel intensity noise sigma. 1 treats every pixel as an independent
+  /// 1-grey-level measurement, so thousands of residuals override the IMU (vision errors flow into
+  /// the biases, which the health checks then catch). The measured inlier RMS is 3-6 grey levels;
+  /// 1/16 measured better (quick DAY-OUT stereo-rgb ATE 0.026 -> 0.021 m, smoke GLARE-OUT
+  /// stereo-tir TF -> ok at 0.057 m) but then the window follows the IMU and a stuck camera stream
+  /// only shows as frame poses up to 0.2 m off the IMU, which no check declares yet (the
+  /// StuckCameraStream test fails). Left at 1 until a frame-level check covers that.
+  double window_weight = 1.0;
   template <class V>
   void visit(V& v) {
     v.field("gradient_c", gradient_c, "gradient-dependent weight constant c", 1.0, 1000.0);
@@ -92,12 +94,19 @@ struct TrackingOptions {
   double max_coast_s = 2.0;           ///< IMU-only pose output allowed for this long before TF
   int reference_max_points = 3000;    ///< depth points in the tracking reference
   double freeze_threshold = 0.01;     ///< mean |diff| of raw images under which a frame is frozen
-  double max_imu_disagreement_m = 0.5;  ///< reject a tracked pose this far from the IMU prediction
-  double max_imu_disagreement_deg = 10.0;
+  /// Reject a tracked pose this far from the IMU prediction off the reference keyframe (at most
+  /// max_interval_s old). The prediction's own error over 0.5 s is a few cm and a fraction of a
+  /// degree (velocity, bias uncertainty); healthy smoke runs stay under 0.15 m and 0.5 deg.
+  double max_imu_disagreement_m = 0.2;
+  double max_imu_disagreement_deg = 2.0;
+  double failure_window_s = 1.0;    ///< recent frames over which failed alignments are counted
+  double max_failed_fraction = 0.5; ///< TF when more of them failed
   template <class V>
   void visit(V& v) {
     v.field("max_imu_disagreement_m", max_imu_disagreement_m, "reject tracking this far from the IMU prediction [m]", 0.0, 1000.0);
     v.field("max_imu_disagreement_deg", max_imu_disagreement_deg, "... or this far in rotation [deg]", 0.0, 180.0);
+    v.field("failure_window_s", failure_window_s, "window over which failed alignments are counted [s]", 0.04, 60.0);
+    v.field("max_failed_fraction", max_failed_fraction, "TF when more of the recent alignments failed", 0.0, 1.0);
     v.section("coarse", coarse, "coarse-to-fine direct tracker");
     v.field("max_hypotheses", max_hypotheses, "initial pose hypotheses tried per frame", 1, 40);
     v.field("hypothesis_accept_factor", hypothesis_accept_factor, "accept a hypothesis under factor * last RMSE", 1.0, 10.0);

@@ -119,7 +119,7 @@ TEST_F(EndToEnd, StuckCameraStreamIsDeclaredLost) {
   const auto& f1 = ds.frames("cam1");
   ASSERT_EQ(f0.size(), f1.size());
   const auto& imu = ds.imu();
-  const size_t stuck = f0.size() * 6 / 10;  // well into the motion
+  const size_t stuck = f0.size() * 45 / 100;  // moving at ~0.7 m/s, 1.6 s before the end
   std::vector<cv::Mat> held;
   size_t imu_i = 0;
   int poses_after_stuck = 0;
