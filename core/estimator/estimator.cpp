@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <opencv2/core.hpp>
 
 #include "core/frontend/epipolar_search.hpp"
@@ -31,7 +32,12 @@ EstimatorOptions effective_options(EstimatorOptions o, Mode mode) {
 
 Estimator::Estimator(const Calibration& calib, const EstimatorOptions& options, Mode mode, Logger* log,
                      LatencyRegistry* latency)
-    : o_(effective_options(options, mode)), mode_(mode), log_(log ? log : &Logger::silent()), lat_(latency), init_(log_) {
+    : o_(effective_options(options, mode)),
+      mode_(mode),
+      log_(log ? log : &Logger::silent()),
+      lat_(latency),
+      init_(log_),
+      health_(o_.health, o_.window.first_state_prior, o_.sensors.use_imu) {
   rig_ = make_rig(calib, o_.sensors, o_.preintegration.noise_scale);
   window_ = std::make_unique<SlidingWindow>(rig_, o_, log_);
   last_raw_.resize(rig_.cams.size());
@@ -162,9 +168,27 @@ void Estimator::backend_loop() {
   }
 }
 
+namespace {
+// CPU time of the calling thread: the window's cost without the time other processes took the
+// core (wall-clock latencies on a shared machine mostly measure the load).
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+struct CpuTimer {
+  LatencyRegistry* lat;
+  double t0 = thread_cpu_ms();
+  ~CpuTimer() {
+    if (lat) lat->add("window_optimisation_cpu", thread_cpu_ms() - t0);
+  }
+};
+}  // namespace
+
 void Estimator::process_job(const KeyframeJob& job) {
   std::optional<ScopedTimer> timer;
   if (lat_) timer.emplace(*lat_, "window_optimisation");
+  const CpuTimer cpu_timer{lat_};
   const auto& cam0 = rig_.cams[0];
   auto kf = std::make_unique<Keyframe>();
   kf->id = next_kf_id_;
@@ -197,6 +221,8 @@ void Estimator::process_job(const KeyframeJob& job) {
                      kf->affine[0][1] + ref->affine[1][1] - ref->affine[0][1]};
   }
   // New points: DSO pixel selection on camera 0, depth from the static stereo pair.
+  std::optional<ScopedTimer> points_timer;
+  if (lat_) points_timer.emplace(*lat_, "window_new_points");
   const auto& L0 = job.frame->cams[0].pyramid.level(0);
   const auto selected = photometric::select_pixels(job.frame->cams[0].pyramid, o_.selector, 8);
   std::vector<MapPoint> pts;
@@ -204,22 +230,32 @@ void Estimator::process_job(const KeyframeJob& job) {
     const auto& L1 = job.frame->cams[1].pyramid.level(0);
     const auto aff = photometric::relative_affine(kf->affine[0].data(), kf->affine[1].data());
     const SE3 T_c1_c0 = rig_.T_c1_c0();
-    for (const auto& s : selected) {
-      MapPoint p;
-      p.patch = photometric::make_host_patch(L0, Vec2(s.x, s.y), o_.photometric.gradient_c);
-      const auto r = frontend::epipolar_search(p.patch, cam0.K, rig_.cams[1].K, L1, T_c1_c0, o_.stereo.min_rho,
-                                               o_.stereo.max_rho, aff.a, aff.b, o_.stereo);
-      if (!r.ok) continue;
-      p.rho = r.rho;
-      p.from_stereo = true;
-      pts.push_back(std::move(p));
+    // Only max_points_per_keyframe points are kept, so search the candidates in strided passes
+    // (each pass spread over the whole image) and stop once enough depths are found, instead
+    // of searching every candidate and discarding most of them.
+    const size_t cap = static_cast<size_t>(o_.window.max_points_per_keyframe);
+    const size_t stride = std::max<size_t>(1, selected.size() / std::max<size_t>(1, cap));
+    for (size_t pass = 0; pass < stride && pts.size() < cap; ++pass) {
+      std::vector<MapPoint> found;
+      for (size_t i = pass; i < selected.size(); i += stride) {
+        const auto& s = selected[i];
+        MapPoint p;
+        p.patch = photometric::make_host_patch(L0, Vec2(s.x, s.y), o_.photometric.gradient_c);
+        const auto r = frontend::epipolar_search(p.patch, cam0.K, rig_.cams[1].K, L1, T_c1_c0, o_.stereo.min_rho,
+                                                 o_.stereo.max_rho, aff.a, aff.b, o_.stereo);
+        if (!r.ok) continue;
+        p.rho = r.rho;
+        p.from_stereo = true;
+        found.push_back(std::move(p));
+      }
+      const size_t room = cap - pts.size();
+      if (found.size() <= room) {
+        for (auto& p : found) pts.push_back(std::move(p));
+      } else {
+        const double step = static_cast<double>(found.size()) / room;  // evenly over this pass
+        for (size_t k = 0; k < room; ++k) pts.push_back(std::move(found[static_cast<size_t>(k * step)]));
+      }
     }
-  }
-  if (static_cast<int>(pts.size()) > o_.window.max_points_per_keyframe) {
-    std::vector<MapPoint> kept;
-    const double step = static_cast<double>(pts.size()) / o_.window.max_points_per_keyframe;
-    for (int i = 0; i < o_.window.max_points_per_keyframe; ++i) kept.push_back(pts[static_cast<size_t>(i * step)]);
-    pts = std::move(kept);
   }
   if (job.bootstrap && static_cast<int>(pts.size()) < o_.init.min_stereo_points) {
     log_->info("bootstrap at t={}: only {} stereo points of {} candidates", format_seconds(kf->t_ns), pts.size(),
@@ -227,17 +263,36 @@ void Estimator::process_job(const KeyframeJob& job) {
     bootstrap_result_ = -1;
     return;
   }
+  points_timer.reset();
   ++next_kf_id_;
+  if (window_->empty()) health_.set_bias_prior(kf->gyro_bias(), kf->accel_bias());
   kf->points = std::move(pts);
   const size_t npts = kf->points.size();
   window_->add_keyframe(std::move(kf));
+  std::optional<ScopedTimer> solve_timer;
+  if (lat_) solve_timer.emplace(*lat_, "window_solve");
   const auto st = window_->optimize();
+  solve_timer.reset();
   for (size_t i = 0; i < window_->size(); ++i)
     if (!finite(window_->at(i).T_w_b()) || !window_->at(i).speed_bias.allFinite()) corrupt_ = true;
-  log_->debug("kf {} t={} new_pts={} window={} residuals={} iters={} cost {:.1f}->{:.1f} outliers={}",
-              window_->newest().id, format_seconds(window_->newest().t_ns), npts, window_->size(), st.residual_blocks,
-              st.iterations, st.initial_cost, st.final_cost, st.outliers_removed);
+  log_->debug(
+      "kf {} t={} new_pts={} window={} residuals={} iters={} cost {:.1f}->{:.1f} outliers={} inliers={}/{} rms={:.2f} "
+      "imu: rot {:.3f} deg pos {:.3f} m chi2 {:.1f} |bg| {:.4f} |ba| {:.3f}",
+      window_->newest().id, format_seconds(window_->newest().t_ns), npts, window_->size(), st.residual_blocks,
+      st.iterations, st.initial_cost, st.final_cost, st.outliers_removed, st.inlier_residuals, st.photometric_residuals,
+      st.inlier_rms, st.imu_rotation_error_deg, st.imu_position_error_m, st.imu_chi2,
+      window_->newest().gyro_bias().norm(), window_->newest().accel_bias().norm());
+  {
+    const std::string why = health_.update(st, window_->newest().gyro_bias(), window_->newest().accel_bias());
+    if (!why.empty()) {
+      std::lock_guard<std::mutex> lk(health_mutex_);
+      if (inconsistent_.empty()) inconsistent_ = why;
+    }
+  }
+  std::optional<ScopedTimer> marg_timer;
+  if (lat_) marg_timer.emplace(*lat_, "window_marginalisation");
   auto gone = window_->marginalize();
+  marg_timer.reset();
   marginalised_.insert(marginalised_.end(), gone.begin(), gone.end());
   // Publish the newest keyframe as the tracking reference.
   auto ref = std::make_shared<Reference>();
@@ -276,6 +331,13 @@ FrameEstimate Estimator::add_frame(const FrameSet& fs) {
   if (corrupt_) {
     mark_lost(t, "the window solve produced a non-finite state");
     return est;
+  }
+  {
+    std::lock_guard<std::mutex> lk(health_mutex_);
+    if (!inconsistent_.empty()) {
+      mark_lost(t, inconsistent_);
+      return est;
+    }
   }
 
   auto ref = reference();
@@ -410,6 +472,20 @@ FrameEstimate Estimator::add_frame(const FrameSet& fs) {
       coast_start_t_ = -1;
     }
   }
+  if (pf->usable() && ref->t_ns != t) {
+    // Intermittent failures never reach the coasting limit (each re-anchor resets it), so the
+    // share of failed alignments over the recent frames is tested as well.
+    recent_alignments_.push_back({t, !est.valid});
+    while (sec(t - recent_alignments_.front().first) > o_.tracking.failure_window_s) recent_alignments_.pop_front();
+    int failed = 0;
+    for (const auto& a : recent_alignments_) failed += a.second;
+    const bool spans = sec(t - recent_alignments_.front().first) >= 0.9 * o_.tracking.failure_window_s;
+    if (spans && failed > o_.tracking.max_failed_fraction * recent_alignments_.size()) {
+      mark_lost(t, fmt::format("image alignment failed on {} of the last {} frames ({:.1f} s)", failed,
+                               recent_alignments_.size(), o_.tracking.failure_window_s));
+      return FrameEstimate{t};
+    }
+  }
   if (!est.valid) {
     if (pf->usable() && ref->t_ns != t) ++status_.tracking_failures;
     if (!have_pred) {
@@ -426,6 +502,12 @@ FrameEstimate Estimator::add_frame(const FrameSet& fs) {
       ++status_.coasted_frames;
     }
   }
+  if (have_pred && est.tracked && ref->t_ns != t)
+    log_->debug("frame t={} rmse {:.2f} inl {:.2f} vs imu: {:.3f} m {:.2f} deg", format_seconds(t), best.rmse,
+                best.inlier_fraction, (est.T_w_b.translation() - T_pred.translation()).norm(),
+                so3::angle(T_pred.rotation().transpose() * est.T_w_b.rotation()) * 180.0 / M_PI);
+  else if (ref->t_ns != t)
+    log_->debug("frame t={} not tracked (usable={})", format_seconds(t), pf->usable());
   // ---- Keyframes -------------------------------------------------------------------------
   bool backend_free = true;
   if (mode_ == Mode::kRealtime) {

@@ -17,6 +17,7 @@
 
 #include "core/common/latency_stats.hpp"
 #include "core/common/log.hpp"
+#include "core/estimator/health.hpp"
 #include "core/estimator/options.hpp"
 #include "core/estimator/rig.hpp"
 #include "core/estimator/window.hpp"
@@ -104,6 +105,7 @@ class Estimator {
   std::vector<cv::Mat> last_raw_;
   Timestamp first_frame_t_ = -1;
   Timestamp coast_start_t_ = -1;
+  std::deque<std::pair<Timestamp, bool>> recent_alignments_;  ///< (stamp, failed) of recent usable frames
   Timestamp last_kf_submit_t_ = -1;
   std::optional<StampedPose> last_pose_, prev_pose_;
   int tracked_ref_id_ = -1;
@@ -117,8 +119,11 @@ class Estimator {
   int next_kf_id_ = 0;
   mutable std::mutex ref_mutex_;
   std::shared_ptr<const Reference> ref_;
-  std::atomic<int> bootstrap_result_{0};
-  std::atomic<bool> corrupt_{false};  ///< a window solve produced non-finite states  ///< 0 pending/none, 1 ok, -1 failed
+  std::atomic<int> bootstrap_result_{0};  ///< 0 pending/none, 1 ok, -1 failed
+  std::atomic<bool> corrupt_{false};  ///< a window solve produced non-finite states
+  HealthMonitor health_;
+  mutable std::mutex health_mutex_;
+  std::string inconsistent_;  ///< set by the backend when the window solution fails a health test
 
   // Real-time hand-off.
   std::thread backend_;

@@ -6,6 +6,7 @@
 
 #include "core/backend/marginalization.hpp"
 #include "core/backend/state_prior_factor.hpp"
+#include "core/estimator/health_options.hpp"
 #include "core/frontend/coarse_tracker.hpp"
 #include "core/frontend/epipolar_search.hpp"
 #include "core/frontend/keyframe_policy.hpp"
@@ -33,19 +34,34 @@ struct PhotometricOptions {
   double huber = 9.0;        ///< per-pixel Huber threshold in the window (DSO)
   double outlier_th_base = 26.0;   ///< energy threshold TH = (0.5 base + 0.5 * factor * e)^2 ...
   double outlier_th_factor = 1.5;  ///< ... with e the sqrt of the 70th percentile energy (DSO)
+  /// Weight of the photometric and static stereo residuals in the window, against the IMU factors:
+  /// 1 / sigma^2 for a per-pixel intensity noise sigma. 1 treats every pixel as an independent
+  /// 1-grey-level measurement, so thousands of residuals override the IMU (vision errors flow into
+  /// the biases, which the health checks then catch). The measured inlier RMS is 3-6 grey levels;
+  /// 1/16 measured better (quick DAY-OUT stereo-rgb ATE 0.026 -> 0.021 m, smoke GLARE-OUT
+  /// stereo-tir TF -> ok at 0.057 m) but then the window follows the IMU and a stuck camera stream
+  /// only shows as frame poses up to 0.2 m off the IMU, which no check declares yet (the
+  /// StuckCameraStream test fails). Left at 1 until a frame-level check covers that.
+  double window_weight = 1.0;
   template <class V>
   void visit(V& v) {
     v.field("gradient_c", gradient_c, "gradient-dependent weight constant c", 1.0, 1000.0);
     v.field("huber", huber, "per-pixel Huber threshold of window residuals", 0.5, 1000.0);
     v.field("outlier_th_base", outlier_th_base, "base of the per-frame residual energy threshold", 1.0, 1000.0);
     v.field("outlier_th_factor", outlier_th_factor, "factor on the 70th-percentile energy", 0.0, 100.0);
+    v.field("window_weight", window_weight, "weight of photometric residuals in the window vs the IMU factors", 1e-6, 1e6);
   }
 };
 
 struct WindowOptions {
   int max_keyframes = 7;            ///< window size (DSO/DM-VIO 5-7)
-  int max_points_per_keyframe = 250;  ///< active points hosted per keyframe in the window
+  /// Active points hosted per keyframe: 7 x 200 = 1400 in the window, within DM-VIO's 800-2000.
+  /// (250 cost 37% more window CPU on quick DAY-OUT and was less accurate there: 0.040 vs 0.026 m.)
+  int max_points_per_keyframe = 200;
   int max_iterations = 6;           ///< Ceres LM iterations per window solve
+  /// Converged once an iteration lowers the cost by less than this fraction: most solves then
+  /// stop after 2-4 iterations instead of running into max_iterations for 0.1% gains.
+  double function_tolerance = 1e-3;
   double max_solver_time_s = 0.08;  ///< Ceres time cap per solve (0.08 s keeps the backend near camera rate)
   double min_point_fraction = 0.05; ///< marginalise a keyframe keeping fewer of its points visible (DSO)
   double max_affine_change = 0.7;   ///< or whose |log a| to the newest exceeds this (DSO)
@@ -59,6 +75,7 @@ struct WindowOptions {
     v.field("max_keyframes", max_keyframes, "keyframes in the sliding window", 2, 30);
     v.field("max_points_per_keyframe", max_points_per_keyframe, "active points hosted per keyframe", 10, 5000);
     v.field("max_iterations", max_iterations, "LM iterations per window solve", 1, 100);
+    v.field("function_tolerance", function_tolerance, "converged when the relative cost decrease is below this", 1e-12, 0.1);
     v.field("max_solver_time_s", max_solver_time_s, "time cap of one window solve in realtime mode [s] (blocking mode has none: determinism)", 0.001, 10.0);
     v.field("min_point_fraction", min_point_fraction, "marginalise a keyframe with fewer visible points", 0.0, 1.0);
     v.field("max_affine_change", max_affine_change, "marginalise a keyframe with |log a_rel| above this", 0.0, 10.0);
@@ -77,12 +94,19 @@ struct TrackingOptions {
   double max_coast_s = 2.0;           ///< IMU-only pose output allowed for this long before TF
   int reference_max_points = 3000;    ///< depth points in the tracking reference
   double freeze_threshold = 0.01;     ///< mean |diff| of raw images under which a frame is frozen
-  double max_imu_disagreement_m = 0.5;  ///< reject a tracked pose this far from the IMU prediction
-  double max_imu_disagreement_deg = 10.0;
+  /// Reject a tracked pose this far from the IMU prediction off the reference keyframe (at most
+  /// max_interval_s old). The prediction's own error over 0.5 s is a few cm and a fraction of a
+  /// degree (velocity, bias uncertainty); healthy smoke runs stay under 0.15 m and 0.5 deg.
+  double max_imu_disagreement_m = 0.2;
+  double max_imu_disagreement_deg = 2.0;
+  double failure_window_s = 1.0;    ///< recent frames over which failed alignments are counted
+  double max_failed_fraction = 0.5; ///< TF when more of them failed
   template <class V>
   void visit(V& v) {
     v.field("max_imu_disagreement_m", max_imu_disagreement_m, "reject tracking this far from the IMU prediction [m]", 0.0, 1000.0);
     v.field("max_imu_disagreement_deg", max_imu_disagreement_deg, "... or this far in rotation [deg]", 0.0, 180.0);
+    v.field("failure_window_s", failure_window_s, "window over which failed alignments are counted [s]", 0.04, 60.0);
+    v.field("max_failed_fraction", max_failed_fraction, "TF when more of the recent alignments failed", 0.0, 1.0);
     v.section("coarse", coarse, "coarse-to-fine direct tracker");
     v.field("max_hypotheses", max_hypotheses, "initial pose hypotheses tried per frame", 1, 40);
     v.field("hypothesis_accept_factor", hypothesis_accept_factor, "accept a hypothesis under factor * last RMSE", 1.0, 10.0);
@@ -124,6 +148,7 @@ struct EstimatorOptions {
   WindowOptions window;
   imu::PreintegrationOptions preintegration;
   InitOptions init;
+  HealthOptions health;
   template <class V>
   void visit(V& v) {
     v.field("name", name, "configuration name");
@@ -137,6 +162,7 @@ struct EstimatorOptions {
     v.section("window", window, "sliding-window optimisation");
     v.section("preintegration", preintegration, "IMU preintegration");
     v.section("init", init, "initialisation");
+    v.section("health", health, "consistency checks that declare TF instead of emitting garbage");
   }
 };
 

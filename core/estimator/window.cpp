@@ -11,7 +11,10 @@
 namespace vti::estimator {
 
 SlidingWindow::SlidingWindow(const Rig& rig, const EstimatorOptions& options, Logger* log)
-    : rig_(rig), o_(options), log_(log) {}
+    : rig_(rig), o_(options), log_(log) {
+  if (o_.photometric.window_weight != 1.0)
+    photo_loss_ = std::make_unique<ceres::ScaledLoss>(nullptr, o_.photometric.window_weight, ceres::DO_NOT_TAKE_OWNERSHIP);
+}
 SlidingWindow::~SlidingWindow() = default;
 
 void SlidingWindow::add_keyframe(std::unique_ptr<Keyframe> kf) { kfs_.push_back(std::move(kf)); }
@@ -31,9 +34,9 @@ void SlidingWindow::build(ceres::Problem* problem, std::vector<std::unique_ptr<c
   const bool imu = o_.sensors.use_imu;
   photometric::PhotometricResidualSettings s;
   s.huber = o_.photometric.huber;
-  auto add = [&](ceres::CostFunction* c, const std::vector<double*>& blocks) {
+  auto add = [&](ceres::CostFunction* c, const std::vector<double*>& blocks, ceres::LossFunction* loss = nullptr) {
     costs->emplace_back(c);
-    problem->AddResidualBlock(c, nullptr, blocks);
+    problem->AddResidualBlock(c, loss, blocks);
     return c;
   };
   const size_t n = kfs_.size();
@@ -91,14 +94,15 @@ void SlidingWindow::build(ceres::Problem* problem, std::vector<std::unique_ptr<c
         ensure_block();
         auto* c = add(new photometric::PhotometricCost(p.patch, cam0.K, cam0.K, &tg.frame->cams[0].pyramid.level(0),
                                                        cam0.T_b_c, cam0.T_b_c, s),
-                      {host.pose.data(), tg.pose.data(), &p.rho, host.affine[0].data(), tg.affine[0].data()});
+                      {host.pose.data(), tg.pose.data(), &p.rho, host.affine[0].data(), tg.affine[0].data()},
+                      photo_loss_.get());
         residuals->push_back({Residual::Kind::kPhoto, h, t, pi, c});
       }
       if (rig_.stereo() && host.frame->stereo_usable() && !p.is_outlier_for(-1)) {
         ensure_block();
         auto* c = add(new photometric::StaticStereoCost(p.patch, cam0.K, rig_.cams[1].K,
                                                         &host.frame->cams[1].pyramid.level(0), T_c1_c0, s),
-                      {&p.rho, host.affine[0].data(), host.affine[1].data()});
+                      {&p.rho, host.affine[0].data(), host.affine[1].data()}, photo_loss_.get());
         residuals->push_back({Residual::Kind::kStereo, h, h, pi, c});
       }
       if (added) problem->SetParameterLowerBound(&p.rho, 0, 1e-4);
@@ -113,6 +117,7 @@ WindowSolveStats SlidingWindow::optimize() {
   po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  po.disable_all_safety_checks = true;  // the blocks are built here, consistently, every solve
   ceres::Problem problem(po);
   std::vector<std::unique_ptr<ceres::CostFunction>> costs;
   std::vector<Residual> residuals;
@@ -126,8 +131,14 @@ WindowSolveStats SlidingWindow::optimize() {
     }
   build(&problem, &costs, &residuals, false);
   ceres::Solver::Options so;
-  so.linear_solver_type = ceres::SPARSE_SCHUR;
+  // Points (1-d inverse depths) are eliminated first; what remains is the reduced keyframe system
+  // of at most max_keyframes * (6 + 9 + 2 * cameras) unknowns, dense and tiny: DENSE_SCHUR avoids
+  // the sparse Cholesky and its per-cell locking. Ceres finds the elimination ordering itself, in
+  // program order: an explicit ParameterBlockOrdering sorts blocks by address, which differs
+  // between runs and would break blocking mode's bit-identical output.
+  so.linear_solver_type = ceres::DENSE_SCHUR;
   so.max_num_iterations = o_.window.max_iterations;
+  so.function_tolerance = o_.window.function_tolerance;
   so.max_solver_time_in_seconds = o_.window.max_solver_time_s;
   so.num_threads = 1;  // deterministic, and the tracking thread needs the other core
   so.minimizer_progress_to_stdout = false;
@@ -174,6 +185,7 @@ WindowSolveStats SlidingWindow::optimize() {
   }
   for (auto& kf : kfs_)
     for (auto& p : kf->points) p.good_residuals = 0;
+  double inlier_energy = 0;
   for (size_t i = 0; i < residuals.size(); ++i) {
     const auto& r = residuals[i];
     MapPoint& p = kfs_[r.host]->points[r.point];
@@ -183,7 +195,21 @@ WindowSolveStats SlidingWindow::optimize() {
       ++st.outliers_removed;
     } else {
       ++p.good_residuals;
+      ++st.inlier_residuals;
+      inlier_energy += e_of[i];
     }
+  }
+  st.photometric_residuals = static_cast<int>(residuals.size());
+  st.inlier_rms = st.inlier_residuals > 0 ? std::sqrt(inlier_energy / (st.inlier_residuals * photometric::kPatternSize)) : 0;
+  if (o_.sensors.use_imu && kfs_.size() >= 2 && kfs_.back()->preint) {
+    const Keyframe& a = *kfs_[kfs_.size() - 2];
+    const Keyframe& b = *kfs_.back();
+    const backend::ImuFactor f(b.preint);
+    const double* params[4] = {a.pose.data(), a.speed_bias.data(), b.pose.data(), b.speed_bias.data()};
+    const backend::Vec15 raw = f.raw_residual(params);
+    st.imu_rotation_error_deg = raw.head<3>().norm() * 180.0 / M_PI;
+    st.imu_position_error_m = raw.segment<3>(6).norm();
+    st.imu_chi2 = (f.sqrt_information() * raw).squaredNorm();
   }
   for (auto& kf : kfs_)
     for (auto& p : kf->points) {

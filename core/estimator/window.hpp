@@ -6,6 +6,7 @@
 #include <memory>
 #include <vector>
 
+#include <ceres/loss_function.h>
 #include <ceres/problem.h>
 
 #include "core/backend/imu_factor.hpp"
@@ -26,6 +27,14 @@ struct WindowSolveStats {
   int points = 0;
   int outliers_removed = 0;
   double initial_cost = 0, final_cost = 0;
+  // Health of the solution, read by the estimator's consistency checks (health.hpp).
+  int photometric_residuals = 0;  ///< photometric + static stereo residual blocks evaluated after the solve
+  int inlier_residuals = 0;       ///< of those, kept by the outlier rejection
+  double inlier_rms = 0;          ///< RMS per pattern pixel of the kept residuals (0..255 scale)
+  /// The newest keyframe interval, solution against the preintegrated IMU (< 0: no IMU factor):
+  double imu_rotation_error_deg = -1;  ///< |Log(dR(b_g)^T R_i^T R_j)|
+  double imu_position_error_m = -1;    ///< |r_p|, in keyframe i's body frame
+  double imu_chi2 = -1;                ///< whitened squared norm of the 15-d IMU residual
 };
 
 class SlidingWindow {
@@ -63,6 +72,7 @@ class SlidingWindow {
   const EstimatorOptions& o_;
   Logger* log_;
   backend::PoseManifold pose_manifold_;
+  std::unique_ptr<ceres::LossFunction> photo_loss_;  ///< photometric.window_weight, null when 1
   std::vector<std::unique_ptr<Keyframe>> kfs_;
   bool first_prior_active_ = true;
   std::unique_ptr<backend::MarginalizationFactor> marg_factor_;
