@@ -483,7 +483,9 @@ FrameEstimate Estimator::add_frame(const FrameSet& fs) {
     if (spans && failed > o_.tracking.max_failed_fraction * recent_alignments_.size()) {
       mark_lost(t, fmt::format("image alignment failed on {} of the last {} frames ({:.1f} s)", failed,
                                recent_alignments_.size(), o_.tracking.failure_window_s));
-      return FrameEstimate{t};
+      FrameEstimate lost;
+      lost.t_ns = t;
+      return lost;
     }
   }
   if (!est.valid) {

@@ -1,6 +1,7 @@
 // End to end on a generated smoke-profile DAY-OUT: runs blocking twice (bit-identical output)
 // and checks the SE(3)-aligned ATE against the exact ground truth.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <Eigen/Geometry>
 #include <filesystem>
@@ -51,14 +52,16 @@ double ate_rmse(const Trajectory& est, const std::vector<GroundTruthState>& gt, 
 
 class EndToEnd : public ::testing::Test {
  protected:
+  // CTest runs each case as its own process, in parallel: each process gets its own folder.
   static void SetUpTestSuite() {
-    root_ = vti::test::temp_dir("estimator_e2e");
+    root_ = vti::test::temp_dir("estimator_e2e_" + std::to_string(::getpid()));
     auto spec = sequences::sequence_spec("DAY-OUT");
     auto profile = sequences::profile_by_name("smoke", "DAY-OUT");
     profile.max_duration_s = 3.0;  // keeps the test short: ~75 frame sets, ~2 s of motion
     const auto r = sequences::generate(spec, profile, root_, 7, Logger::silent(), true);
     seq_ = r.path;
   }
+  static void TearDownTestSuite() { std::filesystem::remove_all(root_); }
   static std::string root_, seq_;
 };
 std::string EndToEnd::root_, EndToEnd::seq_;
