@@ -10,36 +10,89 @@ namespace vti::matching {
 
 namespace {
 
+// Element groups of a descriptor: the full window and its four halves (left, right, top,
+// bottom of the pixel). A window straddling a depth edge sees two disparities; its halves then
+// disagree, which is how such matches are caught.
+constexpr int kParts = 5;  // 0 full, 1 x<0, 2 x>0, 3 y<0, 4 y>0
+
+struct Layout {
+  explicit Layout(const DenseDescriptor& d) : n(d.size()), part(static_cast<size_t>(d.size()) * 2) {
+    for (int i = 0; i < n; ++i) {
+      part[2 * i] = d.side_x(i) < 0 ? 1 : (d.side_x(i) > 0 ? 2 : -1);
+      part[2 * i + 1] = d.side_y(i) < 0 ? 3 : (d.side_y(i) > 0 ? 4 : -1);
+    }
+  }
+  int n;
+  std::vector<int> part;  // two part indices per element (-1 = none)
+};
+
+struct Desc {
+  const float* v = nullptr;  // normalised descriptor
+  float energy = 0;          // before normalisation
+  float norm2[kParts] = {};  // squared norm of each part of v
+};
+
 // Normalised descriptors of one image row, computed on first use: candidates on the same row
 // share their search range, so each descriptor is extracted once per row.
 class RowCache {
  public:
-  explicit RowCache(const DenseDescriptor& d) : d_(d), n_(d.size()), buf_(static_cast<size_t>(d.width()) * n_), state_(d.width(), 0) {}
+  RowCache(const DenseDescriptor& d, const Layout& layout)
+      : d_(d), lay_(layout), n_(d.size()), buf_(static_cast<size_t>(d.width()) * n_), desc_(d.width()), state_(d.width(), 0) {}
   /// nullptr when the pixel has no descriptor or is featureless.
-  const float* get(int x, int y) {
+  const Desc* get(int x, int y) {
     if (y != row_) {
       std::fill(state_.begin(), state_.end(), 0);
       row_ = y;
     }
     if (!d_.valid(x, y)) return nullptr;
     char& s = state_[x];
-    float* p = buf_.data() + static_cast<size_t>(x) * n_;
-    if (s == 0) s = d_.extract(x, y, p) > 0 ? 1 : 2;
-    return s == 1 ? p : nullptr;
+    if (s == 0) {
+      float* p = buf_.data() + static_cast<size_t>(x) * n_;
+      Desc& q = desc_[x];
+      q.v = p;
+      q.energy = d_.extract(x, y, p);
+      for (float& e : q.norm2) e = 0;
+      for (int i = 0; i < n_; ++i) {
+        const float w = p[i] * p[i];
+        q.norm2[0] += w;
+        if (lay_.part[2 * i] >= 0) q.norm2[lay_.part[2 * i]] += w;
+        if (lay_.part[2 * i + 1] >= 0) q.norm2[lay_.part[2 * i + 1]] += w;
+      }
+      s = q.energy > 0 ? 1 : 2;
+    }
+    return s == 1 ? &desc_[x] : nullptr;
   }
 
  private:
   const DenseDescriptor& d_;
+  const Layout& lay_;
   int n_;
   std::vector<float> buf_;
+  std::vector<Desc> desc_;
   std::vector<char> state_;
   int row_ = -1;
 };
 
-inline float dot(const float* a, const float* b, int n) {
+// Cost (1 - cosine) of the full window and of each half.
+void part_costs(const Desc& a, const Desc& b, const Layout& lay, float out[kParts]) {
+  float dot[kParts] = {};
+  for (int i = 0; i < lay.n; ++i) {
+    const float w = a.v[i] * b.v[i];
+    dot[0] += w;
+    if (lay.part[2 * i] >= 0) dot[lay.part[2 * i]] += w;
+    if (lay.part[2 * i + 1] >= 0) dot[lay.part[2 * i + 1]] += w;
+  }
+  out[0] = 1.f - dot[0];
+  for (int k = 1; k < kParts; ++k) {
+    const float nn = a.norm2[k] * b.norm2[k];
+    out[k] = nn > 1e-12f ? 1.f - dot[k] / std::sqrt(nn) : 1.f;
+  }
+}
+
+inline float full_cost(const Desc& a, const Desc& b, int n) {
   float s = 0;
-  for (int i = 0; i < n; ++i) s += a[i] * b[i];
-  return s;
+  for (int i = 0; i < n; ++i) s += a.v[i] * b.v[i];
+  return 1.f - s;
 }
 
 struct SearchResult {
@@ -48,14 +101,22 @@ struct SearchResult {
 };
 
 // Best and second-best (at least 2 steps away, so the best's own flank does not count).
-SearchResult best_of(const std::vector<float>& cost) {
+SearchResult best_of(const float* cost, int n) {
   SearchResult r;
-  r.best = static_cast<int>(std::min_element(cost.begin(), cost.end()) - cost.begin());
+  r.best = static_cast<int>(std::min_element(cost, cost + n) - cost);
   r.cost = cost[r.best];
   r.second = 2.0;
-  for (int i = 0; i < static_cast<int>(cost.size()); ++i)
+  for (int i = 0; i < n; ++i)
     if (std::abs(i - r.best) >= 2) r.second = std::min<double>(r.second, cost[i]);
   return r;
+}
+
+// Parabolic sub-pixel offset of the minimum at index i (needs both neighbours).
+double subpixel(const float* cost, int n, int i) {
+  if (i <= 0 || i >= n - 1) return 0.0;
+  const double cm = cost[i - 1], c0 = cost[i], cp = cost[i + 1];
+  const double den = cm - 2 * c0 + cp;
+  return den > 1e-9 ? std::clamp(0.5 * (cm - cp) / den, -0.5, 0.5) : 0.0;
 }
 
 }  // namespace
@@ -67,6 +128,7 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
   require(d_max >= d_min, "empty disparity range", {"", 0, "depth range"});
   const DescriptorKind kind = parse_descriptor_kind(opt.descriptor);
   const DenseDescriptor L(left, kind), R(right, kind);
+  const Layout lay(L);
   const int n = L.size(), W = left.cols, H = left.rows;
 
   // Candidates: strongest RGB gradient per grid cell (coverage over the whole image).
@@ -101,51 +163,70 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
   std::sort(cand.begin(), cand.end(), [](const cv::Point& a, const cv::Point& b) { return a.y < b.y || (a.y == b.y && a.x < b.x); });
   if (candidates_out) *candidates_out = static_cast<int>(cand.size());
 
-  RowCache left_rows(L), right_rows(R);
-  std::vector<float> cost;
+  RowCache left_rows(L, lay), right_rows(R, lay);
+  const bool split = opt.split_tolerance_px > 0;
+  std::vector<float> cost[kParts], back;
   std::vector<RectifiedMatch> out;
   const int dlo_all = static_cast<int>(std::ceil(d_min)), dhi_all = static_cast<int>(std::floor(d_max));
   for (const auto& p : cand) {
-    const float* dl = left_rows.get(p.x, p.y);
+    const Desc* dl = left_rows.get(p.x, p.y);
     if (!dl) continue;
     // Right pixel x - d must have a full descriptor.
     const int dlo = std::max(dlo_all, p.x - (W - 1 - r)), dhi = std::min(dhi_all, p.x - r);
     if (dhi - dlo < 2) continue;
-    cost.assign(dhi - dlo + 1, 1.f);
+    const int nd = dhi - dlo + 1;
+    for (int k = 0; k < (split ? kParts : 1); ++k) cost[k].assign(nd, 1.f);
     for (int d = dlo; d <= dhi; ++d) {
-      const float* dr = right_rows.get(p.x - d, p.y);
-      if (dr) cost[d - dlo] = 1.f - dot(dl, dr, n);
+      const Desc* dr = right_rows.get(p.x - d, p.y);
+      if (!dr) continue;
+      if (split) {
+        float pc[kParts];
+        part_costs(*dl, *dr, lay, pc);
+        for (int k = 0; k < kParts; ++k) cost[k][d - dlo] = pc[k];
+      } else {
+        cost[0][d - dlo] = full_cost(*dl, *dr, n);
+      }
     }
-    const SearchResult s = best_of(cost);
+    const SearchResult s = best_of(cost[0].data(), nd);
     const double score = 1.0 - s.cost;
     if (score < opt.min_score) continue;
-    if (s.best == 0 || s.best == static_cast<int>(cost.size()) - 1) continue;  // at the range edge
+    if (s.best == 0 || s.best == nd - 1) continue;  // at the range edge
     const double uniq = s.second / std::max(s.cost, 1e-6);
     if (uniq < opt.uniqueness_ratio) continue;
     const int d1 = dlo + s.best;
+    const double disparity = d1 + subpixel(cost[0].data(), nd, s.best);
 
-    // Left-right consistency: search the left row for the right pixel's best match.
+    // The thermal side must carry structure of its own: Fieldscale + CLAHE turns flat TIR into
+    // noise, which a normalised descriptor turns into full-strength random vectors.
     const int xr = p.x - d1;
-    const float* dr = right_rows.get(xr, p.y);
-    const int elo = std::max(dlo_all, r - xr), ehi = std::min(dhi_all, W - 1 - r - xr);
-    if (!dr || ehi < elo) continue;
-    int d2 = d1;
-    float c2 = 2.f;
-    for (int d = elo; d <= ehi; ++d) {
-      const float* q = left_rows.get(xr + d, p.y);
-      const float cc = q ? 1.f - dot(q, dr, n) : 1.f;
-      if (cc < c2) { c2 = cc; d2 = d; }
-    }
-    if (std::abs(d2 - d1) > opt.lr_tolerance_px) continue;
+    const Desc* dr = right_rows.get(xr, p.y);
+    if (!dr || dr->energy < opt.min_energy || dl->energy < opt.min_energy) continue;
 
-    // Parabolic sub-pixel refinement on the cost curve.
-    const double cm = cost[s.best - 1], c0 = cost[s.best], cp = cost[s.best + 1];
-    const double den = cm - 2 * c0 + cp;
-    double delta = den > 1e-9 ? 0.5 * (cm - cp) / den : 0.0;
-    delta = std::clamp(delta, -0.5, 0.5);
+    // Depth-edge / mixed-window check: each half of the window must agree on the disparity.
+    if (split) {
+      bool ok = true;
+      for (int k = 1; k < kParts && ok; ++k) {
+        const int b = static_cast<int>(std::min_element(cost[k].begin(), cost[k].end()) - cost[k].begin());
+        ok = std::abs(dlo + b + subpixel(cost[k].data(), nd, b) - disparity) <= opt.split_tolerance_px;
+      }
+      if (!ok) continue;
+    }
+
+    // Left-right consistency: search the left row for the right pixel's best match, refined
+    // to sub-pixel like the forward match.
+    const int elo = std::max(dlo_all, r - xr), ehi = std::min(dhi_all, W - 1 - r - xr);
+    if (ehi < elo) continue;
+    back.assign(ehi - elo + 1, 1.f);
+    for (int d = elo; d <= ehi; ++d) {
+      const Desc* q = left_rows.get(xr + d, p.y);
+      if (q) back[d - elo] = full_cost(*q, *dr, n);
+    }
+    const int b2 = static_cast<int>(std::min_element(back.begin(), back.end()) - back.begin());
+    const double d2 = elo + b2 + subpixel(back.data(), static_cast<int>(back.size()), b2);
+    if (std::abs(d2 - disparity) > opt.lr_tolerance_px) continue;
 
     RectifiedMatch m;
-    m.disparity = d1 + delta;
+    m.disparity = disparity;
     m.left = Vec2(p.x, p.y);
     m.right = Vec2(p.x - m.disparity, p.y);
     m.score = score;

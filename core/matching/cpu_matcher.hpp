@@ -18,7 +18,9 @@ struct CpuMatcherOptions {
   double min_gradient = 6.0;        // candidate gradient floor (0..255 scale, Sobel/8)
   double min_score = 0.55;          // cosine similarity floor of the best match
   double uniqueness_ratio = 1.4;    // second-best cost / best cost, cost = 1 - similarity
-  double lr_tolerance_px = 1.0;     // left-right consistency on integer disparities
+  double lr_tolerance_px = 1.0;     // left-right consistency on sub-pixel disparities
+  double split_tolerance_px = 0.0;  // half-window disparity agreement (depth edges); 0 = off
+  double min_energy = 0.0;          // descriptor energy floor on both sides; 0 = off
   double min_depth_m = 0.0;         // 0 = from PairGeometry
   double max_depth_m = 0.0;         // 0 = from PairGeometry
 
@@ -29,7 +31,11 @@ struct CpuMatcherOptions {
     v.field("min_gradient", min_gradient, "minimum RGB gradient of a candidate (0..255 scale)", 0.0, 255.0);
     v.field("min_score", min_score, "minimum descriptor similarity of an accepted match", -1.0, 1.0);
     v.field("uniqueness_ratio", uniqueness_ratio, "second-best cost over best cost must reach this", 1.0, 10.0);
-    v.field("lr_tolerance_px", lr_tolerance_px, "left-right consistency tolerance [px]", 0.0, 10.0);
+    v.field("lr_tolerance_px", lr_tolerance_px, "left-right consistency tolerance on sub-pixel disparities [px]", 0.0, 10.0);
+    v.field("split_tolerance_px", split_tolerance_px,
+            "each half of the descriptor window (left/right/top/bottom) must find the disparity within this [px]; 0 = off",
+            0.0, 10.0);
+    v.field("min_energy", min_energy, "descriptor energy floor (before normalisation) in both images; 0 = off", 0.0, 1e6);
     v.field("min_depth_m", min_depth_m, "nearest searched depth [m]; 0 = the pipeline's depth range", 0.0, 1000.0);
     v.field("max_depth_m", max_depth_m, "farthest searched depth [m]; 0 = the pipeline's depth range", 0.0, 10000.0);
   }

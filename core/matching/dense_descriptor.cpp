@@ -168,7 +168,13 @@ DenseDescriptor::DenseDescriptor(const cv::Mat& image, DescriptorKind kind) {
     channels_ = static_cast<int>(planes.size());
     interleave(planes, &field_);
   }
-  for (const auto& o : offsets) offsets_.push_back((o.y * width_ + o.x) * channels_);
+  for (const auto& o : offsets) {
+    offsets_.push_back((o.y * width_ + o.x) * channels_);
+    for (int c = 0; c < channels_; ++c) {
+      side_x_.push_back(o.x < 0 ? -1 : (o.x > 0 ? 1 : 0));
+      side_y_.push_back(o.y < 0 ? -1 : (o.y > 0 ? 1 : 0));
+    }
+  }
   // SIFT-style clipping only for the histogram kind: one dominant edge should not own the vector.
   clip_ = kind == DescriptorKind::kGoh ? 0.2f : 0.0f;
 }

@@ -38,6 +38,10 @@ class DenseDescriptor {
   /// Writes the normalised descriptor at (x, y) into out[0..size()). Returns its energy before
   /// normalisation (0 = featureless, the descriptor is then all zeros).
   float extract(int x, int y, float* out) const;
+  /// Which side of the pixel descriptor element i samples: -1 / 0 / +1 along x and along y
+  /// (0 = the centre column or row). Lets a matcher compare half-windows (depth-edge check).
+  int side_x(int i) const { return side_x_[i]; }
+  int side_y(int i) const { return side_y_[i]; }
 
  private:
   int width_ = 0, height_ = 0, channels_ = 0, radius_ = 0;
@@ -45,6 +49,7 @@ class DenseDescriptor {
   float clip_ = 0.f;
   std::vector<float> field_;  // height x width x channels, interleaved
   std::vector<int> offsets_;  // as linear offsets into field_ / channels_
+  std::vector<int> side_x_, side_y_;  // per descriptor element
 };
 
 }  // namespace vti::matching

@@ -14,6 +14,7 @@
 #include "core/config/config.hpp"
 #include "core/io/dataset.hpp"
 #include "core/io/image_io.hpp"
+#include "core/matching/prior_scoring.hpp"
 
 namespace vti::matching {
 
@@ -41,14 +42,6 @@ std::set<int64_t> read_frozen(const std::string& path) {
     out.insert(std::stoll(line));
   }
   return out;
-}
-
-// Ground-truth depth at the nearest pixel (no interpolation across depth edges); 0 = none.
-double gt_depth(const cv::Mat& depth, const Vec2& uv) {
-  const int x = static_cast<int>(std::lround(uv.x())), y = static_cast<int>(std::lround(uv.y()));
-  if (x < 0 || y < 0 || x >= depth.cols || y >= depth.rows) return 0;
-  const float z = depth.at<float>(y, x);
-  return std::isfinite(z) && z > 0 ? z : 0;
 }
 
 cv::Scalar error_colour(double rel) {  // BGR
@@ -104,10 +97,14 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
   const CameraModel& cam0 = calib.camera("cam0").model;
   nlohmann::json jpairs = nlohmann::json::array();
   std::vector<double> all_rel, latencies, fs_ms, per_pair_priors;
-  std::vector<double> seed_rel, signed_rel;
+  std::vector<double> seed_rel, signed_rel, disp_abs;
+  size_t edge_total = 0, off_edge_with_gt = 0, off_edge_inliers = 0;
   size_t all_inliers = 0, all_with_gt = 0;
   std::map<std::string, size_t> reasons_total;
   ProgressBar bar("match-eval", chosen.size(), eval.quiet);
+  // Every prior with its GT, for offline analysis of the error structure.
+  std::ofstream csv(out_dir + "/match_priors.csv");
+  csv << "pair,u_rgb,v_rgb,u_tir,v_tir,disparity_px,rho_hat,rho_gt,rel_error,score,on_depth_edge\n";
   const size_t show = chosen.size() / 2;  // the pair drawn in the PNG
   for (size_t k = 0; k < chosen.size(); ++k) {
     const int64_t t = chosen[k].t_ns;
@@ -127,32 +124,32 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
 
     const MatchOutput out = run_match_pipeline(*matcher, *geometry, options.triangulation, req);
     latencies.push_back(out.compute_ms);
-    std::vector<double> rel;
-    std::vector<int> cells(g * g, 0);
-    size_t inliers = 0;
-    std::vector<double> prior_rel(out.priors.size(), NAN);
+    PriorScoringOptions so;
+    so.inlier_rel = eval.inlier_rel;
+    so.spread_grid = g;
+    const PriorScore sc = score_priors(out.priors, depth_gt, cam0, so);
+    const std::vector<double>& rel = sc.rel;
+    const size_t inliers = sc.inliers;
+    const std::vector<double>& prior_rel = sc.per_prior_rel;
+    signed_rel.insert(signed_rel.end(), sc.signed_rel.begin(), sc.signed_rel.end());
+    for (double e : sc.disparity_error_px) disp_abs.push_back(std::abs(e));
+    edge_total += sc.on_depth_edge;
+    off_edge_with_gt += sc.with_gt_off_edge;
+    off_edge_inliers += sc.inliers_off_edge;
     for (size_t i = 0; i < out.priors.size(); ++i) {
       const MatchPoint& p = out.priors[i];
-      const int cx = std::clamp(static_cast<int>(p.uv_rgb.x() * g / cam0.width), 0, g - 1);
-      const int cy = std::clamp(static_cast<int>(p.uv_rgb.y() * g / cam0.height), 0, g - 1);
-      ++cells[cy * g + cx];
-      const double z = gt_depth(depth_gt, p.uv_rgb);
-      if (z <= 0) continue;
-      const double rho_gt = 1.0 / z;
-      const double e = std::abs(p.rho_hat - rho_gt) / rho_gt;
-      prior_rel[i] = e;
-      rel.push_back(e);
-      signed_rel.push_back(p.rho_hat / rho_gt - 1.0);
-      if (e < eval.inlier_rel) ++inliers;
+      csv << k << ',' << p.uv_rgb.x() << ',' << p.uv_rgb.y() << ',' << p.uv_tir.x() << ',' << p.uv_tir.y() << ','
+          << p.disparity_px << ',' << p.rho_hat << ',' << sc.per_prior_rho_gt[i] << ',' << sc.per_prior_rel[i] << ','
+          << p.score << ',' << int(sc.per_prior_edge[i]) << '\n';
     }
     std::map<std::string, int> reasons;
     for (const auto& s : out.seeds) {
       ++reasons[reject_reason_name(s.reason)];
       ++reasons_total[reject_reason_name(s.reason)];
-      const double z = gt_depth(depth_gt, s.uv_rgb);
+      const double z = gt_depth_at(depth_gt, s.uv_rgb);
       if (z > 0 && s.rho_hat > 0) seed_rel.push_back(std::abs(s.rho_hat - 1.0 / z) * z);
     }
-    const double spread = out.priors.empty() ? NAN : *std::max_element(cells.begin(), cells.end()) / double(out.priors.size());
+    const double spread = sc.spread_max_cell_fraction;
     all_rel.insert(all_rel.end(), rel.begin(), rel.end());
     all_inliers += inliers;
     all_with_gt += rel.size();
@@ -209,6 +206,15 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
       {"median_rel_depth_error", num_or_null(median(all_rel))},
       {"median_signed_rel_inverse_depth_error", num_or_null(median(signed_rel))},  // bias check
       {"seed_median_rel_depth_error", num_or_null(median(seed_rel))},
+      // Diagnostics: rectified disparity error against the GT and the share of priors whose GT
+      // is ambiguous because the 3x3 GT neighbourhood spans a depth edge.
+      {"median_abs_disparity_error_px", num_or_null(median(disp_abs))},
+      {"disparity_error_within_0_5px", disp_abs.empty() ? nlohmann::json(nullptr)
+           : nlohmann::json(std::count_if(disp_abs.begin(), disp_abs.end(), [](double e) { return e <= 0.5; }) / double(disp_abs.size()))},
+      {"disparity_error_over_2px", disp_abs.empty() ? nlohmann::json(nullptr)
+           : nlohmann::json(std::count_if(disp_abs.begin(), disp_abs.end(), [](double e) { return e > 2.0; }) / double(disp_abs.size()))},
+      {"priors_on_depth_edge_fraction", all_with_gt ? nlohmann::json(edge_total / double(all_with_gt)) : nlohmann::json(nullptr)},
+      {"prior_inlier_rate_off_depth_edges", off_edge_with_gt ? nlohmann::json(off_edge_inliers / double(off_edge_with_gt)) : nlohmann::json(nullptr)},
       {"seed_reasons", reasons_total},
       {"latency_ms_median", num_or_null(median(latencies))},
       {"latency", summarize_latency(latencies).to_json()},

@@ -1,0 +1,164 @@
+// End-to-end geometry of the matching evaluation on a generated sequence (the real rig: diagonal
+// cam0-cam3 baseline, TIR focal 763 px against RGB 458 px, equidistant TIR lenses):
+//  - the calibration read back from the sequence is the rig the renderer used;
+//  - the depth maps are Z-depth in their own camera: cam0's depth, back-projected and moved
+//    into cam2, agrees with cam2's own depth map;
+//  - exact correspondences (cam0 GT depth projected into cam3) go through the matcher's
+//    rectification, search range, triangulation and the evaluation's scoring, and must all come
+//    out as priors with inverse depth equal to the ground truth (inlier rate ~100%).
+// A failure here is a geometric bug, not a weak matching cost.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "core/common/log.hpp"
+#include "core/io/dataset.hpp"
+#include "core/io/image_io.hpp"
+#include "core/matching/matcher.hpp"
+#include "core/matching/prior_scoring.hpp"
+#include "core/matching/triangulation.hpp"
+#include "sequences/generate.hpp"
+#include "sequences/rig.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace vti::matching {
+namespace {
+
+constexpr double kScale = 0.25;  // 160x128: the geometry is scale-free, the test stays fast
+
+// A short DAY-OUT at quarter resolution, generated once per test process.
+const io::Dataset& tiny_sequence() {
+  static const io::Dataset ds = [] {
+    sequences::Profile p;
+    p.name = "test";
+    p.image_scale = kScale;
+    p.target_length_m = 3.0;
+    p.turn_scale = 0.3;
+    p.static_s = 0.2;
+    p.ramp_s = 0.5;
+    p.max_duration_s = 1.2;
+    p.depth_every = 10;
+    p.supersample = false;
+    p.nuc_startup_s = {5.0, 6.0};
+    p.nuc_period_s = 1e9;
+    p.nuc_in_fast_turn = false;
+    p.contact_sheet_times = 1;
+    const auto r = sequences::generate(sequences::sequence_spec("DAY-OUT"), p, test::temp_dir("match_gt_seq"), 7,
+                                       Logger::silent(), true);
+    return io::Dataset::open(r.path);
+  }();
+  return ds;
+}
+
+Vec3 back_project(const CameraModel& cam, const Vec2& uv, double z) {
+  Vec3 ray;
+  EXPECT_TRUE(cam.unproject(uv, &ray));
+  return ray * (z / ray.z());  // Z-depth: scale the ray to z, not to length z
+}
+
+TEST(MatchGroundTruth, CalibrationReadBackIsTheRenderedRig) {
+  const Calibration& c = tiny_sequence().calibration();
+  const Calibration rig = sequences::make_rig(kScale);
+  for (const char* label : {"cam0", "cam2", "cam3"}) {
+    SCOPED_TRACE(label);
+    const CameraCalibration& a = c.camera(label);
+    const CameraCalibration* b = nullptr;
+    for (const auto& cam : rig.cameras)
+      if (cam.label == label) b = &cam;
+    ASSERT_NE(b, nullptr);
+    EXPECT_NEAR(a.model.fx, b->model.fx, 1e-6);
+    EXPECT_NEAR(a.model.cx, b->model.cx, 1e-6);
+    EXPECT_NEAR(a.model.cy, b->model.cy, 1e-6);
+    EXPECT_EQ(a.model.distortion, b->model.distortion);
+    EXPECT_LT((a.T_b_c.translation() - b->T_b_c.translation()).norm(), 1e-6);
+    EXPECT_LT((a.T_b_c.rotation() - b->T_b_c.rotation()).norm(), 1e-6);
+  }
+}
+
+TEST(MatchGroundTruth, DepthMapsAreZDepthOfOneConsistentRig) {
+  const io::Dataset& ds = tiny_sequence();
+  const auto d0 = ds.depth_frames("cam0"), d2 = ds.depth_frames("cam2");
+  ASSERT_FALSE(d0.empty());
+  ASSERT_EQ(d0.size(), d2.size());
+  const CameraCalibration& c0 = ds.calibration().camera("cam0");
+  const CameraCalibration& c2 = ds.calibration().camera("cam2");
+  const SE3 T_c2_c0 = c2.T_b_c.inverse() * c0.T_b_c;
+  const cv::Mat z0 = io::read_exr_depth(d0.back().path), z2 = io::read_exr_depth(d2.back().path);
+  int tested = 0, agree = 0;
+  for (int v = 0; v < z0.rows; v += 2)
+    for (int u = 0; u < z0.cols; u += 2) {
+      const float z = z0.at<float>(v, u);
+      // Away from depth edges and grazing far ground, where a pixel's depth is ill-defined.
+      if (!(z > 0) || z > 40.f || on_depth_edge(z0, Vec2(u, v), 0.02)) continue;
+      const Vec3 X = T_c2_c0 * back_project(c0.model, Vec2(u, v), z);
+      Vec2 uv2;
+      if (!c2.model.project(X, &uv2) || !c2.model.in_image(uv2, 2.0)) continue;
+      const double zg = gt_depth_at(z2, uv2);
+      if (zg <= 0 || on_depth_edge(z2, uv2, 0.02)) continue;
+      ++tested;
+      if (std::abs(X.z() - zg) < 0.01 * zg) ++agree;  // occlusions between the views disagree
+    }
+  ASSERT_GT(tested, 500);
+  EXPECT_GT(agree, 0.97 * tested) << agree << " of " << tested;
+}
+
+TEST(MatchGroundTruth, ExactCorrespondencesBecomeInlierPriors) {
+  const io::Dataset& ds = tiny_sequence();
+  const auto d0 = ds.depth_frames("cam0");
+  ASSERT_FALSE(d0.empty());
+  const PairGeometry g(ds.calibration().camera("cam0"), ds.calibration().camera("cam3"));
+  const StereoRectifier& rect = g.rectifier;
+  const CameraModel& cam0 = rect.left().model;
+  const SE3 T_c3_c0 = rect.T_l_r().inverse();
+  const cv::Mat z0 = io::read_exr_depth(d0.front().path);
+  TriangulationOptions tri;
+  tri.min_disparity_px = 0.1;  // at quarter resolution f*B is 34 px: 1 px would cut at 34 m
+  // The matcher's disparity search range (cpu_matcher.cpp) must contain every true disparity.
+  const double d_lo = std::max(0.0, rect.fb() / tri.max_depth_m - 1.0), d_hi = rect.fb() / tri.min_depth_m + 1.0;
+
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> frac(-0.5, 0.5);
+  MatchSet set;
+  for (int v = 1; v < z0.rows - 1; v += 2)
+    for (int u = 1; u < z0.cols - 1; u += 2) {
+      // Sub-pixel host positions, like the matcher's; GT depth as the evaluation reads it.
+      const Vec2 uv(u + frac(rng), v + frac(rng));
+      const double z = gt_depth_at(z0, uv);
+      if (z < tri.min_depth_m || z > tri.max_depth_m) continue;
+      Correspondence c;
+      c.uv_rgb = uv;
+      if (!rect.right().model.project(T_c3_c0 * back_project(cam0, uv, z), &c.uv_tir)) continue;
+      if (!rect.right().model.in_image(c.uv_tir)) continue;
+      set.matches.push_back(c);
+    }
+  ASSERT_GT(set.matches.size(), 300u);
+
+  std::vector<MatchPoint> priors, seeds;
+  triangulate_matches(set, rect, tri, &priors, &seeds);
+  EXPECT_EQ(seeds.size(), 0u) << (seeds.empty() ? "" : reject_reason_name(seeds[0].reason));
+  for (const auto& p : priors) {
+    EXPECT_LT(p.epipolar_error_px, 1e-4);
+    EXPECT_LT(p.reprojection_error_px, 1e-3);
+    EXPECT_GT(p.disparity_px, d_lo);
+    EXPECT_LT(p.disparity_px, d_hi);
+  }
+  const PriorScore s = score_priors(priors, z0, cam0, PriorScoringOptions{});
+  ASSERT_EQ(s.with_gt, priors.size());
+  EXPECT_EQ(s.inliers, s.with_gt);
+  for (double e : s.rel) EXPECT_LT(e, 1e-4);
+  for (double e : s.disparity_error_px) EXPECT_LT(std::abs(e), 1e-3);
+
+  // A disparity 5% too large (a systematic bias) must show up as outliers: the scoring can fail.
+  std::vector<MatchPoint> biased = priors;
+  for (auto& p : biased) {
+    p.rho_hat *= 1.06;
+    p.disparity_px *= 1.06;
+  }
+  const PriorScore b = score_priors(biased, z0, cam0, PriorScoringOptions{});
+  EXPECT_EQ(b.inliers, 0u);
+  for (double e : b.disparity_error_px) EXPECT_GT(e, 0.0);
+}
+
+}  // namespace
+}  // namespace vti::matching
