@@ -8,12 +8,17 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <map>
 #include <random>
 
 #include "core/common/latency_stats.hpp"
 #include "core/matching/async_matcher.hpp"
 #include "core/matching/registered_pair_eval.hpp"
 #include "core/common/source_dir.hpp"
+#include "core/io/dataset.hpp"
+#include "core/io/image_io.hpp"
+#include "core/matching/prior_scoring.hpp"
+#include "core/thermal/fieldscale.hpp"
 
 using namespace vti;
 using namespace vti::matching;
@@ -39,9 +44,9 @@ int run_llvip(const std::string& dir, const std::string& desc, double scale, int
       const cv::Mat vi = cv::imread(dir + "/vi/" + n, cv::IMREAD_GRAYSCALE);
       const cv::Mat ir = cv::imread(dir + "/ir/" + n, cv::IMREAD_GRAYSCALE);
       const auto s = evaluate_registered_pair(vi, ir, scale, search, o);
-      std::printf("llvip %-4s %s scale=%.2f search=+-%d: candidates=%d matches=%d within1=%.3f within2=%.3f median=%.2fpx %.1fms\n",
+      std::printf("llvip %-4s %s scale=%.2f search=+-%d: candidates=%d matches=%d within1=%.3f within2=%.3f median=%.2fpx signed_median=%+.2fpx %.1fms\n",
                   kind.c_str(), n.c_str(), scale, search, s.candidates, s.matches, s.within_1px, s.within_2px,
-                  s.median_error_px, s.ms);
+                  s.median_error_px, s.median_signed_px, s.ms);
       total += s.matches;
       w1 += s.within_1px * s.matches;
       w2 += s.within_2px * s.matches;
@@ -98,6 +103,98 @@ int run_latency(const std::string& desc, int runs, const CpuMatcherOptions& base
   return 0;
 }
 
+// Image-level check of the rig geometry on a generated sequence: the rectified TIR is warped into
+// the rectified RGB frame with the GT disparity (cam0 depth projected into cam3), then each
+// 32x32 patch's residual shift (sx, sy) maximising the NCC of gradient magnitudes (polarity
+// invariant) is found. With a consistent rig and renderer the residuals centre on zero.
+int run_align(const std::string& seq, int pair) {
+  const io::Dataset ds = io::Dataset::open(seq);
+  const auto depth = ds.depth_frames("cam0");
+  std::map<int64_t, std::string> rgb, tir;
+  for (const auto& r : ds.frames("cam0")) rgb[r.t_ns] = r.path;
+  for (const auto& r : ds.frames("cam3")) tir[r.t_ns] = r.path;
+  std::vector<ImageRecord> ok;
+  for (const auto& d : depth)
+    if (rgb.count(d.t_ns) && tir.count(d.t_ns)) ok.push_back(d);
+  if (ok.empty()) return 1;
+  const ImageRecord& rec = ok[std::min<size_t>(pair, ok.size() - 1)];
+  const PairGeometry g(ds.calibration().camera("cam0"), ds.calibration().camera("cam3"));
+  const StereoRectifier& R = g.rectifier;
+  cv::Mat grey = io::read_image(rgb[rec.t_ns]);
+  if (grey.channels() == 3) cv::cvtColor(grey, grey, cv::COLOR_BGR2GRAY);
+  thermal::Fieldscale fs;
+  const cv::Mat t8 = fs.process(io::read_image(tir[rec.t_ns]));
+  const cv::Mat z0 = io::read_exr_depth(rec.path);
+  const cv::Mat L = R.rectify_left(grey), Rr = R.rectify_right(t8);
+  const int W = L.cols, H = L.rows;
+  cv::Mat mx(H, W, CV_32F, cv::Scalar(-1)), my(H, W, CV_32F, cv::Scalar(-1));
+  const SE3 T_r_l = R.T_l_r().inverse();
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      Vec2 uv, uv3, rr;
+      if (!R.rect_to_left(Vec2(x, y), &uv) || !R.left().model.in_image(uv)) continue;
+      const double z = gt_depth_at(z0, uv);
+      if (z <= 0) continue;
+      Vec3 ray;
+      R.left().model.unproject(uv, &ray);
+      if (!R.right().model.project(T_r_l * (ray * (z / ray.z())), &uv3) || !R.right().model.in_image(uv3, 3.0) ||
+          !R.right_to_rect(uv3, &rr))
+        continue;
+      mx.at<float>(y, x) = static_cast<float>(rr.x());
+      my.at<float>(y, x) = static_cast<float>(rr.y());
+    }
+  auto gradmag = [](const cv::Mat& img) {
+    cv::Mat f, gx, gy, m;
+    img.convertTo(f, CV_32F);
+    cv::GaussianBlur(f, f, cv::Size(0, 0), 1.0);
+    cv::Sobel(f, gx, CV_32F, 1, 0);
+    cv::Sobel(f, gy, CV_32F, 0, 1);
+    cv::magnitude(gx, gy, m);
+    return m;
+  };
+  const cv::Mat gl = gradmag(L);
+  const cv::Mat valid = (mx >= 0) & R.valid_left();
+  std::vector<double> sxs, sys;
+  const int P = 32;
+  std::vector<cv::Mat> warped;
+  std::vector<std::pair<double, double>> shifts;
+  for (double sy = -2; sy <= 2.001; sy += 0.25)
+    for (double sx = -2; sx <= 2.001; sx += 0.25) {
+      cv::Mat w;
+      cv::Mat ax = mx + sx, ay = my + sy;
+      cv::remap(Rr, w, ax, ay, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
+      warped.push_back(gradmag(w));
+      shifts.push_back({sx, sy});
+    }
+  for (int y0 = 0; y0 + P <= H; y0 += P)
+    for (int x0 = 0; x0 + P <= W; x0 += P) {
+      const cv::Rect roi(x0, y0, P, P);
+      if (cv::countNonZero(valid(roi)) < P * P) continue;
+      cv::Scalar m, sd;
+      cv::meanStdDev(gl(roi), m, sd);
+      if (sd[0] < 2.0) continue;
+      double best = -2;
+      size_t bi = 0;
+      for (size_t k = 0; k < warped.size(); ++k) {
+        cv::Mat a = gl(roi), b = warped[k](roi), r;
+        cv::Scalar bm, bsd;
+        cv::meanStdDev(b, bm, bsd);
+        if (bsd[0] < 2.0) continue;
+        cv::matchTemplate(a, b, r, cv::TM_CCOEFF_NORMED);
+        const double c = r.at<float>(0, 0);
+        if (c > best) { best = c; bi = k; }
+      }
+      if (best < 0.5) continue;
+      sxs.push_back(shifts[bi].first);
+      sys.push_back(shifts[bi].second);
+      std::printf("patch x=%d y=%d ncc=%.2f shift=(%+.2f, %+.2f)\n", x0, y0, best, shifts[bi].first, shifts[bi].second);
+    }
+  auto med = [](std::vector<double> v) -> double { if (v.empty()) return NAN; std::sort(v.begin(), v.end()); return v[v.size() / 2]; };
+  std::printf("align %s pair %d: %zu patches, median residual shift x=%+.2f y=%+.2f px (rectified %dx%d)\n", seq.c_str(), pair,
+              sxs.size(), med(sxs), med(sys), W, H);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -119,8 +216,18 @@ int main(int argc, char** argv) {
     s->add_option("--cell", opt.grid_cell_px, "candidate grid cell [px]");
     s->add_option("--uniqueness", opt.uniqueness_ratio, "uniqueness ratio");
     s->add_option("--min-score", opt.min_score, "minimum similarity");
+    s->add_option("--split", opt.split_tolerance_px, "half-window agreement tolerance [px] (0 = off)");
+    s->add_option("--tir-gradient", opt.min_tir_gradient, "TIR centre gradient floor (0 = off)");
+    s->add_option("--lr", opt.lr_tolerance_px, "left-right tolerance [px]");
+    s->add_option("--subpixel-step", opt.subpixel_step, "fine sub-pixel search step (0 = parabola)");
   }
+  std::string seq;
+  int pair = 0;
+  auto* align = app.add_subcommand("align", "residual shift of the GT-warped rectified TIR against the rectified RGB");
+  align->add_option("--sequence", seq, "generated sequence folder")->required();
+  align->add_option("--pair", pair, "index among the pairs with depth and TIR");
   CLI11_PARSE(app, argc, argv);
+  if (align->parsed()) return run_align(seq, pair);
   cv::setNumThreads(1);  // the latency target is per core
   if (llvip->parsed()) return run_llvip(data, desc, scale, search, opt);
   return run_latency(desc, runs, opt);

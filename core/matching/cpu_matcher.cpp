@@ -122,7 +122,8 @@ double subpixel(const float* cost, int n, int i) {
 }  // namespace
 
 std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& right, double d_min, double d_max,
-                                            const CpuMatcherOptions& opt, int* candidates_out) {
+                                            const CpuMatcherOptions& opt, int* candidates_out,
+                                            const cv::Mat& valid_left, const cv::Mat& valid_right) {
   require(left.type() == CV_8UC1 && right.type() == CV_8UC1, "match_rectified expects two CV_8UC1 images");
   require(left.size() == right.size(), "match_rectified expects rectified images of one size");
   require(d_max >= d_min, "empty disparity range", {"", 0, "depth range"});
@@ -130,6 +131,17 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
   const DenseDescriptor L(left, kind), R(right, kind);
   const Layout lay(L);
   const int n = L.size(), W = left.cols, H = left.rows;
+  // Pixels whose whole descriptor window (plus the gradient/blur support) has image content.
+  auto inner = [&](const cv::Mat& valid) {
+    if (valid.empty()) return cv::Mat(left.size(), CV_8U, cv::Scalar(255));
+    require(valid.size() == left.size() && valid.type() == CV_8U, "validity mask must be CV_8U of the image size");
+    cv::Mat m;
+    const int k = 2 * (L.radius() + 3) + 1;
+    cv::erode(valid, m, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k)), cv::Point(-1, -1), 1,
+              cv::BORDER_CONSTANT, cv::Scalar(0));
+    return m;
+  };
+  const cv::Mat ok_l = inner(valid_left), ok_r = inner(valid_right);
 
   // Candidates: strongest RGB gradient per grid cell (coverage over the whole image).
   cv::Mat f, gx, gy, mag;
@@ -147,6 +159,16 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
     float* m = mag.ptr<float>(y);
     for (int x = 0; x < W; ++x) m[x] = std::abs(px[x]) * std::min(1.f, 2.f * std::abs(px[x]) / (std::abs(py[x]) + 1e-3f));
   }
+  // The same gradient on the TIR side, for the centre check (edge seen in both modalities).
+  cv::Mat rgx, rgy;
+  if (opt.min_tir_gradient > 0) {
+    cv::Mat rf;
+    right.convertTo(rf, CV_32F);
+    cv::GaussianBlur(rf, rf, cv::Size(0, 0), 1.0);
+    cv::Sobel(rf, rgx, CV_32F, 1, 0, 3, 1.0 / 8.0);
+    cv::Sobel(rf, rgy, CV_32F, 0, 1, 3, 1.0 / 8.0);
+  }
+  const double cos2_min = std::cos(2.0 * opt.max_orientation_diff_deg * M_PI / 180.0);
   std::vector<cv::Point> cand;
   const int c = opt.grid_cell_px, r = L.radius();
   for (int y0 = r; y0 < H - r; y0 += c)
@@ -155,8 +177,9 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
       cv::Point p(-1, -1);
       for (int y = y0; y < std::min(y0 + c, H - r); ++y) {
         const float* m = mag.ptr<float>(y);
+        const uint8_t* ok = ok_l.ptr<uint8_t>(y);
         for (int x = x0; x < std::min(x0 + c, W - r); ++x)
-          if (m[x] >= best) { best = m[x]; p = {x, y}; }
+          if (m[x] >= best && ok[x]) { best = m[x]; p = {x, y}; }
       }
       if (p.x >= 0) cand.push_back(p);
     }
@@ -165,7 +188,7 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
 
   RowCache left_rows(L, lay), right_rows(R, lay);
   const bool split = opt.split_tolerance_px > 0;
-  std::vector<float> cost[kParts], back;
+  std::vector<float> cost[kParts], back, fine, tmp(n);
   std::vector<RectifiedMatch> out;
   const int dlo_all = static_cast<int>(std::ceil(d_min)), dhi_all = static_cast<int>(std::floor(d_max));
   for (const auto& p : cand) {
@@ -176,7 +199,9 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
     if (dhi - dlo < 2) continue;
     const int nd = dhi - dlo + 1;
     for (int k = 0; k < (split ? kParts : 1); ++k) cost[k].assign(nd, 1.f);
+    const uint8_t* okr = ok_r.ptr<uint8_t>(p.y);
     for (int d = dlo; d <= dhi; ++d) {
+      if (!okr[p.x - d]) continue;
       const Desc* dr = right_rows.get(p.x - d, p.y);
       if (!dr) continue;
       if (split) {
@@ -193,14 +218,48 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
     if (s.best == 0 || s.best == nd - 1) continue;  // at the range edge
     const double uniq = s.second / std::max(s.cost, 1e-6);
     if (uniq < opt.uniqueness_ratio) continue;
+    // The ratio alone is fragile near cost 0 (a 0.02 vs 0.028 cost passes 1.4 on repeated
+    // facades): the runner-up must also trail by an absolute similarity margin.
+    if (s.second - s.cost < opt.min_margin) continue;
     const int d1 = dlo + s.best;
-    const double disparity = d1 + subpixel(cost[0].data(), nd, s.best);
+    double disparity = d1 + subpixel(cost[0].data(), nd, s.best);
+    if (opt.subpixel_step > 0) {
+      // Fine search on interpolated descriptors over [d1 - 1, d1 + 1]: a parabola through three
+      // integer samples of a broad pooled cost is biased towards the integers.
+      const int steps = static_cast<int>(std::lround(1.0 / opt.subpixel_step));
+      fine.assign(2 * steps + 1, 1.f);
+      for (int i = -steps; i <= steps; ++i) {
+        const double xr = p.x - (d1 + i * opt.subpixel_step);
+        const int x0 = static_cast<int>(std::floor(xr));
+        if (!R.valid(x0, p.y) || !R.valid(x0 + 1, p.y) || !okr[std::min(W - 1, x0 + 1)] || !okr[x0]) continue;
+        R.extract_subpixel(xr, p.y, tmp.data());
+        float sdot = 0;
+        for (int j = 0; j < n; ++j) sdot += dl->v[j] * tmp[j];
+        fine[i + steps] = 1.f - sdot;
+      }
+      const int b = static_cast<int>(std::min_element(fine.begin(), fine.end()) - fine.begin());
+      disparity = d1 + (b - steps + subpixel(fine.data(), static_cast<int>(fine.size()), b)) * opt.subpixel_step;
+    }
 
     // The thermal side must carry structure of its own: Fieldscale + CLAHE turns flat TIR into
     // noise, which a normalised descriptor turns into full-strength random vectors.
     const int xr = p.x - d1;
     const Desc* dr = right_rows.get(xr, p.y);
     if (!dr || dr->energy < opt.min_energy || dl->energy < opt.min_energy) continue;
+
+    // Centre check: the RGB edge the candidate sits on must exist in the TIR at the match, with
+    // the same orientation modulo pi (a window can match on its surroundings while its centre
+    // edge is RGB-only paint; such matches are imprecise).
+    if (opt.min_tir_gradient > 0) {
+      const int xi = static_cast<int>(std::lround(p.x - disparity));
+      const float ax = gx.at<float>(p.y, p.x), ay = gy.at<float>(p.y, p.x);
+      const float bx = rgx.at<float>(p.y, xi), by = rgy.at<float>(p.y, xi);
+      const double na = ax * ax + ay * ay, nb = bx * bx + by * by;
+      if (nb < opt.min_tir_gradient * opt.min_tir_gradient) continue;
+      // cos of the doubled angle difference: polarity-free orientation agreement.
+      const double c2 = ((ax * ax - ay * ay) * (bx * bx - by * by) + 4.0 * ax * ay * bx * by) / std::max(na * nb, 1e-9);
+      if (c2 < cos2_min) continue;
+    }
 
     // Depth-edge / mixed-window check: each half of the window must agree on the disparity.
     if (split) {
@@ -217,7 +276,9 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
     const int elo = std::max(dlo_all, r - xr), ehi = std::min(dhi_all, W - 1 - r - xr);
     if (ehi < elo) continue;
     back.assign(ehi - elo + 1, 1.f);
+    const uint8_t* okl = ok_l.ptr<uint8_t>(p.y);
     for (int d = elo; d <= ehi; ++d) {
+      if (!okl[xr + d]) continue;
       const Desc* q = left_rows.get(xr + d, p.y);
       if (q) back[d - elo] = full_cost(*q, *dr, n);
     }
@@ -232,6 +293,24 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
     m.score = score;
     m.uniqueness = uniq;
     out.push_back(m);
+  }
+  if (opt.min_support > 0) {
+    // Neighbour support: surfaces are mostly smooth, so a correct match has nearby matches at a
+    // compatible disparity (allowing the disparity slope of slanted ground and walls); a
+    // repeated-texture mismatch far off its neighbours' disparity stands alone.
+    const double R2 = opt.support_radius_px * opt.support_radius_px;
+    std::vector<RectifiedMatch> kept;
+    for (size_t i = 0; i < out.size(); ++i) {
+      int support = 0;
+      for (size_t j = 0; j < out.size() && support < opt.min_support; ++j) {
+        if (j == i) continue;
+        const double dist2 = (out[i].left - out[j].left).squaredNorm();
+        if (dist2 > R2) continue;
+        if (std::abs(out[i].disparity - out[j].disparity) <= 1.0 + opt.support_slope * std::sqrt(dist2)) ++support;
+      }
+      if (support >= opt.min_support) kept.push_back(out[i]);
+    }
+    out.swap(kept);
   }
   return out;
 }
@@ -250,7 +329,8 @@ MatchSet CpuMatcher::match(const MatchRequest& req, const PairGeometry& g) {
   MatchSet set;
   set.keyframe_id = req.keyframe_id;
   set.t_ns = req.t_ns;
-  const auto rm = match_rectified(left, right, d_min, d_max, options_, &set.candidates);
+  const auto rm = match_rectified(left, right, d_min, d_max, options_, &set.candidates, rect.valid_left(),
+                                  rect.valid_right());
   set.matches.reserve(rm.size());
   for (const auto& m : rm) {
     Correspondence c;

@@ -18,9 +18,16 @@ struct CpuMatcherOptions {
   double min_gradient = 6.0;        // candidate gradient floor (0..255 scale, Sobel/8)
   double min_score = 0.55;          // cosine similarity floor of the best match
   double uniqueness_ratio = 1.4;    // second-best cost / best cost, cost = 1 - similarity
+  double min_margin = 0.0;          // best minus runner-up similarity (at least 2 px away)
   double lr_tolerance_px = 1.0;     // left-right consistency on sub-pixel disparities
-  double split_tolerance_px = 0.0;  // half-window disparity agreement (depth edges); 0 = off
+  double split_tolerance_px = 0.5;  // half-window disparity agreement (depth edges); 0 = off
   double min_energy = 0.0;          // descriptor energy floor on both sides; 0 = off
+  int min_support = 2;              // neighbouring matches at a compatible disparity required; 0 = off
+  double support_radius_px = 40.0;  // neighbourhood of the support check (rectified RGB) [px]
+  double support_slope = 0.15;      // allowed disparity change per pixel of distance (slanted surfaces)
+  double min_tir_gradient = 8.0;    // TIR gradient floor at the matched centre (0..255 scale); 0 = off
+  double max_orientation_diff_deg = 25.0;  // RGB/TIR edge orientation agreement at the centre
+  double subpixel_step = 0.125;       // fine search step on interpolated descriptors [px]; 0 = parabola only
   double min_depth_m = 0.0;         // 0 = from PairGeometry
   double max_depth_m = 0.0;         // 0 = from PairGeometry
 
@@ -31,10 +38,22 @@ struct CpuMatcherOptions {
     v.field("min_gradient", min_gradient, "minimum RGB gradient of a candidate (0..255 scale)", 0.0, 255.0);
     v.field("min_score", min_score, "minimum descriptor similarity of an accepted match", -1.0, 1.0);
     v.field("uniqueness_ratio", uniqueness_ratio, "second-best cost over best cost must reach this", 1.0, 10.0);
+    v.field("min_margin", min_margin, "the runner-up (at least 2 px away) must be this much less similar than the best", 0.0, 1.0);
     v.field("lr_tolerance_px", lr_tolerance_px, "left-right consistency tolerance on sub-pixel disparities [px]", 0.0, 10.0);
     v.field("split_tolerance_px", split_tolerance_px,
             "each half of the descriptor window (left/right/top/bottom) must find the disparity within this [px]; 0 = off",
             0.0, 10.0);
+    v.field("subpixel_step", subpixel_step,
+            "sub-pixel refinement: search step on interpolated descriptors over +-1 px; 0 = parabola on the integer costs",
+            0.0, 0.5);
+    v.field("min_tir_gradient", min_tir_gradient,
+            "the TIR gradient at the matched pixel must reach this (0..255 scale, like min_gradient); 0 = off", 0.0, 255.0);
+    v.field("max_orientation_diff_deg", max_orientation_diff_deg,
+            "RGB and TIR edge orientations (mod 180) at the match must agree within this [deg] (with min_tir_gradient)",
+            0.0, 90.0);
+    v.field("min_support", min_support, "other matches within support_radius_px at a compatible disparity a match needs; 0 = off", 0, 100);
+    v.field("support_radius_px", support_radius_px, "radius of the neighbour-support check [px]", 1.0, 1000.0);
+    v.field("support_slope", support_slope, "compatible: |d_i - d_j| <= 1 px + slope * distance [px/px]", 0.0, 10.0);
     v.field("min_energy", min_energy, "descriptor energy floor (before normalisation) in both images; 0 = off", 0.0, 1e6);
     v.field("min_depth_m", min_depth_m, "nearest searched depth [m]; 0 = the pipeline's depth range", 0.0, 1000.0);
     v.field("max_depth_m", max_depth_m, "farthest searched depth [m]; 0 = the pipeline's depth range", 0.0, 10000.0);
@@ -51,9 +70,13 @@ struct RectifiedMatch {
 };
 
 /// The matching core on an already rectified 8-bit pair, disparities in [d_min, d_max] (may be
-/// negative: used on the registered LLVIP pairs, where the truth is 0).
+/// negative: used on the registered LLVIP pairs, where the truth is 0). `valid_left` /
+/// `valid_right` (CV_8U, optional): where each image has content; a descriptor window must lie
+/// wholly inside it.
 std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& right, double d_min, double d_max,
-                                            const CpuMatcherOptions& options, int* candidates = nullptr);
+                                            const CpuMatcherOptions& options, int* candidates = nullptr,
+                                            const cv::Mat& valid_left = cv::Mat(),
+                                            const cv::Mat& valid_right = cv::Mat());
 
 class CpuMatcher : public Matcher {
  public:

@@ -181,10 +181,24 @@ DenseDescriptor::DenseDescriptor(const cv::Mat& image, DescriptorKind kind) {
 
 float DenseDescriptor::extract(int x, int y, float* out) const {
   const float* base = field_.data() + (static_cast<size_t>(y) * width_ + x) * channels_;
-  const int n = size();
   int k = 0;
   for (int off : offsets_)
     for (int c = 0; c < channels_; ++c) out[k++] = base[off + c];
+  return normalise(out);
+}
+
+float DenseDescriptor::extract_subpixel(double x, int y, float* out) const {
+  const int x0 = static_cast<int>(std::floor(x));
+  const float a = static_cast<float>(x - x0);
+  const float* base = field_.data() + (static_cast<size_t>(y) * width_ + x0) * channels_;
+  int k = 0;
+  for (int off : offsets_)
+    for (int c = 0; c < channels_; ++c, ++k) out[k] = (1 - a) * base[off + c] + a * base[off + channels_ + c];
+  return normalise(out);
+}
+
+float DenseDescriptor::normalise(float* out) const {
+  const int n = size();
   if (zero_mean_) {
     float mean = 0;
     for (int i = 0; i < n; ++i) mean += out[i];

@@ -38,6 +38,9 @@ class DenseDescriptor {
   /// Writes the normalised descriptor at (x, y) into out[0..size()). Returns its energy before
   /// normalisation (0 = featureless, the descriptor is then all zeros).
   float extract(int x, int y, float* out) const;
+  /// The descriptor at a sub-pixel column x (linear interpolation of the field between the two
+  /// neighbouring columns, then the same normalisation). valid() must hold for both columns.
+  float extract_subpixel(double x, int y, float* out) const;
   /// Which side of the pixel descriptor element i samples: -1 / 0 / +1 along x and along y
   /// (0 = the centre column or row). Lets a matcher compare half-windows (depth-edge check).
   int side_x(int i) const { return side_x_[i]; }
@@ -47,6 +50,7 @@ class DenseDescriptor {
   int width_ = 0, height_ = 0, channels_ = 0, radius_ = 0;
   bool zero_mean_ = false;
   float clip_ = 0.f;
+  float normalise(float* out) const;
   std::vector<float> field_;  // height x width x channels, interleaved
   std::vector<int> offsets_;  // as linear offsets into field_ / channels_
   std::vector<int> side_x_, side_y_;  // per descriptor element

@@ -82,7 +82,7 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
   }
   require(!chosen.empty(), "no synchronised RGB/TIR pair with depth", {sequence_dir, 0, ""});
 
-  auto geometry = std::make_shared<PairGeometry>(calib.camera("cam0"), calib.camera("cam3"));
+  auto geometry = std::make_shared<PairGeometry>(calib.camera("cam0"), calib.camera("cam3"), options.rectify);
   geometry->min_depth_m = options.triangulation.min_depth_m;
   geometry->max_depth_m = options.triangulation.max_depth_m;
   const MatcherRegistry registry = builtin_matchers();

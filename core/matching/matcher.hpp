@@ -17,7 +17,8 @@ namespace vti::matching {
 /// The calibrated pair a matcher works on. Built once per rig (rectification maps are cached).
 struct PairGeometry {
   PairGeometry() = default;
-  PairGeometry(const CameraCalibration& rgb, const CameraCalibration& tir) : rectifier(rgb, tir) {}
+  PairGeometry(const CameraCalibration& rgb, const CameraCalibration& tir, const RectifyOptions& rectify = {})
+      : rectifier(rgb, tir, rectify) {}
   StereoRectifier rectifier;  ///< left = cam0 (RGB), right = cam3 (TIR)
   double min_depth_m = 0.5;   ///< search range, from the configured depth range
   double max_depth_m = 80.0;

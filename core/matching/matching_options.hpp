@@ -14,6 +14,7 @@ struct MatchingOptions {
   std::string matcher = "cpu-ngf";  // registry name; see core/matching/README.md for the choice
   CpuMatcherOptions cpu;            // used by the cpu-* matchers (descriptor follows the name)
   TriangulationOptions triangulation;
+  RectifyOptions rectify;           // the cam0/cam3 rectified frame the CPU matcher works in
   AsyncMatcherOptions async;
   thermal::FieldscaleOptions fieldscale;  // the 8-bit TIR matching stream
 
@@ -22,6 +23,7 @@ struct MatchingOptions {
     v.field("matcher", matcher, "matcher name in the registry (cpu-goh, cpu-ngf, cpu-lss)");
     v.section("cpu", cpu, "options of the built-in CPU matcher");
     v.section("triangulation", triangulation, "gates turning matches into priors or seeds");
+    v.section("rectify", rectify, "rectification of the cam0/cam3 pair (focal policy, region)");
     v.section("async", async, "asynchronous worker");
     v.section("fieldscale", fieldscale, "Fieldscale for the thermal matching stream");
   }

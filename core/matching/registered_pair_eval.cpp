@@ -23,7 +23,10 @@ RegisteredPairStats evaluate_registered_pair(const cv::Mat& visible, const cv::M
   s.ms = now_ms() - t0;
   s.matches = static_cast<int>(m.size());
   if (m.empty()) return s;
-  std::vector<double> err;
+  std::vector<double> err, sgn;
+  for (const auto& x : m) sgn.push_back(x.disparity);
+  std::nth_element(sgn.begin(), sgn.begin() + sgn.size() / 2, sgn.end());
+  s.median_signed_px = sgn[sgn.size() / 2];
   for (const auto& x : m) err.push_back(std::abs(x.disparity));
   s.within_1px = std::count_if(err.begin(), err.end(), [](double e) { return e <= 1.0; }) / double(err.size());
   s.within_2px = std::count_if(err.begin(), err.end(), [](double e) { return e <= 2.0; }) / double(err.size());

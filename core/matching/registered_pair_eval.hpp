@@ -15,6 +15,7 @@ struct RegisteredPairStats {
   double within_1px = 0;  ///< fraction of matches with |error| <= 1 px (evaluated resolution)
   double within_2px = 0;  ///< ... <= 2 px
   double median_error_px = 0;
+  double median_signed_px = 0;  ///< median disparity: a registration offset of the pair shows here
   double ms = 0;          ///< matching time (descriptors + search), one thread
 };
 

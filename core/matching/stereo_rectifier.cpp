@@ -21,6 +21,10 @@ StereoRectifier::StereoRectifier(const CameraCalibration& left, const CameraCali
     outer.region = "outer";
     rect_ = StereoRectification::compute(left.model, left.T_b_c, right.model, right.T_b_c, outer);
   }
+  for (int k = 0; k < 2; ++k) {
+    const StereoSide side = k == 0 ? StereoSide::kLeft : StereoSide::kRight;
+    valid_[k] = rect_.map_x(side) >= 0.f;
+  }
 }
 
 cv::Mat StereoRectifier::rectify(StereoSide side, const cv::Mat& raw) const {

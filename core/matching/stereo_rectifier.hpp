@@ -30,6 +30,11 @@ class StereoRectifier {
   /// Right camera in the left camera frame (raw frames).
   const SE3& T_l_r() const { return T_l_r_; }
 
+  /// CV_8U masks of the rectified frame: 255 where the camera's raw image covers the pixel. The
+  /// rest is black fill; its border with the image is an edge that exists in neither scene.
+  const cv::Mat& valid_left() const { return valid_[0]; }
+  const cv::Mat& valid_right() const { return valid_[1]; }
+
   cv::Mat rectify_left(const cv::Mat& raw) const { return rectify(StereoSide::kLeft, raw); }
   cv::Mat rectify_right(const cv::Mat& raw) const { return rectify(StereoSide::kRight, raw); }
 
@@ -50,6 +55,7 @@ class StereoRectifier {
   CameraCalibration left_, right_;
   StereoRectification rect_;
   SE3 T_l_r_;
+  cv::Mat valid_[2];
 };
 
 }  // namespace vti::matching

@@ -39,7 +39,10 @@ MatchPoint triangulate_match(const Correspondence& c, const StereoRectifier& rec
     return p;
   }
   const double max_disp = opt.max_disparity_px > 0 ? opt.max_disparity_px : rect.fb() / opt.min_depth_m;
-  if (d < opt.min_disparity_px || d > max_disp) {
+  // Far points carry little metric information: below sigma_d / max_rel_sigma a disparity's
+  // own noise is a larger relative error than a useful prior may have.
+  const double min_disp = std::max(opt.min_disparity_px, opt.max_rel_sigma > 0 ? opt.sigma_disparity_px / opt.max_rel_sigma : 0.0);
+  if (d < min_disp || d > max_disp) {
     p.reason = RejectReason::kDisparityRange;
     return p;
   }

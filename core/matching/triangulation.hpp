@@ -17,6 +17,7 @@ struct TriangulationOptions {
   double max_depth_m = 80.0;
   double max_reprojection_px = 1.0;  // in each raw image
   double sigma_disparity_px = 0.5;   // matcher's disparity noise, for sigma_rho
+  double max_rel_sigma = 0.05;       // precision gate: sigma_rho / rho = sigma_d / d at most this; 0 = off
 
   template <class V>
   void visit(V& v) {
@@ -27,6 +28,10 @@ struct TriangulationOptions {
     v.field("max_depth_m", max_depth_m, "farthest accepted depth along cam0's axis [m]", 0.01, 10000.0);
     v.field("max_reprojection_px", max_reprojection_px, "reprojection gate in each raw image [px]", 0.0, 50.0);
     v.field("sigma_disparity_px", sigma_disparity_px, "disparity standard deviation used for sigma_rho [px]", 0.01, 20.0);
+    v.field("max_rel_sigma", max_rel_sigma,
+            "precision gate: a match whose relative inverse-depth sigma (sigma_disparity_px / d) exceeds this is a seed "
+            "(reason disparity_range); 0 = off",
+            0.0, 10.0);
   }
 };
 

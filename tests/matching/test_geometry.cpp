@@ -75,6 +75,7 @@ TEST(StereoRectifier, RectifiedImagesAreRowAligned) {
 TEST(Triangulation, RecoversInverseDepthAndSigma) {
   const StereoRectifier rect(make_rgb_cam(), make_tir_cam());
   TriangulationOptions opt;
+  opt.max_rel_sigma = 0;  // far points too: this checks the geometry, not the precision gate
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> ux(-3, 3), uz(1.5, 40);
   int priors = 0;
@@ -104,6 +105,7 @@ TEST(Triangulation, EachGateRejectsWithItsReason) {
   TriangulationOptions opt;
   opt.min_depth_m = 1.0;
   opt.max_depth_m = 20.0;
+  opt.max_rel_sigma = 0;  // checked separately below
   Correspondence c;
   ASSERT_TRUE(project_pair(rect, Vec3(0.2, 0.1, 5.0), &c));
   ASSERT_TRUE(triangulate_match(c, rect, opt).is_prior());
@@ -120,6 +122,14 @@ TEST(Triangulation, EachGateRejectsWithItsReason) {
   EXPECT_EQ(shifted(d + 5.0, 0).reason, RejectReason::kNegativeDepth);  // rays cross behind
   EXPECT_EQ(shifted(d - 0.5, 0).reason, RejectReason::kDisparityRange);  // d = 0.5 px < 1 px
   EXPECT_EQ(shifted(d - 5.0, 0).reason, RejectReason::kDepthRange);      // d = 5 px: 27 m > 20 m
+  // Precision gate: sigma_d / d = 0.5 / 5 = 10% > 5%, so d = 5 px is a disparity-range seed.
+  opt.max_rel_sigma = 0.05;
+  EXPECT_EQ(shifted(d - 5.0, 0).reason, RejectReason::kDisparityRange);
+  EXPECT_EQ(shifted(d - 3.0, 0).reason, RejectReason::kDisparityRange);   // d = 3 px
+  EXPECT_EQ(shifted(d - 12.0, 0).reason, RejectReason::kNone);            // d = 12 px >= 0.5 / 0.05
+  ASSERT_GT(d, 10.0);
+  EXPECT_EQ(shifted(0, 0).reason, RejectReason::kNone);  // d = fB / 5 m, 20% above the floor
+  opt.max_rel_sigma = 0;
   opt.max_reprojection_px = 0.2;
   EXPECT_EQ(shifted(0, 1.0).reason, RejectReason::kReprojection);  // 0.5 px in each view
   // The seed still carries its triangulated depth for later initialisation.

@@ -114,6 +114,7 @@ TEST(MatchGroundTruth, ExactCorrespondencesBecomeInlierPriors) {
   const cv::Mat z0 = io::read_exr_depth(d0.front().path);
   TriangulationOptions tri;
   tri.min_disparity_px = 0.1;  // at quarter resolution f*B is 34 px: 1 px would cut at 34 m
+  tri.max_rel_sigma = 0;       // the precision gate would cut most points at this resolution
   // The matcher's disparity search range (cpu_matcher.cpp) must contain every true disparity.
   const double d_lo = std::max(0.0, rect.fb() / tri.max_depth_m - 1.0), d_hi = rect.fb() / tri.min_depth_m + 1.0;
 
