@@ -79,8 +79,9 @@ int run_latency(const std::string& desc, int runs, const CpuMatcherOptions& base
   cv::Mat tex;
   cv::resize(noise, tex, cv::Size(700, 512), 0, 0, cv::INTER_CUBIC);
   cv::Mat left8, right8;
-  tex(cv::Rect(40, 0, 640, 512)).convertTo(left8, CV_8U);
-  cv::Mat shifted = 255.0 - tex(cv::Rect(20, 0, 640, 512));
+  // right(x - 20) = left(x): a disparity of +20 px (z = fB / 20 = 6.75 m).
+  tex(cv::Rect(20, 0, 640, 512)).convertTo(left8, CV_8U);
+  cv::Mat shifted = 255.0 - tex(cv::Rect(40, 0, 640, 512));
   shifted.convertTo(right8, CV_8U);
   MatchRequest req;
   req.rgb_grey = left8;
@@ -220,6 +221,8 @@ int main(int argc, char** argv) {
     s->add_option("--tir-gradient", opt.min_tir_gradient, "TIR centre gradient floor (0 = off)");
     s->add_option("--lr", opt.lr_tolerance_px, "left-right tolerance [px]");
     s->add_option("--subpixel-step", opt.subpixel_step, "fine sub-pixel search step (0 = parabola)");
+    s->add_option("--coarse", opt.coarse_tolerance_px, "half-resolution agreement tolerance [px] (0 = off)");
+    s->add_option("--support", opt.min_support, "neighbour support count (0 = off)");
   }
   std::string seq;
   int pair = 0;

@@ -294,6 +294,38 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
     m.uniqueness = uniq;
     out.push_back(m);
   }
+  if (opt.coarse_tolerance_px > 0 && !out.empty()) {
+    // Coarse-scale confirmation: the same descriptor at half resolution sees twice the context,
+    // which repeated facades and blotchy thermal ground rarely fool twice. Its best disparity
+    // over the whole range must agree with the fine match.
+    cv::Mat lc, rc;
+    cv::pyrDown(left, lc);
+    cv::pyrDown(right, rc);
+    const DenseDescriptor Lc(lc, kind), Rc(rc, kind);
+    const int rr = Lc.radius(), Wc = lc.cols;
+    std::vector<float> a(n), b(n), cc;
+    std::vector<RectifiedMatch> kept;
+    for (const auto& m : out) {
+      const int xc = static_cast<int>(std::lround(m.left.x() / 2)), yc = static_cast<int>(std::lround(m.left.y() / 2));
+      if (!Lc.valid(xc, yc) || Lc.extract(xc, yc, a.data()) <= 0) continue;
+      const int lo = std::max(static_cast<int>(std::floor(d_min / 2)), xc - (Wc - 1 - rr));
+      const int hi = std::min(static_cast<int>(std::ceil(d_max / 2)), xc - rr);
+      if (hi < lo) continue;
+      cc.assign(hi - lo + 1, 1.f);
+      for (int d = lo; d <= hi; ++d) {
+        const int xr = xc - d;
+        const int xf = std::clamp(2 * xr, 0, W - 1), yf = std::clamp(2 * yc, 0, H - 1);
+        if (!ok_r.at<uint8_t>(yf, xf) || Rc.extract(xr, yc, b.data()) <= 0) continue;
+        float sd = 0;
+        for (int j = 0; j < n; ++j) sd += a[j] * b[j];
+        cc[d - lo] = 1.f - sd;
+      }
+      const int bi = static_cast<int>(std::min_element(cc.begin(), cc.end()) - cc.begin());
+      const double dc = 2.0 * (lo + bi + subpixel(cc.data(), static_cast<int>(cc.size()), bi));
+      if (std::abs(dc - m.disparity) <= opt.coarse_tolerance_px) kept.push_back(m);
+    }
+    out.swap(kept);
+  }
   if (opt.min_support > 0) {
     // Neighbour support: surfaces are mostly smooth, so a correct match has nearby matches at a
     // compatible disparity (allowing the disparity slope of slanted ground and walls); a

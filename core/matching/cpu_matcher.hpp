@@ -22,6 +22,7 @@ struct CpuMatcherOptions {
   double lr_tolerance_px = 1.0;     // left-right consistency on sub-pixel disparities
   double split_tolerance_px = 0.5;  // half-window disparity agreement (depth edges); 0 = off
   double min_energy = 0.0;          // descriptor energy floor on both sides; 0 = off
+  double coarse_tolerance_px = 2.0; // half-resolution search must agree within this [px]; 0 = off
   int min_support = 2;              // neighbouring matches at a compatible disparity required; 0 = off
   double support_radius_px = 40.0;  // neighbourhood of the support check (rectified RGB) [px]
   double support_slope = 0.15;      // allowed disparity change per pixel of distance (slanted surfaces)
@@ -51,6 +52,8 @@ struct CpuMatcherOptions {
     v.field("max_orientation_diff_deg", max_orientation_diff_deg,
             "RGB and TIR edge orientations (mod 180) at the match must agree within this [deg] (with min_tir_gradient)",
             0.0, 90.0);
+    v.field("coarse_tolerance_px", coarse_tolerance_px,
+            "multi-scale check: the best disparity at half resolution (x2) must agree within this [px]; 0 = off", 0.0, 50.0);
     v.field("min_support", min_support, "other matches within support_radius_px at a compatible disparity a match needs; 0 = off", 0, 100);
     v.field("support_radius_px", support_radius_px, "radius of the neighbour-support check [px]", 1.0, 1000.0);
     v.field("support_slope", support_slope, "compatible: |d_i - d_j| <= 1 px + slope * distance [px/px]", 0.0, 10.0);
