@@ -84,6 +84,66 @@ TEST(CpuMatcher, RecoversDisparityOnASyntheticCrossModalPair) {
   }
 }
 
+TEST(CpuMatcher, NoMatchTouchesTheInvalidRectificationFill) {
+  // The black fill outside a rectified image meets the image in a strong edge that exists in
+  // neither scene; with the validity mask no descriptor window may reach it.
+  const int W = 320, H = 200, d_true = 12, edge = 220;
+  const cv::Mat tex = blob_texture(W + d_true, H, 6);
+  cv::Mat left;
+  tex(cv::Rect(0, 0, W, H)).convertTo(left, CV_8U);
+  left.colRange(edge, W).setTo(0);
+  cv::Mat right = thermalise(tex(cv::Rect(d_true, 0, W, H)).clone(), 7);
+  right.colRange(edge - 30, W).setTo(0);  // the TIR fill edge 30 px further left: d = 30 there
+  cv::Mat valid_l(H, W, CV_8U, cv::Scalar(255)), valid_r(H, W, CV_8U, cv::Scalar(255));
+  valid_l.colRange(edge, W).setTo(0);
+  valid_r.colRange(edge - 30, W).setTo(0);
+  CpuMatcherOptions o;  // the other gates off: the mask alone must keep the fill edge out
+  o.split_tolerance_px = 0;
+  o.coarse_tolerance_px = 0;
+  o.min_support = 0;
+  o.min_tir_gradient = 0;
+  const auto masked = match_rectified(left, right, 2, 60, o, nullptr, valid_l, valid_r);
+  ASSERT_GT(masked.size(), 20u);
+  const int reach = DenseDescriptor(left, parse_descriptor_kind(o.descriptor)).radius();
+  int good = 0;
+  for (const auto& m : masked) {
+    EXPECT_LT(m.left.x() + reach, edge);
+    EXPECT_LT(m.right.x() + reach, edge - 30);
+    good += std::abs(m.disparity - d_true) <= 1.0;
+  }
+  EXPECT_GT(good, 0.9 * masked.size());
+  // Without the mask the fill edges match each other (d = 30): the check above can fail.
+  int fill = 0;
+  for (const auto& m : match_rectified(left, right, 2, 60, o)) fill += m.left.x() + reach >= edge;
+  EXPECT_GT(fill, 0);
+}
+
+TEST(CpuMatcher, HalfWindowCheckRejectsWindowsOverADepthEdge) {
+  // Background at d = 10 left of x = 160, a foreground at d = 20 right of it (occluding 10 px).
+  const int W = 320, H = 240, edge = 160;
+  const cv::Mat tex = blob_texture(W + 20, H, 8);
+  cv::Mat left;
+  tex(cv::Rect(0, 0, W, H)).convertTo(left, CV_8U);
+  cv::Mat rf(H, W, CV_32F);
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) rf.at<float>(y, x) = tex.at<float>(y, x + 20 >= edge ? x + 20 : x + 10);
+  const cv::Mat right = thermalise(rf, 9);
+  auto correct = [&](const RectifiedMatch& m) {
+    return std::abs(m.disparity - (m.left.x() >= edge ? 20.0 : 10.0)) <= 1.0;
+  };
+  auto near_edge = [&](const RectifiedMatch& m) { return std::abs(m.left.x() - edge) < 8; };
+  CpuMatcherOptions on, off;
+  off.split_tolerance_px = 0;
+  int wrong_on = 0, wrong_off = 0, near_on = 0, near_off = 0;
+  const auto a = match_rectified(left, right, 2, 40, on), b = match_rectified(left, right, 2, 40, off);
+  for (const auto& m : a) wrong_on += !correct(m), near_on += near_edge(m);
+  for (const auto& m : b) wrong_off += !correct(m), near_off += near_edge(m);
+  ASSERT_GT(a.size(), 50u);
+  EXPECT_LE(wrong_on, wrong_off);
+  EXPECT_LT(near_on, near_off);
+  EXPECT_LT(wrong_on, 0.03 * a.size()) << wrong_on << " of " << a.size();
+}
+
 TEST(CpuMatcher, FullPipelineGivesPriorsAtTheTrueDepth) {
   // Fronto-parallel plane at 6 m seen by two identical pinholes 0.3 m apart.
   const auto geometry = std::make_shared<PairGeometry>(test::make_pinhole("cam0", 320, 240, 300, 0.0),
