@@ -29,6 +29,7 @@ struct CpuMatcherOptions {
   double min_tir_gradient = 8.0;    // TIR gradient floor at the matched centre (0..255 scale); 0 = off
   double max_orientation_diff_deg = 25.0;  // RGB/TIR edge orientation agreement at the centre
   double subpixel_step = 0.125;       // fine search step on interpolated descriptors [px]; 0 = parabola only
+  double destripe_px = 8.0;         // TIR column-pattern removal: high-pass scale [px]; 0 = off
   double min_depth_m = 0.0;         // 0 = from PairGeometry
   double max_depth_m = 0.0;         // 0 = from PairGeometry
 
@@ -58,6 +59,9 @@ struct CpuMatcherOptions {
     v.field("support_radius_px", support_radius_px, "radius of the neighbour-support check [px]", 1.0, 1000.0);
     v.field("support_slope", support_slope, "compatible: |d_i - d_j| <= 1 px + slope * distance [px/px]", 0.0, 10.0);
     v.field("min_energy", min_energy, "descriptor energy floor (before normalisation) in both images; 0 = off", 0.0, 1e6);
+    v.field("destripe_px", destripe_px,
+            "remove the TIR column pattern (per-column median of a horizontal high-pass of this sigma) before matching; 0 = off",
+            0.0, 1000.0);
     v.field("min_depth_m", min_depth_m, "nearest searched depth [m]; 0 = the pipeline's depth range", 0.0, 1000.0);
     v.field("max_depth_m", max_depth_m, "farthest searched depth [m]; 0 = the pipeline's depth range", 0.0, 10000.0);
   }
