@@ -10,36 +10,89 @@ namespace vti::matching {
 
 namespace {
 
+// Element groups of a descriptor: the full window and its four halves (left, right, top,
+// bottom of the pixel). A window straddling a depth edge sees two disparities; its halves then
+// disagree, which is how such matches are caught.
+constexpr int kParts = 5;  // 0 full, 1 x<0, 2 x>0, 3 y<0, 4 y>0
+
+struct Layout {
+  explicit Layout(const DenseDescriptor& d) : n(d.size()), part(static_cast<size_t>(d.size()) * 2) {
+    for (int i = 0; i < n; ++i) {
+      part[2 * i] = d.side_x(i) < 0 ? 1 : (d.side_x(i) > 0 ? 2 : -1);
+      part[2 * i + 1] = d.side_y(i) < 0 ? 3 : (d.side_y(i) > 0 ? 4 : -1);
+    }
+  }
+  int n;
+  std::vector<int> part;  // two part indices per element (-1 = none)
+};
+
+struct Desc {
+  const float* v = nullptr;  // normalised descriptor
+  float energy = 0;          // before normalisation
+  float norm2[kParts] = {};  // squared norm of each part of v
+};
+
 // Normalised descriptors of one image row, computed on first use: candidates on the same row
 // share their search range, so each descriptor is extracted once per row.
 class RowCache {
  public:
-  explicit RowCache(const DenseDescriptor& d) : d_(d), n_(d.size()), buf_(static_cast<size_t>(d.width()) * n_), state_(d.width(), 0) {}
+  RowCache(const DenseDescriptor& d, const Layout& layout)
+      : d_(d), lay_(layout), n_(d.size()), buf_(static_cast<size_t>(d.width()) * n_), desc_(d.width()), state_(d.width(), 0) {}
   /// nullptr when the pixel has no descriptor or is featureless.
-  const float* get(int x, int y) {
+  const Desc* get(int x, int y) {
     if (y != row_) {
       std::fill(state_.begin(), state_.end(), 0);
       row_ = y;
     }
     if (!d_.valid(x, y)) return nullptr;
     char& s = state_[x];
-    float* p = buf_.data() + static_cast<size_t>(x) * n_;
-    if (s == 0) s = d_.extract(x, y, p) > 0 ? 1 : 2;
-    return s == 1 ? p : nullptr;
+    if (s == 0) {
+      float* p = buf_.data() + static_cast<size_t>(x) * n_;
+      Desc& q = desc_[x];
+      q.v = p;
+      q.energy = d_.extract(x, y, p);
+      for (float& e : q.norm2) e = 0;
+      for (int i = 0; i < n_; ++i) {
+        const float w = p[i] * p[i];
+        q.norm2[0] += w;
+        if (lay_.part[2 * i] >= 0) q.norm2[lay_.part[2 * i]] += w;
+        if (lay_.part[2 * i + 1] >= 0) q.norm2[lay_.part[2 * i + 1]] += w;
+      }
+      s = q.energy > 0 ? 1 : 2;
+    }
+    return s == 1 ? &desc_[x] : nullptr;
   }
 
  private:
   const DenseDescriptor& d_;
+  const Layout& lay_;
   int n_;
   std::vector<float> buf_;
+  std::vector<Desc> desc_;
   std::vector<char> state_;
   int row_ = -1;
 };
 
-inline float dot(const float* a, const float* b, int n) {
+// Cost (1 - cosine) of the full window and of each half.
+void part_costs(const Desc& a, const Desc& b, const Layout& lay, float out[kParts]) {
+  float dot[kParts] = {};
+  for (int i = 0; i < lay.n; ++i) {
+    const float w = a.v[i] * b.v[i];
+    dot[0] += w;
+    if (lay.part[2 * i] >= 0) dot[lay.part[2 * i]] += w;
+    if (lay.part[2 * i + 1] >= 0) dot[lay.part[2 * i + 1]] += w;
+  }
+  out[0] = 1.f - dot[0];
+  for (int k = 1; k < kParts; ++k) {
+    const float nn = a.norm2[k] * b.norm2[k];
+    out[k] = nn > 1e-12f ? 1.f - dot[k] / std::sqrt(nn) : 1.f;
+  }
+}
+
+inline float full_cost(const Desc& a, const Desc& b, int n) {
   float s = 0;
-  for (int i = 0; i < n; ++i) s += a[i] * b[i];
-  return s;
+  for (int i = 0; i < n; ++i) s += a.v[i] * b.v[i];
+  return 1.f - s;
 }
 
 struct SearchResult {
@@ -48,26 +101,47 @@ struct SearchResult {
 };
 
 // Best and second-best (at least 2 steps away, so the best's own flank does not count).
-SearchResult best_of(const std::vector<float>& cost) {
+SearchResult best_of(const float* cost, int n) {
   SearchResult r;
-  r.best = static_cast<int>(std::min_element(cost.begin(), cost.end()) - cost.begin());
+  r.best = static_cast<int>(std::min_element(cost, cost + n) - cost);
   r.cost = cost[r.best];
   r.second = 2.0;
-  for (int i = 0; i < static_cast<int>(cost.size()); ++i)
+  for (int i = 0; i < n; ++i)
     if (std::abs(i - r.best) >= 2) r.second = std::min<double>(r.second, cost[i]);
   return r;
+}
+
+// Parabolic sub-pixel offset of the minimum at index i (needs both neighbours).
+double subpixel(const float* cost, int n, int i) {
+  if (i <= 0 || i >= n - 1) return 0.0;
+  const double cm = cost[i - 1], c0 = cost[i], cp = cost[i + 1];
+  const double den = cm - 2 * c0 + cp;
+  return den > 1e-9 ? std::clamp(0.5 * (cm - cp) / den, -0.5, 0.5) : 0.0;
 }
 
 }  // namespace
 
 std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& right, double d_min, double d_max,
-                                            const CpuMatcherOptions& opt, int* candidates_out) {
+                                            const CpuMatcherOptions& opt, int* candidates_out,
+                                            const cv::Mat& valid_left, const cv::Mat& valid_right) {
   require(left.type() == CV_8UC1 && right.type() == CV_8UC1, "match_rectified expects two CV_8UC1 images");
   require(left.size() == right.size(), "match_rectified expects rectified images of one size");
   require(d_max >= d_min, "empty disparity range", {"", 0, "depth range"});
   const DescriptorKind kind = parse_descriptor_kind(opt.descriptor);
   const DenseDescriptor L(left, kind), R(right, kind);
+  const Layout lay(L);
   const int n = L.size(), W = left.cols, H = left.rows;
+  // Pixels whose whole descriptor window (plus the gradient/blur support) has image content.
+  auto inner = [&](const cv::Mat& valid) {
+    if (valid.empty()) return cv::Mat(left.size(), CV_8U, cv::Scalar(255));
+    require(valid.size() == left.size() && valid.type() == CV_8U, "validity mask must be CV_8U of the image size");
+    cv::Mat m;
+    const int k = 2 * (L.radius() + 3) + 1;
+    cv::erode(valid, m, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k)), cv::Point(-1, -1), 1,
+              cv::BORDER_CONSTANT, cv::Scalar(0));
+    return m;
+  };
+  const cv::Mat ok_l = inner(valid_left), ok_r = inner(valid_right);
 
   // Candidates: strongest RGB gradient per grid cell (coverage over the whole image).
   cv::Mat f, gx, gy, mag;
@@ -85,6 +159,16 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
     float* m = mag.ptr<float>(y);
     for (int x = 0; x < W; ++x) m[x] = std::abs(px[x]) * std::min(1.f, 2.f * std::abs(px[x]) / (std::abs(py[x]) + 1e-3f));
   }
+  // The same gradient on the TIR side, for the centre check (edge seen in both modalities).
+  cv::Mat rgx, rgy;
+  if (opt.min_tir_gradient > 0) {
+    cv::Mat rf;
+    right.convertTo(rf, CV_32F);
+    cv::GaussianBlur(rf, rf, cv::Size(0, 0), 1.0);
+    cv::Sobel(rf, rgx, CV_32F, 1, 0, 3, 1.0 / 8.0);
+    cv::Sobel(rf, rgy, CV_32F, 0, 1, 3, 1.0 / 8.0);
+  }
+  const double cos2_min = std::cos(2.0 * opt.max_orientation_diff_deg * M_PI / 180.0);
   std::vector<cv::Point> cand;
   const int c = opt.grid_cell_px, r = L.radius();
   for (int y0 = r; y0 < H - r; y0 += c)
@@ -93,64 +177,172 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
       cv::Point p(-1, -1);
       for (int y = y0; y < std::min(y0 + c, H - r); ++y) {
         const float* m = mag.ptr<float>(y);
+        const uint8_t* ok = ok_l.ptr<uint8_t>(y);
         for (int x = x0; x < std::min(x0 + c, W - r); ++x)
-          if (m[x] >= best) { best = m[x]; p = {x, y}; }
+          if (m[x] >= best && ok[x]) { best = m[x]; p = {x, y}; }
       }
       if (p.x >= 0) cand.push_back(p);
     }
   std::sort(cand.begin(), cand.end(), [](const cv::Point& a, const cv::Point& b) { return a.y < b.y || (a.y == b.y && a.x < b.x); });
   if (candidates_out) *candidates_out = static_cast<int>(cand.size());
 
-  RowCache left_rows(L), right_rows(R);
-  std::vector<float> cost;
+  RowCache left_rows(L, lay), right_rows(R, lay);
+  const bool split = opt.split_tolerance_px > 0;
+  std::vector<float> cost[kParts], back, fine, tmp(n);
   std::vector<RectifiedMatch> out;
   const int dlo_all = static_cast<int>(std::ceil(d_min)), dhi_all = static_cast<int>(std::floor(d_max));
   for (const auto& p : cand) {
-    const float* dl = left_rows.get(p.x, p.y);
+    const Desc* dl = left_rows.get(p.x, p.y);
     if (!dl) continue;
     // Right pixel x - d must have a full descriptor.
     const int dlo = std::max(dlo_all, p.x - (W - 1 - r)), dhi = std::min(dhi_all, p.x - r);
     if (dhi - dlo < 2) continue;
-    cost.assign(dhi - dlo + 1, 1.f);
+    const int nd = dhi - dlo + 1;
+    for (int k = 0; k < (split ? kParts : 1); ++k) cost[k].assign(nd, 1.f);
+    const uint8_t* okr = ok_r.ptr<uint8_t>(p.y);
     for (int d = dlo; d <= dhi; ++d) {
-      const float* dr = right_rows.get(p.x - d, p.y);
-      if (dr) cost[d - dlo] = 1.f - dot(dl, dr, n);
+      if (!okr[p.x - d]) continue;
+      const Desc* dr = right_rows.get(p.x - d, p.y);
+      if (!dr) continue;
+      if (split) {
+        float pc[kParts];
+        part_costs(*dl, *dr, lay, pc);
+        for (int k = 0; k < kParts; ++k) cost[k][d - dlo] = pc[k];
+      } else {
+        cost[0][d - dlo] = full_cost(*dl, *dr, n);
+      }
     }
-    const SearchResult s = best_of(cost);
+    const SearchResult s = best_of(cost[0].data(), nd);
     const double score = 1.0 - s.cost;
     if (score < opt.min_score) continue;
-    if (s.best == 0 || s.best == static_cast<int>(cost.size()) - 1) continue;  // at the range edge
+    if (s.best == 0 || s.best == nd - 1) continue;  // at the range edge
     const double uniq = s.second / std::max(s.cost, 1e-6);
     if (uniq < opt.uniqueness_ratio) continue;
+    // The ratio alone is fragile near cost 0 (a 0.02 vs 0.028 cost passes 1.4 on repeated
+    // facades): the runner-up must also trail by an absolute similarity margin.
+    if (s.second - s.cost < opt.min_margin) continue;
     const int d1 = dlo + s.best;
-
-    // Left-right consistency: search the left row for the right pixel's best match.
-    const int xr = p.x - d1;
-    const float* dr = right_rows.get(xr, p.y);
-    const int elo = std::max(dlo_all, r - xr), ehi = std::min(dhi_all, W - 1 - r - xr);
-    if (!dr || ehi < elo) continue;
-    int d2 = d1;
-    float c2 = 2.f;
-    for (int d = elo; d <= ehi; ++d) {
-      const float* q = left_rows.get(xr + d, p.y);
-      const float cc = q ? 1.f - dot(q, dr, n) : 1.f;
-      if (cc < c2) { c2 = cc; d2 = d; }
+    double disparity = d1 + subpixel(cost[0].data(), nd, s.best);
+    if (opt.subpixel_step > 0) {
+      // Fine search on interpolated descriptors over [d1 - 1, d1 + 1]: a parabola through three
+      // integer samples of a broad pooled cost is biased towards the integers.
+      const int steps = static_cast<int>(std::lround(1.0 / opt.subpixel_step));
+      fine.assign(2 * steps + 1, 1.f);
+      for (int i = -steps; i <= steps; ++i) {
+        const double xr = p.x - (d1 + i * opt.subpixel_step);
+        const int x0 = static_cast<int>(std::floor(xr));
+        if (!R.valid(x0, p.y) || !R.valid(x0 + 1, p.y) || !okr[std::min(W - 1, x0 + 1)] || !okr[x0]) continue;
+        R.extract_subpixel(xr, p.y, tmp.data());
+        float sdot = 0;
+        for (int j = 0; j < n; ++j) sdot += dl->v[j] * tmp[j];
+        fine[i + steps] = 1.f - sdot;
+      }
+      const int b = static_cast<int>(std::min_element(fine.begin(), fine.end()) - fine.begin());
+      disparity = d1 + (b - steps + subpixel(fine.data(), static_cast<int>(fine.size()), b)) * opt.subpixel_step;
     }
-    if (std::abs(d2 - d1) > opt.lr_tolerance_px) continue;
 
-    // Parabolic sub-pixel refinement on the cost curve.
-    const double cm = cost[s.best - 1], c0 = cost[s.best], cp = cost[s.best + 1];
-    const double den = cm - 2 * c0 + cp;
-    double delta = den > 1e-9 ? 0.5 * (cm - cp) / den : 0.0;
-    delta = std::clamp(delta, -0.5, 0.5);
+    // The thermal side must carry structure of its own: Fieldscale + CLAHE turns flat TIR into
+    // noise, which a normalised descriptor turns into full-strength random vectors.
+    const int xr = p.x - d1;
+    const Desc* dr = right_rows.get(xr, p.y);
+    if (!dr || dr->energy < opt.min_energy || dl->energy < opt.min_energy) continue;
+
+    // Centre check: the RGB edge the candidate sits on must exist in the TIR at the match, with
+    // the same orientation modulo pi (a window can match on its surroundings while its centre
+    // edge is RGB-only paint; such matches are imprecise).
+    if (opt.min_tir_gradient > 0) {
+      const int xi = static_cast<int>(std::lround(p.x - disparity));
+      const float ax = gx.at<float>(p.y, p.x), ay = gy.at<float>(p.y, p.x);
+      const float bx = rgx.at<float>(p.y, xi), by = rgy.at<float>(p.y, xi);
+      const double na = ax * ax + ay * ay, nb = bx * bx + by * by;
+      if (nb < opt.min_tir_gradient * opt.min_tir_gradient) continue;
+      // cos of the doubled angle difference: polarity-free orientation agreement.
+      const double c2 = ((ax * ax - ay * ay) * (bx * bx - by * by) + 4.0 * ax * ay * bx * by) / std::max(na * nb, 1e-9);
+      if (c2 < cos2_min) continue;
+    }
+
+    // Depth-edge / mixed-window check: each half of the window must agree on the disparity.
+    if (split) {
+      bool ok = true;
+      for (int k = 1; k < kParts && ok; ++k) {
+        const int b = static_cast<int>(std::min_element(cost[k].begin(), cost[k].end()) - cost[k].begin());
+        ok = std::abs(dlo + b + subpixel(cost[k].data(), nd, b) - disparity) <= opt.split_tolerance_px;
+      }
+      if (!ok) continue;
+    }
+
+    // Left-right consistency: search the left row for the right pixel's best match, refined
+    // to sub-pixel like the forward match.
+    const int elo = std::max(dlo_all, r - xr), ehi = std::min(dhi_all, W - 1 - r - xr);
+    if (ehi < elo) continue;
+    back.assign(ehi - elo + 1, 1.f);
+    const uint8_t* okl = ok_l.ptr<uint8_t>(p.y);
+    for (int d = elo; d <= ehi; ++d) {
+      if (!okl[xr + d]) continue;
+      const Desc* q = left_rows.get(xr + d, p.y);
+      if (q) back[d - elo] = full_cost(*q, *dr, n);
+    }
+    const int b2 = static_cast<int>(std::min_element(back.begin(), back.end()) - back.begin());
+    const double d2 = elo + b2 + subpixel(back.data(), static_cast<int>(back.size()), b2);
+    if (std::abs(d2 - disparity) > opt.lr_tolerance_px) continue;
 
     RectifiedMatch m;
-    m.disparity = d1 + delta;
+    m.disparity = disparity;
     m.left = Vec2(p.x, p.y);
     m.right = Vec2(p.x - m.disparity, p.y);
     m.score = score;
     m.uniqueness = uniq;
     out.push_back(m);
+  }
+  if (opt.coarse_tolerance_px > 0 && !out.empty()) {
+    // Coarse-scale confirmation: the same descriptor at half resolution sees twice the context,
+    // which repeated facades and blotchy thermal ground rarely fool twice. Its best disparity
+    // over the whole range must agree with the fine match.
+    cv::Mat lc, rc;
+    cv::pyrDown(left, lc);
+    cv::pyrDown(right, rc);
+    const DenseDescriptor Lc(lc, kind), Rc(rc, kind);
+    const int rr = Lc.radius(), Wc = lc.cols;
+    std::vector<float> a(n), b(n), cc;
+    std::vector<RectifiedMatch> kept;
+    for (const auto& m : out) {
+      const int xc = static_cast<int>(std::lround(m.left.x() / 2)), yc = static_cast<int>(std::lround(m.left.y() / 2));
+      if (!Lc.valid(xc, yc) || Lc.extract(xc, yc, a.data()) <= 0) continue;
+      const int lo = std::max(static_cast<int>(std::floor(d_min / 2)), xc - (Wc - 1 - rr));
+      const int hi = std::min(static_cast<int>(std::ceil(d_max / 2)), xc - rr);
+      if (hi < lo) continue;
+      cc.assign(hi - lo + 1, 1.f);
+      for (int d = lo; d <= hi; ++d) {
+        const int xr = xc - d;
+        const int xf = std::clamp(2 * xr, 0, W - 1), yf = std::clamp(2 * yc, 0, H - 1);
+        if (!ok_r.at<uint8_t>(yf, xf) || Rc.extract(xr, yc, b.data()) <= 0) continue;
+        float sd = 0;
+        for (int j = 0; j < n; ++j) sd += a[j] * b[j];
+        cc[d - lo] = 1.f - sd;
+      }
+      const int bi = static_cast<int>(std::min_element(cc.begin(), cc.end()) - cc.begin());
+      const double dc = 2.0 * (lo + bi + subpixel(cc.data(), static_cast<int>(cc.size()), bi));
+      if (std::abs(dc - m.disparity) <= opt.coarse_tolerance_px) kept.push_back(m);
+    }
+    out.swap(kept);
+  }
+  if (opt.min_support > 0) {
+    // Neighbour support: surfaces are mostly smooth, so a correct match has nearby matches at a
+    // compatible disparity (allowing the disparity slope of slanted ground and walls); a
+    // repeated-texture mismatch far off its neighbours' disparity stands alone.
+    const double R2 = opt.support_radius_px * opt.support_radius_px;
+    std::vector<RectifiedMatch> kept;
+    for (size_t i = 0; i < out.size(); ++i) {
+      int support = 0;
+      for (size_t j = 0; j < out.size() && support < opt.min_support; ++j) {
+        if (j == i) continue;
+        const double dist2 = (out[i].left - out[j].left).squaredNorm();
+        if (dist2 > R2) continue;
+        if (std::abs(out[i].disparity - out[j].disparity) <= 1.0 + opt.support_slope * std::sqrt(dist2)) ++support;
+      }
+      if (support >= opt.min_support) kept.push_back(out[i]);
+    }
+    out.swap(kept);
   }
   return out;
 }
@@ -159,7 +351,26 @@ MatchSet CpuMatcher::match(const MatchRequest& req, const PairGeometry& g) {
   const StereoRectifier& rect = g.rectifier;
   require(!req.rgb_grey.empty() && !req.tir_8u.empty(), "match request " + std::to_string(req.keyframe_id) + " has an empty image");
   const cv::Mat left = rect.rectify_left(req.rgb_grey);
-  const cv::Mat right = rect.rectify_right(req.tir_8u);
+  cv::Mat tir = req.tir_8u;
+  if (options_.destripe_px > 0) {
+    // Column fixed-pattern noise survives Fieldscale and is a periodic texture that matches
+    // RGB edges at a wrong disparity. The pattern spans whole columns, scene edges do not: take
+    // each column's median (over rows) of the horizontal high-pass and subtract it.
+    cv::Mat f, smooth;
+    tir.convertTo(f, CV_32F);
+    cv::GaussianBlur(f, smooth, cv::Size(0, 0), options_.destripe_px, 0.1, cv::BORDER_REPLICATE);
+    const cv::Mat hp = f - smooth;
+    std::vector<float> col(f.rows);
+    cv::Mat stripe(1, f.cols, CV_32F);
+    for (int x = 0; x < f.cols; ++x) {
+      for (int y = 0; y < f.rows; ++y) col[y] = hp.at<float>(y, x);
+      std::nth_element(col.begin(), col.begin() + col.size() / 2, col.end());
+      stripe.at<float>(0, x) = col[col.size() / 2];
+    }
+    for (int y = 0; y < f.rows; ++y) f.row(y) -= stripe;
+    f.convertTo(tir, CV_8U);
+  }
+  const cv::Mat right = rect.rectify_right(tir);
   const double zmin = options_.min_depth_m > 0 ? options_.min_depth_m : g.min_depth_m;
   const double zmax = options_.max_depth_m > 0 ? options_.max_depth_m : g.max_depth_m;
   require(zmin > 0 && zmax > zmin, "invalid matcher depth range", {"", 0, "min_depth_m/max_depth_m"});
@@ -169,7 +380,8 @@ MatchSet CpuMatcher::match(const MatchRequest& req, const PairGeometry& g) {
   MatchSet set;
   set.keyframe_id = req.keyframe_id;
   set.t_ns = req.t_ns;
-  const auto rm = match_rectified(left, right, d_min, d_max, options_, &set.candidates);
+  const auto rm = match_rectified(left, right, d_min, d_max, options_, &set.candidates, rect.valid_left(),
+                                  rect.valid_right());
   set.matches.reserve(rm.size());
   for (const auto& m : rm) {
     Correspondence c;
