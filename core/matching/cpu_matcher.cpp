@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/common/error.hpp"
+#include "core/thermal/column_pattern.hpp"
 
 namespace vti::matching {
 
@@ -354,21 +355,11 @@ MatchSet CpuMatcher::match(const MatchRequest& req, const PairGeometry& g) {
   cv::Mat tir = req.tir_8u;
   if (options_.destripe_px > 0) {
     // Column fixed-pattern noise survives Fieldscale and is a periodic texture that matches
-    // RGB edges at a wrong disparity. The pattern spans whole columns, scene edges do not: take
-    // each column's median (over rows) of the horizontal high-pass and subtract it.
-    cv::Mat f, smooth;
-    tir.convertTo(f, CV_32F);
-    cv::GaussianBlur(f, smooth, cv::Size(0, 0), options_.destripe_px, 0.1, cv::BORDER_REPLICATE);
-    const cv::Mat hp = f - smooth;
-    std::vector<float> col(f.rows);
-    cv::Mat stripe(1, f.cols, CV_32F);
-    for (int x = 0; x < f.cols; ++x) {
-      for (int y = 0; y < f.rows; ++y) col[y] = hp.at<float>(y, x);
-      std::nth_element(col.begin(), col.begin() + col.size() / 2, col.end());
-      stripe.at<float>(0, x) = col[col.size() / 2];
-    }
-    for (int y = 0; y < f.rows; ++y) f.row(y) -= stripe;
-    f.convertTo(tir, CV_8U);
+    // RGB edges at a wrong disparity.
+    // A new buffer: `tir` still shares the caller's request image, which must stay as it is.
+    cv::Mat destriped;
+    thermal::remove_column_pattern(tir, options_.destripe_px).convertTo(destriped, CV_8U);
+    tir = destriped;
   }
   const cv::Mat right = rect.rectify_right(tir);
   const double zmin = options_.min_depth_m > 0 ? options_.min_depth_m : g.min_depth_m;
