@@ -152,7 +152,9 @@ TEST(Nuc, EveryProfileHasPausesAndOneFallsInAFastTurn) {
         EXPECT_GT(peak, 0.8 * max_rate) << name << " " << prof;
         if (std::string(prof) == "quick") best_turn_nuc_rate = std::max(best_turn_nuc_rate, peak);
       }
-      if (std::string(prof) == "smoke") EXPECT_LT(f.traj.duration_s(), 6.5) << name;
+      if (std::string(prof) == "smoke") {
+        EXPECT_LT(f.traj.duration_s(), 6.5) << name;
+      }
     }
   EXPECT_GT(best_turn_nuc_rate, 0.3);  // rad/s: a fast turn in the default benchmark
 }
