@@ -49,108 +49,39 @@ void sobel_magnitude(const cv::Mat& unit, cv::Mat& out) {
 
 namespace {
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
-// Hot row kernels are compiled for AVX-512, AVX2 and the baseline ISA and picked at run time
-// (GCC target_clones): the binary runs on any x86-64 and uses the wide lanes where they exist.
-// Their template bodies are force-inlined into each clone.
-#define VTI_ISA_CLONES __attribute__((target_clones("arch=skylake-avx512", "avx2", "default")))
-#else
-#define VTI_ISA_CLONES
-#endif
-
 // Quantises the [0,1] image to `levels` bins shifted by `phase` of a bin:
 // q = floor(v*(L-1) + 0.5 - phase). Phase 0 rounds to the nearest of L levels, phase 1/2 floors;
 // both stay in [0, L-1], and full-scale 8-bit data maps one grey value to one bin in both.
 template <class T>
-__attribute__((always_inline)) inline void quantise_row(const float* __restrict s, T* __restrict d, int w, float L,
-                                                        float shift, int levels) {
-  // With shift in [0, 1/2], v lies in [0, L + 1/2], so truncation already gives a bin in
-  // [0, L]; the float clamps are all that is needed and they vectorise.
-  for (int x = 0; x < w; ++x) {
-    const float v = std::min(std::min(std::max(s[x], 0.f), 1.f) * L + shift, L);
-    d[x] = static_cast<T>(static_cast<int>(v));
-  }
-}
-VTI_ISA_CLONES void quantise_row_u8(const float* s, uint8_t* d, int w, float L, float shift, int levels) {
-  quantise_row<uint8_t>(s, d, w, L, shift, levels);
-}
-VTI_ISA_CLONES void quantise_row_u16(const float* s, uint16_t* d, int w, float L, float shift, int levels) {
-  quantise_row<uint16_t>(s, d, w, L, shift, levels);
-}
-inline void quantise_row_any(const float* s, uint8_t* d, int w, float L, float shift, int levels) {
-  quantise_row_u8(s, d, w, L, shift, levels);
-}
-inline void quantise_row_any(const float* s, uint16_t* d, int w, float L, float shift, int levels) {
-  quantise_row_u16(s, d, w, L, shift, levels);
-}
-
-template <class T>
 const cv::Mat& quantise(const cv::Mat& unit, int levels, float phase, cv::Mat& q) {
-  require(phase >= 0.f && phase <= 0.5f, "quantisation phase must be in [0, 1/2]");
   q.create(unit.size(), cv::DataType<T>::type);
   const float L = static_cast<float>(levels - 1);
-  for (int y = 0; y < unit.rows; ++y) quantise_row_any(unit.ptr<float>(y), q.ptr<T>(y), unit.cols, L, 0.5f - phase, levels);
+  phase = 0.5f - phase;
+  for (int y = 0; y < unit.rows; ++y) {
+    const float* s = unit.ptr<float>(y);
+    T* d = q.ptr<T>(y);
+    for (int x = 0; x < unit.cols; ++x) {
+      const float v = std::clamp(s[x], 0.f, 1.f) * L + phase;
+      d[x] = static_cast<T>(std::clamp(static_cast<int>(v), 0, levels - 1));
+    }
+  }
   return q;
 }
 
 // 3x3 fast path. A value in a group of c equal values contributes log2(c) to sum_c c*log2(c), so
 // H = log2(9) - (1/9) * sum_i log2(m_i), with m_i the multiplicity of window value i. The 36
-// pairwise compares run pair by pair over a whole row (vectorised, 16+ lanes for 8-bit bins); a
+// pairwise compares run pair by pair over a whole row (vectorised, 16 lanes for 8-bit bins); a
 // 10-entry table turns multiplicities into logs. Several times faster than a sliding histogram,
 // whose updates form a dependency chain through memory in flat areas.
-template <class T>
-__attribute__((always_inline)) inline void entropy_row_3x3(const T* __restrict pad, size_t stride, T* __restrict mult,
-                                                           float* __restrict logsum, float* __restrict o, int w) {
-  float log_table[10] = {0.f};
-  for (int c = 1; c <= 9; ++c) log_table[c] = std::log2(static_cast<float>(c));
-  for (int x = 0; x < 9 * w; ++x) mult[x] = T{1};
-  for (int i = 0; i < 9; ++i) {
-    const T* __restrict vi = pad + (i / 3) * stride + (i % 3);
-    T* __restrict mi = mult + static_cast<size_t>(i) * w;
-    for (int j = i + 1; j < 9; ++j) {
-      const T* __restrict vj = pad + (j / 3) * stride + (j % 3);
-      T* __restrict mj = mult + static_cast<size_t>(j) * w;
-      for (int x = 0; x < w; ++x) {
-        const T e = static_cast<T>(vi[x] == vj[x]);
-        mi[x] = static_cast<T>(mi[x] + e);
-        mj[x] = static_cast<T>(mj[x] + e);
-      }
-    }
-  }
-  for (int x = 0; x < w; ++x) logsum[x] = 0.f;
-  for (int i = 0; i < 9; ++i) {
-    const T* __restrict mi = mult + static_cast<size_t>(i) * w;
-    for (int x = 0; x < w; ++x) logsum[x] += log_table[mi[x]];
-  }
-  const float log2_9 = std::log2(9.f), inv9 = 1.f / 9.f;
-  for (int x = 0; x < w; ++x) {
-    const float hv = std::max(0.f, log2_9 - inv9 * logsum[x]);
-    o[x] = std::min(o[x], hv);  // out starts at +inf or at the other phase's entropy
-  }
-}
-
-VTI_ISA_CLONES void entropy_row_3x3_u8(const uint8_t* pad, size_t stride, uint8_t* mult, float* logsum, float* o,
-                                       int w) {
-  entropy_row_3x3<uint8_t>(pad, stride, mult, logsum, o, w);
-}
-VTI_ISA_CLONES void entropy_row_3x3_u16(const uint16_t* pad, size_t stride, uint16_t* mult, float* logsum,
-                                        float* o, int w) {
-  entropy_row_3x3<uint16_t>(pad, stride, mult, logsum, o, w);
-}
-inline void entropy_row(const uint8_t* p, size_t s, uint8_t* m, float* l, float* o, int w) {
-  entropy_row_3x3_u8(p, s, m, l, o, w);
-}
-inline void entropy_row(const uint16_t* p, size_t s, uint16_t* m, float* l, float* o, int w) {
-  entropy_row_3x3_u16(p, s, m, l, o, w);
-}
-
 template <class T>
 void entropy_3x3(const cv::Mat& q, cv::Mat& out) {
   const int w = q.cols, h = q.rows;
   const size_t stride = static_cast<size_t>(w) + 2;
   std::vector<T> pad(3 * stride);
   std::vector<T> mult(9 * static_cast<size_t>(w));
-  std::vector<float> logsum(static_cast<size_t>(w));
+  float log_table[10] = {0.f};
+  for (int c = 1; c <= 9; ++c) log_table[c] = std::log2(static_cast<float>(c));
+  const float log2_9 = std::log2(9.f), inv9 = 1.f / 9.f;
   for (int y = 0; y < h; ++y) {
     for (int k = 0; k < 3; ++k) {
       const T* src = q.ptr<T>(std::clamp(y - 1 + k, 0, h - 1));
@@ -159,7 +90,27 @@ void entropy_3x3(const cv::Mat& q, cv::Mat& out) {
       dst[0] = src[0];
       dst[w + 1] = src[w - 1];
     }
-    entropy_row(pad.data(), stride, mult.data(), logsum.data(), out.ptr<float>(y), w);
+    std::fill(mult.begin(), mult.end(), T{1});
+    for (int i = 0; i < 9; ++i) {
+      const T* __restrict vi = pad.data() + (i / 3) * stride + (i % 3);
+      T* __restrict mi = mult.data() + static_cast<size_t>(i) * w;
+      for (int j = i + 1; j < 9; ++j) {
+        const T* __restrict vj = pad.data() + (j / 3) * stride + (j % 3);
+        T* __restrict mj = mult.data() + static_cast<size_t>(j) * w;
+        for (int x = 0; x < w; ++x) {
+          const T e = static_cast<T>(vi[x] == vj[x]);
+          mi[x] = static_cast<T>(mi[x] + e);
+          mj[x] = static_cast<T>(mj[x] + e);
+        }
+      }
+    }
+    float* o = out.ptr<float>(y);
+    for (int x = 0; x < w; ++x) {
+      float s = 0.f;
+      for (int i = 0; i < 9; ++i) s += log_table[mult[static_cast<size_t>(i) * w + x]];
+      const float hv = std::max(0.f, log2_9 - inv9 * s);
+      o[x] = std::min(o[x], hv);  // out starts at +inf or at the other phase's entropy
+    }
   }
 }
 
