@@ -27,12 +27,11 @@ namespace bl = ::vti::baselines;  // gtest fixtures have a member named Setup()
 namespace {
 
 // ctest runs every case in its own process, possibly in parallel: folders must not be shared.
-std::string pid_temp_dir(const std::string& name) { return test::temp_dir(name + "_" + std::to_string(::getpid())); }
 
 class BaselineExport : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    seq_ = new test::SyntheticSequence(test::write_synthetic_sequence(pid_temp_dir("baselines_export_seq") + "/SYNTH", 12));
+    seq_ = new test::SyntheticSequence(test::write_synthetic_sequence(test::process_temp_dir("baselines_export_seq") + "/SYNTH", 12));
     ds_ = new io::Dataset(io::Dataset::open(seq_->root));
   }
   static void TearDownTestSuite() {
@@ -40,7 +39,7 @@ class BaselineExport : public ::testing::Test {
     delete seq_;
   }
   ExportResult run_export(const std::string& system, bl::Setup setup, std::string* work) {
-    *work = pid_temp_dir("baselines_export_" + system + "_" + setup_name(setup));
+    *work = test::process_temp_dir("baselines_export_" + system + "_" + setup_name(setup));
     ExportContext ctx;
     ctx.dataset = ds_;
     ctx.setup = setup;

@@ -33,7 +33,6 @@ namespace bl = ::vti::baselines;  // gtest fixtures have a member named Setup()
 namespace {
 
 // ctest runs every case in its own process, possibly in parallel: folders must not be shared.
-std::string pid_temp_dir(const std::string& name) { return test::temp_dir(name + "_" + std::to_string(::getpid())); }
 
 json read_json(const std::string& path) {
   std::ifstream in(path);
@@ -43,7 +42,7 @@ json read_json(const std::string& path) {
 class BaselineRun : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    const std::string dir = pid_temp_dir("baselines_run");
+    const std::string dir = test::process_temp_dir("baselines_run");
     seq_ = new test::SyntheticSequence(test::write_synthetic_sequence(dir + "/SYNTH", 60));
     // The stand-in must be executable for the default templates ("{binary} ..."): copy it.
     standin_ = dir + "/standin_vio.py";
@@ -63,7 +62,7 @@ class BaselineRun : public ::testing::Test {
     ::setenv("VTI_STANDIN_SYSTEM", system.c_str(), 1);
     ::setenv("VTI_STANDIN_MODE", mode.c_str(), 1);
     if (ov.binary.empty()) ov.binary = standin_;
-    return run_baseline(system, setup, seq_->root, pid_temp_dir("baselines_run_" + tag), options_, ov);
+    return run_baseline(system, setup, seq_->root, test::process_temp_dir("baselines_run_" + tag), options_, ov);
   }
   static test::SyntheticSequence* seq_;
   static std::string standin_;
@@ -177,7 +176,7 @@ TEST_F(BaselineRun, EmptyOutputIsIfAndTruncatedOrLostOutputIsTf) {
 
 TEST_F(BaselineRun, MissingBinaryIsNotAvailable) {
   ::setenv("VTI_STANDIN_SYSTEM", "okvis2", 1);
-  const auto r = run_baseline("okvis2", bl::Setup::kStereoRgb, seq_->root, pid_temp_dir("baselines_run_na"), options_);
+  const auto r = run_baseline("okvis2", bl::Setup::kStereoRgb, seq_->root, test::process_temp_dir("baselines_run_na"), options_);
   EXPECT_EQ(r.status, "n/a");
   EXPECT_NE(r.message.find("VTI_OKVIS2_BINARY"), std::string::npos) << r.message;
   const json st = read_json(r.run_dir + "/status.json");
@@ -192,24 +191,24 @@ TEST_F(BaselineRun, MissingBinaryIsNotAvailable) {
   // The environment variable is honoured.
   ::setenv("VTI_ROVTIO_BINARY", standin_.c_str(), 1);
   ::setenv("VTI_STANDIN_SYSTEM", "rovtio", 1);
-  const auto e = run_baseline("rovtio", bl::Setup::kRgbTir, seq_->root, pid_temp_dir("baselines_run_env"), options_);
+  const auto e = run_baseline("rovtio", bl::Setup::kRgbTir, seq_->root, test::process_temp_dir("baselines_run_env"), options_);
   EXPECT_EQ(e.status, "ok") << e.message;
 }
 
 TEST_F(BaselineRun, BadRequestsAreErrors) {
-  EXPECT_THROW(run_baseline("dmvio", bl::Setup::kStereoRgb, seq_->root, pid_temp_dir("baselines_bad"), options_), Error);
-  EXPECT_THROW(run_baseline("kimera", bl::Setup::kStereoRgb, seq_->root, pid_temp_dir("baselines_bad"), options_), Error);
+  EXPECT_THROW(run_baseline("dmvio", bl::Setup::kStereoRgb, seq_->root, test::process_temp_dir("baselines_bad"), options_), Error);
+  EXPECT_THROW(run_baseline("kimera", bl::Setup::kStereoRgb, seq_->root, test::process_temp_dir("baselines_bad"), options_), Error);
   EXPECT_THROW(parse_setup("stereo"), Error);
   RunOverrides ov;
   ov.binary = standin_;
   ov.command = "{binary} {nonsense}";
-  EXPECT_THROW(run_baseline("rovtio", bl::Setup::kRgbTir, seq_->root, pid_temp_dir("baselines_bad"), options_, ov), Error);
+  EXPECT_THROW(run_baseline("rovtio", bl::Setup::kRgbTir, seq_->root, test::process_temp_dir("baselines_bad"), options_, ov), Error);
 }
 
 TEST_F(BaselineRun, VtiBaselineCommandWritesTheRunFolder) {
   const std::string vti = test::vti_binary();
   if (!fs::exists(vti)) GTEST_SKIP() << "vti not built: " << vti;
-  const std::string out = pid_temp_dir("baselines_cli") + "/run";
+  const std::string out = test::process_temp_dir("baselines_cli") + "/run";
   ::setenv("VTI_STANDIN_SYSTEM", "dmvio", 1);
   const std::string cmd = "'" + vti + "' baseline --name dmvio --setup mono-rgb --sequence '" + seq_->root +
                           "' --out '" + out + "' --binary '" + standin_ + "' --log-level off > /dev/null 2>&1";
@@ -284,7 +283,7 @@ TEST(BaselineOptions, ShippedConfigLoadsAndMatchesTheDefaults) {
     EXPECT_EQ(loaded.system(n).setups, supported) << n;
   }
   // A set-up the system cannot run is a configuration error naming the field.
-  const std::string bad = pid_temp_dir("baselines_bad_config") + "/baselines.json";
+  const std::string bad = test::process_temp_dir("baselines_bad_config") + "/baselines.json";
   std::ofstream(bad) << R"({"systems": {"dmvio": {"setups": ["stereo-rgb"]}}})";
   try {
     load_options(bad);

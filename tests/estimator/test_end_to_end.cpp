@@ -54,7 +54,7 @@ class EndToEnd : public ::testing::Test {
  protected:
   // CTest runs each case as its own process, in parallel: each process gets its own folder.
   static void SetUpTestSuite() {
-    root_ = vti::test::temp_dir("estimator_e2e_" + std::to_string(::getpid()));
+    root_ = vti::test::process_temp_dir("estimator_e2e");
     auto spec = sequences::sequence_spec("DAY-OUT");
     auto profile = sequences::profile_by_name("smoke", "DAY-OUT");
     profile.max_duration_s = 3.0;  // keeps the test short: ~75 frame sets, ~2 s of motion

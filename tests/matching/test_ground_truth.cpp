@@ -44,7 +44,7 @@ const io::Dataset& tiny_sequence() {
     p.nuc_period_s = 1e9;
     p.nuc_in_fast_turn = false;
     p.contact_sheet_times = 1;
-    const auto r = sequences::generate(sequences::sequence_spec("DAY-OUT"), p, test::temp_dir("match_gt_seq"), 7,
+    const auto r = sequences::generate(sequences::sequence_spec("DAY-OUT"), p, test::process_temp_dir("match_gt_seq"), 7,
                                        Logger::silent(), true);
     return io::Dataset::open(r.path);
   }();

@@ -1,8 +1,11 @@
 #include "tests/support/test_support.hpp"
 
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
+
 #include "core/common/source_dir.hpp"
 
 namespace fs = std::filesystem;
@@ -26,6 +29,8 @@ std::string shared_data(const std::string& relative) {
 
 std::string build_dir() { return VTI_BINARY_DIR; }
 std::string vti_binary() { return (fs::path(VTI_BINARY_DIR) / "bin" / "vti").string(); }
+
+std::string process_temp_dir(const std::string& name) { return temp_dir(name + "_" + std::to_string(::getpid())); }
 
 std::string temp_dir(const std::string& name) {
   const fs::path p = fs::path(VTI_BINARY_DIR) / "test_tmp" / name;

@@ -22,6 +22,9 @@ std::string build_dir();
 
 /// A fresh, empty temporary directory for one test (removed at process exit is not promised).
 std::string temp_dir(const std::string& name);
+/// temp_dir(name + "_" + pid): for data a fixture shares between its cases, which CTest runs
+/// as parallel processes.
+std::string process_temp_dir(const std::string& name);
 
 /// Central-difference Jacobian of f at x, where x is perturbed by `plus(x, delta)` (a manifold
 /// retraction; default: vector addition).
