@@ -11,8 +11,8 @@ HostPatch make_host_patch(const GradientImage& host, const Vec2& uv, double grad
     const double x = uv.x() + kPattern[k][0], y = uv.y() + kPattern[k][1];
     const Eigen::Vector3d v = host.inside(x, y, 0.0) ? interpolate(host, x, y) : Eigen::Vector3d::Zero();
     p.intensity[k] = v[0];
-    p.weight[k] = gradient_weight(v[1] * v[1] + v[2] * v[2], gradient_c);
-    p.sqrt_weight[k] = std::sqrt(p.weight[k]);  // once here, not in every Ceres evaluation
+    // The square root once here, not in every Ceres evaluation.
+    p.sqrt_weight[k] = std::sqrt(gradient_weight(v[1] * v[1] + v[2] * v[2], gradient_c));
   }
   return p;
 }

@@ -28,8 +28,7 @@ namespace vti::photometric {
 struct HostPatch {
   Vec2 uv = Vec2::Zero();                        ///< pattern centre, level-0 pinhole pixel
   std::array<double, kPatternSize> intensity{};  ///< I_h at the pattern pixels
-  std::array<double, kPatternSize> weight{};     ///< gradient weights w_k
-  std::array<double, kPatternSize> sqrt_weight{};  ///< sqrt(w_k), what the residual multiplies by
+  std::array<double, kPatternSize> sqrt_weight{};  ///< sqrt of the gradient weight w_k: what the residual multiplies by
 };
 
 /// Reads the host patch (intensities and gradient weights) around uv.
