@@ -90,11 +90,14 @@ void part_costs(const Desc& a, const Desc& b, const Layout& lay, float out[kPart
   }
 }
 
-inline float full_cost(const Desc& a, const Desc& b, int n) {
+// Cost 1 - cosine of two normalised descriptors of n elements.
+inline float cosine_cost(const float* a, const float* b, int n) {
   float s = 0;
-  for (int i = 0; i < n; ++i) s += a.v[i] * b.v[i];
+  for (int i = 0; i < n; ++i) s += a[i] * b[i];
   return 1.f - s;
 }
+
+inline float full_cost(const Desc& a, const Desc& b, int n) { return cosine_cost(a.v, b.v, n); }
 
 struct SearchResult {
   int best = 0;          // index into the cost array
@@ -234,9 +237,7 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
         const int x0 = static_cast<int>(std::floor(xr));
         if (!R.valid(x0, p.y) || !R.valid(x0 + 1, p.y) || !okr[std::min(W - 1, x0 + 1)] || !okr[x0]) continue;
         R.extract_subpixel(xr, p.y, tmp.data());
-        float sdot = 0;
-        for (int j = 0; j < n; ++j) sdot += dl->v[j] * tmp[j];
-        fine[i + steps] = 1.f - sdot;
+        fine[i + steps] = cosine_cost(dl->v, tmp.data(), n);
       }
       const int b = static_cast<int>(std::min_element(fine.begin(), fine.end()) - fine.begin());
       disparity = d1 + (b - steps + subpixel(fine.data(), static_cast<int>(fine.size()), b)) * opt.subpixel_step;
@@ -317,9 +318,7 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
         const int xr = xc - d;
         const int xf = std::clamp(2 * xr, 0, W - 1), yf = std::clamp(2 * yc, 0, H - 1);
         if (!ok_r.at<uint8_t>(yf, xf) || Rc.extract(xr, yc, b.data()) <= 0) continue;
-        float sd = 0;
-        for (int j = 0; j < n; ++j) sd += a[j] * b[j];
-        cc[d - lo] = 1.f - sd;
+        cc[d - lo] = cosine_cost(a.data(), b.data(), n);
       }
       const int bi = static_cast<int>(std::min_element(cc.begin(), cc.end()) - cc.begin());
       const double dc = 2.0 * (lo + bi + subpixel(cc.data(), static_cast<int>(cc.size()), bi));
@@ -355,8 +354,7 @@ MatchSet CpuMatcher::match(const MatchRequest& req, const PairGeometry& g) {
   cv::Mat tir = req.tir_8u;
   if (options_.destripe_px > 0) {
     // Column fixed-pattern noise survives Fieldscale and is a periodic texture that matches
-    // RGB edges at a wrong disparity.
-    // A new buffer: `tir` still shares the caller's request image, which must stay as it is.
+    // RGB edges at a wrong disparity. Into a new buffer: `tir` shares the caller's image.
     cv::Mat destriped;
     thermal::remove_column_pattern(tir, options_.destripe_px).convertTo(destriped, CV_8U);
     tir = destriped;
