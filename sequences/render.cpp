@@ -269,7 +269,8 @@ void CameraRenderer::render(const Scene& scene, const LightingContext& lighting,
                          m == Material::kMarking;
     return 8 * (chunked ? 1000000 + static_cast<int64_t>(m) : static_cast<int64_t>(hit.prim)) + hit.face;
   };
-  std::vector<int64_t> edge_key(thermal_ ? 0 : static_cast<size_t>(w_) * h_);
+  const bool edge_keys = !thermal_ && supersample;  // only the supersampling pass reads them
+  std::vector<int64_t> edge_key(edge_keys ? static_cast<size_t>(w_) * h_ : 0);
   cv::parallel_for_(cv::Range(0, h_), [&](const cv::Range& rows) {
     for (int v = rows.start; v < rows.end; ++v) {
       float* depth = out->depth.ptr<float>(v);
@@ -283,7 +284,7 @@ void CameraRenderer::render(const Scene& scene, const LightingContext& lighting,
         sample(rx_[i], ry_[i], tile, &hit, &rgb, &tir);
         depth[u] = hit.prim == -2 ? 0.f : static_cast<float>(hit.t);
         prim[u] = hit.prim;
-        if (!thermal_) edge_key[static_cast<size_t>(v) * w_ + u] = surface_key(hit);
+        if (edge_keys) edge_key[static_cast<size_t>(v) * w_ + u] = surface_key(hit);
         if (thermal_) out->radiance.ptr<float>(v)[u] = static_cast<float>(tir);
         else out->radiance.ptr<cv::Vec3f>(v)[u] = cv::Vec3f(rgb.x(), rgb.y(), rgb.z());
       }
