@@ -1,6 +1,7 @@
 #include "core/common/latency_stats.hpp"
 
 #include <algorithm>
+#include <ctime>
 #include <numeric>
 
 namespace vti {
@@ -63,6 +64,17 @@ double ScopedTimer::stop() {
     registry_->add(module_, elapsed_ms_);
   }
   return elapsed_ms_;
+}
+
+ScopedThreadCpuTimer::ScopedThreadCpuTimer(LatencyRegistry& registry, std::string module)
+    : registry_(&registry), module_(std::move(module)), start_ms_(thread_cpu_ms()) {}
+
+ScopedThreadCpuTimer::~ScopedThreadCpuTimer() { registry_->add(module_, thread_cpu_ms() - start_ms_); }
+
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
 double now_ms() {

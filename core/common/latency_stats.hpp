@@ -51,7 +51,25 @@ class ScopedTimer {
   double elapsed_ms_ = 0;
 };
 
+/// Like ScopedTimer, but records the calling thread's CPU time: what a stage costs without the
+/// time other processes held the core (wall-clock latencies on a shared machine mostly measure
+/// the load).
+class ScopedThreadCpuTimer {
+ public:
+  ScopedThreadCpuTimer(LatencyRegistry& registry, std::string module);
+  ~ScopedThreadCpuTimer();
+  ScopedThreadCpuTimer(const ScopedThreadCpuTimer&) = delete;
+  ScopedThreadCpuTimer& operator=(const ScopedThreadCpuTimer&) = delete;
+
+ private:
+  LatencyRegistry* registry_;
+  std::string module_;
+  double start_ms_;
+};
+
 /// Monotonic wall clock in milliseconds, for ad-hoc measurements.
 double now_ms();
+/// CPU time of the calling thread in milliseconds.
+double thread_cpu_ms();
 
 }  // namespace vti

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <ctime>
 #include <opencv2/core.hpp>
 
 #include "core/frontend/epipolar_search.hpp"
@@ -168,27 +167,11 @@ void Estimator::backend_loop() {
   }
 }
 
-namespace {
-// CPU time of the calling thread: the window's cost without the time other processes took the
-// core (wall-clock latencies on a shared machine mostly measure the load).
-double thread_cpu_ms() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
-struct CpuTimer {
-  LatencyRegistry* lat;
-  double t0 = thread_cpu_ms();
-  ~CpuTimer() {
-    if (lat) lat->add("window_optimisation_cpu", thread_cpu_ms() - t0);
-  }
-};
-}  // namespace
-
 void Estimator::process_job(const KeyframeJob& job) {
   std::optional<ScopedTimer> timer;
   if (lat_) timer.emplace(*lat_, "window_optimisation");
-  const CpuTimer cpu_timer{lat_};
+  std::optional<ScopedThreadCpuTimer> cpu_timer;
+  if (lat_) cpu_timer.emplace(*lat_, "window_optimisation_cpu");
   const auto& cam0 = rig_.cams[0];
   auto kf = std::make_unique<Keyframe>();
   kf->id = next_kf_id_;

@@ -29,4 +29,19 @@ TEST(Latency, ScopedTimerRecordsIntoRegistry) {
   EXPECT_EQ(j["work"]["count"], 1);
 }
 
+TEST(Latency, ThreadCpuTimerCountsWorkNotSleep) {
+  LatencyRegistry reg;
+  {
+    ScopedThreadCpuTimer t(reg, "cpu");
+    std::this_thread::sleep_for(std::chrono::milliseconds(30));  // no CPU
+    volatile double x = 0;
+    const double t0 = thread_cpu_ms();
+    while (thread_cpu_ms() - t0 < 5.0) x = x + 1.0;  // about 5 ms of CPU
+  }
+  const auto samples = reg.samples("cpu");
+  ASSERT_EQ(samples.size(), 1u);
+  EXPECT_GE(samples[0], 5.0);
+  EXPECT_LT(samples[0], 25.0);  // the 30 ms asleep are not CPU time
+}
+
 }  // namespace vti
