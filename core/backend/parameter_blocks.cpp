@@ -89,6 +89,17 @@ bool PoseManifold::PlusJacobian(const double* x, double* jacobian) const {
   return true;
 }
 
+bool PoseManifold::RightMultiplyByPlusJacobian(const double* x, int num_rows, const double* ambient_matrix,
+                                               double* tangent_matrix) const {
+  const Eigen::Matrix<double, 7, 6, Eigen::RowMajor> J = pose_plus_jacobian(x);
+  Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 7, Eigen::RowMajor>> A(ambient_matrix, num_rows, 7);
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>> T(tangent_matrix, num_rows, 6);
+  // Only the translation and rotation blocks of J are non-zero.
+  T.leftCols<3>().noalias() = A.leftCols<3>() * J.topLeftCorner<3, 3>();
+  T.rightCols<3>().noalias() = A.rightCols<4>() * J.bottomRightCorner<4, 3>();
+  return true;
+}
+
 bool PoseManifold::Minus(const double* y, const double* x, double* y_minus_x) const {
   Eigen::Map<Vec6> d(y_minus_x);
   d = (block_to_se3(x).inverse() * block_to_se3(y)).log();

@@ -71,6 +71,10 @@ class PoseManifold : public ceres::Manifold {
   int TangentSize() const override { return kPoseTangentSize; }
   bool Plus(const double* x, const double* delta, double* x_plus_delta) const override;
   bool PlusJacobian(const double* x, double* jacobian) const override;
+  /// Ceres calls this for every residual block and evaluation; its default builds the 7x6
+  /// PlusJacobian in a heap buffer and multiplies with dynamic sizes. Here: fixed sizes, no heap.
+  bool RightMultiplyByPlusJacobian(const double* x, int num_rows, const double* ambient_matrix,
+                                   double* tangent_matrix) const override;
   bool Minus(const double* y, const double* x, double* y_minus_x) const override;
   bool MinusJacobian(const double* x, double* jacobian) const override;
 };

@@ -150,6 +150,12 @@ WindowSolveStats SlidingWindow::optimize() {
   st.initial_cost = summary.initial_cost;
   st.final_cost = summary.final_cost;
   st.residual_blocks = problem.NumResidualBlocks();
+  if (log_)
+    log_->debug("solve: pre {:.1f} ms jac {:.1f} ms res {:.1f} ms lin {:.1f} ms total {:.1f} ms ok {} bad {} term {}",
+                1e3 * summary.preprocessor_time_in_seconds, 1e3 * summary.jacobian_evaluation_time_in_seconds,
+                1e3 * summary.residual_evaluation_time_in_seconds, 1e3 * summary.linear_solver_time_in_seconds,
+                1e3 * summary.total_time_in_seconds, summary.num_successful_steps, summary.num_unsuccessful_steps,
+                static_cast<int>(summary.termination_type));
   // A solve that produced non-finite states is undone by the caller's NaN check; here we only
   // reject outliers: per target frame, TH = (0.5 base + 0.5 factor e)^2 with e = sqrt of the
   // 70th-percentile energy (FACTS.md A).

@@ -20,7 +20,7 @@ HostPatch make_host_patch(const GradientImage& host, const Vec2& uv, double grad
 int evaluate_pattern(const HostPatch& patch, const CameraModel& Kh, const CameraModel& Kt, const GradientImage& target,
                      const SE3& T_ct_ch, double rho, const double* ab_host, const double* ab_target,
                      const PhotometricResidualSettings& s, double* res,
-                     Eigen::Matrix<double, 8, 6, Eigen::RowMajor>* J_xi, double* J_rho,
+                     Eigen::Matrix<double, 8, 3, Eigen::RowMajor>* J_p, double* J_rho,
                      Eigen::Matrix<double, 8, 2, Eigen::RowMajor>* J_abh,
                      Eigen::Matrix<double, 8, 2, Eigen::RowMajor>* J_abt) {
   const AffineRelative aff = relative_affine(ab_host, ab_target, s.exposure_ratio);
@@ -30,7 +30,7 @@ int evaluate_pattern(const HostPatch& patch, const CameraModel& Kh, const Camera
   for (int k = 0; k < kPatternSize; ++k) {
     auto zero_row = [&] {
       res[k] = 0;
-      if (J_xi) J_xi->row(k).setZero();
+      if (J_p) J_p->row(k).setZero();
       if (J_rho) J_rho[k] = 0;
       if (J_abh) J_abh->row(k).setZero();
       if (J_abt) J_abt->row(k).setZero();
@@ -59,17 +59,12 @@ int evaluate_pattern(const HostPatch& patch, const CameraModel& Kh, const Camera
     double dh = 1;
     res[k] = huber_residual(sw * raw, s.huber, &dh);
     const double f = sw * dh;  // d res / d raw
-    if (J_xi || J_rho) {
+    if (J_p || J_rho) {
       // d raw / d p = grad I_t * d pi / d p.
       Eigen::RowVector3d dr_dp(It[1] * Kt.fx * iz, It[2] * Kt.fy * iz,
                                -(It[1] * Kt.fx * p.x() + It[2] * Kt.fy * p.y()) * iz * iz);
       dr_dp *= f;
-      if (J_xi) {
-        // p(T Exp(xi)) = R (X + v + w x X) + t: dp/dv = R, dp/dw = -R hat(X).
-        const Eigen::RowVector3d a = dr_dp * R;
-        J_xi->block<1, 3>(k, 0) = a;
-        J_xi->block<1, 3>(k, 3) = -a * hat(X);
-      }
+      if (J_p) J_p->row(k) = dr_dp;
       if (J_rho) J_rho[k] = dr_dp.dot(R * (-ray / (rho * rho)));
     }
     // raw = I_t - a I_h - b_t + a b_h with a = exp(a_t - a_h) e.
@@ -89,7 +84,12 @@ int evaluate_pattern(const HostPatch& patch, const CameraModel& Kh, const Camera
 void lift_pose_jacobian_rows(const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>>& Jt,
                              const double* pose, double* out) {
   const Eigen::Map<const Quat> q(pose + 3);
-  const Mat3 R = q.normalized().toRotationMatrix();
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 7, Eigen::RowMajor>> J(out, Jt.rows(), 7);
+  J.leftCols<3>() = Jt.leftCols<3>() * q.normalized().toRotationMatrix().transpose();
+  J.rightCols<4>() = Jt.rightCols<3>() * quaternion_minus_block(q);
+}
+
+Eigen::Matrix<double, 3, 4> quaternion_minus_block(const Quat& q) {
   // d q / d w for q * Exp(w) at 0: 0.5 * q (x) [w, 0]; its 4x3 block M has orthogonal columns of
   // norm 0.5, so the left inverse is 4 M^T.
   Eigen::Matrix<double, 4, 3> M;  // rows: x, y, z, w of the quaternion
@@ -98,10 +98,7 @@ void lift_pose_jacobian_rows(const Eigen::Ref<const Eigen::Matrix<double, Eigen:
        z, w, -x,
       -y, x, w,
       -x, -y, -z;
-  M *= 0.5;
-  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 7, Eigen::RowMajor>> J(out, Jt.rows(), 7);
-  J.leftCols<3>() = Jt.leftCols<3>() * R.transpose();
-  J.rightCols<4>() = Jt.rightCols<3>() * (4.0 * M.transpose());
+  return 2.0 * M.transpose();
 }
 
 namespace {
@@ -118,25 +115,44 @@ PhotometricCost::PhotometricCost(const HostPatch& patch, const CameraModel& K_ho
 
 bool PhotometricCost::Evaluate(double const* const* P, double* residuals, double** jac) const {
   const SE3 T_w_bh = pose_from(P[0]), T_w_bt = pose_from(P[1]);
-  const SE3 T_ct_ch = T_ct_b_ * T_w_bt.inverse() * T_w_bh * T_b_ch_;
-  const bool want_pose = jac && (jac[0] || jac[1]);
-  Eigen::Matrix<double, 8, 6, Eigen::RowMajor> J_xi;
+  const SE3 T_bt_bh = T_w_bt.inverse() * T_w_bh;
+  const SE3 T_ct_ch = T_ct_b_ * T_bt_bh * T_b_ch_;
+  const double rho = P[2][0];
+  Eigen::Matrix<double, 8, 3, Eigen::RowMajor> J_p;
   Eigen::Matrix<double, 8, 2, Eigen::RowMajor> J_abh, J_abt;
   double J_rho[8];
-  evaluate_pattern(patch_, K_host_, K_target_, *target_, T_ct_ch, P[2][0], P[3], P[4], s_, residuals,
-                   want_pose ? &J_xi : nullptr, jac && jac[2] ? J_rho : nullptr, jac && jac[3] ? &J_abh : nullptr,
+  const bool want_pose = jac && (jac[0] || jac[1]);
+  evaluate_pattern(patch_, K_host_, K_target_, *target_, T_ct_ch, rho, P[3], P[4], s_, residuals,
+                   want_pose ? &J_p : nullptr, jac && jac[2] ? J_rho : nullptr, jac && jac[3] ? &J_abh : nullptr,
                    jac && jac[4] ? &J_abt : nullptr);
   if (!jac) return true;
-  if (jac[0]) {
-    // T_w_bh Exp(d): T_ct_ch Exp(Adj(T_ch_bh) d).
-    const Eigen::Matrix<double, 8, 6, Eigen::RowMajor> Jh = J_xi * T_b_ch_.inverse().adjoint();
-    lift_pose_jacobian_rows(Jh, P[0], jac[0]);
-  }
-  if (jac[1]) {
-    // T_w_bt Exp(d): T_ct_ch Exp(-Adj(T_ch_bt) d), T_ch_bt = T_ch_ct T_ct_b.
-    const SE3 T_ch_bt = T_ct_ch.inverse() * T_ct_b_;
-    const Eigen::Matrix<double, 8, 6, Eigen::RowMajor> Jt = -J_xi * T_ch_bt.adjoint();
-    lift_pose_jacobian_rows(Jt, P[1], jac[1]);
+  if (want_pose) {
+    // Per pixel, with X_bh / X_bt the point in the host / target body frame and p = p_ct:
+    //   host   T_w_bh Exp(d):  dp/dv = R_ct_bh,  dp/dw = -R_ct_bh hat(X_bh)
+    //   target T_w_bt Exp(d):  dp/dv = -R_ct_bt, dp/dw =  R_ct_bt hat(X_bt)
+    // (R_ct_bt = R_ct_b). Written per pixel: cheaper than two 8x6x6 adjoint products.
+    const Mat3 R_ct_bh = (T_ct_b_ * T_bt_bh).rotation();
+    const Mat3 R_ct_b = T_ct_b_.rotation();
+    Eigen::Matrix<double, 8, 6, Eigen::RowMajor> Jh, Jt;
+    for (int k = 0; k < kPatternSize; ++k) {
+      const Eigen::RowVector3d g = J_p.row(k);
+      if (g.isZero()) {
+        Jh.row(k).setZero();
+        Jt.row(k).setZero();
+        continue;
+      }
+      const Vec3 ray((patch_.uv.x() + kPattern[k][0] - K_host_.cx) / K_host_.fx,
+                     (patch_.uv.y() + kPattern[k][1] - K_host_.cy) / K_host_.fy, 1.0);
+      const Vec3 X_bh = T_b_ch_ * (ray / rho);
+      const Vec3 X_bt = T_bt_bh * X_bh;
+      const Vec3 a = (g * R_ct_bh).transpose(), b = (g * R_ct_b).transpose();
+      Jh.block<1, 3>(k, 0) = a.transpose();
+      Jh.block<1, 3>(k, 3) = X_bh.cross(a).transpose();  // -a^T hat(X) = (X x a)^T
+      Jt.block<1, 3>(k, 0) = -b.transpose();
+      Jt.block<1, 3>(k, 3) = b.cross(X_bt).transpose();  // b^T hat(X) = (b x X)^T
+    }
+    if (jac[0]) lift_pose_jacobian_rows(Jh, P[0], jac[0]);
+    if (jac[1]) lift_pose_jacobian_rows(Jt, P[1], jac[1]);
   }
   if (jac[2]) std::copy(J_rho, J_rho + 8, jac[2]);
   if (jac[3]) Eigen::Map<Eigen::Matrix<double, 8, 2, Eigen::RowMajor>>{jac[3]} = J_abh;

@@ -49,7 +49,7 @@ struct PhotometricResidualSettings {
 int evaluate_pattern(const HostPatch& patch, const CameraModel& K_host, const CameraModel& K_target,
                      const GradientImage& target, const SE3& T_ct_ch, double rho, const double* ab_host,
                      const double* ab_target, const PhotometricResidualSettings& s, double* residuals,
-                     Eigen::Matrix<double, 8, 6, Eigen::RowMajor>* J_pose_ct_ch, double* J_rho,
+                     Eigen::Matrix<double, 8, 3, Eigen::RowMajor>* J_p, double* J_rho,
                      Eigen::Matrix<double, 8, 2, Eigen::RowMajor>* J_ab_host,
                      Eigen::Matrix<double, 8, 2, Eigen::RowMajor>* J_ab_target);
 
@@ -87,5 +87,7 @@ class StaticStereoCost : public ceres::SizedCostFunction<8, 1, 2, 2> {
 /// multiplies by the left inverse of PlusJacobian = [[R, 0], [0, 0.5 * Q(q) * [I; 0]]].
 void lift_pose_jacobian_rows(const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>>& tangent,
                              const double* pose, double* ambient_rowmajor);
+/// The 3x4 rotation part of that left inverse, 4 M^T with M = d(q Exp(w))/dw at w = 0 (4x3).
+Eigen::Matrix<double, 3, 4> quaternion_minus_block(const Quat& q);
 
 }  // namespace vti::photometric

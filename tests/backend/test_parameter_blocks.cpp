@@ -86,5 +86,16 @@ TEST(PoseManifold, LiftedJacobianReproducesTangentJacobian) {
   EXPECT_LT((tangent_pose_jacobian(Ja, x.data()) - Jt).norm(), 1e-12);
 }
 
+TEST(PoseManifold, RightMultiplyByPlusJacobianEqualsTheProduct) {
+  PoseManifold man;
+  const PoseBlock x = sample_pose();
+  const Eigen::Matrix<double, 8, 7, Eigen::RowMajor> A = Eigen::Matrix<double, 8, 7, Eigen::RowMajor>::Random();
+  Eigen::Matrix<double, 7, 6, Eigen::RowMajor> Jp;
+  man.PlusJacobian(x.data(), Jp.data());
+  Eigen::Matrix<double, 8, 6, Eigen::RowMajor> T;
+  ASSERT_TRUE(man.RightMultiplyByPlusJacobian(x.data(), 8, A.data(), T.data()));
+  EXPECT_LT((T - A * Jp).norm(), 1e-12);
+}
+
 }  // namespace
 }  // namespace vti::backend
