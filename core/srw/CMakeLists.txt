@@ -1,5 +1,5 @@
 # vti_srw: the Spectral Reliability Weight (point weight xi, frame weight HNR) and its pictures.
-vti_add_library(vti_srw SOURCES ewg.cpp hnr.cpp noise.cpp srw.cpp srw_render.cpp
+vti_add_library(vti_srw SOURCES ewg.cpp flat_mask.cpp hnr.cpp noise.cpp srw.cpp srw_render.cpp
   DEPS vti_common ${OpenCV_LIBS})
 target_include_directories(vti_srw PUBLIC ${OpenCV_INCLUDE_DIRS})
 # sqrt in the Sobel loop vectorises only without errno semantics (its argument is never negative).

@@ -14,6 +14,7 @@
 
 #include "core/common/latency_stats.hpp"
 #include "core/srw/ewg.hpp"
+#include "core/srw/flat_mask.hpp"
 #include "core/srw/noise.hpp"
 #include "core/srw/srw.hpp"
 #include "core/common/source_dir.hpp"
@@ -41,7 +42,7 @@ int bench(const std::string& path, int reps) {
   LatencyRegistry reg;
   // Per-frame use: one SrwMap and one unit image reused across frames (no allocation after the
   // first); "fresh" allocates every map anew, as a one-off call does.
-  cv::Mat unit, scratch, g, h;
+  cv::Mat unit, scratch, g, h, flat;
   srw::SrwMap reused;
   for (int i = 0; i < reps; ++i) {
     {
@@ -63,6 +64,10 @@ int bench(const std::string& path, int reps) {
     {
       ScopedTimer t(reg, "entropy");
       srw::local_entropy(unit, opt.entropy_patch, opt.entropy_levels, opt.entropy_two_phase, h, scratch);
+    }
+    {
+      ScopedTimer t(reg, "flat_mask");
+      srw::flat_mask(unit, opt.entropy_patch, opt.entropy_levels, opt.entropy_two_phase, opt.tau_h, flat, scratch);
     }
     {
       ScopedTimer t(reg, "haar_hnr");

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/common/error.hpp"
+#include "core/srw/flat_mask.hpp"
 
 namespace vti::srw {
 
@@ -180,29 +181,37 @@ cv::Mat combine_xi(const cv::Mat& grad, const cv::Mat& entropy, const SrwOptions
 }
 
 void combine_xi(const cv::Mat& grad, const cv::Mat& entropy, const SrwOptions& options, cv::Mat& xi) {
-  require(grad.type() == CV_32F && entropy.type() == CV_32F && grad.size() == entropy.size(),
-          "combine_xi expects two CV_32F maps of the same size");
+  require(entropy.type() == CV_32F, "combine_xi expects a CV_32F entropy map");
+  cv::Mat flat;
+  cv::compare(entropy, options.tau_h, flat, cv::CMP_LE);
+  combine_xi_flat(grad, flat, options, xi);
+}
+
+void combine_xi_flat(const cv::Mat& grad, const cv::Mat& flat, const SrwOptions& options, cv::Mat& xi) {
+  require(grad.type() == CV_32F && flat.type() == CV_8U && grad.size() == flat.size(),
+          "combine_xi_flat expects a CV_32F gradient and a CV_8U flat map of the same size");
   const double mean_g = cv::mean(grad)[0];
   const float thr = static_cast<float>(options.grad_mask_ratio * mean_g);
   const float pen = static_cast<float>(mean_g);
-  const float tau = static_cast<float>(options.tau_h);
   xi.create(grad.size(), CV_32F);
   for (int y = 0; y < grad.rows; ++y) {
-    const float* g = grad.ptr<float>(y);
-    const float* e = entropy.ptr<float>(y);
-    float* o = xi.ptr<float>(y);
+    const float* __restrict g = grad.ptr<float>(y);
+    const uint8_t* __restrict f = flat.ptr<uint8_t>(y);
+    float* __restrict o = xi.ptr<float>(y);
     for (int x = 0; x < grad.cols; ++x) {
       const float kept = g[x] >= thr ? g[x] : 0.f;
-      const float penalty = e[x] <= tau ? pen : 0.f;
+      const float penalty = f[x] ? pen : 0.f;
       o[x] = std::max(kept - penalty, 0.f);
     }
   }
 }
 
 cv::Mat point_weight_xi(const cv::Mat& unit, const SrwOptions& options) {
-  return combine_xi(sobel_magnitude(unit),
-                    local_entropy(unit, options.entropy_patch, options.entropy_levels, options.entropy_two_phase),
-                    options);
+  cv::Mat xi;
+  combine_xi_flat(sobel_magnitude(unit),
+                  flat_mask(unit, options.entropy_patch, options.entropy_levels, options.entropy_two_phase, options.tau_h),
+                  options, xi);
+  return xi;
 }
 
 }  // namespace vti::srw

@@ -24,11 +24,13 @@ cv::Mat local_entropy(const cv::Mat& unit, int patch, int levels, bool two_phase
 /// `scratch` holds the quantised image between calls.
 void local_entropy(const cv::Mat& unit, int patch, int levels, bool two_phase, cv::Mat& out, cv::Mat& scratch);
 
-/// xi from precomputed G and H.
+/// xi from precomputed G and H (thresholds H at options.tau_h, then combine_xi_flat).
 cv::Mat combine_xi(const cv::Mat& grad, const cv::Mat& entropy, const SrwOptions& options);
 void combine_xi(const cv::Mat& grad, const cv::Mat& entropy, const SrwOptions& options, cv::Mat& xi);
+/// xi from G and the CV_8U indicator flat = 1[H <= tau_H] (non-zero = flat; see flat_mask.hpp).
+void combine_xi_flat(const cv::Mat& grad, const cv::Mat& flat, const SrwOptions& options, cv::Mat& xi);
 
-/// xi of a CV_32F [0,1] image.
+/// xi of a CV_32F [0,1] image (through flat_mask: no entropy map for the default options).
 cv::Mat point_weight_xi(const cv::Mat& unit, const SrwOptions& options);
 
 }  // namespace vti::srw

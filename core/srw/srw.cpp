@@ -4,6 +4,7 @@
 
 #include "core/common/error.hpp"
 #include "core/srw/ewg.hpp"
+#include "core/srw/flat_mask.hpp"
 
 namespace vti::srw {
 
@@ -37,8 +38,8 @@ SrwMap compute_srw_unit(const cv::Mat& unit, int bit_depth, const SrwOptions& op
 
 void compute_srw_unit(const cv::Mat& unit, int bit_depth, const SrwOptions& m_opt, SrwMap& m) {
   sobel_magnitude(unit, m.gradient);
-  local_entropy(unit, m_opt.entropy_patch, m_opt.entropy_levels, m_opt.entropy_two_phase, m.entropy, m.scratch);
-  combine_xi(m.gradient, m.entropy, m_opt, m.xi);
+  flat_mask(unit, m_opt.entropy_patch, m_opt.entropy_levels, m_opt.entropy_two_phase, m_opt.tau_h, m.flat, m.scratch);
+  combine_xi_flat(m.gradient, m.flat, m_opt, m.xi);
   m.energies = haar_energies(unit, m_opt.haar_levels);
   m.hnr_score = hnr_score(m.energies, bit_depth, m_opt.eps);
   m.hnr = hnr(m.energies, bit_depth, m_opt);

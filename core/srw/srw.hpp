@@ -16,12 +16,13 @@ void to_unit(const cv::Mat& raw, int bit_depth, cv::Mat& out);
 struct SrwMap {
   cv::Mat xi;            ///< CV_32F point weight (units of the [0,1] image per pixel)
   cv::Mat gradient;      ///< Sobel magnitude G
-  cv::Mat entropy;       ///< local entropy H (bits)
+  cv::Mat flat;          ///< CV_8U, 255 where the local entropy H <= tau_H (flat_mask.hpp). H itself
+                         ///< is not computed per frame: call local_entropy() to draw or inspect it.
   HaarEnergies energies;
   double hnr_score = 0;  ///< unclipped E_high/(E_low+eps)*2^B
   double hnr = 0;        ///< frame weight in [0,1]
   cv::Mat srw;           ///< hnr * xi, CV_32F, finite and >= 0
-  cv::Mat scratch;       ///< quantised image, kept so a reused SrwMap allocates nothing
+  cv::Mat scratch;       ///< quantised image (or H on the general path), kept so a reused SrwMap allocates nothing
 };
 
 /// Computes every part from a [0,1] image (see to_unit).
