@@ -23,13 +23,14 @@ constexpr double kTieBits = 1e-6;
 void quantise_padded(const cv::Mat& unit, int levels, float phase, uint8_t* plane, size_t stride) {
   const int w = unit.cols, h = unit.rows;
   const float L = static_cast<float>(levels - 1), offset = 0.5f - phase;
-  const int top = levels - 1;
   for (int y = 0; y < h; ++y) {
     const float* __restrict s = unit.ptr<float>(y);
     uint8_t* __restrict d = plane + (y + 1) * stride + 1;
     for (int x = 0; x < w; ++x) {
-      const float v = std::clamp(s[x], 0.f, 1.f) * L + offset;
-      d[x] = static_cast<uint8_t>(std::min(static_cast<int>(v), top));  // v >= 0: truncation is floor
+      // v lies in [0, L + 1/2]: truncation is floor and already <= L, so no integer clamp is
+      // needed and the loop vectorises (see CMakeLists.txt for -fno-trapping-math).
+      const float v = std::min(std::max(s[x], 0.f), 1.f) * L + offset;
+      d[x] = static_cast<uint8_t>(static_cast<int>(v));
     }
     d[-1] = d[0];
     d[w] = d[w - 1];
