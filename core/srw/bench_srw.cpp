@@ -42,7 +42,7 @@ int bench(const std::string& path, int reps) {
   LatencyRegistry reg;
   // Per-frame use: one SrwMap and one unit image reused across frames (no allocation after the
   // first); "fresh" allocates every map anew, as a one-off call does.
-  cv::Mat unit, scratch, g, h, flat;
+  cv::Mat unit, scratch, g, h, flat, xi;
   srw::SrwMap reused;
   for (int i = 0; i < reps; ++i) {
     {
@@ -68,6 +68,10 @@ int bench(const std::string& path, int reps) {
     {
       ScopedTimer t(reg, "flat_mask");
       srw::flat_mask(unit, opt.entropy_patch, opt.entropy_levels, opt.entropy_two_phase, opt.tau_h, flat, scratch);
+    }
+    {
+      ScopedTimer t(reg, "combine_xi");
+      srw::combine_xi_flat(g, flat, opt, xi);
     }
     {
       ScopedTimer t(reg, "haar_hnr");

@@ -28,7 +28,7 @@ void quantise_padded(const cv::Mat& unit, int levels, float phase, uint8_t* plan
     uint8_t* __restrict d = plane + (y + 1) * stride + 1;
     for (int x = 0; x < w; ++x) {
       // v lies in [0, L + 1/2]: truncation is floor and already <= L, so no integer clamp is
-      // needed and the loop vectorises (see CMakeLists.txt for -fno-trapping-math).
+      // needed and the loop vectorises (with -fno-trapping-math, see CMakeLists.txt).
       const float v = std::min(std::max(s[x], 0.f), 1.f) * L + offset;
       d[x] = static_cast<uint8_t>(static_cast<int>(v));
     }
