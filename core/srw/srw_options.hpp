@@ -25,7 +25,9 @@
 // sensor noise of the real frames. tau_H = 0.6 bits sits between the two lowest non-zero 3x3
 // values, 0.503 (one stray value) and 0.764 (a 7/2 split): a flat window survives one noisy
 // pixel, while a step edge (6/3, 0.918 bits) is never penalised. Two bin grids offset by half a
-// bin (entropy_two_phase) handle flat regions that sit on a bin edge.
+// bin (entropy_two_phase) handle flat regions that sit on a bin edge. With a 3x3 patch, at most
+// 256 levels and tau_H < 0.764, the indicator needs no entropy at all (flat_mask.hpp); other
+// settings are exact too but pay for the entropy.
 namespace vti::srw {
 
 struct SrwOptions {
