@@ -76,10 +76,10 @@ PreparedFramePtr Estimator::preprocess(const FrameSet& fs) {
     if (c >= fs.images.size() || fs.images[c].empty()) continue;
     const cv::Mat& raw = fs.images[c];
     auto& pc = pf->cams[c];
-    // A thermal camera repeats its last frame during a NUC: an (almost) identical raw image is
-    // not a new measurement and must not pull the pose towards "no motion".
-    const bool thermal = rig_.cams[c].modality == Modality::kThermal;
-    if (thermal && !last_raw_[c].empty() && last_raw_[c].size() == raw.size() && last_raw_[c].type() == raw.type()) {
+    // A thermal camera repeats its last frame during a NUC, and a faulty driver can repeat any
+    // camera's frame: an (almost) identical raw image is not a new measurement (sensor noise
+    // alone makes two real exposures differ) and must not pull the pose towards "no motion".
+    if (!last_raw_[c].empty() && last_raw_[c].size() == raw.size() && last_raw_[c].type() == raw.type()) {
       cv::Mat d;
       cv::absdiff(raw, last_raw_[c], d);
       const cv::Scalar m = cv::mean(d);

@@ -9,6 +9,7 @@
 #include "core/common/error.hpp"
 #include "core/common/progress.hpp"
 #include "core/config/config.hpp"
+#include "core/estimator/frame_prefetcher.hpp"
 #include "core/io/dataset.hpp"
 #include "core/io/image_io.hpp"
 #include "core/io/kalibr.hpp"
@@ -63,6 +64,19 @@ RunSummary run_sequence(const RunOptions& ro) {
     size_t imu_i = 0;
     double last_out_ms = -1;
     const auto t_start = std::chrono::steady_clock::now();
+    // The camera 'driver': decodes up to 4 frames ahead on its own thread (frame_prefetcher.hpp).
+    FramePrefetcher frames(
+        [&](size_t i) {
+          FrameSet f;
+          f.t_ns = master[i].t_ns;
+          f.images.push_back(io::read_image(master[i].path));
+          for (size_t c = 1; c < labels.size(); ++c) {
+            auto it = others[c].find(f.t_ns);
+            f.images.push_back(it == others[c].end() ? cv::Mat() : io::read_image(it->second));
+          }
+          return f;
+        },
+        n, 4);
     try {
       for (size_t i = 0; i < n; ++i) {
         const Timestamp t = master[i].t_ns;
@@ -74,14 +88,10 @@ RunSummary run_sequence(const RunOptions& ro) {
         // One sample past the frame lets the IMU be interpolated exactly at the stamp.
         if (imu_i < imu.size()) est.add_imu(imu[imu_i]);
         FrameSet fsets;
-        fsets.t_ns = t;
         {
+          // Time spent waiting for the decoded frame (decoding itself runs ahead).
           ScopedTimer timer(lat, "image_io");
-          fsets.images.push_back(io::read_image(master[i].path));
-          for (size_t c = 1; c < labels.size(); ++c) {
-            auto it = others[c].find(t);
-            fsets.images.push_back(it == others[c].end() ? cv::Mat() : io::read_image(it->second));
-          }
+          fsets = std::move(*frames.next());
         }
         const FrameEstimate e = est.add_frame(fsets);
         if (e.valid) {

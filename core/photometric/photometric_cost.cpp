@@ -40,8 +40,8 @@ int evaluate_pattern(const HostPatch& patch, const CameraModel& Kh, const Camera
       zero_row();
       continue;
     }
-    const Vec3 X = ray / rho;
-    const Vec3 p = R * X + t;
+    const Vec3 R_ray = R * ray;
+    const Vec3 p = R_ray / rho + t;
     if (p.z() < 1e-6) {
       zero_row();
       continue;
@@ -65,7 +65,7 @@ int evaluate_pattern(const HostPatch& patch, const CameraModel& Kh, const Camera
                                -(It[1] * Kt.fx * p.x() + It[2] * Kt.fy * p.y()) * iz * iz);
       dr_dp *= f;
       if (J_p) J_p->row(k) = dr_dp;
-      if (J_rho) J_rho[k] = dr_dp.dot(R * (-ray / (rho * rho)));
+      if (J_rho) J_rho[k] = -dr_dp.dot(R_ray) / (rho * rho);
     }
     // raw = I_t - a I_h - b_t + a b_h with a = exp(a_t - a_h) e.
     const double dA = aff.a * (patch.intensity[k] - ab_host[1]);

@@ -122,7 +122,9 @@ TEST_F(EndToEnd, StuckCameraStreamIsDeclaredLost) {
   const auto& f1 = ds.frames("cam1");
   ASSERT_EQ(f0.size(), f1.size());
   const auto& imu = ds.imu();
-  const size_t stuck = f0.size() * 45 / 100;  // moving at ~0.7 m/s, 1.6 s before the end
+  // Moving at ~0.7 m/s, 2.2 s before the end: longer than the IMU coasting allowance, since a
+  // repeated frame is no measurement and the estimator coasts on the IMU until then.
+  const size_t stuck = f0.size() * 28 / 100;
   std::vector<cv::Mat> held;
   size_t imu_i = 0;
   int poses_after_stuck = 0;
@@ -149,8 +151,12 @@ TEST_F(EndToEnd, StuckCameraStreamIsDeclaredLost) {
               st.message.c_str(), poses_after_stuck);
   EXPECT_TRUE(st.tracking_lost) << "the stuck stream was tracked to the end: " << st.message;
   ASSERT_TRUE(st.lost_time_s.has_value());
-  // Within the IMU coasting allowance (tracking.max_coast_s = 2 s) plus a keyframe or two.
+  // Within the IMU coasting allowance (tracking.max_coast_s = 2 s) plus a keyframe or two, and
+  // not before the stream got stuck.
   EXPECT_LT(*st.lost_time_s - t_stuck, opts.tracking.max_coast_s + 0.5);
+  EXPECT_GT(*st.lost_time_s, t_stuck);
+  // The repeated frames were recognised as such (frame-level check), not tracked as "no motion".
+  EXPECT_GT(st.frozen_frames, 0);
 }
 
 }  // namespace

@@ -1,0 +1,48 @@
+#pragma once
+// Decodes the input frames ahead of the estimator on a thread of its own, the way a camera
+// driver hands over images: PNG decoding (~15 ms per stereo pair at 640x512) then no longer sits
+// on the tracking thread. The queue is bounded (`depth` frames ahead), frames come out in index
+// order, and an exception thrown while loading frame i is rethrown by the next() that would have
+// returned it, so a bad file stops the run at the same frame as a synchronous read would.
+#include <condition_variable>
+#include <cstddef>
+#include <deque>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "core/estimator/frame.hpp"
+
+namespace vti::estimator {
+
+class FramePrefetcher {
+ public:
+  using Loader = std::function<FrameSet(size_t index)>;
+  /// Loads frames 0..count-1 with `load`, at most `depth` (>= 1) ahead of the consumer.
+  FramePrefetcher(Loader load, size_t count, size_t depth);
+  ~FramePrefetcher();  ///< stops the loader and joins it, also when frames remain unread
+  FramePrefetcher(const FramePrefetcher&) = delete;
+  FramePrefetcher& operator=(const FramePrefetcher&) = delete;
+
+  /// The next frame in order (waits for it if it is still loading); nullopt after the last.
+  std::optional<FrameSet> next();
+  /// Frames loaded and not yet taken (for tests and diagnostics).
+  size_t buffered() const;
+
+ private:
+  void run();
+
+  Loader load_;
+  size_t count_, depth_;
+  size_t taken_ = 0;
+  mutable std::mutex m_;
+  std::condition_variable cv_;
+  std::deque<FrameSet> ready_;
+  std::exception_ptr error_;  ///< from the frame just after those in ready_
+  bool stop_ = false;
+  std::thread worker_;
+};
+
+}  // namespace vti::estimator
