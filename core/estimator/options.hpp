@@ -35,14 +35,15 @@ struct PhotometricOptions {
   double outlier_th_base = 26.0;   ///< energy threshold TH = (0.5 base + 0.5 * factor * e)^2 ...
   double outlier_th_factor = 1.5;  ///< ... with e the sqrt of the 70th percentile energy (DSO)
   /// Weight of the photometric and static stereo residuals in the window, against the IMU factors:
-  /// 1 / sigma^2 for a per-pixel intensity noise sigma. 1 treats every pixel as an independent
-  /// 1-grey-level measurement, so thousands of residuals override the IMU (vision errors flow into
-  /// the biases, which the health checks then catch). The measured inlier RMS is 3-6 grey levels;
-  /// 1/16 measured better (quick DAY-OUT stereo-rgb ATE 0.026 -> 0.021 m, smoke GLARE-OUT
-  /// stereo-tir TF -> ok at 0.057 m) but then the window follows the IMU and a stuck camera stream
-  /// only shows as frame poses up to 0.2 m off the IMU, which no check declares yet (the
-  /// StuckCameraStream test fails). Left at 1 until a frame-level check covers that.
-  double window_weight = 1.0;
+  /// 1 / sigma^2 for a per-pixel intensity noise sigma. 1 would treat every pixel as an independent
+  /// 1-grey-level measurement, so thousands of residuals override the IMU: vision errors flow into
+  /// the biases and the whitened IMU residual of a keyframe interval reaches chi2 ~ 1000 on 15
+  /// degrees of freedom even on DAY-OUT. The measured inlier RMS is 3-6 grey levels, so sigma = 4
+  /// (weight 1/16): then chi2 sits near 15 where vision is good (quick NIGHT-OUT, its lit part) and
+  /// stereo-rgb on quick GLARE-OUT and TIR-NOISE-IN finishes (0.095 m, 0.247 m) instead of TF.
+  /// A stuck camera stream, which the heavier weight used to expose through the biases, is caught
+  /// at the frame level (repeated frames are frozen, then the IMU coasting limit).
+  double window_weight = 0.0625;
   template <class V>
   void visit(V& v) {
     v.field("gradient_c", gradient_c, "gradient-dependent weight constant c", 1.0, 1000.0);
