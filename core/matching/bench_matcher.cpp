@@ -17,6 +17,8 @@
 #include "core/common/source_dir.hpp"
 #include "core/io/dataset.hpp"
 #include "core/io/image_io.hpp"
+#include "core/config/config.hpp"
+#include "core/matching/matching_options.hpp"
 #include "core/matching/prior_scoring.hpp"
 #include "core/thermal/fieldscale.hpp"
 
@@ -196,6 +198,142 @@ int run_align(const std::string& seq, int pair) {
   return 0;
 }
 
+
+// What the precision gate leaves to match on a generated pair: the rectified-RGB pixels seen by
+// both cameras at their GT depth, binned by GT disparity, and how many of them carry an
+// x-gradient (the candidate measure) above the candidate floor.
+int run_reach(const std::string& seq, int pair) {
+  const io::Dataset ds = io::Dataset::open(seq);
+  const auto depth = ds.depth_frames("cam0");
+  std::map<int64_t, std::string> rgb, tir;
+  for (const auto& r : ds.frames("cam0")) rgb[r.t_ns] = r.path;
+  for (const auto& r : ds.frames("cam3")) tir[r.t_ns] = r.path;
+  std::vector<ImageRecord> ok;
+  for (const auto& d : depth)
+    if (rgb.count(d.t_ns) && tir.count(d.t_ns)) ok.push_back(d);
+  if (ok.empty()) return 1;
+  const ImageRecord& rec = ok[std::min<size_t>(pair, ok.size() - 1)];
+  const PairGeometry g(ds.calibration().camera("cam0"), ds.calibration().camera("cam3"));
+  const StereoRectifier& R = g.rectifier;
+  cv::Mat grey = io::read_image(rgb[rec.t_ns]);
+  if (grey.channels() == 3) cv::cvtColor(grey, grey, cv::COLOR_BGR2GRAY);
+  const cv::Mat z0 = io::read_exr_depth(rec.path);
+  const cv::Mat L = R.rectify_left(grey);
+  cv::Mat f, gx;
+  L.convertTo(f, CV_32F);
+  cv::GaussianBlur(f, f, cv::Size(0, 0), 1.0);
+  cv::Sobel(f, gx, CV_32F, 1, 0, 3, 1.0 / 8.0);
+  const SE3 T_r_l = R.T_l_r().inverse();
+  const double edges[] = {0, 2, 5, 7.5, 10, 15, 20, 30, 50, 1e9};
+  int all[9] = {}, grad[9] = {};
+  int umin = 9999, umax = -1, vmin = 9999, vmax = -1;
+  for (int y = 0; y < L.rows; ++y)
+    for (int x = 0; x < L.cols; ++x) {
+      Vec2 uv, uv3, rr;
+      if (!R.rect_to_left(Vec2(x, y), &uv) || !R.left().model.in_image(uv)) continue;
+      const double z = gt_depth_at(z0, uv);
+      if (z <= 0) continue;
+      Vec3 ray;
+      R.left().model.unproject(uv, &ray);
+      if (!R.right().model.project(T_r_l * (ray * (z / ray.z())), &uv3) || !R.right().model.in_image(uv3) ||
+          !R.right_to_rect(uv3, &rr))
+        continue;
+      umin = std::min(umin, int(uv.x())); umax = std::max(umax, int(uv.x()));
+      vmin = std::min(vmin, int(uv.y())); vmax = std::max(vmax, int(uv.y()));
+      const double d = x - rr.x();
+      int b = 0;
+      while (b < 8 && d >= edges[b + 1]) ++b;
+      ++all[b];
+      if (std::abs(gx.at<float>(y, x)) >= 6.0) ++grad[b];
+    }
+  std::printf("reach %s pair %d: shared RGB box u [%d, %d] v [%d, %d]\n", seq.c_str(), pair, umin, umax, vmin, vmax);
+  for (int b = 0; b < 9; ++b)
+    std::printf("  d in [%5.1f, %5.1f): pixels %7d  |gx|>=6: %6d\n", edges[b], std::min(edges[b + 1], 999.0), all[b], grad[b]);
+  return 0;
+}
+
+
+// Which check rejects what, against the truth: every candidate's fate (match_rectified's trace)
+// on generated pairs, with its best disparity compared with the GT disparity of its rectified
+// pixel. "right" = within 5% of the GT disparity (the prior inlier gate), "far" = GT d below the
+// precision gate's 10 px. A check that rejects mostly right candidates is too strict.
+int run_gates(const std::string& seq, int every, const MatchingOptions& mo, const std::string& csv_path) {
+  const io::Dataset ds = io::Dataset::open(seq);
+  const auto depth = ds.depth_frames("cam0");
+  std::map<int64_t, std::string> rgb, tir;
+  for (const auto& r : ds.frames("cam0")) rgb[r.t_ns] = r.path;
+  for (const auto& r : ds.frames("cam3")) tir[r.t_ns] = r.path;
+  std::vector<ImageRecord> ok;
+  for (const auto& d : depth)
+    if (rgb.count(d.t_ns) && tir.count(d.t_ns)) ok.push_back(d);
+  PairGeometry g(ds.calibration().camera("cam0"), ds.calibration().camera("cam3"), mo.rectify);
+  g.min_depth_m = mo.triangulation.min_depth_m;
+  g.max_depth_m = mo.triangulation.max_depth_m;
+  const StereoRectifier& R = g.rectifier;
+  const SE3 T_r_l = R.T_l_r().inverse();
+  CpuMatcherOptions co = mo.cpu;
+  co.descriptor = mo.matcher.substr(4);
+  CpuMatcher matcher(co);
+  thermal::Fieldscale fs(mo.fieldscale);
+  const int nf = static_cast<int>(CandidateFate::kCount);
+  std::vector<long> total(nf), right(nf), nogt(nf), near(nf), near_right(nf);
+  long prior_band[4][3] = {};  // GT d band x (inlier, wrong by < 2 px, gross)
+  FILE* csv = csv_path.empty() ? nullptr : std::fopen(csv_path.c_str(), "w");
+  if (csv) std::fprintf(csv, "pair,x,y,fate,d,d_gt,score,uniqueness,split_dev,lr_diff,coarse_diff,gradient,support\n");
+  const double min_d = mo.triangulation.sigma_disparity_px / std::max(mo.triangulation.max_rel_sigma, 1e-9);
+  for (size_t k = 0; k < ok.size(); k += std::max(1, every)) {
+    const ImageRecord& rec = ok[k];
+    MatchRequest req;
+    cv::Mat grey = io::read_image(rgb[rec.t_ns]);
+    if (grey.channels() == 3) cv::cvtColor(grey, grey, cv::COLOR_BGR2GRAY);
+    req.rgb_grey = grey;
+    req.tir_8u = fs.process(io::read_image(tir[rec.t_ns]));
+    const cv::Mat z0 = io::read_exr_depth(rec.path);
+    std::vector<CandidateTrace> trace;
+    matcher.match_traced(req, g, &trace);
+    for (const auto& t : trace) {
+      const int f = static_cast<int>(t.fate);
+      ++total[f];
+      Vec2 uv, uv3, rr;
+      double z = 0;
+      if (R.rect_to_left(t.left, &uv) && R.left().model.in_image(uv)) z = gt_depth_at(z0, uv);
+      Vec3 ray;
+      if (z <= 0 || !R.left().model.unproject(uv, &ray) || !R.right().model.project(T_r_l * (ray * (z / ray.z())), &uv3) ||
+          !R.right_to_rect(uv3, &rr)) {
+        ++nogt[f];
+        continue;
+      }
+      const double dgt = t.left.x() - rr.x();
+      const bool is_right = std::isfinite(t.disparity) && std::abs(t.disparity - dgt) < 0.05 * dgt;
+      right[f] += is_right;
+      if (dgt >= min_d) {
+        ++near[f];
+        near_right[f] += is_right;
+      }
+      if (csv && std::isfinite(t.score))
+        std::fprintf(csv, "%zu,%.1f,%.1f,%d,%.3f,%.3f,%.4f,%.3f,%.3f,%.3f,%.3f,%.2f,%d\n", k, t.left.x(), t.left.y(), f, t.disparity,
+                     dgt, t.score, t.uniqueness, t.split_dev, t.lr_diff, t.coarse_diff, t.gradient, t.support);
+      if (t.fate == CandidateFate::kAccepted && t.disparity >= min_d) {
+        // Accepted and past the precision gate: a prior. Its error by GT disparity band.
+        const int band = dgt < 15 ? 0 : dgt < 20 ? 1 : dgt < 30 ? 2 : 3;
+        const double e = std::abs(t.disparity - dgt);
+        ++prior_band[band][e < 0.05 * dgt ? 0 : e < 2.0 ? 1 : 2];
+      }
+    }
+  }
+  std::printf("gates %s every %d: fate, candidates, no GT, right (<5%% of d_gt), GT d >= %.1f px, of those right\n",
+              seq.c_str(), every, min_d);
+  for (int f = 0; f < nf; ++f)
+    std::printf("  %-14s %7ld %7ld %7ld %7ld %7ld\n", candidate_fate_name(static_cast<CandidateFate>(f)), total[f], nogt[f],
+                right[f], near[f], near_right[f]);
+  const char* bands[] = {"[10,15)", "[15,20)", "[20,30)", ">=30"};
+  for (int b = 0; b < 4; ++b)
+    std::printf("  priors GT d %-8s inlier %6ld  wrong<2px %6ld  gross %6ld\n", bands[b], prior_band[b][0], prior_band[b][1],
+                prior_band[b][2]);
+  if (csv) std::fclose(csv);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -229,8 +367,26 @@ int main(int argc, char** argv) {
   auto* align = app.add_subcommand("align", "residual shift of the GT-warped rectified TIR against the rectified RGB");
   align->add_option("--sequence", seq, "generated sequence folder")->required();
   align->add_option("--pair", pair, "index among the pairs with depth and TIR");
+  auto* reach = app.add_subcommand("reach", "GT disparity histogram of the pixels both cameras see (one pair)");
+  reach->add_option("--sequence", seq, "generated sequence folder")->required();
+  reach->add_option("--pair", pair, "index among the pairs with depth and TIR");
+  auto* gates = app.add_subcommand("gates", "every candidate's fate against the GT disparity (generated sequence)");
+  int every = 4;
+  std::string config;
+  gates->add_option("--sequence", seq, "generated sequence folder")->required();
+  gates->add_option("--every", every, "every Nth pair with depth and TIR");
+  std::string csv_path;
+  gates->add_option("--csv", csv_path, "write the candidates that passed the per-candidate checks (with GT) here");
+  gates->add_option("--config", config, "matching config (JSON); default: in-code defaults");
   CLI11_PARSE(app, argc, argv);
+  if (gates->parsed()) {
+    cv::setNumThreads(1);
+    MatchingOptions mo;
+    if (!config.empty()) mo = config::load_file<MatchingOptions>(config);
+    return run_gates(seq, every, mo, csv_path);
+  }
   if (align->parsed()) return run_align(seq, pair);
+  if (reach->parsed()) return run_reach(seq, pair);
   cv::setNumThreads(1);  // the latency target is per core
   if (llvip->parsed()) return run_llvip(data, desc, scale, search, opt);
   return run_latency(desc, runs, opt);

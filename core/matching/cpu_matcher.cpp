@@ -125,9 +125,17 @@ double subpixel(const float* cost, int n, int i) {
 
 }  // namespace
 
+const char* candidate_fate_name(CandidateFate f) {
+  static const char* const names[] = {"accepted", "no_descriptor", "range_edge", "score", "uniqueness", "margin",
+                                      "energy", "tir_centre", "split", "left_right", "coarse", "support"};
+  const int i = static_cast<int>(f);
+  return i >= 0 && i < static_cast<int>(CandidateFate::kCount) ? names[i] : "?";
+}
+
 std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& right, double d_min, double d_max,
                                             const CpuMatcherOptions& opt, int* candidates_out,
-                                            const cv::Mat& valid_left, const cv::Mat& valid_right) {
+                                            const cv::Mat& valid_left, const cv::Mat& valid_right,
+                                            std::vector<CandidateTrace>* trace) {
   require(left.type() == CV_8UC1 && right.type() == CV_8UC1, "match_rectified expects two CV_8UC1 images");
   require(left.size() == right.size(), "match_rectified expects rectified images of one size");
   require(d_max >= d_min, "empty disparity range", {"", 0, "depth range"});
@@ -194,13 +202,19 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
   const bool split = opt.split_tolerance_px > 0;
   std::vector<float> cost[kParts], back, fine, tmp(n);
   std::vector<RectifiedMatch> out;
+  std::vector<size_t> out_trace;  // trace index of each match in `out`
+  if (trace) trace->clear();
+  // Records a candidate's fate (diagnostics only); `d` is its best disparity so far.
+  auto fate = [&](const cv::Point& p, CandidateFate f, double d) {
+    if (trace) trace->push_back({Vec2(p.x, p.y), d, f});
+  };
   const int dlo_all = static_cast<int>(std::ceil(d_min)), dhi_all = static_cast<int>(std::floor(d_max));
   for (const auto& p : cand) {
     const Desc* dl = left_rows.get(p.x, p.y);
-    if (!dl) continue;
+    if (!dl) { fate(p, CandidateFate::kNoDescriptor, NAN); continue; }
     // Right pixel x - d must have a full descriptor.
     const int dlo = std::max(dlo_all, p.x - (W - 1 - r)), dhi = std::min(dhi_all, p.x - r);
-    if (dhi - dlo < 2) continue;
+    if (dhi - dlo < 2) { fate(p, CandidateFate::kRangeEdge, NAN); continue; }
     const int nd = dhi - dlo + 1;
     for (int k = 0; k < (split ? kParts : 1); ++k) cost[k].assign(nd, 1.f);
     const uint8_t* okr = ok_r.ptr<uint8_t>(p.y);
@@ -218,13 +232,13 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
     }
     const SearchResult s = best_of(cost[0].data(), nd);
     const double score = 1.0 - s.cost;
-    if (score < opt.min_score) continue;
-    if (s.best == 0 || s.best == nd - 1) continue;  // at the range edge
+    if (score < opt.min_score) { fate(p, CandidateFate::kScore, dlo + s.best); continue; }
+    if (s.best == 0 || s.best == nd - 1) { fate(p, CandidateFate::kRangeEdge, dlo + s.best); continue; }
     const double uniq = s.second / std::max(s.cost, 1e-6);
-    if (uniq < opt.uniqueness_ratio) continue;
+    if (uniq < opt.uniqueness_ratio) { fate(p, CandidateFate::kUniqueness, dlo + s.best); continue; }
     // The ratio alone is fragile near cost 0 (a 0.02 vs 0.028 cost passes 1.4 on repeated
     // facades): the runner-up must also trail by an absolute similarity margin.
-    if (s.second - s.cost < opt.min_margin) continue;
+    if (s.second - s.cost < opt.min_margin) { fate(p, CandidateFate::kMargin, dlo + s.best); continue; }
     const int d1 = dlo + s.best;
     double disparity = d1 + subpixel(cost[0].data(), nd, s.best);
     if (opt.subpixel_step > 0) {
@@ -247,7 +261,7 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
     // noise, which a normalised descriptor turns into full-strength random vectors.
     const int xr = p.x - d1;
     const Desc* dr = right_rows.get(xr, p.y);
-    if (!dr || dr->energy < opt.min_energy || dl->energy < opt.min_energy) continue;
+    if (!dr || dr->energy < opt.min_energy || dl->energy < opt.min_energy) { fate(p, CandidateFate::kEnergy, disparity); continue; }
 
     // Centre check: the RGB edge the candidate sits on must exist in the TIR at the match, with
     // the same orientation modulo pi (a window can match on its surroundings while its centre
@@ -257,26 +271,29 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
       const float ax = gx.at<float>(p.y, p.x), ay = gy.at<float>(p.y, p.x);
       const float bx = rgx.at<float>(p.y, xi), by = rgy.at<float>(p.y, xi);
       const double na = ax * ax + ay * ay, nb = bx * bx + by * by;
-      if (nb < opt.min_tir_gradient * opt.min_tir_gradient) continue;
+      if (nb < opt.min_tir_gradient * opt.min_tir_gradient) { fate(p, CandidateFate::kTirCentre, disparity); continue; }
       // cos of the doubled angle difference: polarity-free orientation agreement.
       const double c2 = ((ax * ax - ay * ay) * (bx * bx - by * by) + 4.0 * ax * ay * bx * by) / std::max(na * nb, 1e-9);
-      if (c2 < cos2_min) continue;
+      if (c2 < cos2_min) { fate(p, CandidateFate::kTirCentre, disparity); continue; }
     }
 
     // Depth-edge / mixed-window check: each half of the window must agree on the disparity.
+    double split_dev = 0;
     if (split) {
-      bool ok = true;
-      for (int k = 1; k < kParts && ok; ++k) {
+      // The disparity error a prior may carry grows with d (a 5% inverse-depth gate), so the
+      // halves may disagree more at near range.
+      const double split_tol = std::max(opt.split_tolerance_px, opt.split_rel * disparity);
+      for (int k = 1; k < kParts; ++k) {
         const int b = static_cast<int>(std::min_element(cost[k].begin(), cost[k].end()) - cost[k].begin());
-        ok = std::abs(dlo + b + subpixel(cost[k].data(), nd, b) - disparity) <= opt.split_tolerance_px;
+        split_dev = std::max(split_dev, std::abs(dlo + b + subpixel(cost[k].data(), nd, b) - disparity));
       }
-      if (!ok) continue;
+      if (split_dev > split_tol) { fate(p, CandidateFate::kSplit, disparity); continue; }
     }
 
     // Left-right consistency: search the left row for the right pixel's best match, refined
     // to sub-pixel like the forward match.
     const int elo = std::max(dlo_all, r - xr), ehi = std::min(dhi_all, W - 1 - r - xr);
-    if (ehi < elo) continue;
+    if (ehi < elo) { fate(p, CandidateFate::kLeftRight, disparity); continue; }
     back.assign(ehi - elo + 1, 1.f);
     const uint8_t* okl = ok_l.ptr<uint8_t>(p.y);
     for (int d = elo; d <= ehi; ++d) {
@@ -286,7 +303,7 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
     }
     const int b2 = static_cast<int>(std::min_element(back.begin(), back.end()) - back.begin());
     const double d2 = elo + b2 + subpixel(back.data(), static_cast<int>(back.size()), b2);
-    if (std::abs(d2 - disparity) > opt.lr_tolerance_px) continue;
+    if (std::abs(d2 - disparity) > opt.lr_tolerance_px) { fate(p, CandidateFate::kLeftRight, disparity); continue; }
 
     RectifiedMatch m;
     m.disparity = disparity;
@@ -295,36 +312,70 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
     m.score = score;
     m.uniqueness = uniq;
     out.push_back(m);
+    fate(p, CandidateFate::kAccepted, disparity);
+    if (trace) {
+      CandidateTrace& t = trace->back();
+      t.score = score;
+      t.uniqueness = uniq;
+      t.split_dev = split_dev;
+      t.lr_diff = std::abs(d2 - disparity);
+      t.gradient = mag.at<float>(p.y, p.x);
+    }
+    if (trace) out_trace.push_back(trace->size() - 1);
   }
   if (opt.coarse_tolerance_px > 0 && !out.empty()) {
     // Coarse-scale confirmation: the same descriptor at half resolution sees twice the context,
     // which repeated facades and blotchy thermal ground rarely fool twice. Its best disparity
-    // over the whole range must agree with the fine match.
-    cv::Mat lc, rc;
-    cv::pyrDown(left, lc);
-    cv::pyrDown(right, rc);
-    const DenseDescriptor Lc(lc, kind), Rc(rc, kind);
-    const int rr = Lc.radius(), Wc = lc.cols;
+    // over the whole range must agree with the fine match. Further levels (coarse_levels) double
+    // the context again, and the tolerance with it: a facade whose windows repeat with a period
+    // of a few descriptor windows fools one level consistently, but not the level whose window
+    // spans the facade's ends.
+    cv::Mat lc = left, rc = right;
     std::vector<float> a(n), b(n), cc;
-    std::vector<RectifiedMatch> kept;
-    for (const auto& m : out) {
-      const int xc = static_cast<int>(std::lround(m.left.x() / 2)), yc = static_cast<int>(std::lround(m.left.y() / 2));
-      if (!Lc.valid(xc, yc) || Lc.extract(xc, yc, a.data()) <= 0) continue;
-      const int lo = std::max(static_cast<int>(std::floor(d_min / 2)), xc - (Wc - 1 - rr));
-      const int hi = std::min(static_cast<int>(std::ceil(d_max / 2)), xc - rr);
-      if (hi < lo) continue;
-      cc.assign(hi - lo + 1, 1.f);
-      for (int d = lo; d <= hi; ++d) {
-        const int xr = xc - d;
-        const int xf = std::clamp(2 * xr, 0, W - 1), yf = std::clamp(2 * yc, 0, H - 1);
-        if (!ok_r.at<uint8_t>(yf, xf) || Rc.extract(xr, yc, b.data()) <= 0) continue;
-        cc[d - lo] = cosine_cost(a.data(), b.data(), n);
+    for (int level = 1; level <= std::max(1, opt.coarse_levels) && !out.empty(); ++level) {
+      cv::Mat l2, r2;
+      cv::pyrDown(lc, l2);
+      cv::pyrDown(rc, r2);
+      lc = l2;
+      rc = r2;
+      const double sc = std::ldexp(1.0, level);                   // pixels of the full image per coarse pixel
+      const double tol = opt.coarse_tolerance_px * sc / 2.0;       // 1x at level 1, 2x at level 2, ...
+      const DenseDescriptor Lc(lc, kind), Rc(rc, kind);
+      const int rr = Lc.radius(), Wc = lc.cols;
+      std::vector<RectifiedMatch> kept;
+      std::vector<size_t> kept_trace;
+      for (size_t mi = 0; mi < out.size(); ++mi) {
+        const RectifiedMatch& m = out[mi];
+        auto reject = [&] { if (trace) (*trace)[out_trace[mi]].fate = CandidateFate::kCoarse; };
+        const int xc = static_cast<int>(std::lround(m.left.x() / sc)), yc = static_cast<int>(std::lround(m.left.y() / sc));
+        if (!Lc.valid(xc, yc) || Lc.extract(xc, yc, a.data()) <= 0) { reject(); continue; }
+        const int lo = std::max(static_cast<int>(std::floor(d_min / sc)), xc - (Wc - 1 - rr));
+        const int hi = std::min(static_cast<int>(std::ceil(d_max / sc)), xc - rr);
+        if (hi < lo) { reject(); continue; }
+        cc.assign(hi - lo + 1, 1.f);
+        for (int d = lo; d <= hi; ++d) {
+          const int xr = xc - d;
+          const int xf = std::clamp(static_cast<int>(sc * xr), 0, W - 1), yf = std::clamp(static_cast<int>(sc * yc), 0, H - 1);
+          if (!ok_r.at<uint8_t>(yf, xf) || Rc.extract(xr, yc, b.data()) <= 0) continue;
+          cc[d - lo] = cosine_cost(a.data(), b.data(), n);
+        }
+        const int bi = static_cast<int>(std::min_element(cc.begin(), cc.end()) - cc.begin());
+        const double dc = sc * (lo + bi + subpixel(cc.data(), static_cast<int>(cc.size()), bi));
+        const double diff = std::abs(dc - m.disparity);
+        if (trace) {
+          double& cd = (*trace)[out_trace[mi]].coarse_diff;  // worst level, in level-1 tolerance units
+          cd = std::isfinite(cd) ? std::max(cd, diff * 2.0 / sc) : diff * 2.0 / sc;
+        }
+        if (diff <= tol) {
+          kept.push_back(m);
+          if (trace) kept_trace.push_back(out_trace[mi]);
+        } else {
+          reject();
+        }
       }
-      const int bi = static_cast<int>(std::min_element(cc.begin(), cc.end()) - cc.begin());
-      const double dc = 2.0 * (lo + bi + subpixel(cc.data(), static_cast<int>(cc.size()), bi));
-      if (std::abs(dc - m.disparity) <= opt.coarse_tolerance_px) kept.push_back(m);
+      out.swap(kept);
+      out_trace.swap(kept_trace);
     }
-    out.swap(kept);
   }
   if (opt.min_support > 0) {
     // Neighbour support: surfaces are mostly smooth, so a correct match has nearby matches at a
@@ -340,14 +391,16 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
         if (dist2 > R2) continue;
         if (std::abs(out[i].disparity - out[j].disparity) <= 1.0 + opt.support_slope * std::sqrt(dist2)) ++support;
       }
+      if (trace) (*trace)[out_trace[i]].support = support;
       if (support >= opt.min_support) kept.push_back(out[i]);
+      else if (trace) (*trace)[out_trace[i]].fate = CandidateFate::kSupport;
     }
     out.swap(kept);
   }
   return out;
 }
 
-MatchSet CpuMatcher::match(const MatchRequest& req, const PairGeometry& g) {
+MatchSet CpuMatcher::match_traced(const MatchRequest& req, const PairGeometry& g, std::vector<CandidateTrace>* trace) {
   const StereoRectifier& rect = g.rectifier;
   require(!req.rgb_grey.empty() && !req.tir_8u.empty(), "match request " + std::to_string(req.keyframe_id) + " has an empty image");
   const cv::Mat left = rect.rectify_left(req.rgb_grey);
@@ -370,7 +423,7 @@ MatchSet CpuMatcher::match(const MatchRequest& req, const PairGeometry& g) {
   set.keyframe_id = req.keyframe_id;
   set.t_ns = req.t_ns;
   const auto rm = match_rectified(left, right, d_min, d_max, options_, &set.candidates, rect.valid_left(),
-                                  rect.valid_right());
+                                  rect.valid_right(), trace);
   set.matches.reserve(rm.size());
   for (const auto& m : rm) {
     Correspondence c;

@@ -21,8 +21,10 @@ struct CpuMatcherOptions {
   double min_margin = 0.0;          // best minus runner-up similarity (at least 2 px away)
   double lr_tolerance_px = 1.0;     // left-right consistency on sub-pixel disparities
   double split_tolerance_px = 0.5;  // half-window disparity agreement (depth edges); 0 = off
+  double split_rel = 0.0;           // ... or within this fraction of the disparity, whichever is larger
   double min_energy = 0.0;          // descriptor energy floor on both sides; 0 = off
   double coarse_tolerance_px = 2.0; // half-resolution search must agree within this [px]; 0 = off
+  int coarse_levels = 1;            // pyramid levels of the coarse check (tolerance doubles per level)
   int min_support = 2;              // neighbouring matches at a compatible disparity required; 0 = off
   double support_radius_px = 40.0;  // neighbourhood of the support check (rectified RGB) [px]
   double support_slope = 0.15;      // allowed disparity change per pixel of distance (slanted surfaces)
@@ -45,6 +47,8 @@ struct CpuMatcherOptions {
     v.field("split_tolerance_px", split_tolerance_px,
             "each half of the descriptor window (left/right/top/bottom) must find the disparity within this [px]; 0 = off",
             0.0, 10.0);
+    v.field("split_rel", split_rel,
+            "half-window agreement relative to the disparity: the tolerance is max(split_tolerance_px, split_rel * d)", 0.0, 1.0);
     v.field("subpixel_step", subpixel_step,
             "sub-pixel refinement: search step on interpolated descriptors over +-1 px; 0 = parabola on the integer costs",
             0.0, 0.5);
@@ -55,6 +59,8 @@ struct CpuMatcherOptions {
             0.0, 90.0);
     v.field("coarse_tolerance_px", coarse_tolerance_px,
             "multi-scale check: the best disparity at half resolution (x2) must agree within this [px]; 0 = off", 0.0, 50.0);
+    v.field("coarse_levels", coarse_levels,
+            "pyramid levels the coarse check runs on (level l: tolerance coarse_tolerance_px * 2^(l-1))", 1, 5);
     v.field("min_support", min_support, "other matches within support_radius_px at a compatible disparity a match needs; 0 = off", 0, 100);
     v.field("support_radius_px", support_radius_px, "radius of the neighbour-support check [px]", 1.0, 1000.0);
     v.field("support_slope", support_slope, "compatible: |d_i - d_j| <= 1 px + slope * distance [px/px]", 0.0, 10.0);
@@ -76,6 +82,23 @@ struct RectifiedMatch {
   double uniqueness = 0;
 };
 
+/// Why a candidate did not become a match (or that it did), in the order the checks run.
+enum class CandidateFate {
+  kAccepted = 0, kNoDescriptor, kRangeEdge, kScore, kUniqueness, kMargin, kEnergy, kTirCentre, kSplit,
+  kLeftRight, kCoarse, kSupport, kCount
+};
+const char* candidate_fate_name(CandidateFate f);
+
+/// One candidate's path through match_rectified (diagnostics: which check rejects what).
+struct CandidateTrace {
+  Vec2 left = Vec2::Zero();
+  double disparity = NAN;  // the best (sub-pixel once refined) disparity when one was found
+  CandidateFate fate = CandidateFate::kNoDescriptor;
+  // Filled for candidates that passed the per-candidate checks (fate accepted/coarse/support).
+  double score = NAN, uniqueness = NAN, split_dev = NAN, lr_diff = NAN, coarse_diff = NAN, gradient = NAN;
+  int support = -1;
+};
+
 /// The matching core on an already rectified 8-bit pair, disparities in [d_min, d_max] (may be
 /// negative: used on the registered LLVIP pairs, where the truth is 0). `valid_left` /
 /// `valid_right` (CV_8U, optional): where each image has content; a descriptor window must lie
@@ -83,13 +106,18 @@ struct RectifiedMatch {
 std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& right, double d_min, double d_max,
                                             const CpuMatcherOptions& options, int* candidates = nullptr,
                                             const cv::Mat& valid_left = cv::Mat(),
-                                            const cv::Mat& valid_right = cv::Mat());
+                                            const cv::Mat& valid_right = cv::Mat(),
+                                            std::vector<CandidateTrace>* trace = nullptr);
 
 class CpuMatcher : public Matcher {
  public:
   explicit CpuMatcher(CpuMatcherOptions options = {}) : options_(std::move(options)) {}
   std::string name() const override { return "cpu-" + options_.descriptor; }
-  MatchSet match(const MatchRequest& request, const PairGeometry& geometry) override;
+  MatchSet match(const MatchRequest& request, const PairGeometry& geometry) override {
+    return match_traced(request, geometry, nullptr);
+  }
+  /// match() with every candidate's fate in rectified coordinates (diagnostics, bench_matcher gates).
+  MatchSet match_traced(const MatchRequest& request, const PairGeometry& geometry, std::vector<CandidateTrace>* trace);
   const CpuMatcherOptions& options() const { return options_; }
 
  private:

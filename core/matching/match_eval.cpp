@@ -15,6 +15,7 @@
 #include "core/io/dataset.hpp"
 #include "core/io/image_io.hpp"
 #include "core/matching/prior_scoring.hpp"
+#include "core/matching/shared_region.hpp"
 
 namespace vti::matching {
 
@@ -92,6 +93,15 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
            sequence_dir, eval.every, matcher->name(), geometry->rectifier.rectified().width,
            geometry->rectifier.rectified().height, geometry->rectifier.focal_px(), geometry->rectifier.baseline_m());
 
+  // The spread grid covers what both cameras see (the TIR's narrower field covers only the
+  // middle of the RGB image), at the farthest depth a prior can have: the precision gate's
+  // smallest disparity. Nearer priors shift along the baseline by their extra disparity.
+  const TriangulationOptions& tri = options.triangulation;
+  const double min_prior_d = std::max({tri.min_disparity_px, tri.max_rel_sigma > 0 ? tri.sigma_disparity_px / tri.max_rel_sigma : 0.0, 1e-3});
+  const double region_depth_m = std::clamp(geometry->rectifier.fb() / min_prior_d, tri.min_depth_m, tri.max_depth_m);
+  const cv::Rect2d region = shared_region_rgb(calib.camera("cam0"), calib.camera("cam3"), region_depth_m);
+  log.info("match-eval: spread grid over the shared region u [{:.0f}, {:.0f}) v [{:.0f}, {:.0f}) of cam0 (depth {:.1f} m)",
+           region.x, region.x + region.width, region.y, region.y + region.height, region_depth_m);
   fs::create_directories(out_dir);
   const int g = std::max(1, eval.spread_grid);
   const CameraModel& cam0 = calib.camera("cam0").model;
@@ -127,6 +137,7 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
     PriorScoringOptions so;
     so.inlier_rel = eval.inlier_rel;
     so.spread_grid = g;
+    so.spread_region = region;
     const PriorScore sc = score_priors(out.priors, depth_gt, cam0, so);
     const std::vector<double>& rel = sc.rel;
     const size_t inliers = sc.inliers;
@@ -163,6 +174,7 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
                       {"inlier_rate", rel.empty() ? nlohmann::json(nullptr) : nlohmann::json(inliers / double(rel.size()))},
                       {"median_rel_depth_error", num_or_null(median(rel))},
                       {"spread_max_cell_fraction", num_or_null(spread)},
+                      {"spread_max_cell_fraction_whole_image", num_or_null(sc.spread_max_cell_fraction_image)},
                       {"latency_ms", out.compute_ms},
                       {"fieldscale_ms", fs_ms.back()}});
 
@@ -222,6 +234,8 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
       {"spread_grid", g},
       {"spread_max_cell_fraction_median", num_or_null(median(sp))},
       {"spread_max_cell_fraction_max", sp.empty() ? nlohmann::json(nullptr) : nlohmann::json(*std::max_element(sp.begin(), sp.end()))},
+      {"spread_region", {{"u0", region.x}, {"v0", region.y}, {"width", region.width}, {"height", region.height},
+                         {"depth_m", region_depth_m}}},
       {"rectified", {{"width", geometry->rectifier.rectified().width}, {"height", geometry->rectifier.rectified().height},
                      {"focal_px", geometry->rectifier.focal_px()}, {"baseline_m", geometry->rectifier.baseline_m()}}},
       {"config", config::to_json(options)},

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/matching/shared_region.hpp"
+
 namespace vti::matching {
 
 double gt_depth_at(const cv::Mat& depth, const Vec2& uv) {
@@ -56,14 +58,14 @@ PriorScore score_priors(const std::vector<MatchPoint>& priors, const cv::Mat& de
   s.priors = priors.size();
   const int g = std::max(1, opt.spread_grid);
   std::vector<int> cells(static_cast<size_t>(g) * g, 0);
+  std::vector<int> cells_image(cells);
   s.per_prior_rel.assign(priors.size(), NAN);
   s.per_prior_rho_gt.assign(priors.size(), NAN);
   s.per_prior_edge.assign(priors.size(), 0);
   for (size_t i = 0; i < priors.size(); ++i) {
     const MatchPoint& p = priors[i];
-    const int cx = std::clamp(static_cast<int>(p.uv_rgb.x() * g / cam0.width), 0, g - 1);
-    const int cy = std::clamp(static_cast<int>(p.uv_rgb.y() * g / cam0.height), 0, g - 1);
-    ++cells[static_cast<size_t>(cy) * g + cx];
+    ++cells[spread_cell(p.uv_rgb, opt.spread_region, cam0.width, cam0.height, g)];
+    ++cells_image[spread_cell(p.uv_rgb, cv::Rect2d(), cam0.width, cam0.height, g)];
     const double z = gt_depth_at(depth_gt, p.uv_rgb);
     if (z <= 0 || !(p.rho_hat > 0)) continue;
     const double rho_gt = 1.0 / z;
@@ -87,6 +89,8 @@ PriorScore score_priors(const std::vector<MatchPoint>& priors, const cv::Mat& de
   }
   s.spread_max_cell_fraction =
       priors.empty() ? NAN : *std::max_element(cells.begin(), cells.end()) / static_cast<double>(priors.size());
+  s.spread_max_cell_fraction_image =
+      priors.empty() ? NAN : *std::max_element(cells_image.begin(), cells_image.end()) / static_cast<double>(priors.size());
   return s;
 }
 

@@ -13,6 +13,9 @@ namespace vti::matching {
 struct PriorScoringOptions {
   double inlier_rel = 0.05;  ///< |rho_hat - rho_gt| / rho_gt below this is an inlier
   int spread_grid = 4;       ///< spread = the largest fraction of priors in one cell of a g x g grid
+  /// The grid covers this box of the cam0 image (shared_region.hpp: what both cameras see);
+  /// empty = the whole image.
+  cv::Rect2d spread_region;
   /// A prior is "on a depth edge" when the GT inverse depth in its 3x3 neighbourhood is not planar
   /// (see on_depth_edge): its GT is ambiguous at the pixel level (diagnostic only; every prior counts).
   double edge_rel = 0.05;
@@ -35,7 +38,8 @@ struct PriorScore {
   std::vector<double> per_prior_rel;       ///< one per prior, NaN without GT (for drawing)
   std::vector<double> per_prior_rho_gt;    ///< one per prior, NaN without GT
   std::vector<char> per_prior_edge;        ///< one per prior: GT neighbourhood spans a depth edge
-  double spread_max_cell_fraction = 0;     ///< NaN without priors
+  double spread_max_cell_fraction = 0;     ///< over spread_region; NaN without priors
+  double spread_max_cell_fraction_image = 0;  ///< the same grid over the whole image (for comparison)
 };
 
 /// `depth_gt` is CV_32F Z-depth of cam0 (0 = sky), `cam0` its camera model.

@@ -1,0 +1,144 @@
+// What match-eval and bench_matcher measure with: the shared RGB/TIR region the spread grid
+// covers, the per-candidate trace (rejection histogram) and the two gate variants it was used
+// to compare (relative half-window tolerance, multi-level coarse check).
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "core/matching/cpu_matcher.hpp"
+#include "core/matching/prior_scoring.hpp"
+#include "core/matching/shared_region.hpp"
+#include "synthetic_rig.hpp"
+
+namespace vti::matching {
+namespace {
+
+cv::Mat blobs(int w, int h, uint32_t seed) {
+  cv::Mat img(h, w, CV_32F, cv::Scalar(128));
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> ux(0, w), uy(0, h), ur(4, 22), ui(0, 255);
+  for (int i = 0; i < 900; ++i) {
+    const cv::Point c(static_cast<int>(ux(rng)), static_cast<int>(uy(rng)));
+    cv::circle(img, c, static_cast<int>(ur(rng)), cv::Scalar(ui(rng)), -1, cv::LINE_AA);
+  }
+  cv::GaussianBlur(img, img, cv::Size(0, 0), 0.8);
+  return img;
+}
+
+// Inverted polarity plus noise: a cross-modal copy.
+cv::Mat invert_noisy(const cv::Mat& f, uint32_t seed) {
+  cv::Mat n(f.size(), CV_32F), out;
+  cv::randn(n, 0, 3);
+  cv::Mat g = 255.0 - f + n;
+  g.convertTo(out, CV_8U);
+  (void)seed;
+  return out;
+}
+
+TEST(SharedRegion, NarrowTirCoversTheMiddleOfTheRgbImage) {
+  // Same centre, the TIR's focal length twice the RGB's: it sees the middle half in each axis.
+  const CameraCalibration rgb = test::make_pinhole("cam0", 640, 512, 400, 0.0);
+  CameraCalibration tir = test::make_pinhole("cam3", 640, 512, 800, 0.0);
+  const cv::Rect2d r = shared_region_rgb(rgb, tir, 10.0, 1);
+  EXPECT_NEAR(r.x, 160, 2);
+  EXPECT_NEAR(r.width, 320, 3);
+  EXPECT_NEAR(r.y, 128, 2);
+  EXPECT_NEAR(r.height, 256, 3);
+  // A baseline along x moves the box by the disparity f_rgb * B / z (here 400 * 0.3 / 2 = 60 px).
+  tir.T_b_c = SE3(Quat::Identity(), Vec3(0.3, 0, 0));
+  const cv::Rect2d s = shared_region_rgb(rgb, tir, 2.0, 1);
+  EXPECT_NEAR(s.x - r.x, 60, 2);
+  EXPECT_NEAR(s.width, 320, 3);
+  // Nothing in common: the TIR looks the other way.
+  tir.T_b_c = SE3(so3::exp(Vec3(0, M_PI, 0)), Vec3::Zero());
+  EXPECT_LE(shared_region_rgb(rgb, tir, 10.0).area(), 0.0);
+}
+
+TEST(SharedRegion, SpreadIsMeasuredOverTheRegionNotTheImage) {
+  const CameraModel cam = test::make_pinhole("cam0", 640, 512, 400, 0.0).model;
+  const cv::Rect2d region(160, 128, 320, 256);
+  EXPECT_EQ(spread_cell(Vec2(161, 129), region, 640, 512, 4), 0);
+  EXPECT_EQ(spread_cell(Vec2(479, 383), region, 640, 512, 4), 15);
+  EXPECT_EQ(spread_cell(Vec2(0, 0), region, 640, 512, 4), 0);        // outside: nearest border cell
+  EXPECT_EQ(spread_cell(Vec2(639, 511), region, 640, 512, 4), 15);
+  EXPECT_EQ(spread_cell(Vec2(161, 129), cv::Rect2d(), 640, 512, 4), 5);  // whole image
+  // Priors on an even 8x8 lattice over the region: 4 per cell of the region's 4x4 grid.
+  std::vector<MatchPoint> priors;
+  for (int j = 0; j < 8; ++j)
+    for (int i = 0; i < 8; ++i) {
+      MatchPoint p;
+      p.uv_rgb = Vec2(region.x + (i + 0.5) * region.width / 8, region.y + (j + 0.5) * region.height / 8);
+      p.rho_hat = 0.1;
+      priors.push_back(p);
+    }
+  const cv::Mat depth(512, 640, CV_32F, cv::Scalar(10.0f));
+  PriorScoringOptions o;
+  o.spread_region = region;
+  const PriorScore s = score_priors(priors, depth, cam, o);
+  EXPECT_DOUBLE_EQ(s.spread_max_cell_fraction, 1.0 / 16);
+  EXPECT_DOUBLE_EQ(s.spread_max_cell_fraction_image, 0.25);  // the middle 4 image cells hold all
+  EXPECT_EQ(s.inliers, priors.size());
+}
+
+struct Pair {
+  cv::Mat left, right;
+};
+Pair shifted_pair(int d_true, uint32_t seed) {
+  const int W = 320, H = 240;
+  const cv::Mat tex = blobs(W + d_true, H, seed);
+  Pair p;
+  tex(cv::Rect(0, 0, W, H)).convertTo(p.left, CV_8U);
+  p.right = invert_noisy(tex(cv::Rect(d_true, 0, W, H)).clone(), seed + 1);
+  return p;
+}
+
+TEST(CandidateTrace, EveryCandidateHasOneFateAndAcceptedOnesAreTheMatches) {
+  const Pair p = shifted_pair(15, 11);
+  CpuMatcherOptions o;
+  int candidates = 0;
+  std::vector<CandidateTrace> trace;
+  const auto m = match_rectified(p.left, p.right, 2, 60, o, &candidates, cv::Mat(), cv::Mat(), &trace);
+  ASSERT_GT(m.size(), 30u);
+  ASSERT_EQ(static_cast<int>(trace.size()), candidates);
+  std::vector<int> n(static_cast<int>(CandidateFate::kCount), 0);
+  for (const auto& t : trace) ++n[static_cast<int>(t.fate)];
+  EXPECT_EQ(n[static_cast<int>(CandidateFate::kAccepted)], static_cast<int>(m.size()));
+  // The accepted ones carry the match's disparity and their check values.
+  size_t k = 0;
+  for (const auto& t : trace) {
+    if (t.fate != CandidateFate::kAccepted) continue;
+    ASSERT_LT(k, m.size());
+    EXPECT_EQ(t.left, m[k].left);
+    EXPECT_DOUBLE_EQ(t.disparity, m[k].disparity);
+    EXPECT_GE(t.support, o.min_support);
+    EXPECT_LE(t.coarse_diff, o.coarse_tolerance_px);
+    EXPECT_LE(t.split_dev, o.split_tolerance_px);
+    ++k;
+  }
+  // The same matches with and without a trace.
+  EXPECT_EQ(match_rectified(p.left, p.right, 2, 60, o).size(), m.size());
+  EXPECT_STREQ(candidate_fate_name(CandidateFate::kSplit), "split");
+}
+
+TEST(CpuMatcherGates, RelativeSplitToleranceOnlyAddsMatchesAndCoarseLevelsOnlyRemove) {
+  const Pair p = shifted_pair(30, 21);
+  CpuMatcherOptions base;
+  const auto m0 = match_rectified(p.left, p.right, 2, 60, base);
+  CpuMatcherOptions rel = base;
+  rel.split_rel = 0.05;  // 1.5 px at d = 30 instead of 0.5 px
+  const auto m1 = match_rectified(p.left, p.right, 2, 60, rel);
+  CpuMatcherOptions lv = base;
+  lv.coarse_levels = 2;
+  const auto m2 = match_rectified(p.left, p.right, 2, 60, lv);
+  ASSERT_GT(m0.size(), 30u);
+  EXPECT_GE(m1.size(), m0.size());
+  EXPECT_LE(m2.size(), m0.size());
+  // On one fronto-parallel plane the coarser level agrees away from the border its window
+  // (4x the fine one) cannot reach: many matches survive, all correct.
+  EXPECT_GT(m2.size(), 0.3 * m0.size()) << m2.size() << " of " << m0.size();
+  for (const auto& m : m2) EXPECT_NEAR(m.disparity, 30.0, 1.0);
+}
+
+}  // namespace
+}  // namespace vti::matching
