@@ -126,7 +126,7 @@ double subpixel(const float* cost, int n, int i) {
 }  // namespace
 
 const char* candidate_fate_name(CandidateFate f) {
-  static const char* const names[] = {"accepted", "no_descriptor", "range_edge", "score", "uniqueness", "margin",
+  static const char* const names[] = {"accepted", "no_descriptor", "no_guide", "guide_edge", "range_edge", "score", "uniqueness", "margin",
                                       "energy", "tir_centre", "split", "left_right", "coarse", "support"};
   const int i = static_cast<int>(f);
   return i >= 0 && i < static_cast<int>(CandidateFate::kCount) ? names[i] : "?";
@@ -198,6 +198,28 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
   std::sort(cand.begin(), cand.end(), [](const cv::Point& a, const cv::Point& b) { return a.y < b.y || (a.y == b.y && a.x < b.x); });
   if (candidates_out) *candidates_out = static_cast<int>(cand.size());
 
+  // Optional dense guide on a coarse level: each candidate then searches only near it.
+  cv::Mat guide;
+  const double gs = std::ldexp(1.0, std::max(0, opt.guide_level));
+  if (opt.guide_level > 0) {
+    cv::Mat lg = left, rg = right;
+    for (int l = 0; l < opt.guide_level; ++l) {
+      cv::Mat a, b;
+      cv::pyrDown(lg, a);
+      cv::pyrDown(rg, b);
+      lg = a;
+      rg = b;
+    }
+    auto content = [&](const cv::Mat& valid) {
+      if (valid.empty()) return cv::Mat();
+      cv::Mat m;
+      cv::resize(valid, m, lg.size(), 0, 0, cv::INTER_NEAREST);
+      return m;
+    };
+    const int glo = static_cast<int>(std::floor(d_min / gs)), ghi = static_cast<int>(std::ceil(d_max / gs));
+    if (ghi > glo + 2) guide = sgm_disparity(lg, rg, content(valid_left), content(valid_right), kind, glo, ghi, opt.guide);
+  }
+
   RowCache left_rows(L, lay), right_rows(R, lay);
   const bool split = opt.split_tolerance_px > 0;
   std::vector<float> cost[kParts], back, fine, tmp(n);
@@ -213,7 +235,30 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
     const Desc* dl = left_rows.get(p.x, p.y);
     if (!dl) { fate(p, CandidateFate::kNoDescriptor, NAN); continue; }
     // Right pixel x - d must have a full descriptor.
-    const int dlo = std::max(dlo_all, p.x - (W - 1 - r)), dhi = std::min(dhi_all, p.x - r);
+    int dlo = std::max(dlo_all, p.x - (W - 1 - r)), dhi = std::min(dhi_all, p.x - r);
+    double g = NAN;
+    if (opt.guide_level > 0) {
+      const int gx_ = std::min(guide.cols - 1, static_cast<int>(std::lround(p.x / gs)));
+      const int gy_ = std::min(guide.rows - 1, static_cast<int>(std::lround(p.y / gs)));
+      if (!guide.empty()) g = gs * guide.at<float>(gy_, gx_);
+      if (!std::isfinite(g)) { fate(p, CandidateFate::kNoGuide, NAN); continue; }
+      if (opt.guide_edge_rel > 0) {
+        // Depth edge in the guide: a window there mixes two disparities and the GT of its centre
+        // pixel is either side; such matches are the least precise (README, depth-edge rates).
+        float lo = INFINITY, hi = -INFINITY;
+        for (int j = -1; j <= 1; ++j)
+          for (int i = -1; i <= 1; ++i) {
+            const int u = std::clamp(gx_ + i, 0, guide.cols - 1), v = std::clamp(gy_ + j, 0, guide.rows - 1);
+            const float q = guide.at<float>(v, u);
+            if (!std::isfinite(q)) { lo = -INFINITY; continue; }
+            lo = std::min(lo, q);
+            hi = std::max(hi, q);
+          }
+        if (!(gs * (hi - lo) <= std::max(1.0, opt.guide_edge_rel * g))) { fate(p, CandidateFate::kGuideEdge, g); continue; }
+      }
+      dlo = std::max(dlo, static_cast<int>(std::floor(g - opt.guide_radius_px)));
+      dhi = std::min(dhi, static_cast<int>(std::ceil(g + opt.guide_radius_px)));
+    }
     if (dhi - dlo < 2) { fate(p, CandidateFate::kRangeEdge, NAN); continue; }
     const int nd = dhi - dlo + 1;
     for (int k = 0; k < (split ? kParts : 1); ++k) cost[k].assign(nd, 1.f);
@@ -292,7 +337,11 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
 
     // Left-right consistency: search the left row for the right pixel's best match, refined
     // to sub-pixel like the forward match.
-    const int elo = std::max(dlo_all, r - xr), ehi = std::min(dhi_all, W - 1 - r - xr);
+    int elo = std::max(dlo_all, r - xr), ehi = std::min(dhi_all, W - 1 - r - xr);
+    if (std::isfinite(g)) {
+      elo = std::max(elo, static_cast<int>(std::floor(g - opt.guide_radius_px)));
+      ehi = std::min(ehi, static_cast<int>(std::ceil(g + opt.guide_radius_px)));
+    }
     if (ehi < elo) { fate(p, CandidateFate::kLeftRight, disparity); continue; }
     back.assign(ehi - elo + 1, 1.f);
     const uint8_t* okl = ok_l.ptr<uint8_t>(p.y);

@@ -9,6 +9,7 @@
 
 #include "core/matching/dense_descriptor.hpp"
 #include "core/matching/matcher.hpp"
+#include "core/matching/sgm_guide.hpp"
 
 namespace vti::matching {
 
@@ -31,6 +32,10 @@ struct CpuMatcherOptions {
   double min_tir_gradient = 8.0;    // TIR gradient floor at the matched centre (0..255 scale); 0 = off
   double max_orientation_diff_deg = 25.0;  // RGB/TIR edge orientation agreement at the centre
   double subpixel_step = 0.125;       // fine search step on interpolated descriptors [px]; 0 = parabola only
+  int guide_level = 0;              // SGM disparity guide on this pyramid level (2 = quarter size); 0 = off
+  double guide_radius_px = 6.0;     // the fine search looks this far either side of the guide [px]
+  double guide_edge_rel = 0.0;      // reject where the guide's 3x3 range exceeds max(1 px, this * d); 0 = off
+  SgmGuideOptions guide;            // the guide's penalties and checks
   double destripe_px = 8.0;         // TIR column-pattern removal: high-pass scale [px]; 0 = off
   double min_depth_m = 0.0;         // 0 = from PairGeometry
   double max_depth_m = 0.0;         // 0 = from PairGeometry
@@ -65,6 +70,19 @@ struct CpuMatcherOptions {
     v.field("support_radius_px", support_radius_px, "radius of the neighbour-support check [px]", 1.0, 1000.0);
     v.field("support_slope", support_slope, "compatible: |d_i - d_j| <= 1 px + slope * distance [px/px]", 0.0, 10.0);
     v.field("min_energy", min_energy, "descriptor energy floor (before normalisation) in both images; 0 = off", 0.0, 1e6);
+    v.field("guide_level", guide_level,
+            "semi-global disparity guide on this pyramid level (1 = half, 2 = quarter size); candidates search only near it; "
+            "0 = off (search the whole range)",
+            0, 4);
+    v.field("guide_radius_px", guide_radius_px, "half-width of the search window around the guide's disparity [px]", 1.0, 100.0);
+    v.field("guide_edge_rel", guide_edge_rel,
+            "depth-edge check on the guide: its disparity range over the 3x3 guide pixels around a candidate must stay "
+            "within max(1 px, this * d); 0 = off",
+            0.0, 10.0);
+    v.field("guide_p1", guide.p1, "SGM penalty for a +-1 disparity step (cost = 1 - cosine)", 0.0, 2.0);
+    v.field("guide_p2", guide.p2, "SGM penalty for a larger disparity jump", 0.0, 10.0);
+    v.field("guide_uniqueness", guide.uniqueness, "aggregated second-best / best cost the guide needs at a pixel", 1.0, 10.0);
+    v.field("guide_lr_px", guide.lr_tolerance, "left-right check of the guide on its level [px]; 0 = off", 0.0, 10.0);
     v.field("destripe_px", destripe_px,
             "remove the TIR column pattern (per-column median of a horizontal high-pass of this sigma) before matching; 0 = off",
             0.0, 1000.0);
@@ -84,7 +102,7 @@ struct RectifiedMatch {
 
 /// Why a candidate did not become a match (or that it did), in the order the checks run.
 enum class CandidateFate {
-  kAccepted = 0, kNoDescriptor, kRangeEdge, kScore, kUniqueness, kMargin, kEnergy, kTirCentre, kSplit,
+  kAccepted = 0, kNoDescriptor, kNoGuide, kGuideEdge, kRangeEdge, kScore, kUniqueness, kMargin, kEnergy, kTirCentre, kSplit,
   kLeftRight, kCoarse, kSupport, kCount
 };
 const char* candidate_fate_name(CandidateFate f);

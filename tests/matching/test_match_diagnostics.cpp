@@ -8,6 +8,7 @@
 
 #include "core/matching/cpu_matcher.hpp"
 #include "core/matching/prior_scoring.hpp"
+#include "core/matching/sgm_guide.hpp"
 #include "core/matching/shared_region.hpp"
 #include "synthetic_rig.hpp"
 
@@ -138,6 +139,68 @@ TEST(CpuMatcherGates, RelativeSplitToleranceOnlyAddsMatchesAndCoarseLevelsOnlyRe
   // (4x the fine one) cannot reach: many matches survive, all correct.
   EXPECT_GT(m2.size(), 0.3 * m0.size()) << m2.size() << " of " << m0.size();
   for (const auto& m : m2) EXPECT_NEAR(m.disparity, 30.0, 1.0);
+}
+
+}  // namespace
+}  // namespace vti::matching
+
+namespace vti::matching {
+namespace {
+
+TEST(SgmGuide, RecoversAConstantDisparity) {
+  const Pair p = shifted_pair(16, 31);
+  cv::Mat l4, r4, a, b;
+  cv::pyrDown(p.left, a);
+  cv::pyrDown(p.right, b);
+  cv::pyrDown(a, l4);
+  cv::pyrDown(b, r4);
+  const cv::Mat d = sgm_disparity(l4, r4, cv::Mat(), cv::Mat(), DescriptorKind::kNgf, 0, 15, SgmGuideOptions{});
+  int n = 0, good = 0;
+  for (int y = 0; y < d.rows; ++y)
+    for (int x = 0; x < d.cols; ++x) {
+      const float v = d.at<float>(y, x);
+      if (!std::isfinite(v)) continue;
+      ++n;
+      good += std::abs(v - 4.0) <= 0.5;
+    }
+  ASSERT_GT(n, d.rows * d.cols / 4);
+  EXPECT_GT(good, 0.95 * n) << good << " of " << n;
+}
+
+TEST(SgmGuide, GuidedSearchResolvesARepeatedPattern) {
+  // Top half: blobs; bottom half: vertical bars with a period of 24 px (a facade's window
+  // columns). At d = 20 the bars also match at d = 44 inside the search range [2, 60]; the
+  // full-range search can only reject them as ambiguous, the guide carries the blobs' disparity
+  // down the columns into the bars.
+  const int W = 320, H = 240, d_true = 20;
+  cv::Mat tex = blobs(W + d_true, H, 41);
+  for (int y = H / 2; y < H; ++y)
+    for (int x = 0; x < W + d_true; ++x) tex.at<float>(y, x) = (x % 24) < 10 ? 60.f : 190.f;
+  cv::GaussianBlur(tex, tex, cv::Size(0, 0), 0.8);
+  cv::Mat left;
+  tex(cv::Rect(0, 0, W, H)).convertTo(left, CV_8U);
+  const cv::Mat right = invert_noisy(tex(cv::Rect(d_true, 0, W, H)).clone(), 42);
+  CpuMatcherOptions plain;
+  plain.min_tir_gradient = 0;  // the bars are the test, not the gates
+  CpuMatcherOptions guided = plain;
+  guided.guide_level = 2;
+  guided.guide.uniqueness = 1.0;
+  // Bars where both d = 20 and d = 44 lie inside the image (x - 44 beyond the descriptor window).
+  auto in_bars = [&](const RectifiedMatch& m) { return m.left.y() > H / 2 + 40 && m.left.x() >= 80; };
+  int bars_plain = 0, bars_guided = 0, wrong_guided = 0, wrong_plain = 0;
+  for (const auto& m : match_rectified(left, right, 2, 60, plain))
+    if (in_bars(m)) {
+      ++bars_plain;
+      wrong_plain += std::abs(m.disparity - d_true) > 1.0;
+    }
+  for (const auto& m : match_rectified(left, right, 2, 60, guided))
+    if (in_bars(m)) {
+      ++bars_guided;
+      wrong_guided += std::abs(m.disparity - d_true) > 1.0;
+    }
+  EXPECT_GT(bars_guided, 10);
+  EXPECT_GT(bars_guided, 2 * bars_plain) << bars_guided << " vs " << bars_plain << " (wrong " << wrong_plain << ")";
+  EXPECT_EQ(wrong_guided, 0);
 }
 
 }  // namespace
