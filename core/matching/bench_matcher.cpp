@@ -279,7 +279,7 @@ int run_gates(const std::string& seq, int every, const MatchingOptions& mo, cons
   std::vector<long> total(nf), right(nf), nogt(nf), near(nf), near_right(nf);
   long prior_band[4][3] = {};  // GT d band x (inlier, wrong by < 2 px, gross)
   FILE* csv = csv_path.empty() ? nullptr : std::fopen(csv_path.c_str(), "w");
-  if (csv) std::fprintf(csv, "pair,x,y,fate,d,d_gt,score,uniqueness,split_dev,lr_diff,coarse_diff,gradient,support\n");
+  if (csv) std::fprintf(csv, "pair,x,y,fate,d,d_gt,score,uniqueness,split_dev,lr_diff,coarse_diff,gradient,support,guide\n");
   const double min_d = mo.triangulation.sigma_disparity_px / std::max(mo.triangulation.max_rel_sigma, 1e-9);
   for (size_t k = 0; k < ok.size(); k += std::max(1, every)) {
     const ImageRecord& rec = ok[k];
@@ -311,8 +311,8 @@ int run_gates(const std::string& seq, int every, const MatchingOptions& mo, cons
         near_right[f] += is_right;
       }
       if (csv && std::isfinite(t.score))
-        std::fprintf(csv, "%zu,%.1f,%.1f,%d,%.3f,%.3f,%.4f,%.3f,%.3f,%.3f,%.3f,%.2f,%d\n", k, t.left.x(), t.left.y(), f, t.disparity,
-                     dgt, t.score, t.uniqueness, t.split_dev, t.lr_diff, t.coarse_diff, t.gradient, t.support);
+        std::fprintf(csv, "%zu,%.1f,%.1f,%d,%.3f,%.3f,%.4f,%.3f,%.3f,%.3f,%.3f,%.2f,%d,%.3f\n", k, t.left.x(), t.left.y(), f,
+                     t.disparity, dgt, t.score, t.uniqueness, t.split_dev, t.lr_diff, t.coarse_diff, t.gradient, t.support, t.guide);
       if (t.fate == CandidateFate::kAccepted && t.disparity >= min_d) {
         // Accepted and past the precision gate: a prior. Its error by GT disparity band.
         const int band = dgt < 15 ? 0 : dgt < 20 ? 1 : dgt < 30 ? 2 : 3;
@@ -361,6 +361,7 @@ int main(int argc, char** argv) {
     s->add_option("--subpixel-step", opt.subpixel_step, "fine sub-pixel search step (0 = parabola)");
     s->add_option("--coarse", opt.coarse_tolerance_px, "half-resolution agreement tolerance [px] (0 = off)");
     s->add_option("--support", opt.min_support, "neighbour support count (0 = off)");
+    s->add_option("--guide-level", opt.guide_level, "SGM disparity guide pyramid level (0 = off)");
   }
   std::string seq;
   int pair = 0;
@@ -376,7 +377,7 @@ int main(int argc, char** argv) {
   gates->add_option("--sequence", seq, "generated sequence folder")->required();
   gates->add_option("--every", every, "every Nth pair with depth and TIR");
   std::string csv_path;
-  gates->add_option("--csv", csv_path, "write the candidates that passed the per-candidate checks (with GT) here");
+  gates->add_option("--csv", csv_path, "write every candidate that reached the similarity check, with its check values and GT disparity, here");
   gates->add_option("--config", config, "matching config (JSON); default: in-code defaults");
   CLI11_PARSE(app, argc, argv);
   if (gates->parsed()) {

@@ -226,12 +226,20 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
   std::vector<RectifiedMatch> out;
   std::vector<size_t> out_trace;  // trace index of each match in `out`
   if (trace) trace->clear();
-  // Records a candidate's fate (diagnostics only); `d` is its best disparity so far.
+  // Records a candidate's fate (diagnostics only) with the check values computed so far; `d`
+  // is its best disparity so far.
+  CandidateTrace cur;
   auto fate = [&](const cv::Point& p, CandidateFate f, double d) {
-    if (trace) trace->push_back({Vec2(p.x, p.y), d, f});
+    if (!trace) return;
+    cur.left = Vec2(p.x, p.y);
+    cur.disparity = d;
+    cur.fate = f;
+    trace->push_back(cur);
   };
   const int dlo_all = static_cast<int>(std::ceil(d_min)), dhi_all = static_cast<int>(std::floor(d_max));
   for (const auto& p : cand) {
+    cur = CandidateTrace{};
+    cur.gradient = mag.at<float>(p.y, p.x);
     const Desc* dl = left_rows.get(p.x, p.y);
     if (!dl) { fate(p, CandidateFate::kNoDescriptor, NAN); continue; }
     // Right pixel x - d must have a full descriptor.
@@ -241,6 +249,7 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
       const int gx_ = std::min(guide.cols - 1, static_cast<int>(std::lround(p.x / gs)));
       const int gy_ = std::min(guide.rows - 1, static_cast<int>(std::lround(p.y / gs)));
       if (!guide.empty()) g = gs * guide.at<float>(gy_, gx_);
+      cur.guide = g;
       if (!std::isfinite(g)) { fate(p, CandidateFate::kNoGuide, NAN); continue; }
       if (opt.guide_edge_rel > 0) {
         // Depth edge in the guide: a window there mixes two disparities and the GT of its centre
@@ -280,6 +289,8 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
     if (score < opt.min_score) { fate(p, CandidateFate::kScore, dlo + s.best); continue; }
     if (s.best == 0 || s.best == nd - 1) { fate(p, CandidateFate::kRangeEdge, dlo + s.best); continue; }
     const double uniq = s.second / std::max(s.cost, 1e-6);
+    cur.score = score;
+    cur.uniqueness = uniq;
     if (uniq < opt.uniqueness_ratio) { fate(p, CandidateFate::kUniqueness, dlo + s.best); continue; }
     // The ratio alone is fragile near cost 0 (a 0.02 vs 0.028 cost passes 1.4 on repeated
     // facades): the runner-up must also trail by an absolute similarity margin.
@@ -332,6 +343,7 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
         const int b = static_cast<int>(std::min_element(cost[k].begin(), cost[k].end()) - cost[k].begin());
         split_dev = std::max(split_dev, std::abs(dlo + b + subpixel(cost[k].data(), nd, b) - disparity));
       }
+      cur.split_dev = split_dev;
       if (split_dev > split_tol) { fate(p, CandidateFate::kSplit, disparity); continue; }
     }
 
@@ -352,6 +364,7 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
     }
     const int b2 = static_cast<int>(std::min_element(back.begin(), back.end()) - back.begin());
     const double d2 = elo + b2 + subpixel(back.data(), static_cast<int>(back.size()), b2);
+    cur.lr_diff = std::abs(d2 - disparity);
     if (std::abs(d2 - disparity) > opt.lr_tolerance_px) { fate(p, CandidateFate::kLeftRight, disparity); continue; }
 
     RectifiedMatch m;
@@ -362,14 +375,6 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
     m.uniqueness = uniq;
     out.push_back(m);
     fate(p, CandidateFate::kAccepted, disparity);
-    if (trace) {
-      CandidateTrace& t = trace->back();
-      t.score = score;
-      t.uniqueness = uniq;
-      t.split_dev = split_dev;
-      t.lr_diff = std::abs(d2 - disparity);
-      t.gradient = mag.at<float>(p.y, p.x);
-    }
     if (trace) out_trace.push_back(trace->size() - 1);
   }
   if (opt.coarse_tolerance_px > 0 && !out.empty()) {

@@ -112,8 +112,9 @@ struct CandidateTrace {
   Vec2 left = Vec2::Zero();
   double disparity = NAN;  // the best (sub-pixel once refined) disparity when one was found
   CandidateFate fate = CandidateFate::kNoDescriptor;
-  // Filled for candidates that passed the per-candidate checks (fate accepted/coarse/support).
+  // The check values computed before the candidate's fate was decided (NaN = not reached).
   double score = NAN, uniqueness = NAN, split_dev = NAN, lr_diff = NAN, coarse_diff = NAN, gradient = NAN;
+  double guide = NAN;  // the guide's disparity at the candidate (guide_level > 0)
   int support = -1;
 };
 
