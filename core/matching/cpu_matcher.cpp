@@ -140,7 +140,8 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
   require(left.size() == right.size(), "match_rectified expects rectified images of one size");
   require(d_max >= d_min, "empty disparity range", {"", 0, "depth range"});
   const DescriptorKind kind = parse_descriptor_kind(opt.descriptor);
-  const DenseDescriptor L(left, kind), R(right, kind);
+  const float eps = static_cast<float>(opt.ngf_eps);
+  const DenseDescriptor L(left, kind, eps), R(right, kind, eps);
   const Layout lay(L);
   const int n = L.size(), W = left.cols, H = left.rows;
   // Pixels whose whole descriptor window (plus the gradient/blur support) has image content.
@@ -217,7 +218,7 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
       return m;
     };
     const int glo = static_cast<int>(std::floor(d_min / gs)), ghi = static_cast<int>(std::ceil(d_max / gs));
-    if (ghi > glo + 2) guide = sgm_disparity(lg, rg, content(valid_left), content(valid_right), kind, glo, ghi, opt.guide);
+    if (ghi > glo + 2) guide = sgm_disparity(lg, rg, content(valid_left), content(valid_right), kind, glo, ghi, opt.guide, eps);
   }
 
   RowCache left_rows(L, lay), right_rows(R, lay);
@@ -394,7 +395,7 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
       rc = r2;
       const double sc = std::ldexp(1.0, level);                   // pixels of the full image per coarse pixel
       const double tol = opt.coarse_tolerance_px * sc / 2.0;       // 1x at level 1, 2x at level 2, ...
-      const DenseDescriptor Lc(lc, kind), Rc(rc, kind);
+      const DenseDescriptor Lc(lc, kind, eps), Rc(rc, kind, eps);
       const int rr = Lc.radius(), Wc = lc.cols;
       std::vector<RectifiedMatch> kept;
       std::vector<size_t> kept_trace;

@@ -15,6 +15,7 @@ namespace vti::matching {
 
 struct CpuMatcherOptions {
   std::string descriptor = "ngf";   // chosen by measurement, see core/matching/README.md
+  double ngf_eps = 4.0;             // NGF edge scale (0..255 gradient units)
   int grid_cell_px = 12;            // one candidate per cell of the rectified RGB image
   double min_gradient = 6.0;        // candidate gradient floor (0..255 scale, Sobel/8)
   double min_score = 0.55;          // cosine similarity floor of the best match
@@ -43,6 +44,8 @@ struct CpuMatcherOptions {
   template <class V>
   void visit(V& v) {
     v.choice("descriptor", descriptor, "modality-robust descriptor", {"goh", "ngf", "lss"});
+    v.field("ngf_eps", ngf_eps,
+            "NGF edge scale: gradients well above it count fully, weaker ones (texture, noise) less (0..255 scale)", 0.1, 255.0);
     v.field("grid_cell_px", grid_cell_px, "candidate grid cell size in the rectified RGB image [px]", 4, 128);
     v.field("min_gradient", min_gradient, "minimum RGB gradient of a candidate (0..255 scale)", 0.0, 255.0);
     v.field("min_score", min_score, "minimum descriptor similarity of an accepted match", -1.0, 1.0);

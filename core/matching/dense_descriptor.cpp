@@ -72,7 +72,7 @@ std::vector<cv::Point> cell_grid_4x4() {
 
 }  // namespace
 
-DenseDescriptor::DenseDescriptor(const cv::Mat& image, DescriptorKind kind) {
+DenseDescriptor::DenseDescriptor(const cv::Mat& image, DescriptorKind kind, float ngf_eps) {
   width_ = image.cols;
   height_ = image.rows;
   std::vector<cv::Point> offsets;
@@ -110,7 +110,7 @@ DenseDescriptor::DenseDescriptor(const cv::Mat& image, DescriptorKind kind) {
   } else if (kind == DescriptorKind::kNgf) {
     cv::Mat f = to_float_smoothed(image, 1.0), gx, gy;
     gradients(f, &gx, &gy);
-    const float eps2 = 4.0f * 4.0f;  // edge scale on the 0..255 gradient scale
+    const float eps2 = ngf_eps * ngf_eps;  // edge scale on the 0..255 gradient scale
     cv::Mat c2(f.size(), CV_32F), s2(f.size(), CV_32F);
     for (int y = 0; y < f.rows; ++y) {
       const float* px = gx.ptr<float>(y);

@@ -24,8 +24,9 @@ std::string descriptor_kind_name(DescriptorKind k);
 
 class DenseDescriptor {
  public:
-  /// `image` is CV_8UC1 (or CV_32FC1 on a 0..255 scale).
-  DenseDescriptor(const cv::Mat& image, DescriptorKind kind);
+  /// `image` is CV_8UC1 (or CV_32FC1 on a 0..255 scale). `ngf_eps`: NGF's edge scale (0..255
+  /// gradient units): gradients well above it count fully, weaker ones (texture) less.
+  DenseDescriptor(const cv::Mat& image, DescriptorKind kind, float ngf_eps = 4.f);
 
   int width() const { return width_; }
   int height() const { return height_; }

@@ -23,6 +23,7 @@ struct SgmGuideOptions {
 /// `ok_right` (CV_8U, may be empty): pixels with image content (a descriptor window must lie
 /// wholly on it).
 cv::Mat sgm_disparity(const cv::Mat& left, const cv::Mat& right, const cv::Mat& ok_left, const cv::Mat& ok_right,
-                      DescriptorKind kind, int d_min, int d_max, const SgmGuideOptions& options);
+                      DescriptorKind kind, int d_min, int d_max, const SgmGuideOptions& options,
+                      float ngf_eps = 4.f);
 
 }  // namespace vti::matching

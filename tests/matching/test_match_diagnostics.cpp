@@ -205,3 +205,38 @@ TEST(SgmGuide, GuidedSearchResolvesARepeatedPattern) {
 
 }  // namespace
 }  // namespace vti::matching
+
+namespace vti::matching {
+namespace {
+
+TEST(DenseDescriptor, LargerNgfEdgeScaleDiscountsWeakTexture) {
+  // One strong vertical edge; the second image adds weak texture around it.
+  // With a larger NGF edge scale the texture weighs less, so the two descriptors agree more.
+  cv::Mat a(64, 64, CV_32F, cv::Scalar(60)), noise(64, 64, CV_32F);
+  a.colRange(32, 64).setTo(200);
+  cv::randn(noise, 0, 30);
+  cv::GaussianBlur(noise, noise, cv::Size(0, 0), 1.0);  // texture gradients of a few grey levels
+  cv::Mat b = a + noise;
+  auto similarity = [&](float eps) {
+    const DenseDescriptor da(a, DescriptorKind::kNgf, eps), db(b, DescriptorKind::kNgf, eps);
+    std::vector<float> va(da.size()), vb(db.size());
+    EXPECT_GT(da.extract(32, 32, va.data()), 0);
+    EXPECT_GT(db.extract(32, 32, vb.data()), 0);
+    double s = 0;
+    for (int i = 0; i < da.size(); ++i) s += va[i] * vb[i];
+    return s;
+  };
+  const double s4 = similarity(4.f), s16 = similarity(16.f);
+  EXPECT_GT(s16, s4 + 0.05) << s4 << " -> " << s16;
+  // Still polarity-free at any scale.
+  const DenseDescriptor p(a, DescriptorKind::kNgf, 16.f), q(255.0 - a, DescriptorKind::kNgf, 16.f);
+  std::vector<float> vp(p.size()), vq(q.size());
+  p.extract(32, 32, vp.data());
+  q.extract(32, 32, vq.data());
+  double s = 0;
+  for (int i = 0; i < p.size(); ++i) s += vp[i] * vq[i];
+  EXPECT_GT(s, 0.999);
+}
+
+}  // namespace
+}  // namespace vti::matching
