@@ -23,6 +23,7 @@ MatchOutput run_match_pipeline(Matcher& matcher, const PairGeometry& geometry, c
   out.t_ns = request.t_ns;
   const MatchSet set = matcher.match(request, geometry);
   out.candidates = set.candidates;
+  out.candidate_fates = set.candidate_fates;
   triangulate_matches(set, geometry.rectifier, tri, &out.priors, &out.seeds);
   out.compute_ms = now_ms() - t0;
   return out;

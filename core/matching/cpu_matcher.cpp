@@ -477,8 +477,13 @@ MatchSet CpuMatcher::match_traced(const MatchRequest& req, const PairGeometry& g
   MatchSet set;
   set.keyframe_id = req.keyframe_id;
   set.t_ns = req.t_ns;
+  // The trace is kept even when the caller wants none: its fate counts are the matcher's own
+  // rejection histogram (MatchSet::candidate_fates), a few kB per pair.
+  std::vector<CandidateTrace> local;
+  std::vector<CandidateTrace>* tr = trace ? trace : &local;
   const auto rm = match_rectified(left, right, d_min, d_max, options_, &set.candidates, rect.valid_left(),
-                                  rect.valid_right(), trace);
+                                  rect.valid_right(), tr);
+  for (const auto& t : *tr) ++set.candidate_fates[candidate_fate_name(t.fate)];
   set.matches.reserve(rm.size());
   for (const auto& m : rm) {
     Correspondence c;

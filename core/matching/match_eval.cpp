@@ -110,7 +110,7 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
   std::vector<double> seed_rel, signed_rel, disp_abs;
   size_t edge_total = 0, off_edge_with_gt = 0, off_edge_inliers = 0;
   size_t all_inliers = 0, all_with_gt = 0;
-  std::map<std::string, size_t> reasons_total;
+  std::map<std::string, size_t> reasons_total, fates_total;
   ProgressBar bar("match-eval", chosen.size(), eval.quiet);
   // Every prior with its GT, for offline analysis of the error structure.
   std::ofstream csv(out_dir + "/match_priors.csv");
@@ -153,6 +153,7 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
           << p.disparity_px << ',' << p.rho_hat << ',' << sc.per_prior_rho_gt[i] << ',' << sc.per_prior_rel[i] << ','
           << p.score << ',' << int(sc.per_prior_edge[i]) << '\n';
     }
+    for (const auto& [name, n] : out.candidate_fates) fates_total[name] += n;
     std::map<std::string, int> reasons;
     for (const auto& s : out.seeds) {
       ++reasons[reject_reason_name(s.reason)];
@@ -167,6 +168,7 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
     per_pair_priors.push_back(static_cast<double>(out.priors.size()));
     jpairs.push_back({{"t_ns", t},
                       {"candidates", out.candidates},
+                      {"candidate_fates", out.candidate_fates},
                       {"n_priors", out.priors.size()},
                       {"n_seeds", out.seeds.size()},
                       {"seed_reasons", reasons},
@@ -228,6 +230,8 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
       {"priors_on_depth_edge_fraction", all_with_gt ? nlohmann::json(edge_total / double(all_with_gt)) : nlohmann::json(nullptr)},
       {"prior_inlier_rate_off_depth_edges", off_edge_with_gt ? nlohmann::json(off_edge_inliers / double(off_edge_with_gt)) : nlohmann::json(nullptr)},
       {"seed_reasons", reasons_total},
+      // The matcher's own rejection histogram: which check ended each candidate (first failing).
+      {"candidate_fates", fates_total},
       {"latency_ms_median", num_or_null(median(latencies))},
       {"latency", summarize_latency(latencies).to_json()},
       {"fieldscale_ms_median", num_or_null(median(fs_ms))},
@@ -241,6 +245,9 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
       {"config", config::to_json(options)},
       {"pairs", jpairs}};
   config::write_json_file(out_dir + "/match_eval.json", j);
+  std::string hist;
+  for (const auto& [name, n] : fates_total) hist += (hist.empty() ? "" : ", ") + name + " " + std::to_string(n);
+  log.info("match-eval: candidate fates (first failing check): {}", hist);
   log.info("match-eval: priors/pair median {}, inlier rate {:.3f} ({} of {} with GT), median rel err {:.4f}, latency median {:.1f} ms",
            median(per_pair_priors), all_with_gt ? all_inliers / double(all_with_gt) : NAN, all_inliers, all_with_gt,
            median(all_rel), median(latencies));

@@ -3,6 +3,7 @@
 // RGB/TIR keyframe pair), the matcher's correspondences, and the labelled triangulated points.
 #include <cstdint>
 #include <opencv2/core.hpp>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,9 @@ struct MatchSet {
   Timestamp t_ns = 0;
   std::vector<Correspondence> matches;
   int candidates = 0;  ///< points the matcher tried (before its own consistency checks)
+  /// How many candidates each of the matcher's own checks rejected (name -> count, "accepted"
+  /// included); empty for matchers that do not report it.
+  std::map<std::string, int> candidate_fates;
 };
 
 /// Why a match became a seed instead of a prior. kNone means it is a prior.
@@ -68,6 +72,7 @@ struct MatchOutput {
   std::vector<MatchPoint> priors;  ///< passed every filter: metric anchors
   std::vector<MatchPoint> seeds;   ///< failed a filter; `reason` says which
   int candidates = 0;
+  std::map<std::string, int> candidate_fates;  ///< from MatchSet
   double latency_ms = 0;   ///< submit -> result ready (queueing included)
   double compute_ms = 0;   ///< matcher + triangulation only
   std::string error;       ///< non-empty when the matcher threw; priors/seeds are then empty

@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
+#include "core/matching/async_matcher.hpp"
 #include "core/matching/cpu_matcher.hpp"
 #include "core/matching/prior_scoring.hpp"
 #include "core/matching/sgm_guide.hpp"
@@ -236,6 +237,33 @@ TEST(DenseDescriptor, LargerNgfEdgeScaleDiscountsWeakTexture) {
   double s = 0;
   for (int i = 0; i < p.size(); ++i) s += vp[i] * vq[i];
   EXPECT_GT(s, 0.999);
+}
+
+}  // namespace
+}  // namespace vti::matching
+
+namespace vti::matching {
+namespace {
+
+TEST(CandidateTrace, PipelineReportsTheMatchersRejectionHistogram) {
+  const auto geometry = std::make_shared<PairGeometry>(test::make_pinhole("cam0", 320, 240, 300, 0.0),
+                                                       test::make_pinhole("cam3", 320, 240, 300, 0.3));
+  const int d = 15;
+  const cv::Mat tex = blobs(320 + d, 240, 51);
+  MatchRequest req;
+  req.keyframe_id = 3;
+  tex(cv::Rect(0, 0, 320, 240)).convertTo(req.rgb_grey, CV_8U);
+  req.tir_8u = invert_noisy(tex(cv::Rect(d, 0, 320, 240)).clone(), 52);
+  CpuMatcher matcher;
+  const MatchOutput out = run_match_pipeline(matcher, *geometry, TriangulationOptions{}, req);
+  ASSERT_GT(out.candidates, 0);
+  int total = 0;
+  for (const auto& [name, n] : out.candidate_fates) total += n;
+  EXPECT_EQ(total, out.candidates);
+  ASSERT_TRUE(out.candidate_fates.count("accepted"));
+  // Every prior and seed is an accepted match (some accepted ones may fall off a raw image).
+  EXPECT_GE(out.candidate_fates.at("accepted"), static_cast<int>(out.priors.size() + out.seeds.size()));
+  EXPECT_GT(out.priors.size(), 20u);
 }
 
 }  // namespace
