@@ -9,11 +9,13 @@
 
 #include "core/matching/dense_descriptor.hpp"
 #include "core/matching/matcher.hpp"
+#include "core/matching/sgm_guide.hpp"
 
 namespace vti::matching {
 
 struct CpuMatcherOptions {
   std::string descriptor = "ngf";   // chosen by measurement, see core/matching/README.md
+  double ngf_eps = 4.0;             // NGF edge scale (0..255 gradient units)
   int grid_cell_px = 12;            // one candidate per cell of the rectified RGB image
   double min_gradient = 6.0;        // candidate gradient floor (0..255 scale, Sobel/8)
   double min_score = 0.55;          // cosine similarity floor of the best match
@@ -21,14 +23,20 @@ struct CpuMatcherOptions {
   double min_margin = 0.0;          // best minus runner-up similarity (at least 2 px away)
   double lr_tolerance_px = 1.0;     // left-right consistency on sub-pixel disparities
   double split_tolerance_px = 0.5;  // half-window disparity agreement (depth edges); 0 = off
+  double split_rel = 0.0;           // ... or within this fraction of the disparity, whichever is larger
   double min_energy = 0.0;          // descriptor energy floor on both sides; 0 = off
   double coarse_tolerance_px = 2.0; // half-resolution search must agree within this [px]; 0 = off
+  int coarse_levels = 1;            // pyramid levels of the coarse check (tolerance doubles per level)
   int min_support = 2;              // neighbouring matches at a compatible disparity required; 0 = off
   double support_radius_px = 40.0;  // neighbourhood of the support check (rectified RGB) [px]
   double support_slope = 0.15;      // allowed disparity change per pixel of distance (slanted surfaces)
   double min_tir_gradient = 8.0;    // TIR gradient floor at the matched centre (0..255 scale); 0 = off
   double max_orientation_diff_deg = 25.0;  // RGB/TIR edge orientation agreement at the centre
   double subpixel_step = 0.125;       // fine search step on interpolated descriptors [px]; 0 = parabola only
+  int guide_level = 0;              // SGM disparity guide on this pyramid level (2 = quarter size); 0 = off
+  double guide_radius_px = 6.0;     // the fine search looks this far either side of the guide [px]
+  double guide_edge_rel = 0.0;      // reject where the guide's 3x3 range exceeds max(1 px, this * d); 0 = off
+  SgmGuideOptions guide;            // the guide's penalties and checks
   double destripe_px = 8.0;         // TIR column-pattern removal: high-pass scale [px]; 0 = off
   double min_depth_m = 0.0;         // 0 = from PairGeometry
   double max_depth_m = 0.0;         // 0 = from PairGeometry
@@ -36,6 +44,8 @@ struct CpuMatcherOptions {
   template <class V>
   void visit(V& v) {
     v.choice("descriptor", descriptor, "modality-robust descriptor", {"goh", "ngf", "lss"});
+    v.field("ngf_eps", ngf_eps,
+            "NGF edge scale: gradients well above it count fully, weaker ones (texture, noise) less (0..255 scale)", 0.1, 255.0);
     v.field("grid_cell_px", grid_cell_px, "candidate grid cell size in the rectified RGB image [px]", 4, 128);
     v.field("min_gradient", min_gradient, "minimum RGB gradient of a candidate (0..255 scale)", 0.0, 255.0);
     v.field("min_score", min_score, "minimum descriptor similarity of an accepted match", -1.0, 1.0);
@@ -45,6 +55,8 @@ struct CpuMatcherOptions {
     v.field("split_tolerance_px", split_tolerance_px,
             "each half of the descriptor window (left/right/top/bottom) must find the disparity within this [px]; 0 = off",
             0.0, 10.0);
+    v.field("split_rel", split_rel,
+            "half-window agreement relative to the disparity: the tolerance is max(split_tolerance_px, split_rel * d)", 0.0, 1.0);
     v.field("subpixel_step", subpixel_step,
             "sub-pixel refinement: search step on interpolated descriptors over +-1 px; 0 = parabola on the integer costs",
             0.0, 0.5);
@@ -55,10 +67,25 @@ struct CpuMatcherOptions {
             0.0, 90.0);
     v.field("coarse_tolerance_px", coarse_tolerance_px,
             "multi-scale check: the best disparity at half resolution (x2) must agree within this [px]; 0 = off", 0.0, 50.0);
+    v.field("coarse_levels", coarse_levels,
+            "pyramid levels the coarse check runs on (level l: tolerance coarse_tolerance_px * 2^(l-1))", 1, 5);
     v.field("min_support", min_support, "other matches within support_radius_px at a compatible disparity a match needs; 0 = off", 0, 100);
     v.field("support_radius_px", support_radius_px, "radius of the neighbour-support check [px]", 1.0, 1000.0);
     v.field("support_slope", support_slope, "compatible: |d_i - d_j| <= 1 px + slope * distance [px/px]", 0.0, 10.0);
     v.field("min_energy", min_energy, "descriptor energy floor (before normalisation) in both images; 0 = off", 0.0, 1e6);
+    v.field("guide_level", guide_level,
+            "semi-global disparity guide on this pyramid level (1 = half, 2 = quarter size); candidates search only near it; "
+            "0 = off (search the whole range)",
+            0, 4);
+    v.field("guide_radius_px", guide_radius_px, "half-width of the search window around the guide's disparity [px]", 1.0, 100.0);
+    v.field("guide_edge_rel", guide_edge_rel,
+            "depth-edge check on the guide: its disparity range over the 3x3 guide pixels around a candidate must stay "
+            "within max(1 px, this * d); 0 = off",
+            0.0, 10.0);
+    v.field("guide_p1", guide.p1, "SGM penalty for a +-1 disparity step (cost = 1 - cosine)", 0.0, 2.0);
+    v.field("guide_p2", guide.p2, "SGM penalty for a larger disparity jump", 0.0, 10.0);
+    v.field("guide_uniqueness", guide.uniqueness, "aggregated second-best / best cost the guide needs at a pixel", 1.0, 10.0);
+    v.field("guide_lr_px", guide.lr_tolerance, "left-right check of the guide on its level [px]; 0 = off", 0.0, 10.0);
     v.field("destripe_px", destripe_px,
             "remove the TIR column pattern (per-column median of a horizontal high-pass of this sigma) before matching; 0 = off",
             0.0, 1000.0);
@@ -76,6 +103,24 @@ struct RectifiedMatch {
   double uniqueness = 0;
 };
 
+/// Why a candidate did not become a match (or that it did), in the order the checks run.
+enum class CandidateFate {
+  kAccepted = 0, kNoDescriptor, kNoGuide, kGuideEdge, kRangeEdge, kScore, kUniqueness, kMargin, kEnergy, kTirCentre, kSplit,
+  kLeftRight, kCoarse, kSupport, kCount
+};
+const char* candidate_fate_name(CandidateFate f);
+
+/// One candidate's path through match_rectified (diagnostics: which check rejects what).
+struct CandidateTrace {
+  Vec2 left = Vec2::Zero();
+  double disparity = NAN;  // the best (sub-pixel once refined) disparity when one was found
+  CandidateFate fate = CandidateFate::kNoDescriptor;
+  // The check values computed before the candidate's fate was decided (NaN = not reached).
+  double score = NAN, uniqueness = NAN, split_dev = NAN, lr_diff = NAN, coarse_diff = NAN, gradient = NAN;
+  double guide = NAN;  // the guide's disparity at the candidate (guide_level > 0)
+  int support = -1;
+};
+
 /// The matching core on an already rectified 8-bit pair, disparities in [d_min, d_max] (may be
 /// negative: used on the registered LLVIP pairs, where the truth is 0). `valid_left` /
 /// `valid_right` (CV_8U, optional): where each image has content; a descriptor window must lie
@@ -83,13 +128,18 @@ struct RectifiedMatch {
 std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& right, double d_min, double d_max,
                                             const CpuMatcherOptions& options, int* candidates = nullptr,
                                             const cv::Mat& valid_left = cv::Mat(),
-                                            const cv::Mat& valid_right = cv::Mat());
+                                            const cv::Mat& valid_right = cv::Mat(),
+                                            std::vector<CandidateTrace>* trace = nullptr);
 
 class CpuMatcher : public Matcher {
  public:
   explicit CpuMatcher(CpuMatcherOptions options = {}) : options_(std::move(options)) {}
   std::string name() const override { return "cpu-" + options_.descriptor; }
-  MatchSet match(const MatchRequest& request, const PairGeometry& geometry) override;
+  MatchSet match(const MatchRequest& request, const PairGeometry& geometry) override {
+    return match_traced(request, geometry, nullptr);
+  }
+  /// match() with every candidate's fate in rectified coordinates (diagnostics, bench_matcher gates).
+  MatchSet match_traced(const MatchRequest& request, const PairGeometry& geometry, std::vector<CandidateTrace>* trace);
   const CpuMatcherOptions& options() const { return options_; }
 
  private:

@@ -15,6 +15,7 @@
 #include "core/io/dataset.hpp"
 #include "core/io/image_io.hpp"
 #include "core/matching/prior_scoring.hpp"
+#include "core/matching/shared_region.hpp"
 
 namespace vti::matching {
 
@@ -92,6 +93,15 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
            sequence_dir, eval.every, matcher->name(), geometry->rectifier.rectified().width,
            geometry->rectifier.rectified().height, geometry->rectifier.focal_px(), geometry->rectifier.baseline_m());
 
+  // The spread grid covers what both cameras see (the TIR's narrower field covers only the
+  // middle of the RGB image), at the farthest depth a prior can have: the precision gate's
+  // smallest disparity. Nearer priors shift along the baseline by their extra disparity.
+  const TriangulationOptions& tri = options.triangulation;
+  const double min_prior_d = std::max({tri.min_disparity_px, tri.max_rel_sigma > 0 ? tri.sigma_disparity_px / tri.max_rel_sigma : 0.0, 1e-3});
+  const double region_depth_m = std::clamp(geometry->rectifier.fb() / min_prior_d, tri.min_depth_m, tri.max_depth_m);
+  const cv::Rect2d region = shared_region_rgb(calib.camera("cam0"), calib.camera("cam3"), region_depth_m);
+  log.info("match-eval: spread grid over the shared region u [{:.0f}, {:.0f}) v [{:.0f}, {:.0f}) of cam0 (depth {:.1f} m)",
+           region.x, region.x + region.width, region.y, region.y + region.height, region_depth_m);
   fs::create_directories(out_dir);
   const int g = std::max(1, eval.spread_grid);
   const CameraModel& cam0 = calib.camera("cam0").model;
@@ -100,7 +110,7 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
   std::vector<double> seed_rel, signed_rel, disp_abs;
   size_t edge_total = 0, off_edge_with_gt = 0, off_edge_inliers = 0;
   size_t all_inliers = 0, all_with_gt = 0;
-  std::map<std::string, size_t> reasons_total;
+  std::map<std::string, size_t> reasons_total, fates_total;
   ProgressBar bar("match-eval", chosen.size(), eval.quiet);
   // Every prior with its GT, for offline analysis of the error structure.
   std::ofstream csv(out_dir + "/match_priors.csv");
@@ -127,6 +137,7 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
     PriorScoringOptions so;
     so.inlier_rel = eval.inlier_rel;
     so.spread_grid = g;
+    so.spread_region = region;
     const PriorScore sc = score_priors(out.priors, depth_gt, cam0, so);
     const std::vector<double>& rel = sc.rel;
     const size_t inliers = sc.inliers;
@@ -142,6 +153,7 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
           << p.disparity_px << ',' << p.rho_hat << ',' << sc.per_prior_rho_gt[i] << ',' << sc.per_prior_rel[i] << ','
           << p.score << ',' << int(sc.per_prior_edge[i]) << '\n';
     }
+    for (const auto& [name, n] : out.candidate_fates) fates_total[name] += n;
     std::map<std::string, int> reasons;
     for (const auto& s : out.seeds) {
       ++reasons[reject_reason_name(s.reason)];
@@ -156,6 +168,7 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
     per_pair_priors.push_back(static_cast<double>(out.priors.size()));
     jpairs.push_back({{"t_ns", t},
                       {"candidates", out.candidates},
+                      {"candidate_fates", out.candidate_fates},
                       {"n_priors", out.priors.size()},
                       {"n_seeds", out.seeds.size()},
                       {"seed_reasons", reasons},
@@ -163,6 +176,7 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
                       {"inlier_rate", rel.empty() ? nlohmann::json(nullptr) : nlohmann::json(inliers / double(rel.size()))},
                       {"median_rel_depth_error", num_or_null(median(rel))},
                       {"spread_max_cell_fraction", num_or_null(spread)},
+                      {"spread_max_cell_fraction_whole_image", num_or_null(sc.spread_max_cell_fraction_image)},
                       {"latency_ms", out.compute_ms},
                       {"fieldscale_ms", fs_ms.back()}});
 
@@ -216,17 +230,24 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
       {"priors_on_depth_edge_fraction", all_with_gt ? nlohmann::json(edge_total / double(all_with_gt)) : nlohmann::json(nullptr)},
       {"prior_inlier_rate_off_depth_edges", off_edge_with_gt ? nlohmann::json(off_edge_inliers / double(off_edge_with_gt)) : nlohmann::json(nullptr)},
       {"seed_reasons", reasons_total},
+      // The matcher's own rejection histogram: which check ended each candidate (first failing).
+      {"candidate_fates", fates_total},
       {"latency_ms_median", num_or_null(median(latencies))},
       {"latency", summarize_latency(latencies).to_json()},
       {"fieldscale_ms_median", num_or_null(median(fs_ms))},
       {"spread_grid", g},
       {"spread_max_cell_fraction_median", num_or_null(median(sp))},
       {"spread_max_cell_fraction_max", sp.empty() ? nlohmann::json(nullptr) : nlohmann::json(*std::max_element(sp.begin(), sp.end()))},
+      {"spread_region", {{"u0", region.x}, {"v0", region.y}, {"width", region.width}, {"height", region.height},
+                         {"depth_m", region_depth_m}}},
       {"rectified", {{"width", geometry->rectifier.rectified().width}, {"height", geometry->rectifier.rectified().height},
                      {"focal_px", geometry->rectifier.focal_px()}, {"baseline_m", geometry->rectifier.baseline_m()}}},
       {"config", config::to_json(options)},
       {"pairs", jpairs}};
   config::write_json_file(out_dir + "/match_eval.json", j);
+  std::string hist;
+  for (const auto& [name, n] : fates_total) hist += (hist.empty() ? "" : ", ") + name + " " + std::to_string(n);
+  log.info("match-eval: candidate fates (first failing check): {}", hist);
   log.info("match-eval: priors/pair median {}, inlier rate {:.3f} ({} of {} with GT), median rel err {:.4f}, latency median {:.1f} ms",
            median(per_pair_priors), all_with_gt ? all_inliers / double(all_with_gt) : NAN, all_inliers, all_with_gt,
            median(all_rel), median(latencies));
