@@ -265,6 +265,22 @@ void Estimator::process_job(const KeyframeJob& job) {
       st.iterations, st.initial_cost, st.final_cost, st.outliers_removed, st.inlier_residuals, st.photometric_residuals,
       st.inlier_rms, st.imu_rotation_error_deg, st.imu_position_error_m, st.imu_chi2,
       window_->newest().gyro_bias().norm(), window_->newest().accel_bias().norm());
+  if (o_.sensors.use_imu) {
+    // Every IMU factor of the window at the solution: where vision and the IMU disagree.
+    std::string line;
+    for (size_t i = 1; i < window_->size(); ++i) {
+      const Keyframe& a = window_->at(i - 1);
+      const Keyframe& b = window_->at(i);
+      if (!b.preint) continue;
+      const backend::ImuFactor f(b.preint);
+      const double* params[4] = {a.pose.data(), a.speed_bias.data(), b.pose.data(), b.speed_bias.data()};
+      const backend::Vec15 raw = f.raw_residual(params);
+      line += fmt::format(" [{}-{}: rot {:.3f} deg pos {:.3f} m chi2 {:.0f}]", a.id, b.id,
+                          raw.head<3>().norm() * 180.0 / M_PI, raw.segment<3>(6).norm(),
+                          (f.sqrt_information() * raw).squaredNorm());
+    }
+    log_->debug("window imu factors:{}", line);
+  }
   {
     const std::string why = health_.update(st, window_->newest().gyro_bias(), window_->newest().accel_bias());
     if (!why.empty()) {

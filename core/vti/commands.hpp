@@ -20,5 +20,6 @@ void add_run_command(CLI::App& app, Action* action);         // estimator (issue
 void add_match_eval_command(CLI::App& app, Action* action);  // matching (issue 7)
 void add_bench_command(CLI::App& app, Action* action);       // benchmark harness (issue 8)
 void add_baseline_command(CLI::App& app, Action* action);    // baseline adapters (issue 9)
+void add_oracle_command(CLI::App& app, Action* action);      // estimator diagnostics (issue 6)
 
 }  // namespace vti::cli
