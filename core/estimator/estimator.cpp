@@ -76,10 +76,10 @@ PreparedFramePtr Estimator::preprocess(const FrameSet& fs) {
     if (c >= fs.images.size() || fs.images[c].empty()) continue;
     const cv::Mat& raw = fs.images[c];
     auto& pc = pf->cams[c];
-    // A thermal camera repeats its last frame during a NUC: an (almost) identical raw image is
-    // not a new measurement and must not pull the pose towards "no motion".
-    const bool thermal = rig_.cams[c].modality == Modality::kThermal;
-    if (thermal && !last_raw_[c].empty() && last_raw_[c].size() == raw.size() && last_raw_[c].type() == raw.type()) {
+    // A thermal camera repeats its last frame during a NUC, and a stuck driver repeats any
+    // camera's: an (almost) identical raw image is not a new measurement and must not pull the
+    // pose towards "no motion".
+    if (!last_raw_[c].empty() && last_raw_[c].size() == raw.size() && last_raw_[c].type() == raw.type()) {
       cv::Mat d;
       cv::absdiff(raw, last_raw_[c], d);
       const cv::Scalar m = cv::mean(d);
@@ -98,6 +98,7 @@ PreparedFramePtr Estimator::preprocess(const FrameSet& fs) {
     pc.valid = true;
   }
   if (frozen_any) ++status_.frozen_frames;
+  frozen_run_ = frozen_any ? frozen_run_ + 1 : 0;
   return pf;
 }
 
@@ -329,6 +330,10 @@ FrameEstimate Estimator::add_frame(const FrameSet& fs) {
   if (status_.tracking_lost || init_.state() == InitState::kFailed) return est;
   if (corrupt_) {
     mark_lost(t, "the window solve produced a non-finite state");
+    return est;
+  }
+  if (frozen_run_ > o_.tracking.max_frozen_frames) {
+    mark_lost(t, fmt::format("a camera repeated the same image in {} consecutive frames (stuck stream)", frozen_run_));
     return est;
   }
   {

@@ -105,6 +105,7 @@ class Estimator {
   std::vector<cv::Mat> last_raw_;
   Timestamp first_frame_t_ = -1;
   Timestamp coast_start_t_ = -1;
+  int frozen_run_ = 0;  ///< consecutive frame sets in which a camera repeated its image
   std::deque<std::pair<Timestamp, bool>> recent_alignments_;  ///< (stamp, failed) of recent usable frames
   Timestamp last_kf_submit_t_ = -1;
   std::optional<StampedPose> last_pose_, prev_pose_;

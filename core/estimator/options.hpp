@@ -34,15 +34,15 @@ struct PhotometricOptions {
   double huber = 9.0;        ///< per-pixel Huber threshold in the window (DSO)
   double outlier_th_base = 26.0;   ///< energy threshold TH = (0.5 base + 0.5 * factor * e)^2 ...
   double outlier_th_factor = 1.5;  ///< ... with e the sqrt of the 70th percentile energy (DSO)
-  /// Weight of the photometric and static stereo residuals in the window, against the IMU factors:
-  /// 1 / sigma^2 for a per-pixel intensity noise sigma. 1 treats every pixel as an independent
-  /// 1-grey-level measurement, so thousands of residuals override the IMU (vision errors flow into
-  /// the biases, which the health checks then catch). The measured inlier RMS is 3-6 grey levels;
-  /// 1/16 measured better (quick DAY-OUT stereo-rgb ATE 0.026 -> 0.021 m, smoke GLARE-OUT
-  /// stereo-tir TF -> ok at 0.057 m) but then the window follows the IMU and a stuck camera stream
-  /// only shows as frame poses up to 0.2 m off the IMU, which no check declares yet (the
-  /// StuckCameraStream test fails). Left at 1 until a frame-level check covers that.
-  double window_weight = 1.0;
+  /// Weight of the photometric and static stereo residuals in the window against the IMU factors:
+  /// 1 / sigma^2 per pixel. The inlier RMS of window residuals is 4-5 grey levels on RGB and TIR
+  /// alike (sigma^2 ~ 25), and the 8 pixels of a pattern, a few pixels apart on blurred images,
+  /// are far from independent (taken as ~2 independent pixels per pattern, a factor 4): 1/100.
+  /// At 1 (each pixel an independent 1-grey-level measurement) vision claimed ~100x its
+  /// information; the IMU factors ended at chi2 500-12000 (15 dof) and the window rotated roll /
+  /// pitch and moved the accel bias to absorb vision's systematic errors (quick DAY-OUT stereo-tir:
+  /// roll -5.5 deg, |b_a| 0.92 = g sin 5.5 deg, TF; `vti oracle` and issue 6 note).
+  double window_weight = 0.01;
   template <class V>
   void visit(V& v) {
     v.field("gradient_c", gradient_c, "gradient-dependent weight constant c", 1.0, 1000.0);
@@ -94,6 +94,11 @@ struct TrackingOptions {
   double max_coast_s = 2.0;           ///< IMU-only pose output allowed for this long before TF
   int reference_max_points = 3000;    ///< depth points in the tracking reference
   double freeze_threshold = 0.01;     ///< mean |diff| of raw images under which a frame is frozen
+  /// A camera repeating its image in more consecutive frame sets than this is a stuck stream, not
+  /// a NUC freeze (those repeat at most 3 frames): TF. Counted in frames, not seconds, because a
+  /// NUC's pause (no frames at all) may sit inside a freeze. Every modality is checked: a live
+  /// sensor's noise never gives two identical frames.
+  int max_frozen_frames = 12;
   /// Reject a tracked pose this far from the IMU prediction off the reference keyframe (at most
   /// max_interval_s old). The prediction's own error over 0.5 s is a few cm and a fraction of a
   /// degree (velocity, bias uncertainty); healthy smoke runs stay under 0.15 m and 0.5 deg.
@@ -113,6 +118,7 @@ struct TrackingOptions {
     v.field("max_coast_s", max_coast_s, "IMU-only coasting allowed before tracking is lost [s]", 0.0, 60.0);
     v.field("reference_max_points", reference_max_points, "depth points used by the tracker", 50, 50000);
     v.field("freeze_threshold", freeze_threshold, "mean abs difference (raw units) that marks a frozen frame", 0.0, 1000.0);
+    v.field("max_frozen_frames", max_frozen_frames, "a camera repeating its image in more frames is stuck: TF", 1, 100000);
   }
 };
 

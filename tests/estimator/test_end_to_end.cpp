@@ -6,9 +6,11 @@
 #include <Eigen/Geometry>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "core/config/config.hpp"
+#include "core/estimator/oracle.hpp"
 #include "core/estimator/run_sequence.hpp"
 #include "core/io/image_io.hpp"
 #include "core/common/source_dir.hpp"
@@ -151,6 +153,73 @@ TEST_F(EndToEnd, StuckCameraStreamIsDeclaredLost) {
   ASSERT_TRUE(st.lost_time_s.has_value());
   // Within the IMU coasting allowance (tracking.max_coast_s = 2 s) plus a keyframe or two.
   EXPECT_LT(*st.lost_time_s - t_stuck, opts.tracking.max_coast_s + 0.5);
+}
+
+// The estimator's measurement models at the generator's ground truth (vti oracle): the IMU factor
+// is consistent with the true states (chi2 ~ its 15 dof), the calibration the estimator reads is
+// the one the renderer used (true depth reprojects into the right camera without a shift, the
+// stereo search finds the true depth), and direct alignment at true depth converges at the true
+// relative pose. A time offset, an extrinsic or intrinsic mismatch, a wrong distortion model or a
+// wrong noise model breaks one of these.
+TEST_F(EndToEnd, MeasurementModelsAreConsistentWithTheGroundTruth) {
+  for (const char* config : {"stereo-rgb", "stereo-tir"}) {
+    const auto opts = config::load_file<EstimatorOptions>(vti::source_dir() + "/configs/" + config + ".json");
+    OracleOptions oo;
+    oo.depth_stride = 10;
+    oo.frame_gap = 3;
+    const auto j = run_oracle(seq_, opts, oo, Logger::silent());
+    SCOPED_TRACE(config);
+    std::printf("%s oracle: %s\n", config, j.dump().c_str());
+    ASSERT_GT(j["imu"]["intervals"].get<int>(), 2);
+    EXPECT_LT(j["imu"]["chi2_mean"].get<double>(), 30.0);
+    EXPECT_LT(j["imu"]["rot_err_deg_mean"].get<double>(), 0.05);
+    ASSERT_GT(j["stereo"]["frames"].get<int>(), 2);
+    EXPECT_LT(std::abs(j["stereo"]["shift_dx_mean"].get<double>()), 0.3);
+    EXPECT_LT(std::abs(j["stereo"]["shift_dy_mean"].get<double>()), 0.3);
+    EXPECT_NEAR(j["stereo"]["rho_ratio_median"].get<double>(), 1.0, 0.02);
+    ASSERT_GT(j["temporal"]["pairs"].get<int>(), 2);
+    EXPECT_LT(j["temporal"]["rot_err_deg_abs_mean"].get<double>(), 0.1);
+  }
+}
+
+// A NUC freezes the thermal stream for a few frames; that is not a stuck camera. The same frames
+// repeated in more frame sets than tracking.max_frozen_frames are.
+TEST_F(EndToEnd, ShortThermalFreezeIsNotAStuckStream) {
+  const auto ds = io::Dataset::open(seq_);
+  const auto opts = config::load_file<EstimatorOptions>(vti::source_dir() + "/configs/stereo-tir.json");
+  for (const int repeats : {3, 20}) {
+    Estimator est(ds.calibration(), opts, Mode::kBlocking, nullptr, nullptr);
+    std::map<Timestamp, std::string> right;
+    for (const auto& r : ds.frames("cam3")) right[r.t_ns] = r.path;
+    const auto& left = ds.frames("cam2");
+    const auto& imu = ds.imu();
+    const size_t freeze_at = left.size() / 3;
+    std::vector<cv::Mat> held;
+    size_t imu_i = 0;
+    for (size_t i = 0; i < left.size(); ++i) {
+      const Timestamp t = left[i].t_ns;
+      while (imu_i < imu.size() && imu[imu_i].t_ns <= t) est.add_imu(imu[imu_i++]);
+      if (imu_i < imu.size()) est.add_imu(imu[imu_i]);
+      auto it = right.find(t);
+      if (it == right.end()) continue;
+      FrameSet fs;
+      fs.t_ns = t;
+      if (i > freeze_at && i <= freeze_at + static_cast<size_t>(repeats)) {
+        fs.images = held;
+      } else {
+        fs.images = {io::read_image(left[i].path), io::read_image(it->second)};
+        held = fs.images;
+      }
+      est.add_frame(fs);
+    }
+    est.finish();
+    const auto st = est.status();
+    SCOPED_TRACE(repeats);
+    const bool stuck = st.message.find("stuck stream") != std::string::npos;
+    std::printf("thermal stream repeated %d frames: %s\n", repeats, st.message.c_str());
+    if (repeats == 3) EXPECT_FALSE(stuck) << st.message;
+    else EXPECT_TRUE(stuck) << st.message;
+  }
 }
 
 }  // namespace
