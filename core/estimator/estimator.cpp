@@ -76,9 +76,9 @@ PreparedFramePtr Estimator::preprocess(const FrameSet& fs) {
     if (c >= fs.images.size() || fs.images[c].empty()) continue;
     const cv::Mat& raw = fs.images[c];
     auto& pc = pf->cams[c];
-    // A thermal camera repeats its last frame during a NUC, and a faulty driver can repeat any
-    // camera's frame: an (almost) identical raw image is not a new measurement (sensor noise
-    // alone makes two real exposures differ) and must not pull the pose towards "no motion".
+    // A thermal camera repeats its last frame during a NUC, and a stuck driver repeats any
+    // camera's: an (almost) identical raw image is not a new measurement and must not pull the
+    // pose towards "no motion".
     if (!last_raw_[c].empty() && last_raw_[c].size() == raw.size() && last_raw_[c].type() == raw.type()) {
       cv::Mat d;
       cv::absdiff(raw, last_raw_[c], d);
@@ -98,6 +98,7 @@ PreparedFramePtr Estimator::preprocess(const FrameSet& fs) {
     pc.valid = true;
   }
   if (frozen_any) ++status_.frozen_frames;
+  frozen_run_ = frozen_any ? frozen_run_ + 1 : 0;
   return pf;
 }
 
@@ -265,6 +266,22 @@ void Estimator::process_job(const KeyframeJob& job) {
       st.iterations, st.initial_cost, st.final_cost, st.outliers_removed, st.inlier_residuals, st.photometric_residuals,
       st.inlier_rms, st.imu_rotation_error_deg, st.imu_position_error_m, st.imu_chi2,
       window_->newest().gyro_bias().norm(), window_->newest().accel_bias().norm());
+  if (o_.sensors.use_imu) {
+    // Every IMU factor of the window at the solution: where vision and the IMU disagree.
+    std::string line;
+    for (size_t i = 1; i < window_->size(); ++i) {
+      const Keyframe& a = window_->at(i - 1);
+      const Keyframe& b = window_->at(i);
+      if (!b.preint) continue;
+      const backend::ImuFactor f(b.preint);
+      const double* params[4] = {a.pose.data(), a.speed_bias.data(), b.pose.data(), b.speed_bias.data()};
+      const backend::Vec15 raw = f.raw_residual(params);
+      line += fmt::format(" [{}-{}: rot {:.3f} deg pos {:.3f} m chi2 {:.0f}]", a.id, b.id,
+                          raw.head<3>().norm() * 180.0 / M_PI, raw.segment<3>(6).norm(),
+                          (f.sqrt_information() * raw).squaredNorm());
+    }
+    log_->debug("window imu factors:{}", line);
+  }
   {
     const std::string why = health_.update(st, window_->newest().gyro_bias(), window_->newest().accel_bias());
     if (!why.empty()) {
@@ -313,6 +330,10 @@ FrameEstimate Estimator::add_frame(const FrameSet& fs) {
   if (status_.tracking_lost || init_.state() == InitState::kFailed) return est;
   if (corrupt_) {
     mark_lost(t, "the window solve produced a non-finite state");
+    return est;
+  }
+  if (frozen_run_ > o_.tracking.max_frozen_frames) {
+    mark_lost(t, fmt::format("a camera repeated the same image in {} consecutive frames (stuck stream)", frozen_run_));
     return est;
   }
   {
