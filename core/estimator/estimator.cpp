@@ -39,6 +39,8 @@ Estimator::Estimator(const Calibration& calib, const EstimatorOptions& options, 
       health_(o_.health, o_.window.first_state_prior, o_.sensors.use_imu) {
   rig_ = make_rig(calib, o_.sensors, o_.preintegration.noise_scale);
   window_ = std::make_unique<SlidingWindow>(rig_, o_, log_);
+  // Mono: visual-only until the IMU initialisation gives scale and gravity.
+  if (!rig_.stereo()) window_->set_imu_enabled(false);
   last_raw_.resize(rig_.cams.size());
   if (mode_ == Mode::kRealtime) backend_ = std::thread([this] { backend_loop(); });
 }
@@ -177,7 +179,16 @@ void Estimator::process_job(const KeyframeJob& job) {
   kf->id = next_kf_id_;
   kf->t_ns = job.frame->t_ns;
   kf->frame = job.frame;
-  kf->pose = backend::se3_to_block(job.T_w_b);
+  SE3 T_w_b_job = job.T_w_b;
+  std::vector<std::pair<int, MapPoint>> activated = job.activated;
+  if (job.epoch < metric_epoch_) {
+    // Real time: a job made before the IMU initialisation, in the visual frame.
+    const SE3 T_v_c = T_w_b_job * cam0.T_b_c;
+    const SE3 T_w_c(Mat3(metric_R_w_v_ * T_v_c.rotation()), Vec3(metric_R_w_v_ * (metric_scale_ * T_v_c.translation())));
+    T_w_b_job = T_w_c * cam0.T_b_c.inverse();
+    for (auto& a : activated) a.second.rho /= metric_scale_;
+  }
+  kf->pose = backend::se3_to_block(T_w_b_job);
   kf->speed_bias.setZero();
   kf->speed_bias.head<3>() = job.v_w;
   kf->speed_bias.segment<3>(3) = job.bg;
@@ -209,6 +220,9 @@ void Estimator::process_job(const KeyframeJob& job) {
   const auto& L0 = job.frame->cams[0].pyramid.level(0);
   const auto selected = photometric::select_pixels(job.frame->cams[0].pyramid, o_.selector, 8);
   std::vector<MapPoint> pts;
+  if (job.has_points) pts = job.points;
+  std::shared_ptr<std::vector<frontend::ImmaturePoint>> new_immature;
+  if (!rig_.stereo()) new_immature = std::make_shared<std::vector<frontend::ImmaturePoint>>(mono_new_immature(*job.frame));
   if (rig_.stereo() && job.frame->stereo_usable()) {
     const auto& L1 = job.frame->cams[1].pyramid.level(0);
     const auto aff = photometric::relative_affine(kf->affine[0].data(), kf->affine[1].data());
@@ -250,11 +264,27 @@ void Estimator::process_job(const KeyframeJob& job) {
   ++next_kf_id_;
   if (window_->empty()) health_.set_bias_prior(kf->gyro_bias(), kf->accel_bias());
   kf->points = std::move(pts);
-  const size_t npts = kf->points.size();
+  size_t npts = kf->points.size();
   window_->add_keyframe(std::move(kf));
+  if (!activated.empty()) {
+    // Traced immature points join their hosts (grouped per host, in order).
+    std::vector<int> ids;
+    for (const auto& a : activated)
+      if (std::find(ids.begin(), ids.end(), a.first) == ids.end()) ids.push_back(a.first);
+    for (int id : ids) {
+      std::vector<MapPoint> mine;
+      for (auto& a : activated)
+        if (a.first == id) mine.push_back(std::move(a.second));
+      npts += window_->add_points(id, std::move(mine), o_.window.max_points_per_keyframe);
+    }
+  }
   std::optional<ScopedTimer> solve_timer;
   if (lat_) solve_timer.emplace(*lat_, "window_solve");
-  const auto st = window_->optimize();
+  auto st = window_->optimize();
+  if (!rig_.stereo() && o_.sensors.use_imu && metric_epoch_ == 0) {
+    mono_try_imu_init();
+    if (metric_epoch_ > 0) st = window_->optimize();  // the first visual-inertial solve
+  }
   solve_timer.reset();
   for (size_t i = 0; i < window_->size(); ++i)
     if (!finite(window_->at(i).T_w_b()) || !window_->at(i).speed_bias.allFinite()) corrupt_ = true;
@@ -288,6 +318,12 @@ void Estimator::process_job(const KeyframeJob& job) {
   ref->ba = nw.accel_bias();
   ref->affine0 = nw.affine[0];
   ref->frame = nw.frame;
+  ref->metric = rig_.stereo() || metric_epoch_ > 0;
+  ref->epoch = metric_epoch_;
+  ref->epoch_scale = metric_scale_;
+  ref->new_immature = new_immature;
+  for (size_t i = 0; i < window_->size(); ++i)
+    ref->hosts.push_back({window_->at(i).id, window_->at(i).T_w_b(), window_->at(i).affine[0]});
   ref->tracking = std::make_shared<frontend::TrackingReference>(
       nw.frame->cams[0].pyramid, cam0.K, window_->depth_points_in_newest(o_.tracking.reference_max_points),
       o_.tracking.coarse.max_levels);
@@ -342,11 +378,15 @@ FrameEstimate Estimator::add_frame(const FrameSet& fs) {
       return est;
     }
     if (!rig_.stereo()) {
-      // The monocular path (visual bootstrap + IMU initialiser) is not built yet: it ends IF,
-      // and says why.
-      init_.transition(InitState::kFailed, t, "monocular initialisation is not implemented");
-      status_.init_failed = true;
-      status_.message = "monocular initialisation (visual bootstrap + IMU initialiser) is not implemented in this build";
+      if (!o_.sensors.use_imu) {
+        // Without an IMU a monocular map has no metric scale to report.
+        init_.transition(InitState::kFailed, t, "monocular without IMU is not supported");
+        status_.init_failed = true;
+        status_.message = "monocular configuration without IMU: no metric scale (not supported)";
+        return est;
+      }
+      // Two-view bootstrap; once it has submitted its keyframes, wait for the window.
+      if (init_.state() != InitState::kImuInitialisation) mono_bootstrap(pf, t);
       return est;
     }
     if (!pf->stereo_usable()) return est;
@@ -390,11 +430,38 @@ FrameEstimate Estimator::add_frame(const FrameSet& fs) {
     init_.transition(InitState::kVisualInertialRefinement, t,
                      fmt::format("first keyframe with metric stereo depth ({} points)", ref->tracking->num_points()));
   }
-  if (init_.state() == InitState::kVisualInertialRefinement && ref->kf_id + 1 >= o_.init.refinement_keyframes)
+  if (rig_.stereo() && init_.state() == InitState::kVisualInertialRefinement &&
+      ref->kf_id + 1 >= o_.init.refinement_keyframes)
     init_.transition(InitState::kRunning, t, fmt::format("{} keyframes of visual-inertial refinement", ref->kf_id + 1));
+  if (!rig_.stereo()) {
+    if (ref->epoch > 0 && init_.state() == InitState::kImuInitialisation) {
+      std::string msg;
+      {
+        std::lock_guard<std::mutex> lk(imu_init_mutex_);
+        msg = imu_init_message_;
+      }
+      init_.transition(InitState::kVisualInertialRefinement, t, "IMU initialised: " + msg);
+      init_kf_id_ = ref->kf_id;
+    }
+    if (init_.state() == InitState::kVisualInertialRefinement && ref->kf_id - init_kf_id_ >= o_.init.refinement_keyframes)
+      init_.transition(InitState::kRunning, t, fmt::format("{} keyframes of visual-inertial refinement", ref->kf_id - init_kf_id_));
+    if (!init_.initialised() && sec(t - first_frame_t_) > o_.init.max_wait_s) {
+      std::string msg;
+      {
+        std::lock_guard<std::mutex> lk(imu_init_mutex_);
+        msg = imu_init_message_.empty() ? "no attempt (too few keyframes)" : imu_init_message_;
+      }
+      init_.transition(InitState::kFailed, t, "IMU initialisation did not succeed within init.max_wait_s");
+      status_.init_failed = true;
+      status_.message = fmt::format("initialisation failed: the IMU initialisation did not succeed within {} s (last: {})",
+                                    o_.init.max_wait_s, msg);
+      return est;
+    }
+  }
 
   // ---- Tracking --------------------------------------------------------------------------
   if (ref->kf_id != tracked_ref_id_) {
+    if (!rig_.stereo()) mono_update_hosts(*ref);
     tracked_ref_id_ = ref->kf_id;
     alpha_ = b_ = 0;
     first_rmse_ = -1;
@@ -402,7 +469,7 @@ FrameEstimate Estimator::add_frame(const FrameSet& fs) {
   const SE3& T_b_c = rig_.cams[0].T_b_c;
   const SE3 T_c_b = T_b_c.inverse();
   SE3 T_pred;
-  const bool have_pred = o_.sensors.use_imu && imu_predict(*ref, t, &T_pred);
+  const bool have_pred = o_.sensors.use_imu && ref->metric && imu_predict(*ref, t, &T_pred);
   auto to_rel = [&](const SE3& T_w_b) { return T_c_b * T_w_b.inverse() * ref->T_w_b * T_b_c; };
   frontend::TrackingResult best;
   if (pf->usable() && ref->t_ns != t) {
@@ -493,6 +560,11 @@ FrameEstimate Estimator::add_frame(const FrameSet& fs) {
                 so3::angle(T_pred.rotation().transpose() * est.T_w_b.rotation()) * 180.0 / M_PI);
   else if (ref->t_ns != t)
     log_->debug("frame t={} not tracked (usable={})", format_seconds(t), pf->usable());
+  if (!rig_.stereo() && est.tracked && ref->t_ns != t) {
+    std::optional<ScopedTimer> timer;
+    if (lat_) timer.emplace(*lat_, "immature_tracing");
+    mono_trace(*ref, *pf, est.T_w_b, alpha_, b_);
+  }
   // ---- Keyframes -------------------------------------------------------------------------
   bool backend_free = true;
   if (mode_ == Mode::kRealtime) {
@@ -513,6 +585,8 @@ FrameEstimate Estimator::add_frame(const FrameSet& fs) {
       job.alpha = est.tracked ? alpha_ : 0;
       job.b = est.tracked ? b_ : 0;
       job.ref_kf_id = ref->kf_id;
+      job.epoch = ref->epoch;
+      if (!rig_.stereo()) job.activated = mono_collect_activated();
       submit(std::move(job));
       est.keyframe = true;
     }
@@ -521,6 +595,8 @@ FrameEstimate Estimator::add_frame(const FrameSet& fs) {
     prev_pose_ = last_pose_;
     last_pose_ = StampedPose{t, est.T_w_b};
   }
+  // Mono: poses before the IMU initialisation are up to scale and not output.
+  if (!init_.initialised()) est.valid = false;
   return est;
 }
 
@@ -529,6 +605,8 @@ std::vector<StampedPose> Estimator::finish() {
     std::unique_lock<std::mutex> lk(queue_mutex_);
     idle_cv_.wait(lk, [&] { return queue_.empty() && !busy_; });
   }
+  // Mono never initialised: its keyframes are up to scale, not metric.
+  if (!rig_.stereo() && metric_epoch_ == 0) return {};
   std::vector<StampedPose> all = marginalised_;
   const auto rest = window_->poses();
   all.insert(all.end(), rest.begin(), rest.end());

@@ -21,6 +21,8 @@
 #include "core/estimator/options.hpp"
 #include "core/estimator/rig.hpp"
 #include "core/estimator/window.hpp"
+#include "core/frontend/immature_point.hpp"
+#include "core/init/visual_bootstrap.hpp"
 #include "core/init/init_state_machine.hpp"
 
 namespace vti::estimator {
@@ -72,6 +74,19 @@ class Estimator {
     std::array<double, 2> affine0{0, 0};
     std::shared_ptr<frontend::TrackingReference> tracking;
     PreparedFramePtr frame;
+    // Mono: the window's keyframe states (hosts of immature points) and the newest keyframe's
+    // new immature points; `epoch` counts frame changes (1 = metric after the IMU initialisation,
+    // inverse depths divided by `epoch_scale`).
+    struct Host {
+      int kf_id;
+      SE3 T_w_b;
+      std::array<double, 2> affine0;
+    };
+    std::vector<Host> hosts;
+    std::shared_ptr<const std::vector<frontend::ImmaturePoint>> new_immature;
+    bool metric = true;  ///< states are metric and gravity-aligned (stereo: always)
+    int epoch = 0;
+    double epoch_scale = 1.0;
   };
   struct KeyframeJob {
     PreparedFramePtr frame;
@@ -80,6 +95,19 @@ class Estimator {
     int ref_kf_id = -1;
     bool bootstrap = false;
     Vec3 v_w = Vec3::Zero(), bg = Vec3::Zero();
+    // Mono:
+    bool has_points = false;             ///< `points` are this keyframe's (bootstrap keyframe)
+    std::vector<MapPoint> points;
+    std::vector<std::pair<int, MapPoint>> activated;  ///< (host keyframe id, point) from tracing
+    int epoch = 0;                       ///< frame of T_w_b (see Reference::epoch)
+  };
+  /// Mono frontend: one keyframe's immature points, traced in every tracked frame.
+  struct ImmatureHost {
+    int kf_id = -1;
+    SE3 T_w_b;
+    std::array<double, 2> affine0{0, 0};
+    PreparedFramePtr frame;
+    std::vector<frontend::ImmaturePoint> points;
   };
 
   PreparedFramePtr preprocess(const FrameSet& fs);
@@ -90,6 +118,13 @@ class Estimator {
   bool imu_predict(const Reference& ref, Timestamp t, SE3* T_w_b) const;
   std::vector<ImuSample> imu_copy(Timestamp t0, Timestamp t1) const;
   void mark_lost(Timestamp t, const std::string& why);
+  // Mono (estimator_mono.cpp).
+  void mono_bootstrap(const PreparedFramePtr& pf, Timestamp t);
+  void mono_update_hosts(const Reference& ref);
+  void mono_trace(const Reference& ref, const PreparedFrame& pf, const SE3& T_w_b, double alpha, double b);
+  std::vector<std::pair<int, MapPoint>> mono_collect_activated();
+  std::vector<frontend::ImmaturePoint> mono_new_immature(const PreparedFrame& frame) const;  // backend
+  void mono_try_imu_init();                                                                 // backend
 
   const EstimatorOptions o_;
   const Mode mode_;
@@ -112,6 +147,14 @@ class Estimator {
   double alpha_ = 0, b_ = 0, first_rmse_ = -1, last_good_rmse_ = -1;
   EstimatorStatus status_;
   bool bootstrap_pending_ = false;
+  // Mono frontend state.
+  std::unique_ptr<init::VisualBootstrap> vbs_;
+  PreparedFramePtr vbs_first_;
+  SE3 vbs_T_w_b0_;
+  Vec3 vbs_bg_ = Vec3::Zero();
+  std::vector<ImmatureHost> immature_;
+  int immature_epoch_ = 0;
+  int init_kf_id_ = -1;  ///< reference keyframe id at the IMU initialisation
 
   // Backend state.
   std::unique_ptr<SlidingWindow> window_;
@@ -120,7 +163,14 @@ class Estimator {
   mutable std::mutex ref_mutex_;
   std::shared_ptr<const Reference> ref_;
   std::atomic<int> bootstrap_result_{0};  ///< 0 pending/none, 1 ok, -1 failed
-  std::atomic<bool> corrupt_{false};  ///< a window solve produced non-finite states
+  std::atomic<bool> corrupt_{false};
+  // Mono backend state: the IMU initialisation's outcome for the frontend.
+  std::atomic<int> metric_epoch_{0};
+  double metric_scale_ = 1.0;
+  Mat3 metric_R_w_v_ = Mat3::Identity();
+  mutable std::mutex imu_init_mutex_;
+  std::string imu_init_message_;  ///< last success summary or failure reason
+  int imu_init_attempts_ = 0;  ///< a window solve produced non-finite states
   HealthMonitor health_;
   mutable std::mutex health_mutex_;
   std::string inconsistent_;  ///< set by the backend when the window solution fails a health test

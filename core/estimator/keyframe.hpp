@@ -19,6 +19,9 @@ struct MapPoint {
   bool from_stereo = false;     ///< depth initialised from the static stereo pair
   int good_residuals = 0;       ///< residuals kept after the last solve
   bool dropped = false;
+  /// Mono before the IMU initialisation: a prior (rho_prior, prior_sigma) on rho that holds the
+  /// scale of the visual map; prior_sigma 0 = none.
+  double rho_prior = 0, prior_sigma = 0;
   std::vector<int> outlier_targets;  ///< keyframe ids (-1 = stereo) whose residual was rejected
   bool is_outlier_for(int target_id) const {
     for (int t : outlier_targets)

@@ -9,10 +9,12 @@
 #include "core/estimator/health_options.hpp"
 #include "core/frontend/coarse_tracker.hpp"
 #include "core/frontend/epipolar_search.hpp"
+#include "core/frontend/immature_point.hpp"
 #include "core/frontend/keyframe_policy.hpp"
 #include "core/imu/gravity_alignment.hpp"
 #include "core/imu/imu_initializer.hpp"
 #include "core/imu/preintegration.hpp"
+#include "core/init/visual_bootstrap.hpp"
 #include "core/photometric/intensity.hpp"
 #include "core/photometric/pixel_selector.hpp"
 
@@ -101,8 +103,13 @@ struct TrackingOptions {
   double max_imu_disagreement_deg = 2.0;
   double failure_window_s = 1.0;    ///< recent frames over which failed alignments are counted
   double max_failed_fraction = 0.5; ///< TF when more of them failed
+  /// Mono: immature points created per keyframe (traced every frame; their cost grows with it).
+  int max_immature_per_keyframe = 600;
+  frontend::ImmaturePointOptions immature;
   template <class V>
   void visit(V& v) {
+    v.field("max_immature_per_keyframe", max_immature_per_keyframe, "mono: immature points created per keyframe", 0, 20000);
+    v.section("immature", immature, "mono: immature-point tracing and activation");
     v.field("max_imu_disagreement_m", max_imu_disagreement_m, "reject tracking this far from the IMU prediction [m]", 0.0, 1000.0);
     v.field("max_imu_disagreement_deg", max_imu_disagreement_deg, "... or this far in rotation [deg]", 0.0, 180.0);
     v.field("failure_window_s", failure_window_s, "window over which failed alignments are counted [s]", 0.04, 60.0);
@@ -123,7 +130,12 @@ struct InitOptions {
   int min_stereo_points = 60;     ///< stereo bootstrap needs this many matched points
   imu::GravityAlignmentOptions gravity;
   imu::ImuInitializerOptions mono_imu;
-  double mono_initial_rho = 0.2;  ///< mono: prior inverse depth of new points [1/m]
+  double mono_initial_rho = 0.2;  ///< mono: median inverse depth the up-to-scale bootstrap map is given [1/m]
+  int mono_min_points = 100;      ///< mono: first keyframe needs this many points traced from the two views
+  /// Mono, visual-only phase: each first-keyframe point holds a prior of this relative std on its
+  /// bootstrap inverse depth, which fixes the (unobservable) scale softly until the IMU gives it.
+  double mono_depth_prior_rel = 0.1;
+  init::VisualBootstrapOptions visual_bootstrap;
   template <class V>
   void visit(V& v) {
     v.field("gravity_window_s", gravity_window_s, "IMU window for gravity alignment [s]", 0.01, 10.0);
@@ -132,7 +144,10 @@ struct InitOptions {
     v.field("min_stereo_points", min_stereo_points, "stereo matches needed for the first keyframe", 5, 10000);
     v.section("gravity", gravity, "static test for gravity alignment");
     v.section("mono_imu", mono_imu, "mono IMU initialiser");
-    v.field("mono_initial_rho", mono_initial_rho, "mono: initial inverse depth of new points [1/m]", 1e-3, 10.0);
+    v.field("mono_initial_rho", mono_initial_rho, "mono: median inverse depth of the up-to-scale bootstrap map [1/m]", 1e-3, 10.0);
+    v.field("mono_min_points", mono_min_points, "mono: points the bootstrap keyframe needs", 5, 10000);
+    v.field("mono_depth_prior_rel", mono_depth_prior_rel, "mono: relative std of the bootstrap depth priors (soft scale)", 1e-4, 100.0);
+    v.section("visual_bootstrap", visual_bootstrap, "mono: two-view visual bootstrap");
   }
 };
 

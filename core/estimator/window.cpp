@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/backend/inverse_depth_prior_factor.hpp"
 #include "core/backend/state_prior_factor.hpp"
 #include "core/photometric/affine_prior_cost.hpp"
 
@@ -31,7 +32,7 @@ bool SlidingWindow::projects_inside(const Keyframe& h, const MapPoint& p, const 
 
 void SlidingWindow::build(ceres::Problem* problem, std::vector<std::unique_ptr<ceres::CostFunction>>* costs,
                           std::vector<Residual>* residuals, bool only_oldest) {
-  const bool imu = o_.sensors.use_imu;
+  const bool imu = imu_on();
   photometric::PhotometricResidualSettings s;
   s.huber = o_.photometric.huber;
   auto add = [&](ceres::CostFunction* c, const std::vector<double*>& blocks, ceres::LossFunction* loss = nullptr) {
@@ -105,6 +106,7 @@ void SlidingWindow::build(ceres::Problem* problem, std::vector<std::unique_ptr<c
                       {&p.rho, host.affine[0].data(), host.affine[1].data()}, photo_loss_.get());
         residuals->push_back({Residual::Kind::kStereo, h, h, pi, c});
       }
+      if (added && p.prior_sigma > 0) add(new backend::InverseDepthPriorFactor(p.rho_prior, p.prior_sigma), {&p.rho});
       if (added) problem->SetParameterLowerBound(&p.rho, 0, 1e-4);
     }
   }
@@ -122,7 +124,7 @@ WindowSolveStats SlidingWindow::optimize() {
   std::vector<std::unique_ptr<ceres::CostFunction>> costs;
   std::vector<Residual> residuals;
   // Biases that moved beyond first-order validity: re-integrate about the current estimate.
-  if (o_.sensors.use_imu)
+  if (imu_on())
     for (size_t i = 1; i < kfs_.size(); ++i) {
       auto& pre = kfs_[i]->preint;
       const Keyframe& prev = *kfs_[i - 1];
@@ -207,7 +209,7 @@ WindowSolveStats SlidingWindow::optimize() {
   }
   st.photometric_residuals = static_cast<int>(residuals.size());
   st.inlier_rms = st.inlier_residuals > 0 ? std::sqrt(inlier_energy / (st.inlier_residuals * photometric::kPatternSize)) : 0;
-  if (o_.sensors.use_imu && kfs_.size() >= 2 && kfs_.back()->preint) {
+  if (imu_on() && kfs_.size() >= 2 && kfs_.back()->preint) {
     const Keyframe& a = *kfs_[kfs_.size() - 2];
     const Keyframe& b = *kfs_.back();
     const backend::ImuFactor f(b.preint);
@@ -245,7 +247,7 @@ std::vector<StampedPose> SlidingWindow::marginalize() {
       // targeting it are dropped, not marginalised (DSO), so the prior holds no point.
       build(&problem, &costs, &residuals, true);
       std::vector<double*> drop = {old.pose.data()};
-      if (o_.sensors.use_imu) drop.push_back(old.speed_bias.data());
+      if (imu_on()) drop.push_back(old.speed_bias.data());
       for (size_t c = 0; c < rig_.cams.size(); ++c) drop.push_back(old.affine[c].data());
       for (auto& p : old.points)
         if (problem.HasParameterBlock(&p.rho)) drop.push_back(&p.rho);
@@ -264,7 +266,7 @@ std::vector<StampedPose> SlidingWindow::marginalize() {
     kfs_.erase(kfs_.begin());
     kfs_[0]->preint.reset();
     first_prior_active_ = false;
-    if (!o_.sensors.use_imu && !o_.window.marginalize) first_prior_active_ = true;  // keeps a gauge
+    if (!imu_on() && !o_.window.marginalize) first_prior_active_ = true;  // keeps a gauge
   }
   return out;
 }

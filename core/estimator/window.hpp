@@ -16,6 +16,7 @@
 #include "core/estimator/keyframe.hpp"
 #include "core/estimator/rig.hpp"
 #include "core/frontend/coarse_tracker.hpp"
+#include "core/imu/imu_initializer.hpp"
 #include "core/io/trajectory.hpp"
 
 namespace vti::estimator {
@@ -57,6 +58,17 @@ class SlidingWindow {
   std::vector<frontend::DepthPoint> depth_points_in_newest(int max_points) const;
   std::vector<StampedPose> poses() const;
 
+  // Monocular start (window_mono.cpp).
+  /// Off: the window is visual-only (no speed/bias blocks, no IMU factors; first pose fixed).
+  void set_imu_enabled(bool on) { imu_enabled_ = on; }
+  bool imu_on() const { return o_.sensors.use_imu && imu_enabled_; }
+  /// Appends activated points to keyframe `kf_id` (up to `cap` points); returns how many.
+  int add_points(int kf_id, std::vector<MapPoint> points, int cap);
+  /// Moves the up-to-scale visual window into the metric, gravity-aligned world of a successful
+  /// IMU initialisation (poses, velocities, biases, inverse depths), drops the visual-frame
+  /// marginalisation prior and the depth priors, and switches the IMU factors on.
+  void apply_metric(const imu::ImuInitResult& r);
+
  private:
   struct Residual {
     enum class Kind { kPhoto, kStereo } kind;
@@ -75,6 +87,7 @@ class SlidingWindow {
   std::unique_ptr<ceres::LossFunction> photo_loss_;  ///< photometric.window_weight, null when 1
   std::vector<std::unique_ptr<Keyframe>> kfs_;
   bool first_prior_active_ = true;
+  bool imu_enabled_ = true;
   std::unique_ptr<backend::MarginalizationFactor> marg_factor_;
   std::vector<double*> marg_blocks_;
 };

@@ -30,8 +30,11 @@ struct ImuInitializerOptions {
   double max_gyro_bias = 0.2;     ///< rad/s, larger estimates are rejected as implausible
   double max_accel_bias = 1.0;    ///< m/s^2
   int min_keyframes = 5;
-  /// Prior (std) pulling the accel bias to zero in the refinement; the bias is weakly observable.
-  double accel_bias_prior_std = 0.5;
+  /// Prior (std) pulling the accel bias to zero in the refinement; the bias is weakly observable:
+  /// with little rotation its horizontal part trades against the gravity tilt. 0.1 m/s^2 is the
+  /// window's own bias prior (first_state_prior.accel_bias); 0.5 let quick DAY-OUT mono absorb
+  /// 0.65 m/s^2 (true 0.06) into the bias, which the health check then declared TF.
+  double accel_bias_prior_std = 0.1;
   template <class V>
   void visit(V& v) {
     v.field("gyro_bias_iterations", gyro_bias_iterations, "Gauss-Newton iterations for the gyro bias", 1, 50);

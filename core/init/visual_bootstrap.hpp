@@ -24,7 +24,10 @@ struct VisualBootstrapOptions {
   int lk_window_px = 21;             ///< Lucas-Kanade window side
   int lk_levels = 3;                 ///< Lucas-Kanade pyramid levels above the image
   int min_tracked = 50;              ///< restart when fewer corners survive
-  double min_parallax_px = 15.0;     ///< median rotation-compensated flow needed for a two-view pose
+  /// Median rotation-compensated flow needed for a two-view pose. A forward-moving camera builds
+  /// parallax slowly: 15 px took 2.1 s on quick DAY-OUT, past the acceleration the IMU
+  /// initialisation needs for scale; 10 px took 1.8 s.
+  double min_parallax_px = 10.0;
   int ransac_iterations = 200;
   double ransac_threshold_px = 1.0;  ///< epipolar distance of an inlier
   double min_inlier_fraction = 0.7;  ///< of the tracked corners
@@ -70,6 +73,7 @@ class VisualBootstrap {
   /// Tracks the corners into the next frame; R_1_0 is the gyro rotation from the first camera.
   Result add_frame(const cv::Mat& image, const Mat3& R_1_0);
   bool started() const { return started_; }
+  void stop() { started_ = false; }
   Timestamp start_t() const { return t0_; }
 
  private:
