@@ -619,6 +619,15 @@ EstimatorStatus Estimator::status() const {
   s.initialised = init_.initialised();
   if (init_.initialised_at() >= 0) s.init_time_s = sec(init_.initialised_at() - first_frame_t_);
   if (!s.initialised) s.init_failed = true;
+  if (!s.initialised && s.message.empty()) {
+    std::string last;
+    {
+      std::lock_guard<std::mutex> lk(imu_init_mutex_);
+      last = imu_init_message_;
+    }
+    s.message = fmt::format("not initialised by the end of the input (state {}{})", init::to_string(init_.state()),
+                            last.empty() ? "" : "; last IMU initialisation attempt: " + last);
+  }
   return s;
 }
 

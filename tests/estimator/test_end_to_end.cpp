@@ -108,6 +108,39 @@ TEST_F(EndToEnd, StereoTirRunsWithoutCrashAndReportsHonestly) {
   for (const auto& p : traj) ASSERT_TRUE(p.T_w_b.translation().allFinite());
 }
 
+// Mono needs a visual bootstrap (parallax) and then enough keyframes with acceleration for the
+// IMU initialisation: the 3 s smoke sequence may be too short. Either way the outcome must be
+// honest (IF with its reason, no up-to-scale poses written) and blocking mode deterministic;
+// poses that are written must be metric (bounded SE(3) ATE, no scale fudge).
+TEST_F(EndToEnd, MonoRgbIsHonestAndDeterministic) {
+  RunOptions o;
+  o.sequence_dir = seq_;
+  o.config = "mono-rgb";
+  o.progress = false;
+  o.out_dir = root_ + "/run_mono_a";
+  const auto a = run_sequence(o);
+  o.out_dir = root_ + "/run_mono_b";
+  const auto b = run_sequence(o);
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(slurp(root_ + "/run_mono_a/trajectory.tum"), slurp(root_ + "/run_mono_b/trajectory.tum"));
+  ASSERT_TRUE(a.status == "ok" || a.status == "TF" || a.status == "IF") << a.status << " " << a.message;
+  const auto traj = io::read_tum(root_ + "/run_mono_a/trajectory.tum", {true, true});
+  const std::string log = slurp(root_ + "/run_mono_a/log.txt");
+  // The bootstrap ran (the state machine entered the mono path, not the stereo one).
+  EXPECT_NE(log.find("visual_bootstrap"), std::string::npos);
+  EXPECT_EQ(log.find("stereo_bootstrap"), std::string::npos);
+  std::printf("mono-rgb smoke: %s (%s), %zu poses\n", a.status.c_str(), a.message.c_str(), traj.size());
+  if (a.status == "IF") {
+    EXPECT_FALSE(a.message.empty());
+    EXPECT_TRUE(traj.empty()) << "up-to-scale poses were written before the IMU initialisation";
+    return;
+  }
+  const auto ds = io::Dataset::open(seq_);
+  int matched = 0;
+  const double ate = ate_rmse(traj, ds.groundtruth(), &matched);
+  std::printf("mono-rgb smoke: ATE %.4f m over %d poses\n", ate, matched);
+  EXPECT_LT(ate, 0.2);
+}
 
 // A camera stream that gets stuck (a driver repeating its last frame set while the platform keeps
 // moving) is inconsistent input: the images say "still", the IMU says "moving". The estimator
