@@ -119,7 +119,11 @@ ResultsSet gather_results(const std::string& dir, GroupRegistry& registry) {
       if (fs::exists(eval_file)) {
         try {
           read_eval(r, eval_file);
-          if (status_read && r.status != status_from_file) {
+          const bool downgraded = status_from_file == "ok" && r.status == "TF" && !r.has_metrics;
+          if (status_read && downgraded) {
+            // The bench's verdict on a run that claimed ok but whose trajectory could not be
+            // evaluated (eval/bench/evaluate_job.cpp): a tracking failure, reason in the note.
+          } else if (status_read && r.status != status_from_file) {
             out.warnings.push_back("status disagrees between " + status_file + " (" + status_from_file + ") and " +
                                    eval_file + " (" + r.status + "); using status.json");
             r.status = status_from_file;

@@ -143,7 +143,7 @@ RunSummary run_sequence(const RunOptions& ro) {
   // window_optimisation is the whole keyframe job; the window_* entries after it are its parts.
   for (const char* k : {"preprocess", "frontend_tracking", "window_optimisation", "async_matching", "pose_output_period",
                         "image_io", "window_new_points", "window_solve", "window_marginalisation",
-                        "window_optimisation_cpu"}) {
+                        "window_optimisation_cpu", "immature_tracing"}) {
     auto it = summaries.find(k);
     latency[k] = it == summaries.end() ? LatencySummary{}.to_json() : it->second.to_json();
   }

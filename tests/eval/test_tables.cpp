@@ -86,6 +86,23 @@ TEST(EvalTables, GatherReportsEveryBrokenInput) {
   EXPECT_FALSE(rs.find("stereo-tir", "DAY-OUT")->has_metrics);
 }
 
+// A run that reported ok but whose trajectory the bench could not evaluate (e.g. a mono run that
+// initialised too late to cover half the sequence): eval.json holds the bench's TF verdict, and
+// the table shows TF, not n/a.
+TEST(EvalTables, OkRunTheBenchCouldNotEvaluateIsTf) {
+  const std::string root = vti::test::temp_dir("tables_unevaluable");
+  make_run(root, "mono-rgb", "DAY-OUT", "ok", 0, 0, 0, 0);
+  config::write_json_file(root + "/mono-rgb/DAY-OUT/eval.json",
+                          nlohmann::json{{"status", "TF"}, {"evaluated", false}, {"error", "matched poses cover 38%"}});
+  GroupRegistry reg = GroupRegistry::defaults();
+  const ResultsSet rs = gather_results(root, reg);
+  const RunRecord* r = rs.find("mono-rgb", "DAY-OUT");
+  ASSERT_NE(r, nullptr);
+  EXPECT_EQ(r->status_cell(), "TF");
+  EXPECT_FALSE(r->has_metrics);
+  EXPECT_NE(r->note.find("38%"), std::string::npos);
+}
+
 TEST(EvalTables, MarkdownAndLatexLayout) {
   GroupRegistry reg = GroupRegistry::defaults();
   const ResultsSet rs = gather_results(tree(), reg);
