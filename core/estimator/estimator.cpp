@@ -374,7 +374,9 @@ FrameEstimate Estimator::add_frame(const FrameSet& fs) {
     if (sec(t - first_frame_t_) > o_.init.max_wait_s) {
       init_.transition(InitState::kFailed, t, "not initialised within init.max_wait_s");
       status_.init_failed = true;
-      status_.message = "initialisation failed: no usable start within " + std::to_string(o_.init.max_wait_s) + " s";
+      status_.message = fmt::format("initialisation failed: no usable start within {} s", o_.init.max_wait_s);
+      if (!rig_.stereo())
+        status_.message += " (visual bootstrap: " + (bootstrap_note_.empty() ? std::string("never started") : bootstrap_note_) + ")";
       return est;
     }
     if (!rig_.stereo()) {

@@ -155,6 +155,7 @@ class Estimator {
   std::vector<ImmatureHost> immature_;
   int immature_epoch_ = 0;
   int init_kf_id_ = -1;  ///< reference keyframe id at the IMU initialisation
+  std::string bootstrap_note_;  ///< why the visual bootstrap has not succeeded yet (for the IF message)
 
   // Backend state.
   std::unique_ptr<SlidingWindow> window_;

@@ -32,10 +32,16 @@ void Estimator::mono_bootstrap(const PreparedFramePtr& pf, Timestamp t) {
     const Timestamp t0 = t - static_cast<Timestamp>(o_.init.gravity_window_s * 1e9);
     const auto slice = imu_copy(t0, t);
     const auto g = imu::estimate_gravity_alignment(slice, t0, t, o_.init.gravity);
-    if (!g.valid) return;
+    if (!g.valid) {
+      bootstrap_note_ = "no gravity estimate from the accelerometer";
+      return;
+    }
     if (vbs_->started()) log_->info("visual bootstrap: no two-view pose within {:.1f} s, restarting", bo.max_duration_s);
     vbs_->start(pf->cams[0].pyramid.image(0), t);
-    if (!vbs_->started()) return;  // too few corners in this frame
+    if (!vbs_->started()) {
+      bootstrap_note_ = fmt::format("too few corners in the first frame (need {})", bo.min_tracked);
+      return;
+    }
     vbs_first_ = pf;
     vbs_T_w_b0_ = SE3(g.R_w_b, Vec3::Zero());
     vbs_bg_ = g.is_static ? g.gyro_mean : Vec3::Zero();
@@ -53,10 +59,16 @@ void Estimator::mono_bootstrap(const PreparedFramePtr& pf, Timestamp t) {
   const Mat3 R_1_0 = R_b_c.transpose() * pre.dR().transpose() * R_b_c;
   const auto r = vbs_->add_frame(pf->cams[0].pyramid.image(0), R_1_0);
   if (r.state == init::VisualBootstrap::State::kIdle) {
+    bootstrap_note_ = r.message;
     log_->info("visual bootstrap at t={}: {}; restarting", format_seconds(t), r.message);
     return;
   }
-  if (r.state != init::VisualBootstrap::State::kReady || r.rho.size() < 10) return;
+  if (r.state != init::VisualBootstrap::State::kReady || r.rho.size() < 10) {
+    bootstrap_note_ = r.message.empty() ? fmt::format("parallax {:.1f} px of {:.1f} needed", r.parallax_px,
+                                                                  cam.K.fx * std::tan(bo.min_parallax_deg * M_PI / 180.0))
+                                        : r.message;
+    return;
+  }
   // Depth of the first frame's selected pixels: the epipolar search along the lines of the
   // two-view pose, over the inverse-depth range the corners span.
   const double lo = 0.5 * percentile(r.rho, 0.05), hi = 2.0 * percentile(r.rho, 0.95);
@@ -75,6 +87,7 @@ void Estimator::mono_bootstrap(const PreparedFramePtr& pf, Timestamp t) {
     found.push_back(std::move(p));
   }
   if (static_cast<int>(found.size()) < o_.init.mono_min_points) {
+    bootstrap_note_ = fmt::format("only {} pixels traced from the two views (need {})", found.size(), o_.init.mono_min_points);
     log_->info("visual bootstrap at t={}: {}, but only {} of {} pixels traced; restarting", format_seconds(t), r.message,
                found.size(), selected.size() / stride);
     vbs_->stop();

@@ -195,6 +195,8 @@ ImuInitResult initialize_imu(const std::vector<VisualKeyframe>& keyframes, const
     res.message = fmt::format("non-positive scale {:.4g}", scale);
   } else if (!(rel <= opt.max_relative_scale_std)) {
     res.message = fmt::format("scale not constrained: sigma_s/s = {:.3g} > {:.3g}", rel, opt.max_relative_scale_std);
+  } else if (!(rms <= opt.max_rms_residual)) {
+    res.message = fmt::format("IMU and visual motion disagree: whitened rms {:.3g} > {:.3g}", rms, opt.max_rms_residual);
   } else if (res.gyro_bias.norm() > opt.max_gyro_bias) {
     res.message = fmt::format("implausible gyro bias {:.3g} rad/s", res.gyro_bias.norm());
   } else if (res.accel_bias.norm() > opt.max_accel_bias) {

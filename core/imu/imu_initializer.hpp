@@ -30,6 +30,11 @@ struct ImuInitializerOptions {
   double max_gyro_bias = 0.2;     ///< rad/s, larger estimates are rejected as implausible
   double max_accel_bias = 1.0;    ///< m/s^2
   int min_keyframes = 5;
+  /// Success also needs the whitened RMS of the final system below this: visual poses that the
+  /// preintegrated IMU cannot explain give a scale that looks certain but is not. (Quick DAY-OUT
+  /// mono initialises at 6.5; a smoke-profile 320x256 start gave 54 with a 0.35 m/s^2 accel
+  /// bias, true 0.06, and 8% ATE.)
+  double max_rms_residual = 20.0;
   /// Prior (std) pulling the accel bias to zero in the refinement; the bias is weakly observable:
   /// with little rotation its horizontal part trades against the gravity tilt. 0.1 m/s^2 is the
   /// window's own bias prior (first_state_prior.accel_bias); 0.5 let quick DAY-OUT mono absorb
@@ -43,6 +48,7 @@ struct ImuInitializerOptions {
     v.field("max_gyro_bias", max_gyro_bias, "reject gyro bias estimates above this [rad/s]", 0.0, 10.0);
     v.field("max_accel_bias", max_accel_bias, "reject accel bias estimates above this [m/s^2]", 0.0, 100.0);
     v.field("min_keyframes", min_keyframes, "keyframes needed before trying", 3, 1000);
+    v.field("max_rms_residual", max_rms_residual, "success: whitened RMS of the final system below this", 0.0, 1e9);
     v.field("accel_bias_prior_std", accel_bias_prior_std, "prior std on the accel bias [m/s^2]", 1e-6, 100.0);
   }
 };

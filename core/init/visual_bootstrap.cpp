@@ -148,7 +148,7 @@ VisualBootstrap::Result VisualBootstrap::add_frame(const cv::Mat& image, const M
   }
   std::nth_element(flow.begin(), flow.begin() + flow.size() / 2, flow.end());
   res.parallax_px = flow[flow.size() / 2];
-  if (res.parallax_px < o_.min_parallax_px) return res;
+  if (res.parallax_px < K_.fx * std::tan(o_.min_parallax_deg * M_PI / 180.0)) return res;
   Vec3 t;
   std::vector<bool> inl;
   if (!translation_from_known_rotation(x0, x1, R, K_.fx, o_, &t, &inl)) {

@@ -23,11 +23,14 @@ struct VisualBootstrapOptions {
   double min_corner_distance_px = 10.0;
   int lk_window_px = 21;             ///< Lucas-Kanade window side
   int lk_levels = 3;                 ///< Lucas-Kanade pyramid levels above the image
-  int min_tracked = 50;              ///< restart when fewer corners survive
-  /// Median rotation-compensated flow needed for a two-view pose. A forward-moving camera builds
-  /// parallax slowly: 15 px took 2.1 s on quick DAY-OUT, past the acceleration the IMU
-  /// initialisation needs for scale; 10 px took 1.8 s.
-  double min_parallax_px = 10.0;
+  /// Restart when fewer corners survive (at 320x256 about 50 of the first frame's corners are
+  /// left by the time a forward motion has the parallax).
+  int min_tracked = 30;
+  /// Median rotation-compensated flow needed for a two-view pose, as an angle (flow / focal
+  /// length) so one value suits every resolution. A forward-moving camera builds parallax slowly:
+  /// 15 px (1.9 deg at f = 458 px) took 2.1 s on quick DAY-OUT, past the acceleration the IMU
+  /// initialisation needs for scale; 10 px (1.25 deg) took 1.8 s.
+  double min_parallax_deg = 1.25;
   int ransac_iterations = 200;
   double ransac_threshold_px = 1.0;  ///< epipolar distance of an inlier
   double min_inlier_fraction = 0.7;  ///< of the tracked corners
@@ -40,7 +43,7 @@ struct VisualBootstrapOptions {
     v.field("lk_window_px", lk_window_px, "Lucas-Kanade window side [px]", 5, 101);
     v.field("lk_levels", lk_levels, "Lucas-Kanade pyramid levels", 0, 8);
     v.field("min_tracked", min_tracked, "restart when fewer corners are tracked", 8, 10000);
-    v.field("min_parallax_px", min_parallax_px, "median rotation-compensated flow for the two-view pose [px]", 1.0, 500.0);
+    v.field("min_parallax_deg", min_parallax_deg, "median rotation-compensated flow for the two-view pose [deg]", 0.01, 30.0);
     v.field("ransac_iterations", ransac_iterations, "2-point RANSAC iterations", 1, 100000);
     v.field("ransac_threshold_px", ransac_threshold_px, "inlier epipolar distance [px]", 0.1, 50.0);
     v.field("min_inlier_fraction", min_inlier_fraction, "inliers needed, fraction of the tracked corners", 0.0, 1.0);

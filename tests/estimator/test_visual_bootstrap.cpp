@@ -12,7 +12,7 @@ TEST(VisualBootstrap, RecoversTranslationDirectionOfKnownMotion) {
   const CameraModel K = vti::test::test_camera();
   vti::test::PlaneScene plane;
   VisualBootstrapOptions o;
-  o.min_parallax_px = 10.0;
+  o.min_parallax_deg = 2.3;  // 10 px at f = 250 px
   VisualBootstrap vb(K, o);
   vb.start(plane.render(K, SE3()), 0);
   ASSERT_TRUE(vb.started());
