@@ -112,6 +112,24 @@ TEST(ImuInitializer, ReportsFailureWhenScaleIsUnobservable) {
   EXPECT_FALSE(r.message.empty());
 }
 
+// Visual poses the IMU cannot explain (here 10 cm of position error per keyframe at metric
+// scale, far beyond the preintegration's uncertainty): the solve still yields a scale with a small
+// formal sigma, so the consistency of the whole system must reject it.
+TEST(ImuInitializer, RejectsVisualPosesTheImuCannotExplain) {
+  const SyntheticMotion m;
+  Scenario sc = make_scenario(m, Vec3::Zero(), Vec3::Zero(), 0, 0);
+  const ImuInitResult clean = initialize_imu(sc.kfs, sc.preint, sc.T_b_c);
+  ASSERT_TRUE(clean.success) << clean.message;
+  for (size_t k = 0; k < sc.kfs.size(); ++k) {
+    const double sgn = (k % 2) ? 1.0 : -1.0;
+    sc.kfs[k].T_v_c = SE3(sc.kfs[k].T_v_c.rotation(), sc.kfs[k].T_v_c.translation() + sgn * Vec3(0.1, -0.05, 0.07) / sc.scale);
+  }
+  const ImuInitResult r = initialize_imu(sc.kfs, sc.preint, sc.T_b_c);
+  EXPECT_GT(r.rms_residual, ImuInitializerOptions{}.max_rms_residual);
+  EXPECT_FALSE(r.success) << r.message;
+  EXPECT_LT(clean.rms_residual, ImuInitializerOptions{}.max_rms_residual);
+}
+
 TEST(ImuInitializer, NeedsEnoughKeyframes) {
   const SyntheticMotion m;
   Scenario sc = make_scenario(m, Vec3::Zero(), Vec3::Zero(), 0, 0, 3);
