@@ -1,5 +1,11 @@
 #include "core/estimator/estimator.hpp"
 
+#ifdef __linux__
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <opencv2/core.hpp>
@@ -145,6 +151,11 @@ void Estimator::submit(KeyframeJob job) {
 }
 
 void Estimator::backend_loop() {
+#ifdef __linux__
+  // Per-thread nice (window.backend_nice); failing to lower the priority only costs latency.
+  if (o_.window.backend_nice > 0)
+    setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), o_.window.backend_nice);
+#endif
   for (;;) {
     KeyframeJob job;
     {
@@ -486,6 +497,7 @@ FrameEstimate Estimator::add_frame(const FrameSet& fs) {
   if (ref->kf_id != tracked_ref_id_) {
     if (!rig_.stereo()) mono_update_hosts(*ref);
     tracked_ref_id_ = ref->kf_id;
+    awaiting_reanchor_ = false;
     alpha_ = b_ = 0;
     first_rmse_ = -1;
   }
@@ -548,11 +560,19 @@ FrameEstimate Estimator::add_frame(const FrameSet& fs) {
   if (pf->usable() && ref->t_ns != t) {
     // Intermittent failures never reach the coasting limit (each re-anchor resets it), so the
     // share of failed alignments over the recent frames is tested as well.
-    recent_alignments_.push_back({t, !est.valid});
-    while (sec(t - recent_alignments_.front().first) > o_.tracking.failure_window_s) recent_alignments_.pop_front();
+    // A frame that fails while the re-anchor asked for by an earlier failure is still being built
+    // (real-time mode: the window thread is busy) belongs to the same outage, which the IMU
+    // coasting limit bounds; counting every such frame would turn one slow re-anchor (after a
+    // thermal NUC gap) into "intermittent failures".
+    const bool failed_now = !est.valid;
+    if (!(failed_now && awaiting_reanchor_)) recent_alignments_.push_back({t, failed_now});
+    if (failed_now) awaiting_reanchor_ = true;
+    while (!recent_alignments_.empty() && sec(t - recent_alignments_.front().first) > o_.tracking.failure_window_s)
+      recent_alignments_.pop_front();
     int failed = 0;
     for (const auto& a : recent_alignments_) failed += a.second;
-    const bool spans = sec(t - recent_alignments_.front().first) >= 0.9 * o_.tracking.failure_window_s;
+    const bool spans = !recent_alignments_.empty() &&
+                       sec(t - recent_alignments_.front().first) >= 0.9 * o_.tracking.failure_window_s;
     if (spans && failed > o_.tracking.max_failed_fraction * recent_alignments_.size()) {
       mark_lost(t, fmt::format("image alignment failed on {} of the last {} frames ({:.1f} s)", failed,
                                recent_alignments_.size(), o_.tracking.failure_window_s));

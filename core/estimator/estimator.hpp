@@ -145,6 +145,7 @@ class Estimator {
   Timestamp last_kf_submit_t_ = -1;
   std::optional<StampedPose> last_pose_, prev_pose_;
   int tracked_ref_id_ = -1;
+  bool awaiting_reanchor_ = false;  ///< tracking failed against the current reference; a new one is due
   double alpha_ = 0, b_ = 0, first_rmse_ = -1, last_good_rmse_ = -1;
   EstimatorStatus status_;
   bool bootstrap_pending_ = false;

@@ -65,6 +65,10 @@ struct WindowOptions {
   /// stop after 2-4 iterations instead of running into max_iterations for 0.1% gains.
   double function_tolerance = 1e-3;
   double max_solver_time_s = 0.08;  ///< Ceres time cap per solve (0.08 s keeps the backend near camera rate)
+  /// Real-time mode: nice value of the window thread (Linux, per thread). The window is throughput
+  /// work and the tracking thread is latency work on a 2-core budget: a lower priority lets the
+  /// scheduler give tracking a core as soon as a frame arrives, instead of sharing it evenly.
+  int backend_nice = 10;
   double min_point_fraction = 0.05; ///< marginalise a keyframe keeping fewer of its points visible (DSO)
   double max_affine_change = 0.7;   ///< or whose |log a| to the newest exceeds this (DSO)
   double affine_prior_sigma_a = 1.0;  ///< weak prior on each (a, b): fixes the brightness gauge
@@ -79,6 +83,7 @@ struct WindowOptions {
     v.field("max_iterations", max_iterations, "LM iterations per window solve", 1, 100);
     v.field("function_tolerance", function_tolerance, "converged when the relative cost decrease is below this", 1e-12, 0.1);
     v.field("max_solver_time_s", max_solver_time_s, "time cap of one window solve in realtime mode [s] (blocking mode has none: determinism)", 0.001, 10.0);
+    v.field("backend_nice", backend_nice, "realtime: nice value of the window thread (0 = same as tracking)", 0, 19);
     v.field("min_point_fraction", min_point_fraction, "marginalise a keyframe with fewer visible points", 0.0, 1.0);
     v.field("max_affine_change", max_affine_change, "marginalise a keyframe with |log a_rel| above this", 0.0, 10.0);
     v.field("affine_prior_sigma_a", affine_prior_sigma_a, "std of the weak prior on a", 1e-6, 1e6);
