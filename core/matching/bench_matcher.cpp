@@ -35,6 +35,27 @@ std::vector<std::string> kinds_of(const std::string& d) {
   return {d};
 }
 
+/// The generated pairs with ground truth: cam0 depth frames that have both a cam0 and a cam3 image.
+struct GtPair {
+  ImageRecord depth;
+  std::string rgb_path, tir_path;
+};
+std::vector<GtPair> gt_pairs(const io::Dataset& ds) {
+  std::map<int64_t, std::string> rgb, tir;
+  for (const auto& r : ds.frames("cam0")) rgb[r.t_ns] = r.path;
+  for (const auto& r : ds.frames("cam3")) tir[r.t_ns] = r.path;
+  std::vector<GtPair> out;
+  for (const auto& d : ds.depth_frames("cam0"))
+    if (rgb.count(d.t_ns) && tir.count(d.t_ns)) out.push_back({d, rgb[d.t_ns], tir[d.t_ns]});
+  return out;
+}
+
+cv::Mat read_grey(const std::string& path) {
+  cv::Mat m = io::read_image(path);
+  if (m.channels() == 3) cv::cvtColor(m, m, cv::COLOR_BGR2GRAY);
+  return m;
+}
+
 int run_llvip(const std::string& dir, const std::string& desc, double scale, int search, const CpuMatcherOptions& base) {
   std::vector<std::string> names;
   for (const auto& e : std::filesystem::directory_iterator(dir + "/vi")) names.push_back(e.path().filename().string());
@@ -115,22 +136,15 @@ int run_latency(const std::string& desc, int runs, const CpuMatcherOptions& base
 // invariant) is found. With a consistent rig and renderer the residuals centre on zero.
 int run_align(const std::string& seq, int pair) {
   const io::Dataset ds = io::Dataset::open(seq);
-  const auto depth = ds.depth_frames("cam0");
-  std::map<int64_t, std::string> rgb, tir;
-  for (const auto& r : ds.frames("cam0")) rgb[r.t_ns] = r.path;
-  for (const auto& r : ds.frames("cam3")) tir[r.t_ns] = r.path;
-  std::vector<ImageRecord> ok;
-  for (const auto& d : depth)
-    if (rgb.count(d.t_ns) && tir.count(d.t_ns)) ok.push_back(d);
+  const std::vector<GtPair> ok = gt_pairs(ds);
   if (ok.empty()) return 1;
-  const ImageRecord& rec = ok[std::min<size_t>(pair, ok.size() - 1)];
+  const GtPair& rec = ok[std::min<size_t>(pair, ok.size() - 1)];
   const PairGeometry g(ds.calibration().camera("cam0"), ds.calibration().camera("cam3"));
   const StereoRectifier& R = g.rectifier;
-  cv::Mat grey = io::read_image(rgb[rec.t_ns]);
-  if (grey.channels() == 3) cv::cvtColor(grey, grey, cv::COLOR_BGR2GRAY);
+  const cv::Mat grey = read_grey(rec.rgb_path);
   thermal::Fieldscale fs;
-  const cv::Mat t8 = fs.process(io::read_image(tir[rec.t_ns]));
-  const cv::Mat z0 = io::read_exr_depth(rec.path);
+  const cv::Mat t8 = fs.process(io::read_image(rec.tir_path));
+  const cv::Mat z0 = io::read_exr_depth(rec.depth.path);
   const cv::Mat L = R.rectify_left(grey), Rr = R.rectify_right(t8);
   const int W = L.cols, H = L.rows;
   cv::Mat mx(H, W, CV_32F, cv::Scalar(-1)), my(H, W, CV_32F, cv::Scalar(-1));
@@ -207,20 +221,13 @@ int run_align(const std::string& seq, int pair) {
 // x-gradient (the candidate measure) above the candidate floor.
 int run_reach(const std::string& seq, int pair) {
   const io::Dataset ds = io::Dataset::open(seq);
-  const auto depth = ds.depth_frames("cam0");
-  std::map<int64_t, std::string> rgb, tir;
-  for (const auto& r : ds.frames("cam0")) rgb[r.t_ns] = r.path;
-  for (const auto& r : ds.frames("cam3")) tir[r.t_ns] = r.path;
-  std::vector<ImageRecord> ok;
-  for (const auto& d : depth)
-    if (rgb.count(d.t_ns) && tir.count(d.t_ns)) ok.push_back(d);
+  const std::vector<GtPair> ok = gt_pairs(ds);
   if (ok.empty()) return 1;
-  const ImageRecord& rec = ok[std::min<size_t>(pair, ok.size() - 1)];
+  const GtPair& rec = ok[std::min<size_t>(pair, ok.size() - 1)];
   const PairGeometry g(ds.calibration().camera("cam0"), ds.calibration().camera("cam3"));
   const StereoRectifier& R = g.rectifier;
-  cv::Mat grey = io::read_image(rgb[rec.t_ns]);
-  if (grey.channels() == 3) cv::cvtColor(grey, grey, cv::COLOR_BGR2GRAY);
-  const cv::Mat z0 = io::read_exr_depth(rec.path);
+  const cv::Mat grey = read_grey(rec.rgb_path);
+  const cv::Mat z0 = io::read_exr_depth(rec.depth.path);
   const cv::Mat L = R.rectify_left(grey);
   cv::Mat f, gx;
   L.convertTo(f, CV_32F);
@@ -262,13 +269,7 @@ int run_reach(const std::string& seq, int pair) {
 // precision gate's 10 px. A check that rejects mostly right candidates is too strict.
 int run_gates(const std::string& seq, int every, const MatchingOptions& mo, const std::string& csv_path) {
   const io::Dataset ds = io::Dataset::open(seq);
-  const auto depth = ds.depth_frames("cam0");
-  std::map<int64_t, std::string> rgb, tir;
-  for (const auto& r : ds.frames("cam0")) rgb[r.t_ns] = r.path;
-  for (const auto& r : ds.frames("cam3")) tir[r.t_ns] = r.path;
-  std::vector<ImageRecord> ok;
-  for (const auto& d : depth)
-    if (rgb.count(d.t_ns) && tir.count(d.t_ns)) ok.push_back(d);
+  const std::vector<GtPair> ok = gt_pairs(ds);
   PairGeometry g(ds.calibration().camera("cam0"), ds.calibration().camera("cam3"), mo.rectify);
   g.min_depth_m = mo.triangulation.min_depth_m;
   g.max_depth_m = mo.triangulation.max_depth_m;
@@ -285,13 +286,11 @@ int run_gates(const std::string& seq, int every, const MatchingOptions& mo, cons
   if (csv) std::fprintf(csv, "pair,x,y,fate,d,d_gt,score,uniqueness,split_dev,lr_diff,coarse_diff,gradient,support,guide\n");
   const double min_d = mo.triangulation.sigma_disparity_px / std::max(mo.triangulation.max_rel_sigma, 1e-9);
   for (size_t k = 0; k < ok.size(); k += std::max(1, every)) {
-    const ImageRecord& rec = ok[k];
+    const GtPair& rec = ok[k];
     MatchRequest req;
-    cv::Mat grey = io::read_image(rgb[rec.t_ns]);
-    if (grey.channels() == 3) cv::cvtColor(grey, grey, cv::COLOR_BGR2GRAY);
-    req.rgb_grey = grey;
-    req.tir_8u = fs.process(io::read_image(tir[rec.t_ns]));
-    const cv::Mat z0 = io::read_exr_depth(rec.path);
+    req.rgb_grey = read_grey(rec.rgb_path);
+    req.tir_8u = fs.process(io::read_image(rec.tir_path));
+    const cv::Mat z0 = io::read_exr_depth(rec.depth.path);
     std::vector<CandidateTrace> trace;
     matcher.match_traced(req, g, &trace);
     for (const auto& t : trace) {
