@@ -1,9 +1,15 @@
 #include "core/estimator/frame_prefetcher.hpp"
 
+#ifdef __linux__
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#endif
+
 namespace vti::estimator {
 
-FramePrefetcher::FramePrefetcher(Loader load, size_t count, size_t depth)
-    : load_(std::move(load)), count_(count), depth_(depth < 1 ? 1 : depth) {
+FramePrefetcher::FramePrefetcher(Loader load, size_t count, size_t depth, int nice)
+    : load_(std::move(load)), count_(count), depth_(depth < 1 ? 1 : depth), nice_(nice) {
   worker_ = std::thread([this] { run(); });
 }
 
@@ -17,6 +23,10 @@ FramePrefetcher::~FramePrefetcher() {
 }
 
 void FramePrefetcher::run() {
+#ifdef __linux__
+  // Per-thread nice; failing to lower the priority only costs the consumer some latency.
+  if (nice_ > 0) setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), nice_);
+#endif
   for (size_t i = 0; i < count_; ++i) {
     {
       std::unique_lock<std::mutex> lk(m_);

@@ -20,8 +20,9 @@ namespace vti::estimator {
 class FramePrefetcher {
  public:
   using Loader = std::function<FrameSet(size_t index)>;
-  /// Loads frames 0..count-1 with `load`, at most `depth` (>= 1) ahead of the consumer.
-  FramePrefetcher(Loader load, size_t count, size_t depth);
+  /// Loads frames 0..count-1 with `load`, at most `depth` (>= 1) ahead of the consumer. `nice` > 0
+  /// lowers the loading thread's priority (Linux), so it runs in the consumer's idle time.
+  FramePrefetcher(Loader load, size_t count, size_t depth, int nice = 0);
   ~FramePrefetcher();  ///< stops the loader and joins it, also when frames remain unread
   FramePrefetcher(const FramePrefetcher&) = delete;
   FramePrefetcher& operator=(const FramePrefetcher&) = delete;
@@ -36,6 +37,7 @@ class FramePrefetcher {
 
   Loader load_;
   size_t count_, depth_;
+  int nice_;
   size_t taken_ = 0;
   mutable std::mutex m_;
   std::condition_variable cv_;

@@ -64,7 +64,11 @@ RunSummary run_sequence(const RunOptions& ro) {
     size_t imu_i = 0;
     double last_out_ms = -1;
     const auto t_start = std::chrono::steady_clock::now();
-    // The camera 'driver': decodes up to 4 frames ahead on its own thread (frame_prefetcher.hpp).
+    // The camera 'driver': decodes up to 4 frames ahead on its own thread (frame_prefetcher.hpp),
+    // at a lower priority: PNG decoding is an artefact of the dataset, and the tracking thread
+    // must get a core when a frame is due (real-time pose period P95 on quick DAY-OUT, idle
+    // 2-core machine: 47.6/48.6 ms at nice 0, 44.7/45.5 ms at nice 8).
+    constexpr int kDecoderNice = 8;
     FramePrefetcher frames(
         [&](size_t i) {
           FrameSet f;
@@ -76,7 +80,7 @@ RunSummary run_sequence(const RunOptions& ro) {
           }
           return f;
         },
-        n, 4);
+        n, 4, kDecoderNice);
     try {
       for (size_t i = 0; i < n; ++i) {
         const Timestamp t = master[i].t_ns;
