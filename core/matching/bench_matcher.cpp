@@ -56,6 +56,21 @@ cv::Mat read_grey(const std::string& path) {
   return m;
 }
 
+/// Ground truth for one rectified-left pixel: the cam0 pixel it comes from (uv_left) and where its
+/// GT depth puts it in the rectified right image (rect_right). False without depth or when the
+/// point leaves the right camera; `right_border` < 0 skips the right image-bounds check.
+bool gt_rectified_match(const StereoRectifier& R, const SE3& T_r_l, const cv::Mat& depth, const Vec2& rect_left,
+                        double right_border, Vec2* uv_left, Vec2* rect_right) {
+  if (!R.rect_to_left(rect_left, uv_left) || !R.left().model.in_image(*uv_left)) return false;
+  const double z = gt_depth_at(depth, *uv_left);
+  Vec3 ray;
+  Vec2 uv3;
+  if (z <= 0 || !R.left().model.unproject(*uv_left, &ray)) return false;
+  if (!R.right().model.project(T_r_l * (ray * (z / ray.z())), &uv3)) return false;
+  if (right_border >= 0 && !R.right().model.in_image(uv3, right_border)) return false;
+  return R.right_to_rect(uv3, rect_right);
+}
+
 int run_llvip(const std::string& dir, const std::string& desc, double scale, int search, const CpuMatcherOptions& base) {
   std::vector<std::string> names;
   for (const auto& e : std::filesystem::directory_iterator(dir + "/vi")) names.push_back(e.path().filename().string());
@@ -151,15 +166,8 @@ int run_align(const std::string& seq, int pair) {
   const SE3 T_r_l = R.T_l_r().inverse();
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) {
-      Vec2 uv, uv3, rr;
-      if (!R.rect_to_left(Vec2(x, y), &uv) || !R.left().model.in_image(uv)) continue;
-      const double z = gt_depth_at(z0, uv);
-      if (z <= 0) continue;
-      Vec3 ray;
-      R.left().model.unproject(uv, &ray);
-      if (!R.right().model.project(T_r_l * (ray * (z / ray.z())), &uv3) || !R.right().model.in_image(uv3, 3.0) ||
-          !R.right_to_rect(uv3, &rr))
-        continue;
+      Vec2 uv, rr;
+      if (!gt_rectified_match(R, T_r_l, z0, Vec2(x, y), 3.0, &uv, &rr)) continue;
       mx.at<float>(y, x) = static_cast<float>(rr.x());
       my.at<float>(y, x) = static_cast<float>(rr.y());
     }
@@ -239,15 +247,8 @@ int run_reach(const std::string& seq, int pair) {
   int umin = 9999, umax = -1, vmin = 9999, vmax = -1;
   for (int y = 0; y < L.rows; ++y)
     for (int x = 0; x < L.cols; ++x) {
-      Vec2 uv, uv3, rr;
-      if (!R.rect_to_left(Vec2(x, y), &uv) || !R.left().model.in_image(uv)) continue;
-      const double z = gt_depth_at(z0, uv);
-      if (z <= 0) continue;
-      Vec3 ray;
-      R.left().model.unproject(uv, &ray);
-      if (!R.right().model.project(T_r_l * (ray * (z / ray.z())), &uv3) || !R.right().model.in_image(uv3) ||
-          !R.right_to_rect(uv3, &rr))
-        continue;
+      Vec2 uv, rr;
+      if (!gt_rectified_match(R, T_r_l, z0, Vec2(x, y), 0.0, &uv, &rr)) continue;
       umin = std::min(umin, int(uv.x())); umax = std::max(umax, int(uv.x()));
       vmin = std::min(vmin, int(uv.y())); vmax = std::max(vmax, int(uv.y()));
       const double d = x - rr.x();
@@ -296,12 +297,8 @@ int run_gates(const std::string& seq, int every, const MatchingOptions& mo, cons
     for (const auto& t : trace) {
       const int f = static_cast<int>(t.fate);
       ++total[f];
-      Vec2 uv, uv3, rr;
-      double z = 0;
-      if (R.rect_to_left(t.left, &uv) && R.left().model.in_image(uv)) z = gt_depth_at(z0, uv);
-      Vec3 ray;
-      if (z <= 0 || !R.left().model.unproject(uv, &ray) || !R.right().model.project(T_r_l * (ray * (z / ray.z())), &uv3) ||
-          !R.right_to_rect(uv3, &rr)) {
+      Vec2 uv, rr;
+      if (!gt_rectified_match(R, T_r_l, z0, t.left, -1.0, &uv, &rr)) {
         ++nogt[f];
         continue;
       }
