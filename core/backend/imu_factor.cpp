@@ -38,6 +38,16 @@ ImuState unpack(const double* pose, const double* sb) {
 }
 }  // namespace
 
+ImuFactorError ImuFactor::error(double const* const* parameters) const {
+  const Vec15 r = raw_residual(parameters);
+  ImuFactorError e;
+  e.rotation_deg = r.head<3>().norm() * 180.0 / M_PI;
+  e.velocity_mps = r.segment<3>(3).norm();
+  e.position_m = r.segment<3>(6).norm();
+  e.chi2 = (sqrt_info_ * r).squaredNorm();
+  return e;
+}
+
 Vec15 ImuFactor::raw_residual(double const* const* parameters) const {
   const ImuState si = unpack(parameters[0], parameters[1]);
   const ImuState sj = unpack(parameters[2], parameters[3]);

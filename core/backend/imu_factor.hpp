@@ -19,6 +19,14 @@ namespace vti::backend {
 using Mat15 = Eigen::Matrix<double, 15, 15>;
 using Vec15 = Eigen::Matrix<double, 15, 1>;
 
+/// How far a state pair is from the preintegrated motion (diagnostics and health checks).
+struct ImuFactorError {
+  double rotation_deg = 0;  ///< |r_R|
+  double velocity_mps = 0;  ///< |r_v|, in body frame i
+  double position_m = 0;    ///< |r_p|, in body frame i
+  double chi2 = 0;          ///< whitened squared norm of the 15-d residual
+};
+
 class ImuFactor : public ceres::SizedCostFunction<15, 7, 9, 7, 9> {
  public:
   /// The preintegration is shared: the estimator may repropagate it between solves (call
@@ -33,6 +41,8 @@ class ImuFactor : public ceres::SizedCostFunction<15, 7, 9, 7, 9> {
   /// Unweighted residual (tests, diagnostics).
   Vec15 raw_residual(double const* const* parameters) const;
   const Mat15& sqrt_information() const { return sqrt_info_; }
+  /// raw_residual summarised: rotation, velocity and position norms and the chi2.
+  ImuFactorError error(double const* const* parameters) const;
   const imu::Preintegration& preintegration() const { return *preint_; }
 
  private:

@@ -316,10 +316,9 @@ void Estimator::process_job(const KeyframeJob& job) {
       if (!b.preint) continue;
       const backend::ImuFactor f(b.preint);
       const double* params[4] = {a.pose.data(), a.speed_bias.data(), b.pose.data(), b.speed_bias.data()};
-      const backend::Vec15 raw = f.raw_residual(params);
-      line += fmt::format(" [{}-{}: rot {:.3f} deg pos {:.3f} m chi2 {:.0f}]", a.id, b.id,
-                          raw.head<3>().norm() * 180.0 / M_PI, raw.segment<3>(6).norm(),
-                          (f.sqrt_information() * raw).squaredNorm());
+      const backend::ImuFactorError e = f.error(params);
+      line += fmt::format(" [{}-{}: rot {:.3f} deg pos {:.3f} m chi2 {:.0f}]", a.id, b.id, e.rotation_deg, e.position_m,
+                          e.chi2);
     }
     log_->debug("window imu factors:{}", line);
   }

@@ -169,11 +169,11 @@ nlohmann::json imu_check(const io::Dataset& ds, const Rig& rig, const std::map<T
     backend::speed_bias_to_block(a->v_w, a->gyro_bias, a->accel_bias, sa.data());
     backend::speed_bias_to_block(b->v_w, b->gyro_bias, b->accel_bias, sb.data());
     const double* params[4] = {pa.data(), sa.data(), pb.data(), sb.data()};
-    const backend::Vec15 r = f.raw_residual(params);
-    chi2.add((f.sqrt_information() * r).squaredNorm());
-    rot.add(r.head<3>().norm() * kRad2Deg);
-    vel.add(r.segment<3>(3).norm());
-    pos.add(r.segment<3>(6).norm());
+    const backend::ImuFactorError e = f.error(params);
+    chi2.add(e.chi2);
+    rot.add(e.rotation_deg);
+    vel.add(e.velocity_mps);
+    pos.add(e.position_m);
   }
   log.info("oracle imu: {} intervals of {:.2f} s: chi2 mean {:.1f} p90 {:.1f} (15 dof); rot err mean {:.4f} deg; "
            "vel err mean {:.4f} m/s; pos err mean {:.4f} m",

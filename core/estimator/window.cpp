@@ -214,10 +214,10 @@ WindowSolveStats SlidingWindow::optimize() {
     const Keyframe& b = *kfs_.back();
     const backend::ImuFactor f(b.preint);
     const double* params[4] = {a.pose.data(), a.speed_bias.data(), b.pose.data(), b.speed_bias.data()};
-    const backend::Vec15 raw = f.raw_residual(params);
-    st.imu_rotation_error_deg = raw.head<3>().norm() * 180.0 / M_PI;
-    st.imu_position_error_m = raw.segment<3>(6).norm();
-    st.imu_chi2 = (f.sqrt_information() * raw).squaredNorm();
+    const backend::ImuFactorError e = f.error(params);
+    st.imu_rotation_error_deg = e.rotation_deg;
+    st.imu_position_error_m = e.position_m;
+    st.imu_chi2 = e.chi2;
   }
   for (auto& kf : kfs_)
     for (auto& p : kf->points) {

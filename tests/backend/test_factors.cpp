@@ -53,6 +53,25 @@ TEST(ImuFactor, ZeroResidualAtTrueStates) {
   EXPECT_LT((I - Mat15::Identity()).norm(), 1e-6);
 }
 
+TEST(ImuFactor, ErrorSummarisesTheRawResidual) {
+  const vti::test::SyntheticMotion m;
+  const double ti = 0.5, tj = 1.5;
+  ImuFactor f(make_preint(m, ti, tj, Vec3::Zero(), Vec3::Zero()));
+  // A state j off the truth in rotation, velocity and position.
+  auto pi = to_vec(se3_to_block(m.pose(ti)));
+  auto pj = to_vec(se3_to_block(m.pose(tj) * SE3(so3::exp(Vec3(0.01, 0, 0)), Vec3(0.05, -0.02, 0.01))));
+  auto si = speed_bias(m.velocity(ti), Vec3::Zero(), Vec3::Zero());
+  auto sj = speed_bias(m.velocity(tj) + Vec3(0.1, 0, 0), Vec3::Zero(), Vec3::Zero());
+  const double* params[] = {pi.data(), si.data(), pj.data(), sj.data()};
+  const Vec15 r = f.raw_residual(params);
+  const ImuFactorError e = f.error(params);
+  EXPECT_NEAR(e.rotation_deg, r.segment<3>(0).norm() * 180.0 / M_PI, 1e-12);
+  EXPECT_NEAR(e.velocity_mps, r.segment<3>(3).norm(), 1e-12);
+  EXPECT_NEAR(e.position_m, r.segment<3>(6).norm(), 1e-12);
+  EXPECT_NEAR(e.chi2, (f.sqrt_information() * r).squaredNorm(), 1e-9 * e.chi2);
+  EXPECT_GT(e.rotation_deg, 0.5);  // the 0.01 rad offset is seen
+}
+
 TEST(ImuFactor, JacobiansMatchNumeric) {
   const vti::test::SyntheticMotion m;
   const double ti = 0.7, tj = 1.4;
