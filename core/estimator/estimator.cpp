@@ -13,6 +13,7 @@
 #include "core/frontend/epipolar_search.hpp"
 #include "core/frontend/keyframe_policy.hpp"
 #include "core/imu/gravity_alignment.hpp"
+#include "core/imu/imu_initializer.hpp"
 #include "core/imu/interpolation.hpp"
 #include "core/photometric/affine.hpp"
 #include "core/photometric/intensity.hpp"
@@ -195,9 +196,7 @@ void Estimator::process_job(const KeyframeJob& job) {
   std::vector<std::pair<int, MapPoint>> activated = job.activated;
   if (job.epoch < metric_epoch_) {
     // Real time: a job made before the IMU initialisation, in the visual frame.
-    const SE3 T_v_c = T_w_b_job * cam0.T_b_c;
-    const SE3 T_w_c(Mat3(metric_R_w_v_ * T_v_c.rotation()), Vec3(metric_R_w_v_ * (metric_scale_ * T_v_c.translation())));
-    T_w_b_job = T_w_c * cam0.T_b_c.inverse();
+    T_w_b_job = imu::metric_body_pose(T_w_b_job, cam0.T_b_c, metric_R_w_v_, metric_scale_);
     for (auto& a : activated) a.second.rho /= metric_scale_;
   }
   kf->pose = backend::se3_to_block(T_w_b_job);

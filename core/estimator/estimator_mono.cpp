@@ -233,11 +233,7 @@ void Estimator::mono_try_imu_init() {
     return;
   }
   // Keyframes marginalised in the visual phase: the same similarity (camera centres scale).
-  for (auto& sp : marginalised_) {
-    const SE3 T_v_c = sp.T_w_b * T_b_c;
-    const SE3 T_w_c(Mat3(r.R_w_v * T_v_c.rotation()), Vec3(r.R_w_v * (r.scale * T_v_c.translation())));
-    sp.T_w_b = T_w_c * T_b_c.inverse();
-  }
+  for (auto& sp : marginalised_) sp.T_w_b = imu::metric_body_pose(sp.T_w_b, T_b_c, r.R_w_v, r.scale);
   window_->apply_metric(r);
   health_.set_bias_prior(r.gyro_bias, r.accel_bias);
   metric_scale_ = r.scale;

@@ -209,4 +209,10 @@ ImuInitResult initialize_imu(const std::vector<VisualKeyframe>& keyframes, const
   return res;
 }
 
+SE3 metric_body_pose(const SE3& T_v_b, const SE3& T_b_c, const Mat3& R_w_v, double scale) {
+  const SE3 T_v_c = T_v_b * T_b_c;
+  const SE3 T_w_c(Mat3(R_w_v * T_v_c.rotation()), Vec3(R_w_v * (scale * T_v_c.translation())));
+  return T_w_c * T_b_c.inverse();
+}
+
 }  // namespace vti::imu

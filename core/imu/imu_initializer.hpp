@@ -73,6 +73,10 @@ struct ImuInitResult {
   double rms_residual = 0;         ///< whitened RMS of the final linear system
 };
 
+/// A body pose of the up-to-scale visual frame in the metric, gravity-aligned world of `r`-like
+/// results (R_w_v, scale): the camera's centre scales, its orientation rotates, the rig stays rigid.
+SE3 metric_body_pose(const SE3& T_v_b, const SE3& T_b_c, const Mat3& R_w_v, double scale);
+
 /// `keyframes` in time order; `preint[k]` integrates keyframe k to k+1 (size n-1), with any
 /// linearisation bias (they are re-integrated internally with the estimated biases).
 ImuInitResult initialize_imu(const std::vector<VisualKeyframe>& keyframes, const std::vector<Preintegration>& preint,

@@ -137,5 +137,18 @@ TEST(ImuInitializer, NeedsEnoughKeyframes) {
   EXPECT_FALSE(r.success);
 }
 
+TEST(MetricBodyPose, ScalesTheCameraCentreAndKeepsTheRigRigid) {
+  const SE3 T_b_c(so3::exp(Vec3(0.1, -0.2, 0.3)), Vec3(0.1, 0.15, 0.05));
+  const SE3 T_v_b(so3::exp(Vec3(0.3, 0.1, -0.4)), Vec3(1.0, -2.0, 0.5));
+  const Mat3 R_w_v = so3::exp(Vec3(0.0, 0.2, 0.7));
+  const double s = 2.5;
+  const SE3 T_w_b = metric_body_pose(T_v_b, T_b_c, R_w_v, s);
+  const SE3 T_w_c = T_w_b * T_b_c, T_v_c = T_v_b * T_b_c;
+  EXPECT_LT((T_w_c.translation() - s * (R_w_v * T_v_c.translation())).norm(), 1e-12);
+  EXPECT_LT((T_w_c.rotation() - R_w_v * T_v_c.rotation()).norm(), 1e-12);
+  // Identity similarity: unchanged.
+  EXPECT_LT((metric_body_pose(T_v_b, T_b_c, Mat3::Identity(), 1.0).matrix() - T_v_b.matrix()).norm(), 1e-12);
+}
+
 }  // namespace
 }  // namespace vti::imu
