@@ -84,12 +84,7 @@ int evaluate_pattern(const HostPatch& patch, const CameraModel& Kh, const Camera
 void lift_pose_jacobian_rows(const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>>& Jt,
                              const double* pose, double* out) {
   const Eigen::Map<const Quat> q(pose + 3);
-  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 7, Eigen::RowMajor>> J(out, Jt.rows(), 7);
-  J.leftCols<3>() = Jt.leftCols<3>() * q.normalized().toRotationMatrix().transpose();
-  J.rightCols<4>() = Jt.rightCols<3>() * quaternion_minus_block(q);
-}
-
-Eigen::Matrix<double, 3, 4> quaternion_minus_block(const Quat& q) {
+  const Mat3 R = q.normalized().toRotationMatrix();
   // d q / d w for q * Exp(w) at 0: 0.5 * q (x) [w, 0]; its 4x3 block M has orthogonal columns of
   // norm 0.5, so the left inverse is 4 M^T.
   Eigen::Matrix<double, 4, 3> M;  // rows: x, y, z, w of the quaternion
@@ -98,7 +93,10 @@ Eigen::Matrix<double, 3, 4> quaternion_minus_block(const Quat& q) {
        z, w, -x,
       -y, x, w,
       -x, -y, -z;
-  return 2.0 * M.transpose();
+  M *= 0.5;
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 7, Eigen::RowMajor>> J(out, Jt.rows(), 7);
+  J.leftCols<3>() = Jt.leftCols<3>() * R.transpose();
+  J.rightCols<4>() = Jt.rightCols<3>() * (4.0 * M.transpose());
 }
 
 namespace {

@@ -87,7 +87,5 @@ class StaticStereoCost : public ceres::SizedCostFunction<8, 1, 2, 2> {
 /// multiplies by the left inverse of PlusJacobian = [[R, 0], [0, 0.5 * Q(q) * [I; 0]]].
 void lift_pose_jacobian_rows(const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>>& tangent,
                              const double* pose, double* ambient_rowmajor);
-/// The 3x4 rotation part of that left inverse, 4 M^T with M = d(q Exp(w))/dw at w = 0 (4x3).
-Eigen::Matrix<double, 3, 4> quaternion_minus_block(const Quat& q);
 
 }  // namespace vti::photometric
