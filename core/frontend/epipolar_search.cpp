@@ -31,13 +31,13 @@ double pattern_energy(const photometric::HostPatch& patch, const photometric::Gr
   return e;
 }
 
-bool project(const CameraModel& K, const Vec3& p, Vec2* uv) {
+}  // namespace
+
+bool project_pinhole(const CameraModel& K, const Vec3& p, Vec2* uv) {
   if (p.z() <= 1e-6) return false;
   *uv = Vec2(K.fx * p.x() / p.z() + K.cx, K.fy * p.y() / p.z() + K.cy);
   return true;
 }
-
-}  // namespace
 
 EpipolarResult epipolar_search(const photometric::HostPatch& patch, const CameraModel& Kh, const CameraModel& Kt,
                                const photometric::GradientImage& tg, const SE3& T_t_h, double rho_lo, double rho_hi,
@@ -47,7 +47,7 @@ EpipolarResult epipolar_search(const photometric::HostPatch& patch, const Camera
   const Mat3 R = T_t_h.rotation();
   const Vec3 t = T_t_h.translation();
   // Projection at inverse depth rho: pi(R ray + rho t) (rho-scaled point, same pixel).
-  auto px_at = [&](double rho, Vec2* uv) { return project(Kt, R * ray + rho * t, uv); };
+  auto px_at = [&](double rho, Vec2* uv) { return project_pinhole(Kt, R * ray + rho * t, uv); };
   Vec2 u0, u1;
   rho_lo = std::max(rho_lo, 1e-6);
   if (!px_at(rho_lo, &u0) || !px_at(rho_hi, &u1)) {

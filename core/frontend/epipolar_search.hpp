@@ -48,6 +48,9 @@ struct EpipolarResult {
 
 /// Searches rho in [rho_lo, rho_hi] for the host patch in `target` seen through T_t_h, with the
 /// affine brightness (a, b) mapping host to target intensities.
+/// Pinhole projection of a camera-frame point (the undistorted images); false behind the camera.
+bool project_pinhole(const CameraModel& K, const Vec3& p_c, Vec2* uv);
+
 EpipolarResult epipolar_search(const photometric::HostPatch& patch, const CameraModel& K_host,
                                const CameraModel& K_target, const photometric::GradientImage& target, const SE3& T_t_h,
                                double rho_lo, double rho_hi, double affine_a, double affine_b,

@@ -24,14 +24,6 @@ ImmaturePoint make_immature_point(const photometric::GradientImage& host, const 
   return p;
 }
 
-namespace {
-bool project(const CameraModel& K, const Vec3& q, Vec2* uv) {
-  if (q.z() <= 1e-6) return false;
-  *uv = Vec2(K.fx * q.x() / q.z() + K.cx, K.fy * q.y() / q.z() + K.cy);
-  return true;
-}
-}  // namespace
-
 TraceStatus trace_immature_point(ImmaturePoint* p, const CameraModel& Kh, const CameraModel& Kt,
                                  const photometric::GradientImage& target, const SE3& T_t_h, double a, double b,
                                  const EpipolarSearchOptions& search, const ImmaturePointOptions& o) {
@@ -40,7 +32,7 @@ TraceStatus trace_immature_point(ImmaturePoint* p, const CameraModel& Kh, const 
   const Vec3 r0 = T_t_h.rotation() * ray;
   const Vec3 t = T_t_h.translation();
   Vec2 u0, u1;
-  if (!project(Kt, r0 + p->rho_min * t, &u0) || !project(Kt, r0 + p->rho_max * t, &u1) ||
+  if (!project_pinhole(Kt, r0 + p->rho_min * t, &u0) || !project_pinhole(Kt, r0 + p->rho_max * t, &u1) ||
       !target.inside(u0.x(), u0.y(), 3.0) || !target.inside(u1.x(), u1.y(), 3.0)) {
     // DSO drops a point once its far end leaves the image; the near end leaving is as final for
     // a forward-moving camera. (A wide first interval may still reach inside: searched below.)
