@@ -47,6 +47,16 @@ void MarginalizationInfo::add_from_problem(const ceres::Problem& problem, const 
   }
 }
 
+void MarginalizationInfo::add_from_problem(const SchurLmProblem& problem, const std::vector<double*>& drop) {
+  const std::unordered_set<const double*> dropped(drop.begin(), drop.end());
+  for (const FactorBlock& f : problem.residuals()) {
+    if (std::none_of(f.blocks.begin(), f.blocks.end(), [&](double* b) { return dropped.count(b) > 0; })) continue;
+    for (double* b : f.blocks)
+      if (!manifolds_.count(b)) set_manifold(b, problem.manifold(b));
+    add_residual_block(f.cost, f.loss, f.blocks);
+  }
+}
+
 int MarginalizationInfo::ambient_size(double* block) const { return sizes_.at(block); }
 
 int MarginalizationInfo::tangent_size(double* block) const {

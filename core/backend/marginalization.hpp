@@ -25,6 +25,8 @@
 #include <ceres/manifold.h>
 #include <ceres/problem.h>
 
+#include "core/backend/schur_lm.hpp"
+
 #include <Eigen/Core>
 #include <map>
 #include <memory>
@@ -61,6 +63,8 @@ class MarginalizationInfo {
   /// Adds every residual block of `problem` that touches one of `drop`, with the manifolds the
   /// problem knows. The caller then removes the dropped blocks from the problem itself.
   void add_from_problem(const ceres::Problem& problem, const std::vector<double*>& drop);
+  /// The same for the window's own problem, in its residual order.
+  void add_from_problem(const SchurLmProblem& problem, const std::vector<double*>& drop);
 
   /// Linearises and Schur-complements. Returns false when nothing is kept or H is empty.
   bool marginalize(const std::vector<double*>& drop);

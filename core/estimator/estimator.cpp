@@ -1,5 +1,7 @@
 #include "core/estimator/estimator.hpp"
 
+#include "core/common/parallel.hpp"
+
 #ifdef __linux__
 #include <sys/resource.h>
 #include <sys/syscall.h>
@@ -243,19 +245,30 @@ void Estimator::process_job(const KeyframeJob& job) {
     // of searching every candidate and discarding most of them.
     const size_t cap = static_cast<size_t>(o_.window.max_points_per_keyframe);
     const size_t stride = std::max<size_t>(1, selected.size() / std::max<size_t>(1, cap));
+    // Each pass's candidates are searched in solver_threads contiguous parts, concatenated in
+    // order: the same points as one thread would find.
+    const int parts = o_.window.solver_threads;
     for (size_t pass = 0; pass < stride && pts.size() < cap; ++pass) {
+      std::vector<size_t> idx;
+      for (size_t i = pass; i < selected.size(); i += stride) idx.push_back(i);
+      std::vector<std::vector<MapPoint>> found_part(parts);
+      run_parts(parts, [&](int k) {
+        const auto [b, e] = part_range(idx.size(), parts, k);
+        for (size_t j = b; j < e; ++j) {
+          const auto& s = selected[idx[j]];
+          MapPoint p;
+          p.patch = photometric::make_host_patch(L0, Vec2(s.x, s.y), o_.photometric.gradient_c);
+          const auto r = frontend::epipolar_search(p.patch, cam0.K, rig_.cams[1].K, L1, T_c1_c0, o_.stereo.min_rho,
+                                                   o_.stereo.max_rho, aff.a, aff.b, o_.stereo);
+          if (!r.ok) continue;
+          p.rho = r.rho;
+          p.from_stereo = true;
+          found_part[k].push_back(std::move(p));
+        }
+      });
       std::vector<MapPoint> found;
-      for (size_t i = pass; i < selected.size(); i += stride) {
-        const auto& s = selected[i];
-        MapPoint p;
-        p.patch = photometric::make_host_patch(L0, Vec2(s.x, s.y), o_.photometric.gradient_c);
-        const auto r = frontend::epipolar_search(p.patch, cam0.K, rig_.cams[1].K, L1, T_c1_c0, o_.stereo.min_rho,
-                                                 o_.stereo.max_rho, aff.a, aff.b, o_.stereo);
-        if (!r.ok) continue;
-        p.rho = r.rho;
-        p.from_stereo = true;
-        found.push_back(std::move(p));
-      }
+      for (auto& fp : found_part)
+        for (auto& p : fp) found.push_back(std::move(p));
       const size_t room = cap - pts.size();
       if (found.size() <= room) {
         for (auto& p : found) pts.push_back(std::move(p));

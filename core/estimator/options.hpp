@@ -60,11 +60,18 @@ struct WindowOptions {
   /// Active points hosted per keyframe: 7 x 200 = 1400 in the window, within DM-VIO's 800-2000.
   /// (250 cost 37% more window CPU on quick DAY-OUT and was less accurate there: 0.040 vs 0.026 m.)
   int max_points_per_keyframe = 200;
-  int max_iterations = 6;           ///< Ceres LM iterations per window solve
+  /// "schur-lm": the window's own LM with the points Schur-eliminated (backend/schur_lm.hpp);
+  /// "ceres": Ceres' DENSE_SCHUR LM on the same residuals, the reference it is tested against.
+  std::string solver = "schur-lm";
+  /// schur-lm: threads evaluating the residuals. The split is fixed by this number, not by the
+  /// machine, so blocking mode stays bit-identical run to run; the helper inherits the window
+  /// thread's lower priority, so tracking still preempts it.
+  int solver_threads = 2;
+  int max_iterations = 6;           ///< LM iterations per window solve
   /// Converged once an iteration lowers the cost by less than this fraction: most solves then
   /// stop after 2-4 iterations instead of running into max_iterations for 0.1% gains.
   double function_tolerance = 1e-3;
-  double max_solver_time_s = 0.08;  ///< Ceres time cap per solve (0.08 s keeps the backend near camera rate)
+  double max_solver_time_s = 0.08;  ///< time cap per solve (0.08 s keeps the backend near camera rate)
   /// Real-time mode: nice value of the window thread (Linux, per thread). The window is throughput
   /// work and the tracking thread is latency work on a 2-core budget: a lower priority lets the
   /// scheduler give tracking a core as soon as a frame arrives, instead of sharing it evenly.
@@ -80,6 +87,8 @@ struct WindowOptions {
   void visit(V& v) {
     v.field("max_keyframes", max_keyframes, "keyframes in the sliding window", 2, 30);
     v.field("max_points_per_keyframe", max_points_per_keyframe, "active points hosted per keyframe", 10, 5000);
+    v.choice("solver", solver, "window solver: schur-lm (own, points eliminated) or ceres (DENSE_SCHUR reference)", {"schur-lm", "ceres"});
+    v.field("solver_threads", solver_threads, "schur-lm: residual evaluation threads (fixed split: deterministic)", 1, 16);
     v.field("max_iterations", max_iterations, "LM iterations per window solve", 1, 100);
     v.field("function_tolerance", function_tolerance, "converged when the relative cost decrease is below this", 1e-12, 0.1);
     v.field("max_solver_time_s", max_solver_time_s, "time cap of one window solve in realtime mode [s] (blocking mode has none: determinism)", 0.001, 10.0);

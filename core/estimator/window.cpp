@@ -1,5 +1,6 @@
 #include "core/estimator/window.hpp"
 
+#include <ceres/problem.h>
 #include <ceres/solver.h>
 
 #include <algorithm>
@@ -10,6 +11,12 @@
 #include "core/photometric/affine_prior_cost.hpp"
 
 namespace vti::estimator {
+
+namespace {
+// Inverse depths stay positive: a point cannot cross behind its host camera.
+constexpr double kMinInverseDepth = 1e-4;
+}  // namespace
+
 
 SlidingWindow::SlidingWindow(const Rig& rig, const EstimatorOptions& options, Logger* log)
     : rig_(rig), o_(options), log_(log) {
@@ -30,22 +37,22 @@ bool SlidingWindow::projects_inside(const Keyframe& h, const MapPoint& p, const 
   return u >= 4 && v >= 4 && u < cam.K.width - 5 && v < cam.K.height - 5;
 }
 
-void SlidingWindow::build(ceres::Problem* problem, std::vector<std::unique_ptr<ceres::CostFunction>>* costs,
+void SlidingWindow::build(backend::SchurLmProblem* problem, std::vector<std::unique_ptr<ceres::CostFunction>>* costs,
                           std::vector<Residual>* residuals, bool only_oldest) {
   const bool imu = imu_on();
   photometric::PhotometricResidualSettings s;
   s.huber = o_.photometric.huber;
   auto add = [&](ceres::CostFunction* c, const std::vector<double*>& blocks, ceres::LossFunction* loss = nullptr) {
     costs->emplace_back(c);
-    problem->AddResidualBlock(c, loss, blocks);
+    problem->add_residual(c, loss, blocks);
     return c;
   };
   const size_t n = kfs_.size();
   for (size_t i = 0; i < n; ++i) {
     Keyframe& kf = *kfs_[i];
-    problem->AddParameterBlock(kf.pose.data(), backend::kPoseSize, &pose_manifold_);
-    if (imu) problem->AddParameterBlock(kf.speed_bias.data(), backend::kSpeedBiasSize);
-    for (size_t c = 0; c < rig_.cams.size(); ++c) problem->AddParameterBlock(kf.affine[c].data(), 2);
+    problem->add_frame_block(kf.pose.data(), backend::kPoseSize, &pose_manifold_);
+    if (imu) problem->add_frame_block(kf.speed_bias.data(), backend::kSpeedBiasSize);
+    for (size_t c = 0; c < rig_.cams.size(); ++c) problem->add_frame_block(kf.affine[c].data(), 2);
   }
   // Factors touching only the oldest keyframe (for marginalisation) or all (for the solve).
   for (size_t i = 0; i < n; ++i) {
@@ -62,7 +69,7 @@ void SlidingWindow::build(ceres::Problem* problem, std::vector<std::unique_ptr<c
       add(new backend::StatePriorFactor(kf.T_w_b(), kf.velocity(), kf.gyro_bias(), kf.accel_bias(), W),
           {kf.pose.data(), kf.speed_bias.data()});
     } else if (!only_oldest) {
-      problem->SetParameterBlockConstant(kf.pose.data());
+      problem->set_constant(kf.pose.data());
     }
   }
   if (imu)
@@ -73,65 +80,75 @@ void SlidingWindow::build(ceres::Problem* problem, std::vector<std::unique_ptr<c
           {kfs_[i - 1]->pose.data(), kfs_[i - 1]->speed_bias.data(), kfs_[i]->pose.data(), kfs_[i]->speed_bias.data()});
     }
   if (marg_factor_) {
-    problem->AddResidualBlock(marg_factor_.get(), nullptr, marg_blocks_);
+    problem->add_residual(marg_factor_.get(), nullptr, marg_blocks_);
   }
   const auto& cam0 = rig_.cams[0];
   const SE3 T_c1_c0 = rig_.stereo() ? rig_.T_c1_c0() : SE3();
+  // Per host: the point blocks with their stereo and prior residuals, then the temporal residuals
+  // grouped by target keyframe, so that consecutive evaluations read one target image in the
+  // order of the host's pixels (cache locality) rather than hopping between all of them.
   for (size_t h = 0; h < n; ++h) {
     if (only_oldest && h > 0) break;
     Keyframe& host = *kfs_[h];
+    std::vector<std::vector<size_t>> points_of_target(n);
     for (size_t pi = 0; pi < host.points.size(); ++pi) {
       MapPoint& p = host.points[pi];
       if (p.dropped) continue;
-      bool added = false;
-      auto ensure_block = [&] {
-        if (!added) problem->AddParameterBlock(&p.rho, 1);
-        added = true;
-      };
+      bool any = false;
       for (size_t t = 0; t < n; ++t) {
         if (t == h) continue;
         Keyframe& tg = *kfs_[t];
         if (!tg.frame->cams[0].valid || p.is_outlier_for(tg.id) || !projects_inside(host, p, tg)) continue;
-        ensure_block();
+        points_of_target[t].push_back(pi);
+        any = true;
+      }
+      const bool stereo = rig_.stereo() && host.frame->stereo_usable() && !p.is_outlier_for(-1);
+      if (!any && !stereo) continue;
+      problem->add_point_block(&p.rho, kMinInverseDepth);
+      if (stereo) {
+        auto* c = add(new photometric::StaticStereoCost(p.patch, cam0.K, rig_.cams[1].K,
+                                                        &host.frame->cams[1].pyramid.level(0), T_c1_c0, s),
+                      {&p.rho, host.affine[0].data(), host.affine[1].data()}, photo_loss_.get());
+        residuals->push_back({Residual::Kind::kStereo, h, h, pi, c, problem->num_residual_blocks() - 1});
+      }
+      if (p.prior_sigma > 0) add(new backend::InverseDepthPriorFactor(p.rho_prior, p.prior_sigma), {&p.rho});
+    }
+    for (size_t t = 0; t < n; ++t) {
+      Keyframe& tg = *kfs_[t];
+      for (size_t pi : points_of_target[t]) {
+        MapPoint& p = host.points[pi];
         auto* c = add(new photometric::PhotometricCost(p.patch, cam0.K, cam0.K, &tg.frame->cams[0].pyramid.level(0),
                                                        cam0.T_b_c, cam0.T_b_c, s),
                       {host.pose.data(), tg.pose.data(), &p.rho, host.affine[0].data(), tg.affine[0].data()},
                       photo_loss_.get());
-        residuals->push_back({Residual::Kind::kPhoto, h, t, pi, c});
+        residuals->push_back({Residual::Kind::kPhoto, h, t, pi, c, problem->num_residual_blocks() - 1});
       }
-      if (rig_.stereo() && host.frame->stereo_usable() && !p.is_outlier_for(-1)) {
-        ensure_block();
-        auto* c = add(new photometric::StaticStereoCost(p.patch, cam0.K, rig_.cams[1].K,
-                                                        &host.frame->cams[1].pyramid.level(0), T_c1_c0, s),
-                      {&p.rho, host.affine[0].data(), host.affine[1].data()}, photo_loss_.get());
-        residuals->push_back({Residual::Kind::kStereo, h, h, pi, c});
-      }
-      if (added && p.prior_sigma > 0) add(new backend::InverseDepthPriorFactor(p.rho_prior, p.prior_sigma), {&p.rho});
-      if (added) problem->SetParameterLowerBound(&p.rho, 0, 1e-4);
     }
   }
 }
 
-WindowSolveStats SlidingWindow::optimize() {
-  WindowSolveStats st;
-  if (kfs_.empty()) return st;
+SlidingWindow::SolveOutcome SlidingWindow::solve_with_schur_lm(backend::SchurLmProblem& problem) const {
+  backend::SchurLmOptions so;
+  so.max_iterations = o_.window.max_iterations;
+  so.function_tolerance = o_.window.function_tolerance;
+  so.max_time_s = o_.window.max_solver_time_s;
+  so.threads = o_.window.solver_threads;
+  const backend::SchurLmSummary sum = problem.solve(so);
+  if (log_)
+    log_->debug("solve: schur-lm jac {:.1f} ms res {:.1f} ms lin {:.1f} ms total {:.1f} ms ok {} bad {} term {}",
+                1e3 * sum.jacobian_time_s, 1e3 * sum.residual_time_s, 1e3 * sum.linear_time_s,
+                1e3 * sum.total_time_s, sum.successful_steps, sum.unsuccessful_steps, static_cast<int>(sum.termination));
+  return {sum.usable, sum.iterations, sum.initial_cost, sum.final_cost};
+}
+
+SlidingWindow::SolveOutcome SlidingWindow::solve_with_ceres(const backend::SchurLmProblem& window_problem) const {
   ceres::Problem::Options po;
   po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.disable_all_safety_checks = true;  // the blocks are built here, consistently, every solve
   ceres::Problem problem(po);
-  std::vector<std::unique_ptr<ceres::CostFunction>> costs;
-  std::vector<Residual> residuals;
-  // Biases that moved beyond first-order validity: re-integrate about the current estimate.
-  if (imu_on())
-    for (size_t i = 1; i < kfs_.size(); ++i) {
-      auto& pre = kfs_[i]->preint;
-      const Keyframe& prev = *kfs_[i - 1];
-      if (pre && pre->needs_repropagation(prev.gyro_bias(), prev.accel_bias(), o_.preintegration))
-        pre->repropagate(prev.gyro_bias(), prev.accel_bias());
-    }
-  build(&problem, &costs, &residuals, false);
+  window_problem.export_to(&problem);
   ceres::Solver::Options so;
   // Points (1-d inverse depths) are eliminated first; what remains is the reduced keyframe system
   // of at most max_keyframes * (6 + 9 + 2 * cameras) unknowns, dense and tiny: DENSE_SCHUR avoids
@@ -147,24 +164,51 @@ WindowSolveStats SlidingWindow::optimize() {
   so.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
-  st.ok = summary.IsSolutionUsable();
-  st.iterations = static_cast<int>(summary.iterations.size());
-  st.initial_cost = summary.initial_cost;
-  st.final_cost = summary.final_cost;
-  st.residual_blocks = problem.NumResidualBlocks();
   if (log_)
-    log_->debug("solve: pre {:.1f} ms jac {:.1f} ms res {:.1f} ms lin {:.1f} ms total {:.1f} ms ok {} bad {} term {}",
+    log_->debug("solve: ceres pre {:.1f} ms jac {:.1f} ms res {:.1f} ms lin {:.1f} ms total {:.1f} ms ok {} bad {} term {}",
                 1e3 * summary.preprocessor_time_in_seconds, 1e3 * summary.jacobian_evaluation_time_in_seconds,
                 1e3 * summary.residual_evaluation_time_in_seconds, 1e3 * summary.linear_solver_time_in_seconds,
                 1e3 * summary.total_time_in_seconds, summary.num_successful_steps, summary.num_unsuccessful_steps,
                 static_cast<int>(summary.termination_type));
+  return {summary.IsSolutionUsable(), static_cast<int>(summary.iterations.size()), summary.initial_cost,
+          summary.final_cost};
+}
+
+WindowSolveStats SlidingWindow::optimize() {
+  WindowSolveStats st;
+  if (kfs_.empty()) return st;
+  backend::SchurLmProblem problem;
+  std::vector<std::unique_ptr<ceres::CostFunction>> costs;
+  std::vector<Residual> residuals;
+  // Biases that moved beyond first-order validity: re-integrate about the current estimate.
+  if (imu_on())
+    for (size_t i = 1; i < kfs_.size(); ++i) {
+      auto& pre = kfs_[i]->preint;
+      const Keyframe& prev = *kfs_[i - 1];
+      if (pre && pre->needs_repropagation(prev.gyro_bias(), prev.accel_bias(), o_.preintegration))
+        pre->repropagate(prev.gyro_bias(), prev.accel_bias());
+    }
+  build(&problem, &costs, &residuals, false);
+  st.residual_blocks = problem.num_residual_blocks();
+  const SolveOutcome out = o_.window.solver == "ceres" ? solve_with_ceres(problem) : solve_with_schur_lm(problem);
+  st.ok = out.usable;
+  st.iterations = out.iterations;
+  st.initial_cost = out.initial_cost;
+  st.final_cost = out.final_cost;
   // A solve that produced non-finite states is undone by the caller's NaN check; here we only
   // reject outliers: per target frame, TH = (0.5 base + 0.5 factor e)^2 with e = sqrt of the
   // 70th-percentile energy (FACTS.md A).
   std::vector<std::vector<double>> energies(kfs_.size() + 1);
   std::vector<double> e_of(residuals.size());
+  // schur-lm leaves every residual's |r|^2 at its final state; Ceres' are evaluated here.
+  const bool have_norms = out.usable && o_.window.solver == "schur-lm";
   for (size_t i = 0; i < residuals.size(); ++i) {
     const auto& r = residuals[i];
+    if (have_norms) {
+      e_of[i] = problem.squared_norms()[r.problem_index];
+      energies[r.kind == Residual::Kind::kStereo ? kfs_.size() : r.target].push_back(e_of[i]);
+      continue;
+    }
     double res[8];
     const Keyframe& host = *kfs_[r.host];
     const MapPoint& p = host.points[r.point];
@@ -236,11 +280,7 @@ std::vector<StampedPose> SlidingWindow::marginalize() {
   while (static_cast<int>(kfs_.size()) > o_.window.max_keyframes) {
     Keyframe& old = *kfs_[0];
     if (o_.window.marginalize && kfs_.size() > 1) {
-      ceres::Problem::Options po;
-      po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-      po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-      po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-      ceres::Problem problem(po);
+      backend::SchurLmProblem problem;
       std::vector<std::unique_ptr<ceres::CostFunction>> costs;
       std::vector<Residual> residuals;
       // Everything that touches the oldest keyframe's own states. Residuals of other points
@@ -250,7 +290,7 @@ std::vector<StampedPose> SlidingWindow::marginalize() {
       if (imu_on()) drop.push_back(old.speed_bias.data());
       for (size_t c = 0; c < rig_.cams.size(); ++c) drop.push_back(old.affine[c].data());
       for (auto& p : old.points)
-        if (problem.HasParameterBlock(&p.rho)) drop.push_back(&p.rho);
+        if (problem.has_block(&p.rho)) drop.push_back(&p.rho);
       backend::MarginalizationInfo info(o_.window.marginalization);
       info.add_from_problem(problem, drop);
       std::unique_ptr<backend::MarginalizationFactor> next;

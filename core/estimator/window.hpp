@@ -1,5 +1,5 @@
 #pragma once
-// The Ceres sliding window over keyframes: pose, speed/bias and affine brightness per keyframe,
+// The sliding window over keyframes: pose, speed/bias and affine brightness per keyframe,
 // inverse depth per point; photometric residuals between keyframes, static stereo residuals
 // within a keyframe's pair, IMU factors between consecutive keyframes, weak affine priors, a
 // prior on the first state, and the Schur-complement prior of everything marginalised.
@@ -7,10 +7,10 @@
 #include <vector>
 
 #include <ceres/loss_function.h>
-#include <ceres/problem.h>
 
 #include "core/backend/imu_factor.hpp"
 #include "core/backend/marginalization.hpp"
+#include "core/backend/schur_lm.hpp"
 #include "core/backend/parameter_blocks.hpp"
 #include "core/common/log.hpp"
 #include "core/estimator/keyframe.hpp"
@@ -75,9 +75,18 @@ class SlidingWindow {
     size_t host, target;  // keyframe indices (target == host for stereo)
     size_t point;
     ceres::CostFunction* cost;
+    int problem_index;  // its position among the problem's residuals
   };
-  void build(ceres::Problem* problem, std::vector<std::unique_ptr<ceres::CostFunction>>* costs,
+  void build(backend::SchurLmProblem* problem, std::vector<std::unique_ptr<ceres::CostFunction>>* costs,
              std::vector<Residual>* residuals, bool only_oldest);
+  struct SolveOutcome {
+    bool usable;
+    int iterations;
+    double initial_cost, final_cost;
+  };
+  /// window.solver: "schur-lm" (backend/schur_lm.hpp) or "ceres" (DENSE_SCHUR, the reference).
+  SolveOutcome solve_with_schur_lm(backend::SchurLmProblem& problem) const;
+  SolveOutcome solve_with_ceres(const backend::SchurLmProblem& problem) const;
   bool projects_inside(const Keyframe& host, const MapPoint& p, const Keyframe& target) const;
 
   const Rig& rig_;

@@ -112,6 +112,14 @@ PhotometricCost::PhotometricCost(const HostPatch& patch, const CameraModel& K_ho
       T_ct_b_(T_b_ct.inverse()), s_(settings) {}
 
 bool PhotometricCost::Evaluate(double const* const* P, double* residuals, double** jac) const {
+  return evaluate(P, residuals, jac, false);
+}
+
+bool PhotometricCost::EvaluateTangent(double const* const* P, double* residuals, double** jac) const {
+  return evaluate(P, residuals, jac, true);
+}
+
+bool PhotometricCost::evaluate(double const* const* P, double* residuals, double** jac, bool tangent) const {
   const SE3 T_w_bh = pose_from(P[0]), T_w_bt = pose_from(P[1]);
   const SE3 T_bt_bh = T_w_bt.inverse() * T_w_bh;
   const SE3 T_ct_ch = T_ct_b_ * T_bt_bh * T_b_ch_;
@@ -131,7 +139,10 @@ bool PhotometricCost::Evaluate(double const* const* P, double* residuals, double
     // (R_ct_bt = R_ct_b). Written per pixel: cheaper than two 8x6x6 adjoint products.
     const Mat3 R_ct_bh = (T_ct_b_ * T_bt_bh).rotation();
     const Mat3 R_ct_b = T_ct_b_.rotation();
-    Eigen::Matrix<double, 8, 6, Eigen::RowMajor> Jh, Jt;
+    using J86 = Eigen::Matrix<double, 8, 6, Eigen::RowMajor>;
+    J86 Jh_local, Jt_local;
+    // Tangent: straight into the caller's buffers.
+    Eigen::Map<J86> Jh(tangent && jac[0] ? jac[0] : Jh_local.data()), Jt(tangent && jac[1] ? jac[1] : Jt_local.data());
     for (int k = 0; k < kPatternSize; ++k) {
       const Eigen::RowVector3d g = J_p.row(k);
       if (g.isZero()) {
@@ -149,8 +160,8 @@ bool PhotometricCost::Evaluate(double const* const* P, double* residuals, double
       Jt.block<1, 3>(k, 0) = -b.transpose();
       Jt.block<1, 3>(k, 3) = b.cross(X_bt).transpose();  // b^T hat(X) = (b x X)^T
     }
-    if (jac[0]) lift_pose_jacobian_rows(Jh, P[0], jac[0]);
-    if (jac[1]) lift_pose_jacobian_rows(Jt, P[1], jac[1]);
+    if (!tangent && jac[0]) lift_pose_jacobian_rows(Jh, P[0], jac[0]);
+    if (!tangent && jac[1]) lift_pose_jacobian_rows(Jt, P[1], jac[1]);
   }
   if (jac[2]) std::copy(J_rho, J_rho + 8, jac[2]);
   if (jac[3]) Eigen::Map<Eigen::Matrix<double, 8, 2, Eigen::RowMajor>>{jac[3]} = J_abh;

@@ -18,6 +18,7 @@
 
 #include <array>
 
+#include "core/backend/tangent_cost.hpp"
 #include "core/geometry/camera.hpp"
 #include "core/photometric/gradient_image.hpp"
 #include "core/photometric/pattern.hpp"
@@ -53,15 +54,18 @@ int evaluate_pattern(const HostPatch& patch, const CameraModel& K_host, const Ca
                      Eigen::Matrix<double, 8, 2, Eigen::RowMajor>* J_ab_host,
                      Eigen::Matrix<double, 8, 2, Eigen::RowMajor>* J_ab_target);
 
-class PhotometricCost : public ceres::SizedCostFunction<8, 7, 7, 1, 2, 2> {
+class PhotometricCost : public ceres::SizedCostFunction<8, 7, 7, 1, 2, 2>, public backend::TangentJacobianCost {
  public:
   /// Host camera h of body frame bh, target camera t of body frame bt. Images are pinhole.
   PhotometricCost(const HostPatch& patch, const CameraModel& K_host, const CameraModel& K_target,
                   const GradientImage* target, const SE3& T_b_ch, const SE3& T_b_ct,
                   const PhotometricResidualSettings& settings);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  /// Pose Jacobians 8x6 (tangent) instead of 8x7.
+  bool EvaluateTangent(double const* const* parameters, double* residuals, double** jacobians) const override;
 
  private:
+  bool evaluate(double const* const* parameters, double* residuals, double** jacobians, bool tangent) const;
   HostPatch patch_;
   CameraModel K_host_, K_target_;
   const GradientImage* target_;

@@ -104,6 +104,48 @@ TEST(PhotometricCost, JacobiansMatchNumeric) {
   }
 }
 
+TEST(PhotometricCost, TangentJacobiansMatchNumeric) {
+  // EvaluateTangent (the window solver's path) against numeric tangent derivatives, and its
+  // residuals and non-pose Jacobians against Evaluate.
+  Fixture f;
+  const SE3 T_b_c(so3::exp(Vec3(0.01, -0.02, 0.015)), Vec3(0.05, 0.01, -0.02));
+  const SE3 T_w_bh(so3::exp(Vec3(0.1, 0.2, -0.1)), Vec3(1, 2, 0.5));
+  const SE3 T_w_bt = T_w_bh * SE3(so3::exp(Vec3(0.02, -0.03, 0.01)), Vec3(0.1, -0.05, 0.08));
+  const HostPatch patch = make_host_patch(f.host, Vec2(93.3, 77.6), 50.0);
+  PhotometricCost cost(patch, f.K, f.K, &f.target, T_b_c, T_b_c, f.s);
+  std::vector<VectorXd> x = {pose_vec(T_w_bh), pose_vec(T_w_bt), VectorXd::Constant(1, 0.4),
+                             (VectorXd(2) << 0.1, 3.0).finished(), (VectorXd(2) << -0.05, -2.0).finished()};
+  using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  auto eval = [&](const std::vector<VectorXd>& xs, bool tangent, std::vector<RowMat>* J) {
+    const double* p[5] = {xs[0].data(), xs[1].data(), xs[2].data(), xs[3].data(), xs[4].data()};
+    const int sizes[5] = {tangent ? 6 : 7, tangent ? 6 : 7, 1, 2, 2};
+    J->resize(5);
+    double* jp[5];
+    for (int i = 0; i < 5; ++i) {
+      (*J)[i].resize(8, sizes[i]);
+      jp[i] = (*J)[i].data();
+    }
+    VectorXd r(8);
+    EXPECT_TRUE(tangent ? cost.EvaluateTangent(p, r.data(), jp) : cost.Evaluate(p, r.data(), jp));
+    return r;
+  };
+  std::vector<RowMat> Jt, Ja;
+  const VectorXd rt = eval(x, true, &Jt), ra = eval(x, false, &Ja);
+  EXPECT_EQ(rt, ra);
+  for (int b = 2; b < 5; ++b) EXPECT_EQ(Jt[b], Ja[b]) << "block " << b;
+  for (int b = 0; b < 2; ++b) {
+    auto f_b = [&](const VectorXd& xb) {
+      auto xs = x;
+      xs[b] = xb;
+      std::vector<RowMat> unused;
+      return eval(xs, false, &unused);
+    };
+    const MatrixXd numeric = vti::test::numeric_jacobian(f_b, x[b], 1e-7, pose_plus, 6);
+    EXPECT_TRUE(vti::test::jacobians_match(MatrixXd(Jt[b]), numeric, 1e-4, 1e-4)) << "block " << b;
+    EXPECT_GT(Jt[b].norm(), 1e-3);
+  }
+}
+
 TEST(PhotometricCost, HuberTransformIsExactHuber) {
   // 0.5 * r'^2 must equal the Huber loss on both sides of the threshold.
   for (double r : {-30.0, -9.5, -3.0, 0.0, 2.0, 9.0, 15.0, 100.0}) {

@@ -1,0 +1,493 @@
+#include "core/backend/schur_lm.hpp"
+
+#include "core/common/parallel.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <unordered_map>
+
+namespace vti::backend {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// Ceres' Corrector: rescales r and J so that the Gauss-Newton model of 1/2 rho(|r|^2) matches
+// the robustified cost to second order (Triggs et al.).
+struct LossCorrection {
+  double sqrt_rho1 = 1, residual_scaling = 1, alpha_sq_norm = 0;
+};
+LossCorrection loss_correction(const double rho[3], double sq_norm) {
+  LossCorrection c;
+  c.sqrt_rho1 = c.residual_scaling = std::sqrt(rho[1]);
+  if (sq_norm > 0 && rho[2] > 0) {
+    const double D = 1.0 + 2.0 * sq_norm * rho[2] / rho[1];
+    const double alpha = 1.0 - std::sqrt(D);
+    c.residual_scaling = c.sqrt_rho1 / (1 - alpha);
+    c.alpha_sq_norm = alpha / sq_norm;
+  }
+  return c;
+}
+/// J <- sqrt(rho') (J - alpha/|r|^2 r r^T J), with r the uncorrected residual.
+void correct_jacobian(const LossCorrection& c, const double* r, int rows, double* J, int cols) {
+  Eigen::Map<RowMat> Jm(J, rows, cols);
+  if (c.alpha_sq_norm != 0) {
+    const Eigen::Map<const Eigen::VectorXd> rv(r, rows);
+    const Eigen::RowVectorXd rtJ = rv.transpose() * Jm;
+    Jm -= c.alpha_sq_norm * rv * rtJ;
+  }
+  Jm *= c.sqrt_rho1;
+}
+}  // namespace
+
+// What one Jacobian evaluation leaves for the step: the undamped frame system, and per point its
+// diagonal, gradient and coupling to the frame blocks it touches.
+struct SchurLmProblem::Linearisation {
+  Eigen::MatrixXd H;  // frame x frame, lower triangle (sum of the parts, in order)
+  Eigen::VectorXd g;
+  std::vector<Eigen::MatrixXd> H_part;
+  std::vector<Eigen::VectorXd> g_part;
+  struct Point {
+    double h = 0, g = 0;
+    std::vector<int> blocks;   // frame block ids touched
+    std::vector<double> w;     // coupling J_f^T J_p, per touched block (tangent-sized runs)
+    std::vector<int> w_start;  // start of each block's run in w
+  };
+  std::vector<Point> points;
+  std::vector<double> squared_norms;  // per residual, before the loss
+  void reset(int F, int n_points, size_t parts, size_t residuals) {
+    squared_norms.assign(residuals, 0.0);
+    H_part.resize(parts);
+    g_part.resize(parts);
+    for (size_t k = 0; k < parts; ++k) {
+      H_part[k].setZero(F, F);
+      g_part[k].setZero(F);
+    }
+    points.resize(n_points);
+    for (auto& p : points) {
+      p.h = p.g = 0;
+      p.blocks.clear();
+      p.w.clear();
+      p.w_start.clear();
+    }
+  }
+};
+
+void SchurLmProblem::add_frame_block(double* x, int size, const ceres::Manifold* manifold) {
+  if (has_block(x)) return;
+  index_.emplace(x, static_cast<int>(blocks_.size()));
+  blocks_.push_back(Block{x, size, manifold ? manifold->TangentSize() : size, manifold, false, false, 0.0});
+}
+
+void SchurLmProblem::add_point_block(double* x, double lower_bound) {
+  if (has_block(x)) return;
+  index_.emplace(x, static_cast<int>(blocks_.size()));
+  blocks_.push_back(Block{x, 1, 1, nullptr, true, false, lower_bound});
+}
+
+void SchurLmProblem::set_constant(double* x) {
+  const int i = block_index(x);
+  if (i < 0 || blocks_[i].point) throw std::invalid_argument("SchurLmProblem::set_constant: not a frame block");
+  blocks_[i].constant = true;
+}
+
+int SchurLmProblem::block_index(const double* x) const {
+  auto it = index_.find(x);
+  return it == index_.end() ? -1 : it->second;
+}
+
+bool SchurLmProblem::has_block(const double* x) const { return block_index(x) >= 0; }
+bool SchurLmProblem::is_point(const double* x) const {
+  const int i = block_index(x);
+  return i >= 0 && blocks_[i].point;
+}
+const ceres::Manifold* SchurLmProblem::manifold(const double* x) const {
+  const int i = block_index(x);
+  return i >= 0 ? blocks_[i].manifold : nullptr;
+}
+
+void SchurLmProblem::add_residual(const ceres::CostFunction* cost, const ceres::LossFunction* loss,
+                                  const std::vector<double*>& blocks) {
+  if (blocks.size() != cost->parameter_block_sizes().size())
+    throw std::invalid_argument("SchurLmProblem::add_residual: parameter block count differs from the cost function's");
+  std::vector<int> ids;
+  int points = 0;
+  for (size_t i = 0; i < blocks.size(); ++i) {
+    const int id = block_index(blocks[i]);
+    if (id < 0) throw std::invalid_argument("SchurLmProblem::add_residual: parameter block not added");
+    if (blocks_[id].size != cost->parameter_block_sizes()[i])
+      throw std::invalid_argument("SchurLmProblem::add_residual: parameter block size differs from the cost function's");
+    points += blocks_[id].point;
+    ids.push_back(id);
+  }
+  if (points > 1) throw std::invalid_argument("SchurLmProblem::add_residual: a residual may touch at most one point block");
+  residuals_.push_back({cost, loss, blocks});
+  residual_block_ids_.push_back(std::move(ids));
+  tangent_costs_.push_back(dynamic_cast<const TangentJacobianCost*>(cost));
+}
+
+void SchurLmProblem::export_to(ceres::Problem* problem) const {
+  // Ceres takes non-const pointers; with DO_NOT_TAKE_OWNERSHIP it never modifies or frees them.
+  for (const Block& b : blocks_) {
+    problem->AddParameterBlock(b.x, b.size, const_cast<ceres::Manifold*>(b.manifold));
+    if (b.point) problem->SetParameterLowerBound(b.x, 0, b.lower_bound);
+    if (b.constant) problem->SetParameterBlockConstant(b.x);
+  }
+  for (const FactorBlock& f : residuals_)
+    problem->AddResidualBlock(const_cast<ceres::CostFunction*>(f.cost), const_cast<ceres::LossFunction*>(f.loss), f.blocks);
+}
+
+namespace {
+template <int M, int TA, int TB>
+void add_AtB_fixed(const double* A, const double* B, Eigen::MatrixXd& C, int ra, int cb) {
+  using MA = Eigen::Matrix<double, M, TA, TA == 1 ? Eigen::ColMajor : Eigen::RowMajor>;
+  using MB = Eigen::Matrix<double, M, TB, TB == 1 ? Eigen::ColMajor : Eigen::RowMajor>;
+  C.block<TA, TB>(ra, cb).noalias() += Eigen::Map<const MA>(A).transpose() * Eigen::Map<const MB>(B);
+}
+
+// C (lower-left block of the frame system at rows ra, cols cb) += A^T B for row-major m x ta and
+// m x tb Jacobians. The photometric pattern's sizes (8 rows; pose 6, affine 2) get fixed-size
+// products; anything else plain loops.
+void add_AtB(const double* A, int ta, const double* B, int tb, int m, Eigen::MatrixXd& C, int ra, int cb) {
+  if (m == 8) {
+    if (ta == 6 && tb == 6) return add_AtB_fixed<8, 6, 6>(A, B, C, ra, cb);
+    if (ta == 6 && tb == 2) return add_AtB_fixed<8, 6, 2>(A, B, C, ra, cb);
+    if (ta == 2 && tb == 6) return add_AtB_fixed<8, 2, 6>(A, B, C, ra, cb);
+    if (ta == 2 && tb == 2) return add_AtB_fixed<8, 2, 2>(A, B, C, ra, cb);
+  }
+  for (int a = 0; a < ta; ++a)
+    for (int b = 0; b < tb; ++b) {
+      double s = 0;
+      for (int k = 0; k < m; ++k) s += A[k * ta + a] * B[k * tb + b];
+      C(ra + a, cb + b) += s;
+    }
+}
+}  // namespace
+
+bool SchurLmProblem::evaluate_part(const std::vector<int>& part, double* cost_out, Linearisation* lin) const {
+  const bool want_jacobians = lin != nullptr;
+  const size_t part_index = static_cast<size_t>(&part - parts_.data());
+  int max_rows = 0;
+  for (int ri : part) max_rows = std::max(max_rows, residuals_[ri].cost->num_residuals());
+  std::vector<double> res(max_rows);
+  std::vector<const double*> params;
+  std::vector<double*> jac_ptrs;
+  std::vector<std::vector<double>> jac_amb, jac_tan;
+  std::vector<double*> J;  // per parameter: rows x tangent (null when constant)
+  double cost = 0;
+  for (int ri : part) {
+    const FactorBlock& f = residuals_[ri];
+    const auto& ids = residual_block_ids_[ri];
+    const TangentJacobianCost* tangent_cost = tangent_costs_[ri];
+    const int m = f.cost->num_residuals();
+    const size_t nb = ids.size();
+    params.resize(nb);
+    jac_ptrs.assign(nb, nullptr);
+    J.assign(nb, nullptr);
+    if (jac_amb.size() < nb) {
+      jac_amb.resize(nb);
+      jac_tan.resize(nb);
+    }
+    for (size_t i = 0; i < nb; ++i) {
+      const Block& b = blocks_[ids[i]];
+      params[i] = b.x;
+      if (!want_jacobians || b.constant) continue;
+      jac_tan[i].resize(static_cast<size_t>(m) * b.tangent);
+      J[i] = jac_tan[i].data();
+      if (tangent_cost || !b.manifold) {
+        jac_ptrs[i] = J[i];
+      } else {
+        jac_amb[i].resize(static_cast<size_t>(m) * b.size);
+        jac_ptrs[i] = jac_amb[i].data();
+      }
+    }
+    double** jp = want_jacobians ? jac_ptrs.data() : nullptr;
+    const bool ok = tangent_cost ? tangent_cost->EvaluateTangent(params.data(), res.data(), jp)
+                                 : f.cost->Evaluate(params.data(), res.data(), jp);
+    if (!ok) return false;
+    double sq = 0;
+    for (int k = 0; k < m; ++k) sq += res[k] * res[k];
+    double rho[3] = {sq, 1.0, 0.0};
+    if (f.loss) f.loss->Evaluate(sq, rho);
+    cost += 0.5 * rho[0];
+    if (!want_jacobians) continue;
+    lin->squared_norms[ri] = sq;
+    int point_param = -1;
+    for (size_t i = 0; i < nb; ++i) {
+      const Block& b = blocks_[ids[i]];
+      if (!J[i]) continue;
+      if (!tangent_cost && b.manifold) b.manifold->RightMultiplyByPlusJacobian(b.x, m, jac_amb[i].data(), J[i]);
+      if (b.point) point_param = static_cast<int>(i);
+    }
+    if (f.loss) {
+      const LossCorrection c = loss_correction(rho, sq);
+      for (size_t i = 0; i < nb; ++i)
+        if (J[i]) correct_jacobian(c, res.data(), m, J[i], blocks_[ids[i]].tangent);
+      for (int k = 0; k < m; ++k) res[k] *= c.residual_scaling;
+    }
+    Eigen::MatrixXd& H = lin->H_part[part_index];
+    Eigen::VectorXd& g = lin->g_part[part_index];
+    for (size_t a = 0; a < nb; ++a) {
+      const Block& A = blocks_[ids[a]];
+      if (!J[a] || A.point) continue;
+      for (int c = 0; c < A.tangent; ++c) {
+        double s = 0;
+        for (int k = 0; k < m; ++k) s += J[a][k * A.tangent + c] * res[k];
+        g[A.offset + c] += s;
+      }
+      for (size_t b = 0; b < nb; ++b) {
+        const Block& B = blocks_[ids[b]];
+        if (!J[b] || B.point || B.offset > A.offset) continue;
+        add_AtB(J[a], A.tangent, J[b], B.tangent, m, H, A.offset, B.offset);
+      }
+    }
+    if (point_param < 0) continue;
+    auto& P = lin->points[blocks_[ids[point_param]].offset];
+    const double* jpt = J[point_param];
+    for (int k = 0; k < m; ++k) {
+      P.h += jpt[k] * jpt[k];
+      P.g += jpt[k] * res[k];
+    }
+    for (size_t a = 0; a < nb; ++a) {
+      const Block& A = blocks_[ids[a]];
+      if (!J[a] || A.point) continue;
+      size_t k = 0;
+      while (k < P.blocks.size() && P.blocks[k] != ids[a]) ++k;
+      if (k == P.blocks.size()) {
+        P.blocks.push_back(ids[a]);
+        P.w_start.push_back(static_cast<int>(P.w.size()));
+        P.w.resize(P.w.size() + A.tangent, 0.0);
+      }
+      double* w = P.w.data() + P.w_start[k];
+      for (int c = 0; c < A.tangent; ++c)
+        for (int r = 0; r < m; ++r) w[c] += J[a][r * A.tangent + c] * jpt[r];
+    }
+  }
+  *cost_out = cost;
+  return std::isfinite(cost);
+}
+
+bool SchurLmProblem::evaluate(double* cost_out, Linearisation* lin) const {
+  const size_t n = parts_.size();
+  if (lin) lin->reset(frame_dim_, n_points_, n, residuals_.size());
+  std::vector<double> costs(n, 0.0);
+  std::vector<char> ok(n, 0);
+  run_parts(static_cast<int>(n), [&](int k) { ok[k] = evaluate_part(parts_[k], &costs[k], lin); });
+  double cost = 0;
+  for (size_t k = 0; k < n; ++k) {
+    if (!ok[k]) return false;
+    cost += costs[k];
+  }
+  if (lin) {
+    lin->H = lin->H_part[0];
+    lin->g = lin->g_part[0];
+    for (size_t k = 1; k < n; ++k) {
+      lin->H += lin->H_part[k];
+      lin->g += lin->g_part[k];
+    }
+  }
+  *cost_out = cost;
+  return std::isfinite(cost);
+}
+
+SchurLmSummary SchurLmProblem::solve(const SchurLmOptions& o) {
+  const auto t0 = Clock::now();
+  SchurLmSummary sum;
+  // Offsets: free frame blocks in insertion order, points numbered.
+  frame_dim_ = 0;
+  n_points_ = 0;
+  for (auto& b : blocks_) {
+    if (b.point) {
+      b.offset = n_points_++;
+    } else if (!b.constant) {
+      b.offset = frame_dim_;
+      frame_dim_ += b.tangent;
+    }
+  }
+  const int F = frame_dim_, n_points = n_points_;
+  // Parts: residuals without a point go to part 0; points are split into contiguous ranges of
+  // about equal residual counts, so each point's accumulators are written by one part only.
+  {
+    const int T = std::max(1, o.threads);
+    std::vector<int> point_of(residuals_.size(), -1), per_point(n_points, 0);
+    for (size_t ri = 0; ri < residuals_.size(); ++ri)
+      for (int id : residual_block_ids_[ri])
+        if (blocks_[id].point) point_of[ri] = blocks_[id].offset;
+    for (int p : point_of)
+      if (p >= 0) ++per_point[p];
+    const long with_point = std::count_if(point_of.begin(), point_of.end(), [](int p) { return p >= 0; });
+    std::vector<int> part_of_point(n_points, 0);
+    long seen = 0;
+    for (int j = 0; j < n_points; ++j) {
+      part_of_point[j] = static_cast<int>(std::min<long>(T - 1, with_point > 0 ? seen * T / with_point : 0));
+      seen += per_point[j];
+    }
+    parts_.assign(T, {});
+    for (size_t ri = 0; ri < residuals_.size(); ++ri)
+      parts_[point_of[ri] < 0 ? 0 : part_of_point[point_of[ri]]].push_back(static_cast<int>(ri));
+  }
+  // Snapshot storage for rejected steps.
+  std::vector<double> saved;
+  auto save = [&] {
+    saved.clear();
+    for (const auto& b : blocks_) saved.insert(saved.end(), b.x, b.x + b.size);
+  };
+  auto restore = [&] {
+    size_t k = 0;
+    for (auto& b : blocks_) {
+      std::copy(saved.begin() + static_cast<long>(k), saved.begin() + static_cast<long>(k + b.size), b.x);
+      k += b.size;
+    }
+  };
+  // The current linearisation and the candidate's: a step is evaluated with its Jacobians, so an
+  // accepted step (most of them) needs no second pass.
+  Linearisation lin, trial;
+  double cost = 0;
+  {
+    const auto tj = Clock::now();
+    const bool ok = evaluate(&cost, &lin);
+    sum.jacobian_time_s += seconds_since(tj);
+    sum.initial_cost = sum.final_cost = cost;
+    sum.iterations = 1;
+    if (!ok) {
+      sum.total_time_s = seconds_since(t0);
+      return sum;
+    }
+  }
+  sum.usable = true;
+  sum.termination = SchurLmSummary::Termination::kNoConvergence;
+  double radius = o.initial_trust_radius, decrease_factor = 2.0;
+  Eigen::VectorXd dx = Eigen::VectorXd::Zero(F), dp = Eigen::VectorXd::Zero(n_points);
+  std::vector<double> x_new, h_damped(n_points);
+  auto damping = [](double d) {
+    // Ceres scales columns by 1/(1 + sqrt(diag)) (Jacobi scaling) and clamps the scaled diagonal
+    // to [1e-6, 1e32]; in unscaled terms that is this damping.
+    const double s = 1.0 / (1.0 + std::sqrt(d));
+    return std::clamp(d * s * s, 1e-6, 1e32) / (s * s);
+  };
+  for (int it = 0; it < o.max_iterations; ++it) {
+    if (seconds_since(t0) > o.max_time_s) break;
+    const auto tl = Clock::now();
+    const double mu = 1.0 / radius;
+    Eigen::MatrixXd S = lin.H;
+    Eigen::VectorXd gr = lin.g;
+    for (int i = 0; i < F; ++i) S(i, i) += mu * damping(lin.H(i, i));
+    for (int j = 0; j < n_points; ++j) {
+      const auto& P = lin.points[j];
+      h_damped[j] = P.h + mu * damping(P.h);
+      const double inv = 1.0 / h_damped[j];
+      for (size_t a = 0; a < P.blocks.size(); ++a) {
+        const Block& A = blocks_[P.blocks[a]];
+        const double* wa = P.w.data() + P.w_start[a];
+        for (int r = 0; r < A.tangent; ++r) gr[A.offset + r] -= wa[r] * P.g * inv;
+        for (size_t b = 0; b < P.blocks.size(); ++b) {
+          const Block& B = blocks_[P.blocks[b]];
+          if (B.offset > A.offset) continue;
+          const double* wb = P.w.data() + P.w_start[b];
+          for (int c = 0; c < B.tangent; ++c) {
+            const double wbc = wb[c] * inv;
+            for (int r = 0; r < A.tangent; ++r) S(A.offset + r, B.offset + c) -= wa[r] * wbc;
+          }
+        }
+      }
+    }
+    bool step_valid = true;
+    if (F > 0) {
+      Eigen::LLT<Eigen::MatrixXd, Eigen::Lower> llt(S);
+      if (llt.info() != Eigen::Success) step_valid = false;
+      else dx = llt.solve(-gr);
+      if (!dx.allFinite()) step_valid = false;
+    }
+    double model_change = 0;
+    if (step_valid) {
+      // Points by back-substitution; the model change -(g^T d + 1/2 d^T H d) with undamped H.
+      double quad = F > 0 ? dx.dot(lin.H.selfadjointView<Eigen::Lower>() * dx) : 0.0;
+      double lin_term = F > 0 ? lin.g.dot(dx) : 0.0;
+      for (int j = 0; j < n_points; ++j) {
+        const auto& P = lin.points[j];
+        double wdx = 0;
+        for (size_t a = 0; a < P.blocks.size(); ++a) {
+          const Block& A = blocks_[P.blocks[a]];
+          const double* wa = P.w.data() + P.w_start[a];
+          for (int r = 0; r < A.tangent; ++r) wdx += wa[r] * dx[A.offset + r];
+        }
+        dp[j] = -(P.g + wdx) / h_damped[j];
+        quad += 2 * dp[j] * wdx + P.h * dp[j] * dp[j];
+        lin_term += P.g * dp[j];
+      }
+      model_change = -(lin_term + 0.5 * quad);
+      step_valid = std::isfinite(model_change) && model_change > 0;
+    }
+    sum.linear_time_s += seconds_since(tl);
+    if (step_valid) {
+      // Parameter tolerance: the step is negligible against the state.
+      const double step_norm = std::sqrt(dx.squaredNorm() + dp.squaredNorm());
+      double x_norm2 = 0;
+      for (const auto& b : blocks_)
+        if (!b.constant)
+          for (int k = 0; k < b.size; ++k) x_norm2 += b.x[k] * b.x[k];
+      if (step_norm <= o.parameter_tolerance * (std::sqrt(x_norm2) + o.parameter_tolerance)) {
+        sum.termination = SchurLmSummary::Termination::kConvergence;
+        break;
+      }
+      save();
+      for (auto& b : blocks_) {
+        if (b.constant) continue;
+        if (b.point) {
+          b.x[0] = std::max(b.x[0] + dp[b.offset], b.lower_bound);
+        } else if (b.manifold) {
+          x_new.resize(b.size);
+          b.manifold->Plus(b.x, dx.data() + b.offset, x_new.data());
+          std::copy(x_new.begin(), x_new.end(), b.x);
+        } else {
+          for (int k = 0; k < b.size; ++k) b.x[k] += dx[b.offset + k];
+        }
+      }
+      const auto tr = Clock::now();
+      double new_cost = 0;
+      const bool ok = evaluate(&new_cost, &trial);
+      sum.jacobian_time_s += seconds_since(tr);
+      if (!ok) {
+        restore();
+        step_valid = false;
+      } else {
+        // Ceres checks the function tolerance on the candidate before accepting it.
+        if (std::abs(cost - new_cost) <= o.function_tolerance * cost) {
+          restore();
+          sum.termination = SchurLmSummary::Termination::kConvergence;
+          break;
+        }
+        const double gain = (cost - new_cost) / model_change;
+        if (gain > o.min_relative_decrease) {
+          cost = new_cost;
+          std::swap(lin, trial);
+          ++sum.successful_steps;
+          ++sum.iterations;
+          radius = std::min(1e16, radius / std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * gain - 1.0, 3)));
+          decrease_factor = 2.0;
+          continue;
+        }
+        restore();
+      }
+    }
+    ++sum.unsuccessful_steps;
+    ++sum.iterations;
+    radius /= decrease_factor;
+    decrease_factor *= 2.0;
+    if (radius < 1e-32) {
+      sum.termination = SchurLmSummary::Termination::kConvergence;
+      break;
+    }
+  }
+  sum.final_cost = cost;
+  squared_norms_ = std::move(lin.squared_norms);
+  sum.total_time_s = seconds_since(t0);
+  return sum;
+}
+
+}  // namespace vti::backend
