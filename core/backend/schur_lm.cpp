@@ -7,12 +7,17 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <unordered_map>
 
 namespace vti::backend {
 
 namespace {
+// Ceres' line-search defaults: sufficient decrease, at most 20 contractions, smallest step.
+constexpr double kArmijo = 1e-4;
+constexpr int kMaxLineSearchSteps = 20;
+constexpr double kMinLineSearchStep = 1e-9;
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -331,6 +336,7 @@ SchurLmSummary SchurLmProblem::solve(const SchurLmOptions& o) {
     for (size_t ri = 0; ri < residuals_.size(); ++ri)
       parts_[point_of[ri] < 0 ? 0 : part_of_point[point_of[ri]]].push_back(static_cast<int>(ri));
   }
+  Eigen::VectorXd dx = Eigen::VectorXd::Zero(F), dp = Eigen::VectorXd::Zero(n_points);
   // Snapshot storage for rejected steps.
   std::vector<double> saved;
   auto save = [&] {
@@ -342,6 +348,24 @@ SchurLmSummary SchurLmProblem::solve(const SchurLmOptions& o) {
     for (auto& b : blocks_) {
       std::copy(saved.begin() + static_cast<long>(k), saved.begin() + static_cast<long>(k + b.size), b.x);
       k += b.size;
+    }
+  };
+  // x <- Plus(x, a * step), projected onto the bounds (from the saved state's values in place).
+  std::vector<double> x_new, scaled;
+  auto apply_step = [&](double a) {
+    for (auto& b : blocks_) {
+      if (b.constant) continue;
+      if (b.point) {
+        b.x[0] = std::max(b.x[0] + a * dp[b.offset], b.lower_bound);
+      } else if (b.manifold) {
+        x_new.resize(b.size);
+        scaled.assign(dx.data() + b.offset, dx.data() + b.offset + b.tangent);
+        for (double& v : scaled) v *= a;
+        b.manifold->Plus(b.x, scaled.data(), x_new.data());
+        std::copy(x_new.begin(), x_new.end(), b.x);
+      } else {
+        for (int k = 0; k < b.size; ++k) b.x[k] += a * dx[b.offset + k];
+      }
     }
   };
   // The current linearisation and the candidate's: a step is evaluated with its Jacobians, so an
@@ -362,24 +386,24 @@ SchurLmSummary SchurLmProblem::solve(const SchurLmOptions& o) {
   sum.usable = true;
   sum.termination = SchurLmSummary::Termination::kNoConvergence;
   double radius = o.initial_trust_radius, decrease_factor = 2.0;
-  Eigen::VectorXd dx = Eigen::VectorXd::Zero(F), dp = Eigen::VectorXd::Zero(n_points);
-  std::vector<double> x_new, h_damped(n_points);
-  auto damping = [](double d) {
-    // Ceres scales columns by 1/(1 + sqrt(diag)) (Jacobi scaling) and clamps the scaled diagonal
-    // to [1e-6, 1e32]; in unscaled terms that is this damping.
-    const double s = 1.0 / (1.0 + std::sqrt(d));
-    return std::clamp(d * s * s, 1e-6, 1e32) / (s * s);
-  };
+  std::vector<double> h_damped(n_points);
+  // Ceres scales the columns by s = 1/(1 + sqrt(diag J^T J)), computed once from the first
+  // Jacobian and kept for the whole solve (Jacobi scaling), and damps with the scaled diagonal
+  // clamped to [1e-6, 1e32]; in unscaled terms that is clamp(d s^2) / s^2.
+  std::vector<double> scale_frame(F), scale_point(n_points);
+  for (int i = 0; i < F; ++i) scale_frame[i] = 1.0 / (1.0 + std::sqrt(lin.H(i, i)));
+  for (int j = 0; j < n_points; ++j) scale_point[j] = 1.0 / (1.0 + std::sqrt(lin.points[j].h));
+  auto damping = [](double d, double s) { return std::clamp(d * s * s, 1e-6, 1e32) / (s * s); };
   for (int it = 0; it < o.max_iterations; ++it) {
     if (seconds_since(t0) > o.max_time_s) break;
     const auto tl = Clock::now();
     const double mu = 1.0 / radius;
     Eigen::MatrixXd S = lin.H;
     Eigen::VectorXd gr = lin.g;
-    for (int i = 0; i < F; ++i) S(i, i) += mu * damping(lin.H(i, i));
+    for (int i = 0; i < F; ++i) S(i, i) += mu * damping(lin.H(i, i), scale_frame[i]);
     for (int j = 0; j < n_points; ++j) {
       const auto& P = lin.points[j];
-      h_damped[j] = P.h + mu * damping(P.h);
+      h_damped[j] = P.h + mu * damping(P.h, scale_point[j]);
       const double inv = 1.0 / h_damped[j];
       for (size_t a = 0; a < P.blocks.size(); ++a) {
         const Block& A = blocks_[P.blocks[a]];
@@ -398,12 +422,18 @@ SchurLmSummary SchurLmProblem::solve(const SchurLmOptions& o) {
     }
     bool step_valid = true;
     if (F > 0) {
+      // Solved in the Jacobi-scaled variables, as Ceres does: the window's diagonal spans ~12
+      // orders of magnitude (marginalisation prior against affine blocks), and Cholesky on the
+      // unscaled system loses the digits that the scaled one keeps.
+      const Eigen::Map<const Eigen::VectorXd> sc(scale_frame.data(), F);
+      for (int c = 0; c < F; ++c)
+        for (int r = c; r < F; ++r) S(r, c) *= sc[r] * sc[c];
       Eigen::LLT<Eigen::MatrixXd, Eigen::Lower> llt(S);
       if (llt.info() != Eigen::Success) step_valid = false;
-      else dx = llt.solve(-gr);
+      else dx = sc.asDiagonal() * llt.solve(-(sc.asDiagonal() * gr));
       if (!dx.allFinite()) step_valid = false;
     }
-    double model_change = 0;
+    double model_change = 0, directional_derivative = 0;
     if (step_valid) {
       // Points by back-substitution; the model change -(g^T d + 1/2 d^T H d) with undamped H.
       double quad = F > 0 ? dx.dot(lin.H.selfadjointView<Eigen::Lower>() * dx) : 0.0;
@@ -421,6 +451,7 @@ SchurLmSummary SchurLmProblem::solve(const SchurLmOptions& o) {
         lin_term += P.g * dp[j];
       }
       model_change = -(lin_term + 0.5 * quad);
+      directional_derivative = lin_term;
       step_valid = std::isfinite(model_change) && model_change > 0;
     }
     sum.linear_time_s += seconds_since(tl);
@@ -436,22 +467,43 @@ SchurLmSummary SchurLmProblem::solve(const SchurLmOptions& o) {
         break;
       }
       save();
-      for (auto& b : blocks_) {
-        if (b.constant) continue;
-        if (b.point) {
-          b.x[0] = std::max(b.x[0] + dp[b.offset], b.lower_bound);
-        } else if (b.manifold) {
-          x_new.resize(b.size);
-          b.manifold->Plus(b.x, dx.data() + b.offset, x_new.data());
-          std::copy(x_new.begin(), x_new.end(), b.x);
-        } else {
-          for (int k = 0; k < b.size; ++k) b.x[k] += dx[b.offset + k];
-        }
-      }
+      apply_step(1.0);
       const auto tr = Clock::now();
       double new_cost = 0;
-      const bool ok = evaluate(&new_cost, &trial);
+      bool ok = evaluate(&new_cost, &trial);
       sum.jacobian_time_s += seconds_since(tr);
+      // Ceres, on a problem with bounds, runs a projected Armijo line search along the step
+      // before judging it; without it, a step that is good in direction but too long for the
+      // nonlinearity is only rejected and retried with more damping, which barely shortens it
+      // when the damping is small against the curvature.
+      if (o.line_search && (!ok || new_cost > cost + kArmijo * directional_derivative)) {
+        const auto ts = Clock::now();
+        double a = 1.0, fa = ok ? new_cost : std::numeric_limits<double>::infinity();
+        bool found = false;
+        for (int k = 0; k < kMaxLineSearchSteps && a > kMinLineSearchStep; ++k) {
+          // Minimiser of the quadratic through f(0), f'(0) and f(a), kept within [1e-3 a, 0.6 a].
+          double next = std::isfinite(fa) ? -directional_derivative * a * a / (2.0 * (fa - cost - directional_derivative * a))
+                                          : 0.5 * a;
+          if (!std::isfinite(next)) next = 0.5 * a;
+          a = std::clamp(next, 1e-3 * a, 0.6 * a);
+          restore();
+          apply_step(a);
+          ++sum.line_search_evaluations;
+          if (evaluate(&fa, nullptr) && fa <= cost + kArmijo * a * directional_derivative) {
+            found = true;
+            break;
+          }
+          if (!std::isfinite(fa)) fa = std::numeric_limits<double>::infinity();
+        }
+        sum.residual_time_s += seconds_since(ts);
+        restore();
+        apply_step(found ? a : 1.0);
+        if (found) {
+          const auto tj = Clock::now();
+          ok = evaluate(&new_cost, &trial);
+          sum.jacobian_time_s += seconds_since(tj);
+        }
+      }
       if (!ok) {
         restore();
         step_valid = false;

@@ -8,11 +8,12 @@
 // Why not Ceres' DENSE_SCHUR: on the window's ~10k small residual blocks Ceres spends most of a
 // solve in per-block machinery (program rebuild, evaluation preparers, block-sparse Jacobian
 // writes, a generic Schur eliminator); the same Gauss-Newton step costs a fraction here. The
-// numerics follow Ceres' LM so both give the same solution: Marquardt damping with diag(J^T J)
-// clamped to [1e-6, 1e32], trust radius 1e4 at start, step accepted when the gain ratio exceeds
+// numerics follow Ceres' LM so both give the same solution: damping with the Jacobi-scaled
+// diag(J^T J) clamped to [1e-6, 1e32], trust radius 1e4 at start, step accepted when the gain ratio exceeds
 // 1e-3, radius update radius / max(1/3, 1 - (2 rho - 1)^3) on success and halving with a doubling
-// factor on failure, Ceres' loss Corrector (Triggs), and bounds by projection. Same input, same
-// output: everything is sequential.
+// factor on failure, Ceres' loss Corrector (Triggs), bounds by projection with Ceres' projected
+// Armijo line search, and the step solved in Jacobi-scaled variables (scaling fixed at the first
+// iteration). Same input, same output: the parallel parts are fixed by the thread count.
 //
 // Residuals are ordinary ceres::CostFunction objects (each with its own Jacobian test); blocks
 // with a ceres::Manifold are updated through it and their Jacobians taken in its tangent space.
@@ -39,6 +40,9 @@ struct SchurLmOptions {
   int threads = 1;
   double initial_trust_radius = 1e4;
   double min_relative_decrease = 1e-3;
+  /// Projected Armijo line search along each step whose full length does not decrease the cost
+  /// enough, as Ceres does on problems with bounds (the window's inverse depths have one).
+  bool line_search = true;
 };
 
 struct SchurLmSummary {
@@ -47,6 +51,7 @@ struct SchurLmSummary {
   bool usable = false;   ///< the parameters hold a finite, evaluated state (initial or improved)
   int iterations = 0;    ///< as Ceres' summary.iterations.size(): 1 + the steps completed (not a converging one)
   int successful_steps = 0, unsuccessful_steps = 0;
+  int line_search_evaluations = 0;  ///< cost evaluations spent shortening steps
   double initial_cost = 0, final_cost = 0;
   double jacobian_time_s = 0, residual_time_s = 0, linear_time_s = 0, total_time_s = 0;
 };

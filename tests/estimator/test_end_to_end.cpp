@@ -97,6 +97,42 @@ TEST_F(EndToEnd, StereoRgbBlockingIsDeterministicAndAccurate) {
     EXPECT_TRUE(std::filesystem::exists(root_ + "/run_a/" + f)) << f;
 }
 
+// The window's own Schur-complement LM against Ceres' DENSE_SCHUR on the same windows. Solve by
+// solve they agree to ~1e-12 except where a step needs the projected line search, whose
+// interpolation differs from Ceres' cubic one after the first contraction (final costs within
+// ~0.03%); through the window's outlier decisions that grows to a few mm over this run (2.5 mm
+// measured). Without the line search the difference was 17 mm: the bound catches that.
+TEST_F(EndToEnd, SchurLmAndCeresWindowsGiveTheSameTrajectory) {
+  std::map<std::string, Trajectory> runs;
+  for (const std::string solver : {"schur-lm", "ceres"}) {
+    const std::string cfg = root_ + "/solver_" + solver + ".json";
+    std::ofstream(cfg) << "{\"extends\": \"" << vti::source_dir() << "/configs/stereo-rgb.json\", \"window\": {\"solver\": \""
+                       << solver << "\"}}";
+    RunOptions o;
+    o.sequence_dir = seq_;
+    o.config = cfg;
+    o.progress = false;
+    o.out_dir = root_ + "/run_solver_" + solver;
+    const auto r = run_sequence(o);
+    ASSERT_EQ(r.status, "ok") << solver << ": " << r.message;
+    runs[solver] = io::read_tum(o.out_dir + "/trajectory.tum");
+  }
+  const auto& a = runs["schur-lm"];
+  const auto& b = runs["ceres"];
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GT(a.size(), 20u);
+  double max_dp = 0, max_dr = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].t_ns, b[i].t_ns);
+    max_dp = std::max(max_dp, (a[i].T_w_b.translation() - b[i].T_w_b.translation()).norm());
+    max_dr = std::max(max_dr, Eigen::AngleAxisd(a[i].T_w_b.so3().inverse() * b[i].T_w_b.so3()).angle());
+  }
+  std::printf("schur-lm vs ceres: max position difference %.2e m, rotation %.2e rad over %zu poses\n", max_dp, max_dr,
+              a.size());
+  EXPECT_LT(max_dp, 5e-3);
+  EXPECT_LT(max_dr, 2e-3);
+}
+
 TEST_F(EndToEnd, StereoTirRunsWithoutCrashAndReportsHonestly) {
   RunOptions o;
   o.sequence_dir = seq_;

@@ -5,7 +5,9 @@
 //   cost_jac    with Jacobians (our analytic code alone)
 //   ceres_jac   Problem::Evaluate with the Jacobian (adds Ceres' per-block overhead and the
 //               manifold products)
-// and one DENSE_SCHUR solve from a perturbed start with Ceres' time breakdown.
+// and, from the same perturbed start, one Ceres DENSE_SCHUR solve with Ceres' time breakdown and
+// one solve of the window's own Schur-complement LM (backend/schur_lm) with 1 and 2 threads, so
+// the ratio comes from one run on one machine.
 // Usage: bench_photometric [points_per_keyframe=150] [keyframes=8] [reps=5]
 #include <ceres/ceres.h>
 
@@ -17,6 +19,7 @@
 #include <vector>
 
 #include "core/backend/parameter_blocks.hpp"
+#include "core/backend/schur_lm.hpp"
 #include "core/photometric/image_pyramid.hpp"
 #include "core/photometric/photometric_cost.hpp"
 #include "synthetic_images.hpp"
@@ -154,6 +157,15 @@ int main(int argc, char** argv) {
     w.poses[k] = backend::pose_plus(w.poses[k], d);
   }
   for (auto& p : w.points) p.rho *= 1.0 + 0.05 * n01(rng);
+  const auto start_poses = w.poses;
+  std::vector<double> start_rho;
+  for (const auto& p : w.points) start_rho.push_back(p.rho);
+  const auto affine0 = w.affine;
+  auto reset = [&] {
+    w.poses = start_poses;
+    w.affine = affine0;
+    for (size_t i = 0; i < w.points.size(); ++i) w.points[i].rho = start_rho[i];
+  };
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_SCHUR;
   so.max_num_iterations = 6;
@@ -162,10 +174,38 @@ int main(int argc, char** argv) {
   ceres::Solver::Summary sum;
   const auto t0 = Clock::now();
   ceres::Solve(so, &problem, &sum);
+  const double ceres_ms = ms_since(t0);
   std::printf("solve      %7.1f ms: %d iterations, preprocess %.1f, jacobians %.1f (%d), residuals %.1f (%d), linear %.1f ms\n",
-              ms_since(t0), static_cast<int>(sum.iterations.size()), 1e3 * sum.preprocessor_time_in_seconds,
+              ceres_ms, static_cast<int>(sum.iterations.size()), 1e3 * sum.preprocessor_time_in_seconds,
               1e3 * sum.jacobian_evaluation_time_in_seconds, sum.num_jacobian_evaluations,
               1e3 * sum.residual_evaluation_time_in_seconds, sum.num_residual_evaluations,
               1e3 * sum.linear_solver_time_in_seconds);
+  const double ceres_cost = sum.final_cost;
+  for (int threads : {1, 2}) {
+    reset();
+    backend::SchurLmProblem own;
+    for (int k = 0; k < K; ++k) {
+      own.add_frame_block(w.poses[k].data(), 7, &manifold);
+      own.add_frame_block(w.affine[k].data(), 2);
+    }
+    own.set_constant(w.poses[0].data());
+    for (auto& pt : w.points) own.add_point_block(&pt.rho, 1e-4);
+    for (size_t i = 0; i < w.costs.size(); ++i) {
+      auto& pt = w.points[w.pairs[i][0]];
+      const int t = w.pairs[i][1];
+      own.add_residual(w.costs[i].get(), nullptr,
+                       {w.poses[pt.host].data(), w.poses[t].data(), &pt.rho, w.affine[pt.host].data(), w.affine[t].data()});
+    }
+    backend::SchurLmOptions o;
+    o.max_iterations = 6;
+    o.function_tolerance = so.function_tolerance;
+    o.threads = threads;
+    const auto t1 = Clock::now();
+    const auto s2 = own.solve(o);
+    const double ms = ms_since(t1);
+    std::printf("schur_lm   %7.1f ms (%d thread%s, %.2fx Ceres): %d iterations, jacobians %.1f, linear %.1f ms; final cost %.6g (Ceres %.6g)\n",
+                ms, threads, threads > 1 ? "s" : "", ceres_ms / ms, s2.iterations, 1e3 * s2.jacobian_time_s,
+                1e3 * s2.linear_time_s, s2.final_cost, ceres_cost);
+  }
   return 0;
 }
