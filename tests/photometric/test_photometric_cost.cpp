@@ -53,16 +53,26 @@ struct Fixture {
   }
 };
 
+// One host/target pair with a camera offset, the pattern mostly inside the target, and the
+// parameter vectors [T_w_bh, T_w_bt, rho, ab_host, ab_target].
+struct PoseCase {
+  explicit PoseCase(const Fixture& f)
+      : cost(make_host_patch(f.host, Vec2(93.3, 77.6), 50.0), f.K, f.K, &f.target, T_b_c(), T_b_c(), f.s) {
+    const SE3 T_w_bh(so3::exp(Vec3(0.1, 0.2, -0.1)), Vec3(1, 2, 0.5));
+    const SE3 T_w_bt = T_w_bh * SE3(so3::exp(Vec3(0.02, -0.03, 0.01)), Vec3(0.1, -0.05, 0.08));
+    x = {pose_vec(T_w_bh), pose_vec(T_w_bt), VectorXd::Constant(1, 0.4), (VectorXd(2) << 0.1, 3.0).finished(),
+         (VectorXd(2) << -0.05, -2.0).finished()};
+  }
+  static SE3 T_b_c() { return SE3(so3::exp(Vec3(0.01, -0.02, 0.015)), Vec3(0.05, 0.01, -0.02)); }
+  PhotometricCost cost;
+  std::vector<VectorXd> x;
+};
+
 TEST(PhotometricCost, JacobiansMatchNumeric) {
   Fixture f;
-  const SE3 T_b_c(so3::exp(Vec3(0.01, -0.02, 0.015)), Vec3(0.05, 0.01, -0.02));
-  const SE3 T_w_bh(so3::exp(Vec3(0.1, 0.2, -0.1)), Vec3(1, 2, 0.5));
-  const SE3 T_w_bt = T_w_bh * SE3(so3::exp(Vec3(0.02, -0.03, 0.01)), Vec3(0.1, -0.05, 0.08));
-  const HostPatch patch = make_host_patch(f.host, Vec2(93.3, 77.6), 50.0);
-  PhotometricCost cost(patch, f.K, f.K, &f.target, T_b_c, T_b_c, f.s);
-
-  std::vector<VectorXd> x = {pose_vec(T_w_bh), pose_vec(T_w_bt), VectorXd::Constant(1, 0.4),
-                             (VectorXd(2) << 0.1, 3.0).finished(), (VectorXd(2) << -0.05, -2.0).finished()};
+  PoseCase pc(f);
+  const PhotometricCost& cost = pc.cost;
+  std::vector<VectorXd> x = pc.x;
   auto eval = [&](const std::vector<VectorXd>& xs, std::vector<MatrixXd>* J) {
     const double* p[5] = {xs[0].data(), xs[1].data(), xs[2].data(), xs[3].data(), xs[4].data()};
     VectorXd r(8);
@@ -108,13 +118,9 @@ TEST(PhotometricCost, TangentJacobiansMatchNumeric) {
   // EvaluateTangent (the window solver's path) against numeric tangent derivatives, and its
   // residuals and non-pose Jacobians against Evaluate.
   Fixture f;
-  const SE3 T_b_c(so3::exp(Vec3(0.01, -0.02, 0.015)), Vec3(0.05, 0.01, -0.02));
-  const SE3 T_w_bh(so3::exp(Vec3(0.1, 0.2, -0.1)), Vec3(1, 2, 0.5));
-  const SE3 T_w_bt = T_w_bh * SE3(so3::exp(Vec3(0.02, -0.03, 0.01)), Vec3(0.1, -0.05, 0.08));
-  const HostPatch patch = make_host_patch(f.host, Vec2(93.3, 77.6), 50.0);
-  PhotometricCost cost(patch, f.K, f.K, &f.target, T_b_c, T_b_c, f.s);
-  std::vector<VectorXd> x = {pose_vec(T_w_bh), pose_vec(T_w_bt), VectorXd::Constant(1, 0.4),
-                             (VectorXd(2) << 0.1, 3.0).finished(), (VectorXd(2) << -0.05, -2.0).finished()};
+  PoseCase pc(f);
+  const PhotometricCost& cost = pc.cost;
+  std::vector<VectorXd> x = pc.x;
   using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   auto eval = [&](const std::vector<VectorXd>& xs, bool tangent, std::vector<RowMat>* J) {
     const double* p[5] = {xs[0].data(), xs[1].data(), xs[2].data(), xs[3].data(), xs[4].data()};
