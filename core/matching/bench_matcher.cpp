@@ -284,7 +284,7 @@ int run_gates(const std::string& seq, int every, const MatchingOptions& mo, cons
   std::vector<long> total(nf), right(nf), nogt(nf), near(nf), near_right(nf);
   long prior_band[4][3] = {};  // GT d band x (inlier, wrong by < 2 px, gross)
   FILE* csv = csv_path.empty() ? nullptr : std::fopen(csv_path.c_str(), "w");
-  if (csv) std::fprintf(csv, "pair,x,y,fate,d,d_gt,score,uniqueness,split_dev,lr_diff,coarse_diff,gradient,support,guide\n");
+  if (csv) std::fprintf(csv, "pair,x,y,fate,d,d_gt,score,uniqueness,split_dev,lr_diff,coarse_diff,gradient,support,guide,tir_grad,rgb_grad,curv,fine_cost,noise_l,noise_r,rgb_sat,tir_sat,rgb_dark,tir_dark\n");
   const double min_d = mo.triangulation.sigma_disparity_px / std::max(mo.triangulation.max_rel_sigma, 1e-9);
   for (size_t k = 0; k < ok.size(); k += std::max(1, every)) {
     const GtPair& rec = ok[k];
@@ -310,8 +310,10 @@ int run_gates(const std::string& seq, int every, const MatchingOptions& mo, cons
         near_right[f] += is_right;
       }
       if (csv && std::isfinite(t.score))
-        std::fprintf(csv, "%zu,%.1f,%.1f,%d,%.3f,%.3f,%.4f,%.3f,%.3f,%.3f,%.3f,%.2f,%d,%.3f\n", k, t.left.x(), t.left.y(), f,
-                     t.disparity, dgt, t.score, t.uniqueness, t.split_dev, t.lr_diff, t.coarse_diff, t.gradient, t.support, t.guide);
+        std::fprintf(csv, "%zu,%.1f,%.1f,%d,%.3f,%.3f,%.4f,%.3f,%.3f,%.3f,%.3f,%.2f,%d,%.3f,%.2f,%.2f,%.4f,%.4f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n", k,
+                     t.left.x(), t.left.y(), f, t.disparity, dgt, t.score, t.uniqueness, t.split_dev, t.lr_diff, t.coarse_diff,
+                     t.gradient, t.support, t.guide, t.tir_gradient, t.rgb_gradient, t.curvature, t.fine_cost, t.noise_left,
+                     t.noise_right, t.rgb_sat, t.tir_sat, t.rgb_dark, t.tir_dark);
       if (t.fate == CandidateFate::kAccepted && t.disparity >= min_d) {
         // Accepted and past the precision gate: a prior. Its error by GT disparity band.
         const int band = dgt < 15 ? 0 : dgt < 20 ? 1 : dgt < 30 ? 2 : 3;

@@ -125,9 +125,33 @@ double subpixel(const float* cost, int n, int i) {
 
 }  // namespace
 
+double estimate_noise_sigma(const cv::Mat& img, const cv::Mat& valid) {
+  require(img.type() == CV_8UC1, "estimate_noise_sigma expects CV_8UC1");
+  // Immerkaer (1996): this mask is the difference of two Laplacians, zero on constant and linear
+  // intensity; on i.i.d. noise of sigma its response has standard deviation 6 sigma.
+  const cv::Mat mask = (cv::Mat_<float>(3, 3) << 1, -2, 1, -2, 4, -2, 1, -2, 1);
+  cv::Mat f, resp;
+  img.convertTo(f, CV_32F);
+  cv::filter2D(f, resp, CV_32F, mask, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
+  cv::Mat ok;
+  if (!valid.empty()) cv::erode(valid, ok, cv::Mat(), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+  std::vector<float> a;
+  a.reserve(static_cast<size_t>(img.total()));
+  for (int y = 1; y < img.rows - 1; ++y) {
+    const float* r = resp.ptr<float>(y);
+    const uint8_t* m = ok.empty() ? nullptr : ok.ptr<uint8_t>(y);
+    for (int x = 1; x < img.cols - 1; ++x)
+      if (!m || m[x]) a.push_back(std::abs(r[x]));
+  }
+  if (a.empty()) return 0.0;
+  std::nth_element(a.begin(), a.begin() + a.size() / 2, a.end());
+  // Median of |N(0, s)| = 0.6745 s: robust to the minority of pixels that sit on edges.
+  return a[a.size() / 2] / (0.6745 * 6.0);
+}
+
 const char* candidate_fate_name(CandidateFate f) {
   static const char* const names[] = {"accepted", "no_descriptor", "no_guide", "guide_edge", "range_edge", "score", "uniqueness", "margin",
-                                      "energy", "tir_centre", "split", "left_right", "coarse", "support"};
+                                      "clipped", "curvature", "energy", "tir_centre", "split", "left_right", "coarse", "support"};
   const int i = static_cast<int>(f);
   return i >= 0 && i < static_cast<int>(CandidateFate::kCount) ? names[i] : "?";
 }
@@ -182,11 +206,26 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
     cv::Sobel(rf, rgy, CV_32F, 0, 1, 3, 1.0 / 8.0);
   }
   const double cos2_min = std::cos(2.0 * opt.max_orientation_diff_deg * M_PI / 180.0);
+  // Each image's own pixel noise (grey levels), for the noise-relative floors and the trace.
+  const double noise_l = opt.noise_snr_rgb > 0 || trace ? estimate_noise_sigma(left, ok_l) : NAN;
+  const double noise_r = opt.noise_snr_tir > 0 || trace ? estimate_noise_sigma(right, ok_r) : NAN;
+  cv::Mat tgx = rgx, tgy = rgy;  // the TIR gradient for the trace
+  if (tgx.empty() && trace) {
+    cv::Mat rf;
+    right.convertTo(rf, CV_32F);
+    cv::GaussianBlur(rf, rf, cv::Size(0, 0), 1.0);
+    cv::Sobel(rf, tgx, CV_32F, 1, 0, 3, 1.0 / 8.0);
+    cv::Sobel(rf, tgy, CV_32F, 0, 1, 3, 1.0 / 8.0);
+  }
+  // An edge only a few noise sigmas strong is as likely the sensor's noise as the scene (dark
+  // RGB): the candidate floor follows the image's own noise level.
+  const float rgb_floor = static_cast<float>(opt.noise_snr_rgb > 0 ? std::max(opt.min_gradient, opt.noise_snr_rgb * noise_l) : opt.min_gradient);
+  const double tir_floor = opt.noise_snr_tir > 0 ? opt.noise_snr_tir * noise_r : 0.0;
   std::vector<cv::Point> cand;
   const int c = opt.grid_cell_px, r = L.radius();
   for (int y0 = r; y0 < H - r; y0 += c)
     for (int x0 = r; x0 < W - r; x0 += c) {
-      float best = static_cast<float>(opt.min_gradient);
+      float best = rgb_floor;
       cv::Point p(-1, -1);
       for (int y = y0; y < std::min(y0 + c, H - r); ++y) {
         const float* m = mag.ptr<float>(y);
@@ -221,6 +260,24 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
     if (ghi > glo + 2) guide = sgm_disparity(lg, rg, content(valid_left), content(valid_right), kind, glo, ghi, opt.guide, eps);
   }
 
+  // Clipped pixels: integral images of the clipped masks (>= clip_level; <= 5 for the trace only).
+  auto integral_of = [](const cv::Mat& m) { cv::Mat i; cv::integral(m / 255, i, CV_32S); return i; };
+  const bool clip_check = opt.max_clipped_fraction < 1.0;
+  cv::Mat sat_l, sat_r, dark_l, dark_r;
+  if (trace || clip_check) {
+    sat_l = integral_of(left >= opt.clip_level);
+    sat_r = integral_of(right >= opt.clip_level);
+  }
+  if (trace) {
+    dark_l = integral_of(left <= 5);
+    dark_r = integral_of(right <= 5);
+  }
+  auto box_fraction = [&](const cv::Mat& ii, int x, int y, int rad) {
+    const int x0 = std::max(0, x - rad), y0 = std::max(0, y - rad), x1 = std::min(W, x + rad + 1), y1 = std::min(H, y + rad + 1);
+    const int s = ii.at<int>(y1, x1) - ii.at<int>(y0, x1) - ii.at<int>(y1, x0) + ii.at<int>(y0, x0);
+    return s / double(std::max(1, (x1 - x0) * (y1 - y0)));
+  };
+
   RowCache left_rows(L, lay), right_rows(R, lay);
   const bool split = opt.split_tolerance_px > 0;
   std::vector<float> cost[kParts], back, fine, tmp(n);
@@ -241,6 +298,13 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
   for (const auto& p : cand) {
     cur = CandidateTrace{};
     cur.gradient = mag.at<float>(p.y, p.x);
+    cur.noise_left = noise_l;
+    cur.noise_right = noise_r;
+    cur.rgb_gradient = std::hypot(gx.at<float>(p.y, p.x), gy.at<float>(p.y, p.x));
+    if (trace) {
+      cur.rgb_sat = box_fraction(sat_l, p.x, p.y, r);
+      cur.rgb_dark = box_fraction(dark_l, p.x, p.y, r);
+    }
     const Desc* dl = left_rows.get(p.x, p.y);
     if (!dl) { fate(p, CandidateFate::kNoDescriptor, NAN); continue; }
     // Right pixel x - d must have a full descriptor.
@@ -297,6 +361,13 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
     // facades): the runner-up must also trail by an absolute similarity margin.
     if (s.second - s.cost < opt.min_margin) { fate(p, CandidateFate::kMargin, dlo + s.best); continue; }
     const int d1 = dlo + s.best;
+    if (clip_check) {
+      // A clipped (saturated) region has no structure of its own: its outline is where the
+      // sensor ran out of range (glare, lamps, hot reflections), which the other modality does
+      // not share. Such windows match on the outline at the wrong place.
+      const double cl = box_fraction(sat_l, p.x, p.y, r), cr = box_fraction(sat_r, p.x - d1, p.y, r);
+      if (cl > opt.max_clipped_fraction || cr > opt.max_clipped_fraction) { fate(p, CandidateFate::kClipped, d1); continue; }
+    }
     double disparity = d1 + subpixel(cost[0].data(), nd, s.best);
     if (opt.subpixel_step > 0) {
       // Fine search on interpolated descriptors over [d1 - 1, d1 + 1]: a parabola through three
@@ -312,6 +383,23 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
       }
       const int b = static_cast<int>(std::min_element(fine.begin(), fine.end()) - fine.begin());
       disparity = d1 + (b - steps + subpixel(fine.data(), static_cast<int>(fine.size()), b)) * opt.subpixel_step;
+      cur.fine_cost = fine[b];
+      if (b > 0 && b + 1 < static_cast<int>(fine.size()))
+        cur.curvature = (fine[b - 1] - 2.0 * fine[b] + fine[b + 1]) / (opt.subpixel_step * opt.subpixel_step);
+    } else {
+      cur.curvature = s.best > 0 && s.best < nd - 1 ? cost[0][s.best - 1] - 2.0 * cost[0][s.best] + cost[0][s.best + 1] : NAN;
+    }
+    // A flat cost minimum fixes the disparity poorly (its sub-pixel position moves with small
+    // cost changes): the cost must rise at least this fast around it.
+    if (opt.min_curvature > 0 && !(cur.curvature >= opt.min_curvature)) {
+      fate(p, CandidateFate::kCurvature, disparity);
+      continue;
+    }
+    if (trace) {
+      const int xi = std::clamp(static_cast<int>(std::lround(p.x - disparity)), 0, W - 1);
+      cur.tir_gradient = std::hypot(tgx.at<float>(p.y, xi), tgy.at<float>(p.y, xi));
+      cur.tir_sat = box_fraction(sat_r, xi, p.y, r);
+      cur.tir_dark = box_fraction(dark_r, xi, p.y, r);
     }
 
     // The thermal side must carry structure of its own: Fieldscale + CLAHE turns flat TIR into
@@ -329,6 +417,7 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
       const float bx = rgx.at<float>(p.y, xi), by = rgy.at<float>(p.y, xi);
       const double na = ax * ax + ay * ay, nb = bx * bx + by * by;
       if (nb < opt.min_tir_gradient * opt.min_tir_gradient) { fate(p, CandidateFate::kTirCentre, disparity); continue; }
+      if (nb < tir_floor * tir_floor) { fate(p, CandidateFate::kTirCentre, disparity); continue; }
       // cos of the doubled angle difference: polarity-free orientation agreement.
       const double c2 = ((ax * ax - ay * ay) * (bx * bx - by * by) + 4.0 * ax * ay * bx * by) / std::max(na * nb, 1e-9);
       if (c2 < cos2_min) { fate(p, CandidateFate::kTirCentre, disparity); continue; }

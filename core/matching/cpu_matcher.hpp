@@ -19,13 +19,13 @@ struct CpuMatcherOptions {
   int grid_cell_px = 12;            // one candidate per cell of the rectified RGB image
   double min_gradient = 6.0;        // candidate gradient floor (0..255 scale, Sobel/8)
   double min_score = 0.55;          // cosine similarity floor of the best match
-  double uniqueness_ratio = 1.4;    // second-best cost / best cost, cost = 1 - similarity
+  double uniqueness_ratio = 1.8;    // second-best cost / best cost, cost = 1 - similarity
   double min_margin = 0.0;          // best minus runner-up similarity (at least 2 px away)
-  double lr_tolerance_px = 1.0;     // left-right consistency on sub-pixel disparities
+  double lr_tolerance_px = 0.3;     // left-right consistency on sub-pixel disparities
   double split_tolerance_px = 0.5;  // half-window disparity agreement (depth edges); 0 = off
   double split_rel = 0.0;           // ... or within this fraction of the disparity, whichever is larger
   double min_energy = 0.0;          // descriptor energy floor on both sides; 0 = off
-  double coarse_tolerance_px = 2.0; // half-resolution search must agree within this [px]; 0 = off
+  double coarse_tolerance_px = 1.5; // half-resolution search must agree within this [px]; 0 = off
   int coarse_levels = 1;            // pyramid levels of the coarse check (tolerance doubles per level)
   int min_support = 2;              // neighbouring matches at a compatible disparity required; 0 = off
   double support_radius_px = 40.0;  // neighbourhood of the support check (rectified RGB) [px]
@@ -38,7 +38,14 @@ struct CpuMatcherOptions {
   double guide_edge_rel = 0.0;      // reject where the guide's 3x3 range exceeds max(1 px, this * d); 0 = off
   SgmGuideOptions guide;            // the guide's penalties and checks
   double destripe_px = 8.0;         // TIR column-pattern removal: high-pass scale [px]; 0 = off
-  double min_depth_m = 0.0;         // 0 = from PairGeometry
+  // Sensor-aware checks (README "Noise, clipping and cost curvature"). Each image's pixel noise
+  // sigma is estimated from the image itself (estimate_noise_sigma).
+  double noise_snr_rgb = 10.0;      // candidate RGB gradient >= this * the RGB noise sigma; 0 = off
+  double noise_snr_tir = 0.0;       // TIR gradient at the match >= this * the TIR noise sigma; 0 = off
+  double max_clipped_fraction = 0.05;  // clipped (>= clip_level) share of either descriptor window; 1 = off
+  double clip_level = 250.0;        // grey level counted as clipped (saturated) in both 8-bit images
+  double min_curvature = 0.02;      // fine cost's second derivative at its minimum [1/px^2]; 0 = off
+  double min_depth_m = 1.0;         // nearest searched depth; 0 = from PairGeometry (README: gross errors at d > 200 px)
   double max_depth_m = 0.0;         // 0 = from PairGeometry
 
   template <class V>
@@ -89,6 +96,19 @@ struct CpuMatcherOptions {
     v.field("destripe_px", destripe_px,
             "remove the TIR column pattern (per-column median of a horizontal high-pass of this sigma) before matching; 0 = off",
             0.0, 1000.0);
+    v.field("noise_snr_rgb", noise_snr_rgb,
+            "candidate floor relative to the RGB image's own noise: its ranked gradient must reach this times the "
+            "estimated pixel noise sigma (grey levels); 0 = off",
+            0.0, 1000.0);
+    v.field("noise_snr_tir", noise_snr_tir,
+            "the TIR gradient at the match must reach this times the TIR image's estimated pixel noise sigma; 0 = off", 0.0, 1000.0);
+    v.field("max_clipped_fraction", max_clipped_fraction,
+            "largest share of clipped pixels (>= clip_level) in the descriptor window of either image; 1 = off", 0.0, 1.0);
+    v.field("clip_level", clip_level, "grey level (8-bit) at or above which a pixel counts as clipped", 1.0, 255.0);
+    v.field("min_curvature", min_curvature,
+            "sharpness of the cost minimum: second derivative of the fine (sub-pixel) cost at its minimum must reach this "
+            "[1/px^2]; 0 = off",
+            0.0, 100.0);
     v.field("min_depth_m", min_depth_m, "nearest searched depth [m]; 0 = the pipeline's depth range", 0.0, 1000.0);
     v.field("max_depth_m", max_depth_m, "farthest searched depth [m]; 0 = the pipeline's depth range", 0.0, 10000.0);
   }
@@ -105,8 +125,8 @@ struct RectifiedMatch {
 
 /// Why a candidate did not become a match (or that it did), in the order the checks run.
 enum class CandidateFate {
-  kAccepted = 0, kNoDescriptor, kNoGuide, kGuideEdge, kRangeEdge, kScore, kUniqueness, kMargin, kEnergy, kTirCentre, kSplit,
-  kLeftRight, kCoarse, kSupport, kCount
+  kAccepted = 0, kNoDescriptor, kNoGuide, kGuideEdge, kRangeEdge, kScore, kUniqueness, kMargin, kClipped, kCurvature, kEnergy,
+  kTirCentre, kSplit, kLeftRight, kCoarse, kSupport, kCount
 };
 const char* candidate_fate_name(CandidateFate f);
 
@@ -118,8 +138,21 @@ struct CandidateTrace {
   // The check values computed before the candidate's fate was decided (NaN = not reached).
   double score = NAN, uniqueness = NAN, split_dev = NAN, lr_diff = NAN, coarse_diff = NAN, gradient = NAN;
   double guide = NAN;  // the guide's disparity at the candidate (guide_level > 0)
+  double tir_gradient = NAN;  // |grad| of the TIR at the match (0..255 scale)
+  double rgb_gradient = NAN;  // |grad| of the RGB at the candidate
+  double curvature = NAN;     // second derivative of the fine cost at its minimum [1/px^2]
+  double fine_cost = NAN;     // the fine cost at its minimum
+  double noise_left = NAN, noise_right = NAN;  // each image's noise sigma (estimate_noise_sigma)
+  double rgb_sat = NAN, tir_sat = NAN;    // fraction of the descriptor window at >= 250 (clipped)
+  double rgb_dark = NAN, tir_dark = NAN;  // ... at <= 5
   int support = -1;
 };
+
+/// Robust pixel-noise standard deviation of an 8-bit image (grey levels), from the image itself:
+/// Immerkaer's Laplacian-difference mask (blind to linear intensity ramps) with a median of its
+/// absolute response instead of the mean, so edges do not count as noise. `valid` (optional,
+/// CV_8U) restricts it to image content.
+double estimate_noise_sigma(const cv::Mat& img, const cv::Mat& valid = cv::Mat());
 
 /// The matching core on an already rectified 8-bit pair, disparities in [d_min, d_max] (may be
 /// negative: used on the registered LLVIP pairs, where the truth is 0). `valid_left` /
