@@ -16,7 +16,7 @@ namespace vti::matching {
 struct CpuMatcherOptions {
   std::string descriptor = "ngf";   // chosen by measurement, see core/matching/README.md
   double ngf_eps = 4.0;             // NGF edge scale (0..255 gradient units)
-  int grid_cell_px = 12;            // one candidate per cell of the rectified RGB image
+  int grid_cell_px = 6;             // one candidate per cell of the rectified RGB image
   double min_gradient = 6.0;        // candidate gradient floor (0..255 scale, Sobel/8)
   double min_score = 0.55;          // cosine similarity floor of the best match
   double uniqueness_ratio = 1.8;    // second-best cost / best cost, cost = 1 - similarity
@@ -27,7 +27,7 @@ struct CpuMatcherOptions {
   double min_energy = 0.0;          // descriptor energy floor on both sides; 0 = off
   double coarse_tolerance_px = 1.5; // half-resolution search must agree within this [px]; 0 = off
   int coarse_levels = 1;            // pyramid levels of the coarse check (tolerance doubles per level)
-  int min_support = 2;              // neighbouring matches at a compatible disparity required; 0 = off
+  int min_support = 6;              // neighbouring matches at a compatible disparity required; 0 = off
   double support_radius_px = 40.0;  // neighbourhood of the support check (rectified RGB) [px]
   double support_slope = 0.15;      // allowed disparity change per pixel of distance (slanted surfaces)
   double min_tir_gradient = 8.0;    // TIR gradient floor at the matched centre (0..255 scale); 0 = off
@@ -101,7 +101,9 @@ struct CpuMatcherOptions {
             "estimated pixel noise sigma (grey levels); 0 = off",
             0.0, 1000.0);
     v.field("noise_snr_tir", noise_snr_tir,
-            "the TIR gradient at the match must reach this times the TIR image's estimated pixel noise sigma; 0 = off", 0.0, 1000.0);
+            "the TIR gradient at the match must reach this times the TIR image's estimated pixel noise sigma (part of the "
+            "TIR centre check, so only with min_tir_gradient > 0); 0 = off",
+            0.0, 1000.0);
     v.field("max_clipped_fraction", max_clipped_fraction,
             "largest share of clipped pixels (>= clip_level) in the descriptor window of either image; 1 = off", 0.0, 1.0);
     v.field("clip_level", clip_level, "grey level (8-bit) at or above which a pixel counts as clipped", 1.0, 255.0);

@@ -102,6 +102,10 @@ TEST(CpuMatcher, NoMatchTouchesTheInvalidRectificationFill) {
   o.coarse_tolerance_px = 0;
   o.min_support = 0;
   o.min_tir_gradient = 0;
+  o.noise_snr_rgb = 0;
+  o.max_clipped_fraction = 1.0;
+  o.min_curvature = 0;
+  o.lr_tolerance_px = 1.0;
   const auto masked = match_rectified(left, right, 2, 60, o, nullptr, valid_l, valid_r);
   ASSERT_GT(masked.size(), 20u);
   const int reach = DenseDescriptor(left, parse_descriptor_kind(o.descriptor)).radius();
@@ -171,8 +175,9 @@ TEST(CpuMatcher, RegisteredLlvipPairsAreMatchedNearTheIdentity) {
   ASSERT_FALSE(vi.empty());
   ASSERT_FALSE(ir.empty());
   const RegisteredPairStats s = evaluate_registered_pair(vi, ir, 0.5, 16, CpuMatcherOptions{});
-  // The default gates keep few matches on this pair (7 when measured) but correct ones.
-  EXPECT_GE(s.matches, 5);
+  // The default gates keep few matches on this pair (7 when measured before session h-match2,
+  // 4 after: 6 neighbours of support on a half-scale pair) but correct ones.
+  EXPECT_GE(s.matches, 3);
   // Far better than chance (a uniform guess over +-16 px lands within 2 px 15% of the time);
   // README.md reports the measured value against the 80% target.
   EXPECT_GT(s.within_2px, 0.7);
