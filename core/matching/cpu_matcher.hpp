@@ -16,7 +16,7 @@ namespace vti::matching {
 struct CpuMatcherOptions {
   std::string descriptor = "ngf";   // chosen by measurement, see core/matching/README.md
   double ngf_eps = 4.0;             // NGF edge scale (0..255 gradient units)
-  int grid_cell_px = 6;             // one candidate per cell of the rectified RGB image
+  int grid_cell_px = 12;            // one candidate per cell of the rectified RGB image (6 doubles DAY-OUT's priors at 4x the latency)
   double min_gradient = 6.0;        // candidate gradient floor (0..255 scale, Sobel/8)
   double min_score = 0.55;          // cosine similarity floor of the best match
   double uniqueness_ratio = 1.8;    // second-best cost / best cost, cost = 1 - similarity
@@ -27,7 +27,7 @@ struct CpuMatcherOptions {
   double min_energy = 0.0;          // descriptor energy floor on both sides; 0 = off
   double coarse_tolerance_px = 1.5; // half-resolution search must agree within this [px]; 0 = off
   int coarse_levels = 1;            // pyramid levels of the coarse check (tolerance doubles per level)
-  int min_support = 6;              // neighbouring matches at a compatible disparity required; 0 = off
+  int min_support = 2;              // neighbouring matches at a compatible disparity required; 0 = off
   double support_radius_px = 40.0;  // neighbourhood of the support check (rectified RGB) [px]
   double support_slope = 0.15;      // allowed disparity change per pixel of distance (slanted surfaces)
   double min_tir_gradient = 8.0;    // TIR gradient floor at the matched centre (0..255 scale); 0 = off
