@@ -196,9 +196,10 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
     float* m = mag.ptr<float>(y);
     for (int x = 0; x < W; ++x) m[x] = std::abs(px[x]) * std::min(1.f, 2.f * std::abs(px[x]) / (std::abs(py[x]) + 1e-3f));
   }
-  // The same gradient on the TIR side, for the centre check (edge seen in both modalities).
+  // The same gradient on the TIR side, for the centre check (edge seen in both modalities) and
+  // the trace.
   cv::Mat rgx, rgy;
-  if (opt.min_tir_gradient > 0) {
+  if (opt.min_tir_gradient > 0 || trace) {
     cv::Mat rf;
     right.convertTo(rf, CV_32F);
     cv::GaussianBlur(rf, rf, cv::Size(0, 0), 1.0);
@@ -209,18 +210,11 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
   // Each image's own pixel noise (grey levels), for the noise-relative floors and the trace.
   const double noise_l = opt.noise_snr_rgb > 0 || trace ? estimate_noise_sigma(left, ok_l) : NAN;
   const double noise_r = opt.noise_snr_tir > 0 || trace ? estimate_noise_sigma(right, ok_r) : NAN;
-  cv::Mat tgx = rgx, tgy = rgy;  // the TIR gradient for the trace
-  if (tgx.empty() && trace) {
-    cv::Mat rf;
-    right.convertTo(rf, CV_32F);
-    cv::GaussianBlur(rf, rf, cv::Size(0, 0), 1.0);
-    cv::Sobel(rf, tgx, CV_32F, 1, 0, 3, 1.0 / 8.0);
-    cv::Sobel(rf, tgy, CV_32F, 0, 1, 3, 1.0 / 8.0);
-  }
   // An edge only a few noise sigmas strong is as likely the sensor's noise as the scene (dark
   // RGB): the candidate floor follows the image's own noise level.
   const float rgb_floor = static_cast<float>(opt.noise_snr_rgb > 0 ? std::max(opt.min_gradient, opt.noise_snr_rgb * noise_l) : opt.min_gradient);
-  const double tir_floor = opt.noise_snr_tir > 0 ? opt.noise_snr_tir * noise_r : 0.0;
+  // The TIR centre edge's floor: the fixed one, raised to the noise-relative one when that is on.
+  const double tir_floor = std::max(opt.min_tir_gradient, opt.noise_snr_tir > 0 ? opt.noise_snr_tir * noise_r : 0.0);
   std::vector<cv::Point> cand;
   const int c = opt.grid_cell_px, r = L.radius();
   for (int y0 = r; y0 < H - r; y0 += c)
@@ -397,7 +391,7 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
     }
     if (trace) {
       const int xi = std::clamp(static_cast<int>(std::lround(p.x - disparity)), 0, W - 1);
-      cur.tir_gradient = std::hypot(tgx.at<float>(p.y, xi), tgy.at<float>(p.y, xi));
+      cur.tir_gradient = std::hypot(rgx.at<float>(p.y, xi), rgy.at<float>(p.y, xi));
       cur.tir_sat = box_fraction(sat_r, xi, p.y, r);
       cur.tir_dark = box_fraction(dark_r, xi, p.y, r);
     }
@@ -416,7 +410,6 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
       const float ax = gx.at<float>(p.y, p.x), ay = gy.at<float>(p.y, p.x);
       const float bx = rgx.at<float>(p.y, xi), by = rgy.at<float>(p.y, xi);
       const double na = ax * ax + ay * ay, nb = bx * bx + by * by;
-      if (nb < opt.min_tir_gradient * opt.min_tir_gradient) { fate(p, CandidateFate::kTirCentre, disparity); continue; }
       if (nb < tir_floor * tir_floor) { fate(p, CandidateFate::kTirCentre, disparity); continue; }
       // cos of the doubled angle difference: polarity-free orientation agreement.
       const double c2 = ((ax * ax - ay * ay) * (bx * bx - by * by) + 4.0 * ax * ay * bx * by) / std::max(na * nb, 1e-9);
