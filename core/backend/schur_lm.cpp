@@ -107,10 +107,6 @@ int SchurLmProblem::block_index(const double* x) const {
 }
 
 bool SchurLmProblem::has_block(const double* x) const { return block_index(x) >= 0; }
-bool SchurLmProblem::is_point(const double* x) const {
-  const int i = block_index(x);
-  return i >= 0 && blocks_[i].point;
-}
 const ceres::Manifold* SchurLmProblem::manifold(const double* x) const {
   const int i = block_index(x);
   return i >= 0 ? blocks_[i].manifold : nullptr;
@@ -147,6 +143,18 @@ void SchurLmProblem::export_to(ceres::Problem* problem) const {
     problem->AddResidualBlock(const_cast<ceres::CostFunction*>(f.cost), const_cast<ceres::LossFunction*>(f.loss), f.blocks);
 }
 
+void SchurLmProblem::update_squared_norms() {
+  squared_norms_.assign(residuals_.size(), 0.0);
+  std::vector<double> r;
+  for (size_t i = 0; i < residuals_.size(); ++i) {
+    const FactorBlock& f = residuals_[i];
+    const std::vector<const double*> params(f.blocks.begin(), f.blocks.end());
+    r.assign(static_cast<size_t>(f.cost->num_residuals()), 0.0);
+    f.cost->Evaluate(params.data(), r.data(), nullptr);
+    for (double v : r) squared_norms_[i] += v * v;
+  }
+}
+
 namespace {
 template <int M, int TA, int TB>
 void add_AtB_fixed(const double* A, const double* B, Eigen::MatrixXd& C, int ra, int cb) {
@@ -174,9 +182,9 @@ void add_AtB(const double* A, int ta, const double* B, int tb, int m, Eigen::Mat
 }
 }  // namespace
 
-bool SchurLmProblem::evaluate_part(const std::vector<int>& part, double* cost_out, Linearisation* lin) const {
+bool SchurLmProblem::evaluate_part(size_t part_index, double* cost_out, Linearisation* lin) const {
   const bool want_jacobians = lin != nullptr;
-  const size_t part_index = static_cast<size_t>(&part - parts_.data());
+  const std::vector<int>& part = parts_[part_index];
   int max_rows = 0;
   for (int ri : part) max_rows = std::max(max_rows, residuals_[ri].cost->num_residuals());
   std::vector<double> res(max_rows);
@@ -282,7 +290,7 @@ bool SchurLmProblem::evaluate(double* cost_out, Linearisation* lin) const {
   if (lin) lin->reset(frame_dim_, n_points_, n, residuals_.size());
   std::vector<double> costs(n, 0.0);
   std::vector<char> ok(n, 0);
-  run_parts(static_cast<int>(n), [&](int k) { ok[k] = evaluate_part(parts_[k], &costs[k], lin); });
+  run_parts(static_cast<int>(n), [&](int k) { ok[k] = evaluate_part(static_cast<size_t>(k), &costs[k], lin); });
   double cost = 0;
   for (size_t k = 0; k < n; ++k) {
     if (!ok[k]) return false;

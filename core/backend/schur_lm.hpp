@@ -75,7 +75,6 @@ class SchurLmProblem {
   void add_residual(const ceres::CostFunction* cost, const ceres::LossFunction* loss, const std::vector<double*>& blocks);
 
   bool has_block(const double* x) const;
-  bool is_point(const double* x) const;
   const ceres::Manifold* manifold(const double* x) const;
   const std::vector<FactorBlock>& residuals() const { return residuals_; }
   int num_residual_blocks() const { return static_cast<int>(residuals_.size()); }
@@ -88,6 +87,9 @@ class SchurLmProblem {
   /// After a usable solve: |r_i|^2 (before the loss) of every residual at the final state, in the
   /// order they were added.
   const std::vector<double>& squared_norms() const { return squared_norms_; }
+  /// Re-evaluates squared_norms() at the blocks' current values (after another solver, or a
+  /// solve that was not usable).
+  void update_squared_norms();
 
  private:
   struct Block {
@@ -99,10 +101,9 @@ class SchurLmProblem {
     int offset = -1;  // frame blocks: offset in the reduced system; points: index
   };
   struct Linearisation;
-  struct Layout;  // per residual: free blocks, tangent offsets, point
   int block_index(const double* x) const;
-  /// Cost (and with `lin` the normal equations) of the residuals in `part`.
-  bool evaluate_part(const std::vector<int>& part, double* cost, Linearisation* lin) const;
+  /// Cost (and with `lin` the normal equations, into its part-th frame system) of parts_[part].
+  bool evaluate_part(size_t part, double* cost, Linearisation* lin) const;
   bool evaluate(double* cost, Linearisation* lin) const;
 
   std::vector<Block> blocks_;

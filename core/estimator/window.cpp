@@ -17,7 +17,6 @@ namespace {
 constexpr double kMinInverseDepth = 1e-4;
 }  // namespace
 
-
 SlidingWindow::SlidingWindow(const Rig& rig, const EstimatorOptions& options, Logger* log)
     : rig_(rig), o_(options), log_(log) {
   if (o_.photometric.window_weight != 1.0)
@@ -106,10 +105,10 @@ void SlidingWindow::build(backend::SchurLmProblem* problem, std::vector<std::uni
       if (!any && !stereo) continue;
       problem->add_point_block(&p.rho, kMinInverseDepth);
       if (stereo) {
-        auto* c = add(new photometric::StaticStereoCost(p.patch, cam0.K, rig_.cams[1].K,
-                                                        &host.frame->cams[1].pyramid.level(0), T_c1_c0, s),
-                      {&p.rho, host.affine[0].data(), host.affine[1].data()}, photo_loss_.get());
-        residuals->push_back({Residual::Kind::kStereo, h, h, pi, c, problem->num_residual_blocks() - 1});
+        add(new photometric::StaticStereoCost(p.patch, cam0.K, rig_.cams[1].K, &host.frame->cams[1].pyramid.level(0),
+                                              T_c1_c0, s),
+            {&p.rho, host.affine[0].data(), host.affine[1].data()}, photo_loss_.get());
+        residuals->push_back({Residual::Kind::kStereo, h, h, pi, problem->num_residual_blocks() - 1});
       }
       if (p.prior_sigma > 0) add(new backend::InverseDepthPriorFactor(p.rho_prior, p.prior_sigma), {&p.rho});
     }
@@ -117,17 +116,16 @@ void SlidingWindow::build(backend::SchurLmProblem* problem, std::vector<std::uni
       Keyframe& tg = *kfs_[t];
       for (size_t pi : points_of_target[t]) {
         MapPoint& p = host.points[pi];
-        auto* c = add(new photometric::PhotometricCost(p.patch, cam0.K, cam0.K, &tg.frame->cams[0].pyramid.level(0),
-                                                       cam0.T_b_c, cam0.T_b_c, s),
-                      {host.pose.data(), tg.pose.data(), &p.rho, host.affine[0].data(), tg.affine[0].data()},
-                      photo_loss_.get());
-        residuals->push_back({Residual::Kind::kPhoto, h, t, pi, c, problem->num_residual_blocks() - 1});
+        add(new photometric::PhotometricCost(p.patch, cam0.K, cam0.K, &tg.frame->cams[0].pyramid.level(0), cam0.T_b_c,
+                                             cam0.T_b_c, s),
+            {host.pose.data(), tg.pose.data(), &p.rho, host.affine[0].data(), tg.affine[0].data()}, photo_loss_.get());
+        residuals->push_back({Residual::Kind::kPhoto, h, t, pi, problem->num_residual_blocks() - 1});
       }
     }
   }
 }
 
-SlidingWindow::SolveOutcome SlidingWindow::solve_with_schur_lm(backend::SchurLmProblem& problem) const {
+void SlidingWindow::solve_with_schur_lm(backend::SchurLmProblem& problem, WindowSolveStats* st) const {
   backend::SchurLmOptions so;
   so.max_iterations = o_.window.max_iterations;
   so.function_tolerance = o_.window.function_tolerance;
@@ -138,10 +136,13 @@ SlidingWindow::SolveOutcome SlidingWindow::solve_with_schur_lm(backend::SchurLmP
     log_->debug("solve: schur-lm jac {:.1f} ms res {:.1f} ms lin {:.1f} ms total {:.1f} ms ok {} bad {} term {}",
                 1e3 * sum.jacobian_time_s, 1e3 * sum.residual_time_s, 1e3 * sum.linear_time_s,
                 1e3 * sum.total_time_s, sum.successful_steps, sum.unsuccessful_steps, static_cast<int>(sum.termination));
-  return {sum.usable, sum.iterations, sum.initial_cost, sum.final_cost};
+  st->ok = sum.usable;
+  st->iterations = sum.iterations;
+  st->initial_cost = sum.initial_cost;
+  st->final_cost = sum.final_cost;
 }
 
-SlidingWindow::SolveOutcome SlidingWindow::solve_with_ceres(const backend::SchurLmProblem& window_problem) const {
+void SlidingWindow::solve_with_ceres(const backend::SchurLmProblem& window_problem, WindowSolveStats* st) const {
   ceres::Problem::Options po;
   po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -170,8 +171,10 @@ SlidingWindow::SolveOutcome SlidingWindow::solve_with_ceres(const backend::Schur
                 1e3 * summary.residual_evaluation_time_in_seconds, 1e3 * summary.linear_solver_time_in_seconds,
                 1e3 * summary.total_time_in_seconds, summary.num_successful_steps, summary.num_unsuccessful_steps,
                 static_cast<int>(summary.termination_type));
-  return {summary.IsSolutionUsable(), static_cast<int>(summary.iterations.size()), summary.initial_cost,
-          summary.final_cost};
+  st->ok = summary.IsSolutionUsable();
+  st->iterations = static_cast<int>(summary.iterations.size());
+  st->initial_cost = summary.initial_cost;
+  st->final_cost = summary.final_cost;
 }
 
 WindowSolveStats SlidingWindow::optimize() {
@@ -190,40 +193,19 @@ WindowSolveStats SlidingWindow::optimize() {
     }
   build(&problem, &costs, &residuals, false);
   st.residual_blocks = problem.num_residual_blocks();
-  const SolveOutcome out = o_.window.solver == "ceres" ? solve_with_ceres(problem) : solve_with_schur_lm(problem);
-  st.ok = out.usable;
-  st.iterations = out.iterations;
-  st.initial_cost = out.initial_cost;
-  st.final_cost = out.final_cost;
+  if (o_.window.solver == "ceres") solve_with_ceres(problem, &st);
+  else solve_with_schur_lm(problem, &st);
   // A solve that produced non-finite states is undone by the caller's NaN check; here we only
   // reject outliers: per target frame, TH = (0.5 base + 0.5 factor e)^2 with e = sqrt of the
   // 70th-percentile energy (FACTS.md A).
   std::vector<std::vector<double>> energies(kfs_.size() + 1);
   std::vector<double> e_of(residuals.size());
-  // schur-lm leaves every residual's |r|^2 at its final state; Ceres' are evaluated here.
-  const bool have_norms = out.usable && o_.window.solver == "schur-lm";
+  // schur-lm leaves every residual's |r|^2 at its final state; after Ceres they are evaluated.
+  if (!st.ok || o_.window.solver != "schur-lm") problem.update_squared_norms();
   for (size_t i = 0; i < residuals.size(); ++i) {
     const auto& r = residuals[i];
-    if (have_norms) {
-      e_of[i] = problem.squared_norms()[r.problem_index];
-      energies[r.kind == Residual::Kind::kStereo ? kfs_.size() : r.target].push_back(e_of[i]);
-      continue;
-    }
-    double res[8];
-    const Keyframe& host = *kfs_[r.host];
-    const MapPoint& p = host.points[r.point];
-    if (r.kind == Residual::Kind::kPhoto) {
-      const Keyframe& tg = *kfs_[r.target];
-      const double* params[5] = {host.pose.data(), tg.pose.data(), &p.rho, host.affine[0].data(), tg.affine[0].data()};
-      r.cost->Evaluate(params, res, nullptr);
-    } else {
-      const double* params[3] = {&p.rho, host.affine[0].data(), host.affine[1].data()};
-      r.cost->Evaluate(params, res, nullptr);
-    }
-    double e = 0;
-    for (double v : res) e += v * v;
-    e_of[i] = e;
-    energies[r.kind == Residual::Kind::kStereo ? kfs_.size() : r.target].push_back(e);
+    e_of[i] = problem.squared_norms()[r.problem_index];
+    energies[r.kind == Residual::Kind::kStereo ? kfs_.size() : r.target].push_back(e_of[i]);
   }
   std::vector<double> th(energies.size(), 1e30);
   for (size_t k = 0; k < energies.size(); ++k) {

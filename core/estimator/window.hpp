@@ -74,19 +74,14 @@ class SlidingWindow {
     enum class Kind { kPhoto, kStereo } kind;
     size_t host, target;  // keyframe indices (target == host for stereo)
     size_t point;
-    ceres::CostFunction* cost;
     int problem_index;  // its position among the problem's residuals
   };
   void build(backend::SchurLmProblem* problem, std::vector<std::unique_ptr<ceres::CostFunction>>* costs,
              std::vector<Residual>* residuals, bool only_oldest);
-  struct SolveOutcome {
-    bool usable;
-    int iterations;
-    double initial_cost, final_cost;
-  };
-  /// window.solver: "schur-lm" (backend/schur_lm.hpp) or "ceres" (DENSE_SCHUR, the reference).
-  SolveOutcome solve_with_schur_lm(backend::SchurLmProblem& problem) const;
-  SolveOutcome solve_with_ceres(const backend::SchurLmProblem& problem) const;
+  /// window.solver: "schur-lm" (backend/schur_lm.hpp) or "ceres" (DENSE_SCHUR, the reference);
+  /// both fill the solve fields of `st` (ok, iterations, costs).
+  void solve_with_schur_lm(backend::SchurLmProblem& problem, WindowSolveStats* st) const;
+  void solve_with_ceres(const backend::SchurLmProblem& problem, WindowSolveStats* st) const;
   bool projects_inside(const Keyframe& host, const MapPoint& p, const Keyframe& target) const;
 
   const Rig& rig_;
