@@ -14,6 +14,7 @@
 #include <map>
 #include <random>
 
+#include "core/common/allocator.hpp"
 #include "core/common/latency_stats.hpp"
 #include "core/matching/async_matcher.hpp"
 #include "core/matching/registered_pair_eval.hpp"
@@ -338,6 +339,7 @@ int run_gates(const std::string& seq, int every, const MatchingOptions& mo, cons
 }  // namespace
 
 int main(int argc, char** argv) {
+  vti::keep_freed_memory_in_process();  // as in vti: the figures are the program's
   CLI::App app{"bench_matcher: cross-spectral matcher figures"};
   app.require_subcommand(1);
   std::string data = vti::source_dir() + "/../shared/data/rgb_thermal_pairs/llvip_registered";

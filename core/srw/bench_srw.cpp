@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/allocator.hpp"
 #include "core/common/latency_stats.hpp"
 #include "core/srw/ewg.hpp"
 #include "core/srw/flat_mask.hpp"
@@ -137,6 +138,7 @@ int calibrate() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  vti::keep_freed_memory_in_process();  // as in vti: the figures are the program's
   std::string frame = shared_dir() + "/thermal_raw/fieldscale/thermal_14bit.png";
   int reps = 100;
   for (int i = 1; i < argc; ++i) {

@@ -2,10 +2,12 @@
 #include <cstdio>
 #include <exception>
 
+#include "core/common/allocator.hpp"
 #include "core/common/error.hpp"
 #include "core/vti/commands.hpp"
 
 int main(int argc, char** argv) {
+  vti::keep_freed_memory_in_process();  // before any thread: see allocator.hpp
   CLI::App app{"vti: cross-spectral visual-thermal-inertial odometry and its benchmark harness"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Show help for all subcommands");

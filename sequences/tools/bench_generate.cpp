@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/allocator.hpp"
 #include "core/common/error.hpp"
 #include "core/common/log.hpp"
 #include "sequences/generate.hpp"
@@ -24,6 +25,7 @@ double cpu_seconds() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  vti::keep_freed_memory_in_process();  // as in vti: the figures are the program's
   if (argc < 3) {
     std::fprintf(stderr, "usage: %s <smoke|quick|full> <out_dir> [NAME|all] [seed] [max_seconds]\n", argv[0]);
     return 2;

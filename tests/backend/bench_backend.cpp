@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "core/common/allocator.hpp"
 #include "core/backend/imu_factor.hpp"
 #include "core/backend/marginalization.hpp"
 #include "core/backend/parameter_blocks.hpp"
@@ -51,6 +52,7 @@ class RandomCost : public ceres::CostFunction {
 }  // namespace
 
 int main(int argc, char** argv) {
+  vti::keep_freed_memory_in_process();  // as in vti: the figures are the program's
   using namespace vti;
   const int points = argc > 1 ? std::atoi(argv[1]) : 300;
   const int kept_kf = argc > 2 ? std::atoi(argv[2]) / 15 : 7;

@@ -1,1 +1,1 @@
-vti_add_gtest(test_common SOURCES test_time.cpp test_latency.cpp DEPS vti_common)
+vti_add_gtest(test_common SOURCES test_time.cpp test_latency.cpp test_allocator.cpp DEPS vti_common)

@@ -18,6 +18,7 @@
 #include <random>
 #include <vector>
 
+#include "core/common/allocator.hpp"
 #include "core/backend/parameter_blocks.hpp"
 #include "core/backend/schur_lm.hpp"
 #include "core/photometric/image_pyramid.hpp"
@@ -114,6 +115,7 @@ double time_direct(const Window& w, bool jac, int reps) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  vti::keep_freed_memory_in_process();  // as in vti: the figures are the program's
   const int P = argc > 1 ? std::atoi(argv[1]) : 150;
   const int K = argc > 2 ? std::atoi(argv[2]) : 8;
   const int reps = argc > 3 ? std::atoi(argv[3]) : 5;

@@ -1,0 +1,22 @@
+#include "core/common/allocator.hpp"
+
+#include <cstdlib>  // defines __GLIBC__ where the C library is glibc
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
+namespace vti {
+
+void keep_freed_memory_in_process() {
+#if defined(__GLIBC__)
+  // 32 MiB is the largest mmap threshold glibc accepts on 64-bit; a full-resolution frame set's
+  // largest block (a 640x512 (I, gx, gy) float gradient image, 3.9 MiB) is well below it.
+  mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
+  // Setting the trim threshold alone would switch off the dynamic mmap threshold and make things
+  // worse (every block above 128 KiB mmapped: preprocess 51 ms mean), hence both together.
+  mallopt(M_TRIM_THRESHOLD, 1024 * 1024 * 1024);
+#endif
+}
+
+}  // namespace vti
