@@ -1,12 +1,7 @@
 #include "core/estimator/estimator.hpp"
 
 #include "core/common/parallel.hpp"
-
-#ifdef __linux__
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <unistd.h>
-#endif
+#include "core/common/thread_priority.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -78,7 +73,7 @@ std::vector<ImuSample> Estimator::imu_copy(Timestamp t0, Timestamp t1) const {
   return std::vector<ImuSample>(lo, hi);
 }
 
-PreparedFramePtr Estimator::preprocess(const FrameSet& fs) {
+PendingFramePtr Estimator::preprocess(const FrameSet& fs) {
   auto pf = std::make_shared<PreparedFrame>();
   pf->t_ns = fs.t_ns;
   pf->cams.resize(rig_.cams.size());
@@ -103,14 +98,32 @@ PreparedFramePtr Estimator::preprocess(const FrameSet& fs) {
       }
     }
     last_raw_[c] = raw;
-    const auto& cam = rig_.cams[c];
-    const cv::Mat intensity = photometric::to_intensity(raw, cam.modality, cam.bit_depth, o_.intensity);
-    pc.pyramid = photometric::ImagePyramid::build(cam.undistorter.apply(intensity));
     pc.valid = true;
+    // Tracking needs camera 0 only; the others are for keyframes (half the work per stereo frame).
+    if (c == 0)
+      pc.pyramid = build_pyramid(c, raw);
+    else
+      pc.raw = raw;
   }
   if (frozen_any) ++status_.frozen_frames;
   frozen_run_ = frozen_any ? frozen_run_ + 1 : 0;
   return pf;
+}
+
+photometric::ImagePyramid Estimator::build_pyramid(size_t c, const cv::Mat& raw) const {
+  const auto& cam = rig_.cams[c];
+  const cv::Mat intensity = photometric::to_intensity(raw, cam.modality, cam.bit_depth, o_.intensity);
+  return photometric::ImagePyramid::build(cam.undistorter.apply(intensity));
+}
+
+void Estimator::build_pending_pyramids(PreparedFrame& frame) const {
+  // The tracking thread may still read camera 0 of this frame: only the other cameras change here.
+  for (size_t c = 1; c < frame.cams.size(); ++c) {
+    auto& pc = frame.cams[c];
+    if (!pc.pyramid_pending()) continue;
+    pc.pyramid = build_pyramid(c, pc.raw);
+    pc.raw.release();
+  }
 }
 
 std::shared_ptr<const Estimator::Reference> Estimator::reference() const {
@@ -154,11 +167,10 @@ void Estimator::submit(KeyframeJob job) {
 }
 
 void Estimator::backend_loop() {
-#ifdef __linux__
-  // Per-thread nice (window.backend_nice); failing to lower the priority only costs latency.
-  if (o_.window.backend_nice > 0)
-    setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), o_.window.backend_nice);
-#endif
+  // The solver's worker threads start from this one and inherit its priority.
+  if (o_.window.backend_idle_policy && !set_this_thread_idle_policy())
+    log_->warn("window thread: SCHED_IDLE refused; using nice {}", o_.window.backend_nice);
+  if (o_.window.backend_nice > 0) set_this_thread_nice(o_.window.backend_nice);
   for (;;) {
     KeyframeJob job;
     {
@@ -185,6 +197,11 @@ void Estimator::backend_loop() {
 }
 
 void Estimator::process_job(const KeyframeJob& job) {
+  {
+    std::optional<ScopedTimer> timer;
+    if (lat_) timer.emplace(*lat_, "keyframe_preprocess");
+    build_pending_pyramids(*job.frame);
+  }
   std::optional<ScopedTimer> timer;
   if (lat_) timer.emplace(*lat_, "window_optimisation");
   std::optional<ScopedThreadCpuTimer> cpu_timer;
@@ -379,7 +396,7 @@ FrameEstimate Estimator::add_frame(const FrameSet& fs) {
   est.t_ns = t;
   ++status_.frames;
   if (first_frame_t_ < 0) first_frame_t_ = t;
-  PreparedFramePtr pf;
+  PendingFramePtr pf;
   {
     std::optional<ScopedTimer> timer;
     if (lat_) timer.emplace(*lat_, "preprocess");

@@ -89,7 +89,7 @@ class Estimator {
     double epoch_scale = 1.0;
   };
   struct KeyframeJob {
-    PreparedFramePtr frame;
+    PendingFramePtr frame;  ///< secondary pyramids built by process_job
     SE3 T_w_b;
     double alpha = 0, b = 0;  ///< tracked affine relative to the reference keyframe
     int ref_kf_id = -1;
@@ -110,7 +110,11 @@ class Estimator {
     std::vector<frontend::ImmaturePoint> points;
   };
 
-  PreparedFramePtr preprocess(const FrameSet& fs);
+  PendingFramePtr preprocess(const FrameSet& fs);
+  /// Intensity, undistortion and pyramid of camera c's raw image.
+  photometric::ImagePyramid build_pyramid(size_t c, const cv::Mat& raw) const;
+  /// Builds the pyramids preprocess left to the keyframe stage.
+  void build_pending_pyramids(PreparedFrame& frame) const;
   void process_job(const KeyframeJob& job);          // backend
   void backend_loop();
   void submit(KeyframeJob job);
@@ -119,7 +123,7 @@ class Estimator {
   std::vector<ImuSample> imu_copy(Timestamp t0, Timestamp t1) const;
   void mark_lost(Timestamp t, const std::string& why);
   // Mono (estimator_mono.cpp).
-  void mono_bootstrap(const PreparedFramePtr& pf, Timestamp t);
+  void mono_bootstrap(const PendingFramePtr& pf, Timestamp t);
   void mono_update_hosts(const Reference& ref);
   void mono_trace(const Reference& ref, const PreparedFrame& pf, const SE3& T_w_b, double alpha, double b);
   std::vector<std::pair<int, MapPoint>> mono_collect_activated();
@@ -151,7 +155,7 @@ class Estimator {
   bool bootstrap_pending_ = false;
   // Mono frontend state.
   std::unique_ptr<init::VisualBootstrap> vbs_;
-  PreparedFramePtr vbs_first_;
+  PendingFramePtr vbs_first_;
   SE3 vbs_T_w_b0_;
   Vec3 vbs_bg_ = Vec3::Zero();
   std::vector<ImmatureHost> immature_;

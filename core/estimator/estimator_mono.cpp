@@ -23,7 +23,7 @@ double percentile(std::vector<double> v, double q) {
 }
 }  // namespace
 
-void Estimator::mono_bootstrap(const PreparedFramePtr& pf, Timestamp t) {
+void Estimator::mono_bootstrap(const PendingFramePtr& pf, Timestamp t) {
   if (!pf->usable()) return;
   const auto& cam = rig_.cams[0];
   const auto& bo = o_.init.visual_bootstrap;

@@ -21,7 +21,11 @@ struct FrameSet {
 struct PreparedCamera {
   bool valid = false;   ///< false: missing or frozen image
   bool frozen = false;  ///< the image repeated the previous one (NUC freeze)
+  /// Built for camera 0 on the tracking thread; for the other cameras only when the frame becomes
+  /// a keyframe, on the window thread (only keyframes use them), from `raw`.
   photometric::ImagePyramid pyramid;
+  cv::Mat raw;  ///< the raw image while its pyramid is still to be built
+  bool pyramid_pending() const { return valid && !raw.empty(); }
 };
 
 struct PreparedFrame {
@@ -32,5 +36,7 @@ struct PreparedFrame {
 };
 
 using PreparedFramePtr = std::shared_ptr<const PreparedFrame>;
+/// A frame whose secondary cameras' pyramids may still be built (see PreparedCamera::raw).
+using PendingFramePtr = std::shared_ptr<PreparedFrame>;
 
 }  // namespace vti::estimator

@@ -1,10 +1,6 @@
 #include "core/estimator/frame_prefetcher.hpp"
 
-#ifdef __linux__
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <unistd.h>
-#endif
+#include "core/common/thread_priority.hpp"
 
 namespace vti::estimator {
 
@@ -23,10 +19,7 @@ FramePrefetcher::~FramePrefetcher() {
 }
 
 void FramePrefetcher::run() {
-#ifdef __linux__
-  // Per-thread nice; failing to lower the priority only costs the consumer some latency.
-  if (nice_ > 0) setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), nice_);
-#endif
+  if (nice_ > 0) set_this_thread_nice(nice_);
   for (size_t i = 0; i < count_; ++i) {
     {
       std::unique_lock<std::mutex> lk(m_);

@@ -76,6 +76,13 @@ struct WindowOptions {
   /// work and the tracking thread is latency work on a 2-core budget: a lower priority lets the
   /// scheduler give tracking a core as soon as a frame arrives, instead of sharing it evenly.
   int backend_nice = 10;
+  /// Real-time mode: run the window thread under SCHED_IDLE (Linux), so that any normal thread
+  /// preempts it at once on wake-up. Off by default: on quick DAY-OUT (2-core VM, 6.18 kernel) it
+  /// cut the tracking P95 from 5.9 to 2.5 ms but not the pose period P95 (44.5-45.3 ms against
+  /// 44.1-44.7 with nice alone) and slowed the window (the OpenCV/TBB workers it starts inherit
+  /// the idle policy and then starve preprocessing's parallel loops). On a machine shared with
+  /// other work an idle-policy window gets only what is left.
+  bool backend_idle_policy = false;
   double min_point_fraction = 0.05; ///< marginalise a keyframe keeping fewer of its points visible (DSO)
   double max_affine_change = 0.7;   ///< or whose |log a| to the newest exceeds this (DSO)
   double affine_prior_sigma_a = 1.0;  ///< weak prior on each (a, b): fixes the brightness gauge
@@ -93,6 +100,7 @@ struct WindowOptions {
     v.field("function_tolerance", function_tolerance, "converged when the relative cost decrease is below this", 1e-12, 0.1);
     v.field("max_solver_time_s", max_solver_time_s, "time cap of one window solve in realtime mode [s] (blocking mode has none: determinism)", 0.001, 10.0);
     v.field("backend_nice", backend_nice, "realtime: nice value of the window thread (0 = same as tracking)", 0, 19);
+    v.field("backend_idle_policy", backend_idle_policy, "realtime: run the window thread under SCHED_IDLE (Linux): tracking preempts it at once");
     v.field("min_point_fraction", min_point_fraction, "marginalise a keyframe with fewer visible points", 0.0, 1.0);
     v.field("max_affine_change", max_affine_change, "marginalise a keyframe with |log a_rel| above this", 0.0, 10.0);
     v.field("affine_prior_sigma_a", affine_prior_sigma_a, "std of the weak prior on a", 1e-6, 1e6);

@@ -64,6 +64,7 @@ RunSummary run_sequence(const RunOptions& ro) {
     size_t imu_i = 0;
     double last_out_ms = -1;
     const auto t_start = std::chrono::steady_clock::now();
+    auto due = t_start;  // real time: when the current frame 'arrived'
     // The camera 'driver': decodes up to 4 frames ahead on its own thread (frame_prefetcher.hpp),
     // at a lower priority: PNG decoding is an artefact of the dataset, and the tracking thread
     // must get a core when a frame is due (real-time pose period P95 on quick DAY-OUT, idle
@@ -86,7 +87,8 @@ RunSummary run_sequence(const RunOptions& ro) {
         const Timestamp t = master[i].t_ns;
         if (ro.mode == Mode::kRealtime) {
           // Frames arrive at the camera rate: wait for this frame's wall-clock time.
-          std::this_thread::sleep_until(t_start + std::chrono::nanoseconds(t - master[0].t_ns));
+          due = t_start + std::chrono::nanoseconds(t - master[0].t_ns);
+          std::this_thread::sleep_until(due);
         }
         while (imu_i < imu.size() && imu[imu_i].t_ns <= t) est.add_imu(imu[imu_i++]);
         // One sample past the frame lets the IMU be interpolated exactly at the stamp.
@@ -103,6 +105,8 @@ RunSummary run_sequence(const RunOptions& ro) {
           const double now = now_ms();
           if (last_out_ms >= 0) lat.add("pose_output_period", now - last_out_ms);
           last_out_ms = now;
+          if (ro.mode == Mode::kRealtime)
+            lat.add("pose_latency", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - due).count());
         }
         bar.update(i + 1, e.valid ? (e.tracked ? "tracking" : "imu") : "no pose");
         sum.frames = static_cast<int>(i + 1);
@@ -154,9 +158,10 @@ RunSummary run_sequence(const RunOptions& ro) {
   config::write_json_file((out / "status.json").string(), status);
   config::json latency = config::json::object();
   const auto summaries = lat.summaries();
-  // window_optimisation is the whole keyframe job; the window_* entries after it are its parts.
+  // window_optimisation is the keyframe job after keyframe_preprocess (the pyramids of the cameras
+  // tracking does not use); the window_* entries after it are its parts.
   for (const char* k : {"preprocess", "frontend_tracking", "window_optimisation", "async_matching", "pose_output_period",
-                        "image_io", "window_new_points", "window_solve", "window_marginalisation",
+                        "pose_latency", "image_io", "keyframe_preprocess", "window_new_points", "window_solve", "window_marginalisation",
                         "window_optimisation_cpu", "immature_tracing"}) {
     auto it = summaries.find(k);
     latency[k] = it == summaries.end() ? LatencySummary{}.to_json() : it->second.to_json();

@@ -31,8 +31,10 @@ void add_run_command(CLI::App& app, Action* action) {
       std::printf("%s: %d frames, %d poses, %d keyframes, %.1f s (%.1f fps)%s%s\n", s.status.c_str(), s.frames,
                   s.poses, s.keyframes, s.wall_s, s.fps, s.message.empty() ? "" : ": ", s.message.c_str());
       // Benchmark figures (the same numbers as stats.json), one line per module.
-      for (const char* k : {"preprocess", "frontend_tracking", "window_optimisation", "pose_output_period"}) {
+      for (const char* k : {"preprocess", "frontend_tracking", "keyframe_preprocess", "window_optimisation",
+                            "pose_output_period", "pose_latency"}) {
         const auto& j = s.stats["latency"][k];
+        if (j.value("count", 0) == 0) continue;  // e.g. pose_latency in blocking mode
         std::printf("  %-20s n=%-6d mean %7.2f ms  median %7.2f ms  p95 %7.2f ms  max %7.2f ms\n", k,
                     j.value("count", 0), j.value("mean_ms", 0.0), j.value("median_ms", 0.0), j.value("p95_ms", 0.0),
                     j.value("max_ms", 0.0));
