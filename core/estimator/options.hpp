@@ -45,6 +45,10 @@ struct PhotometricOptions {
   /// pitch and moved the accel bias to absorb vision's systematic errors (quick DAY-OUT stereo-tir:
   /// roll -5.5 deg, |b_a| 0.92 = g sin 5.5 deg, TF; `vti oracle` and issue 6 note).
   double window_weight = 0.01;
+  /// RGB only: window pattern pixels at or above this grey level (host or target) are dropped.
+  /// A clipped pixel stays at 255 whatever the scene does; next to a bright opening (INOUT-TRANS's
+  /// garage exit) such pixels pulled the window's accel bias to 0.54 m/s^2 and a TF. 0 = off.
+  double saturation_level = 250.0;
   template <class V>
   void visit(V& v) {
     v.field("gradient_c", gradient_c, "gradient-dependent weight constant c", 1.0, 1000.0);
@@ -52,6 +56,7 @@ struct PhotometricOptions {
     v.field("outlier_th_base", outlier_th_base, "base of the per-frame residual energy threshold", 1.0, 1000.0);
     v.field("outlier_th_factor", outlier_th_factor, "factor on the 70th-percentile energy", 0.0, 100.0);
     v.field("window_weight", window_weight, "weight of photometric residuals in the window vs the IMU factors", 1e-6, 1e6);
+    v.field("saturation_level", saturation_level, "RGB: drop window pattern pixels at or above this grey level (0 = off)", 0.0, 1000.0);
   }
 };
 

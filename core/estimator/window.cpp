@@ -41,6 +41,7 @@ void SlidingWindow::build(backend::SchurLmProblem* problem, std::vector<std::uni
   const bool imu = imu_on();
   photometric::PhotometricResidualSettings s;
   s.huber = o_.photometric.huber;
+  if (rig_.cams[0].modality == Modality::kRgb) s.saturation = o_.photometric.saturation_level;
   auto add = [&](ceres::CostFunction* c, const std::vector<double*>& blocks, ceres::LossFunction* loss = nullptr) {
     costs->emplace_back(c);
     problem->add_residual(c, loss, blocks);

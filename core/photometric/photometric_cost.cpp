@@ -52,8 +52,12 @@ int evaluate_pattern(const HostPatch& patch, const CameraModel& Kh, const Camera
       zero_row();
       continue;
     }
-    ++inside;
     const Eigen::Vector3d It = interpolate(target, u, v, s.exact_gradient);
+    if (s.saturation > 0 && (It[0] >= s.saturation || patch.intensity[k] >= s.saturation)) {
+      zero_row();
+      continue;
+    }
+    ++inside;
     const double raw = It[0] - (aff.a * patch.intensity[k] + aff.b);
     const double sw = patch.sqrt_weight[k];
     double dh = 1;

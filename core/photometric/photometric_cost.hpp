@@ -41,6 +41,9 @@ struct PhotometricResidualSettings {
   double exposure_ratio = 1.0;  ///< t_target / t_host; 1 when unknown (thermal)
   bool exact_gradient = false;  ///< see interpolate(); tests only
   double border = 2.0;          ///< pixels from the image edge a projection must keep
+  /// Pattern pixels whose host or target intensity is at or above this are dropped: a clipped
+  /// (saturated) sensor value follows no brightness model. 0 = off (thermal: no clipping level).
+  double saturation = 0.0;
 };
 
 /// Evaluates the pattern for a given host->target camera transform. Shared by both costs and by

@@ -262,3 +262,49 @@ TEST(AffinePriorCost, JacobianMatchesNumeric) {
 
 }  // namespace
 }  // namespace vti::photometric
+
+namespace vti::photometric {
+namespace {
+
+// Clipped pixels carry no brightness information: with a saturation level, pattern pixels whose
+// target (or host) value reaches it are dropped (zero residual and Jacobian rows, not counted).
+TEST(PhotometricPattern, SaturatedPixelsAreDropped) {
+  const int w = 200, h = 160;
+  const CameraModel K = pinhole(w, h);
+  cv::Mat host_img = vti::test::render_texture(w, h, 2);
+  cv::Mat target_img = vti::test::render_texture(w, h, 1);
+  // The right half of the target is clipped at 255; the pattern straddles the boundary.
+  target_img(cv::Rect(101, 0, w - 101, h)).setTo(255.0f);
+  const GradientImage host = make_gradient_image(host_img), target = make_gradient_image(target_img);
+  const HostPatch patch = make_host_patch(host, Vec2(100.0, 80.0), 50.0);
+  const double ab0[2] = {0, 0};
+  PhotometricResidualSettings off, on;
+  on.saturation = 250.0;
+  double res_off[8], res_on[8], jr_on[8];
+  Eigen::Matrix<double, 8, 3, Eigen::RowMajor> Jp_on;
+  const int n_off = evaluate_pattern(patch, K, K, target, SE3(), 0.25, ab0, ab0, off, res_off, nullptr, nullptr,
+                                     nullptr, nullptr);
+  const int n_on = evaluate_pattern(patch, K, K, target, SE3(), 0.25, ab0, ab0, on, res_on, &Jp_on, jr_on, nullptr,
+                                    nullptr);
+  EXPECT_EQ(n_off, 8);
+  int dropped = 0;
+  for (int k = 0; k < kPatternSize; ++k) {
+    const double u = 100.0 + kPattern[k][0];
+    // Bilinear interpolation reaches 255 only from x = 101 on (x = 100 mixes in pixel 100).
+    if (u >= 101.0) {
+      ++dropped;
+      EXPECT_EQ(res_on[k], 0.0) << k;
+      EXPECT_EQ(jr_on[k], 0.0) << k;
+      EXPECT_TRUE(Jp_on.row(k).isZero()) << k;
+      EXPECT_NE(res_off[k], 0.0) << k;
+    } else {
+      EXPECT_EQ(res_on[k], res_off[k]) << k;
+    }
+  }
+  EXPECT_GT(dropped, 0);
+  EXPECT_LT(dropped, 8);
+  EXPECT_EQ(n_on, 8 - dropped);
+}
+
+}  // namespace
+}  // namespace vti::photometric
