@@ -248,9 +248,11 @@ const std::vector<std::pair<std::string, std::string>>& runtime_modules() {
   static const std::vector<std::pair<std::string, std::string>> m = {
       {"preprocess", "Preprocess"},
       {"frontend_tracking", "Frontend tracking"},
+      {"keyframe_preprocess", "Keyframe preprocess (other cameras)"},
       {"window_optimisation", "Sliding-window optimisation"},
       {"async_matching", "Async RGB-TIR matching"},
       {"pose_output_period", "Pose output period"},
+      {"pose_latency", "Pose latency (real time)"},
   };
   return m;
 }

@@ -197,7 +197,7 @@ void Estimator::backend_loop() {
 }
 
 void Estimator::process_job(const KeyframeJob& job) {
-  {
+  if (job.frame->cams.size() > 1) {
     std::optional<ScopedTimer> timer;
     if (lat_) timer.emplace(*lat_, "keyframe_preprocess");
     build_pending_pyramids(*job.frame);
