@@ -535,6 +535,7 @@ FrameEstimate Estimator::add_frame(const FrameSet& fs) {
   const bool have_pred = o_.sensors.use_imu && ref->metric && imu_predict(*ref, t, &T_pred);
   auto to_rel = [&](const SE3& T_w_b) { return T_c_b * T_w_b.inverse() * ref->T_w_b * T_b_c; };
   frontend::TrackingResult best;
+  int hypotheses_tried = 0;
   if (pf->usable() && ref->t_ns != t) {
     std::optional<ScopedTimer> timer;
     if (lat_) timer.emplace(*lat_, "frontend_tracking");
@@ -555,6 +556,7 @@ FrameEstimate Estimator::add_frame(const FrameSet& fs) {
     for (size_t i = 0; i < hyp.size() && static_cast<int>(i) < o_.tracking.max_hypotheses; ++i) {
       const double abort = best.success ? best.coarsest_rmse * 1.5 : -1;
       auto r = tracker.track(*ref->tracking, pf->cams[0].pyramid, hyp[i], alpha_, b_, abort);
+      ++hypotheses_tried;
       if (r.success && have_pred) {
         const SE3 T = ref->T_w_b * T_b_c * r.T_new_ref.inverse() * T_c_b;
         const double dt_m = (T.translation() - T_pred.translation()).norm();
@@ -625,10 +627,15 @@ FrameEstimate Estimator::add_frame(const FrameSet& fs) {
       ++status_.coasted_frames;
     }
   }
+  if (mode_ == Mode::kRealtime && est.tracked) {
+    std::lock_guard<std::mutex> lk(queue_mutex_);
+    if (busy_ || !queue_.empty()) ++status_.frames_tracked_while_window_busy;
+  }
   if (have_pred && est.tracked && ref->t_ns != t)
-    log_->debug("frame t={} rmse {:.2f} inl {:.2f} vs imu: {:.3f} m {:.2f} deg", format_seconds(t), best.rmse,
-                best.inlier_fraction, (est.T_w_b.translation() - T_pred.translation()).norm(),
-                so3::angle(T_pred.rotation().transpose() * est.T_w_b.rotation()) * 180.0 / M_PI);
+    log_->debug("frame t={} rmse {:.2f} inl {:.2f} vs imu: {:.3f} m {:.2f} deg; hypotheses {}, reference {:.2f} s old",
+                format_seconds(t), best.rmse, best.inlier_fraction, (est.T_w_b.translation() - T_pred.translation()).norm(),
+                so3::angle(T_pred.rotation().transpose() * est.T_w_b.rotation()) * 180.0 / M_PI, hypotheses_tried,
+                sec(t - ref->t_ns));
   else if (ref->t_ns != t)
     log_->debug("frame t={} not tracked (usable={})", format_seconds(t), pf->usable());
   if (!rig_.stereo() && est.tracked && ref->t_ns != t) {

@@ -45,6 +45,9 @@ struct EstimatorStatus {
   std::optional<double> lost_time_s;   ///< since the first frame
   bool init_failed = false;
   int frames = 0, keyframes = 0, tracking_failures = 0, coasted_frames = 0, frozen_frames = 0;
+  /// Real-time mode: frames tracked while the window thread had a keyframe job (queued or
+  /// running), i.e. the evidence that tracking does not wait for the backend.
+  int frames_tracked_while_window_busy = 0;
   std::string message;
 };
 

@@ -154,7 +154,8 @@ RunSummary run_sequence(const RunOptions& ro) {
                          {"keyframes", sum.keyframes},
                          {"tracking_failures", st.tracking_failures},
                          {"imu_coasted_frames", st.coasted_frames},
-                         {"frozen_frames", st.frozen_frames}};
+                         {"frozen_frames", st.frozen_frames},
+                         {"frames_tracked_while_window_busy", st.frames_tracked_while_window_busy}};
   config::write_json_file((out / "status.json").string(), status);
   config::json latency = config::json::object();
   const auto summaries = lat.summaries();

@@ -97,6 +97,38 @@ TEST_F(EndToEnd, StereoRgbBlockingIsDeterministicAndAccurate) {
     EXPECT_TRUE(std::filesystem::exists(root_ + "/run_a/" + f)) << f;
 }
 
+// Real-time mode: frames are delivered at the camera rate, tracking runs on the caller's thread
+// and keyframes go to the window thread. Tracking must go on while a window job is queued or
+// running (it never waits for the backend), the poses must be finite and the run folder complete
+// with the real-time figures. Timing-dependent outcomes are not asserted: under load the window
+// may lag, so the bound on the ATE is loose and TF (with its reason) is accepted.
+TEST_F(EndToEnd, RealtimeModeTracksWhileTheWindowWorks) {
+  RunOptions o;
+  o.sequence_dir = seq_;
+  o.config = "stereo-rgb";
+  o.progress = false;
+  o.mode = Mode::kRealtime;
+  o.out_dir = root_ + "/run_rt";
+  const auto s = run_sequence(o);
+  ASSERT_TRUE(s.status == "ok" || s.status == "TF") << s.status << " " << s.message;
+  const auto status = config::json::parse(slurp(root_ + "/run_rt/status.json"));
+  EXPECT_TRUE(status.at("initialised").get<bool>());
+  EXPECT_GT(status.at("frames_tracked_while_window_busy").get<int>(), 0);
+  const auto stats = config::json::parse(slurp(root_ + "/run_rt/stats.json"));
+  EXPECT_EQ(stats.at("mode").get<std::string>(), "realtime");
+  EXPECT_GT(stats.at("latency").at("pose_output_period").at("count").get<int>(), 10);
+  EXPECT_GT(stats.at("latency").at("pose_latency").at("count").get<int>(), 10);
+  const auto ds = io::Dataset::open(seq_);
+  const auto traj = io::read_tum(root_ + "/run_rt/trajectory.tum");
+  ASSERT_GT(traj.size(), 10u);
+  for (const auto& p : traj) ASSERT_TRUE(p.T_w_b.translation().allFinite());
+  int matched = 0;
+  const double ate = ate_rmse(traj, ds.groundtruth(), &matched);
+  std::printf("stereo-rgb smoke real time: %s, ATE %.4f m over %d poses, %d frames tracked while the window worked\n",
+              s.status.c_str(), ate, matched, status.at("frames_tracked_while_window_busy").get<int>());
+  EXPECT_LT(ate, 0.5);
+}
+
 // The window's own Schur-complement LM against Ceres' DENSE_SCHUR on the same windows. Solve by
 // solve they agree to ~1e-12 except where a step needs the projected line search, whose
 // interpolation differs from Ceres' cubic one after the first contraction (final costs within
