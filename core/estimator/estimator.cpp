@@ -363,7 +363,12 @@ void Estimator::process_job(const KeyframeJob& job) {
   auto gone = window_->marginalize();
   marg_timer.reset();
   marginalised_.insert(marginalised_.end(), gone.begin(), gone.end());
-  // Publish the newest keyframe as the tracking reference.
+  publish_reference(new_immature);
+  if (job.bootstrap) bootstrap_result_ = 1;
+}
+
+void Estimator::publish_reference(std::shared_ptr<std::vector<frontend::ImmaturePoint>> new_immature) {
+  const auto& cam0 = rig_.cams[0];
   auto ref = std::make_shared<Reference>();
   const Keyframe& nw = window_->newest();
   ref->kf_id = nw.id;
@@ -387,7 +392,6 @@ void Estimator::process_job(const KeyframeJob& job) {
     std::lock_guard<std::mutex> lk(ref_mutex_);
     ref_ = ref;
   }
-  if (job.bootstrap) bootstrap_result_ = 1;
 }
 
 FrameEstimate Estimator::add_frame(const FrameSet& fs) {

@@ -119,6 +119,8 @@ class Estimator {
   /// Builds the pyramids preprocess left to the keyframe stage.
   void build_pending_pyramids(PreparedFrame& frame) const;
   void process_job(const KeyframeJob& job);          // backend
+  /// Makes the window's newest keyframe the tracking reference.
+  void publish_reference(std::shared_ptr<std::vector<frontend::ImmaturePoint>> new_immature);  // backend
   void backend_loop();
   void submit(KeyframeJob job);
   std::shared_ptr<const Reference> reference() const;
