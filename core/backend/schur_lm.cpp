@@ -193,7 +193,14 @@ bool SchurLmProblem::evaluate_part(size_t part_index, double* cost_out, Linearis
   std::vector<std::vector<double>> jac_amb, jac_tan;
   std::vector<double*> J;  // per parameter: rows x tangent (null when constant)
   double cost = 0;
-  for (int ri : part) {
+  // How many residuals ahead the next image reads are announced (TangentJacobianCost::Prefetch).
+  // Two ahead: quick DAY-OUT stereo-rgb blocking, window solve mean 121-135 ms without, 99-112 ms
+  // with it (three interleaved runs each; four ahead gave 103-105 ms), trajectories byte-identical.
+  constexpr size_t kPrefetchAhead = 2;
+  for (size_t j = 0; j < part.size(); ++j) {
+    const int ri = part[j];
+    if (j + kPrefetchAhead < part.size())
+      if (const TangentJacobianCost* ahead = tangent_costs_[part[j + kPrefetchAhead]]) ahead->Prefetch();
     const FactorBlock& f = residuals_[ri];
     const auto& ids = residual_block_ids_[ri];
     const TangentJacobianCost* tangent_cost = tangent_costs_[ri];

@@ -11,6 +11,9 @@ class TangentJacobianCost {
   /// Like ceres::CostFunction::Evaluate, but jacobians[i] (when non-null) is rows x tangent size
   /// of block i (row-major), i.e. already multiplied by the block's PlusJacobian.
   virtual bool EvaluateTangent(double const* const* parameters, double* residuals, double** jacobians) const = 0;
+  /// A hint, issued a few residuals ahead of this one's evaluation: start loading the memory the
+  /// evaluation will read (an image patch). Must not change any result.
+  virtual void Prefetch() const {}
 };
 
 }  // namespace vti::backend

@@ -123,11 +123,34 @@ bool PhotometricCost::EvaluateTangent(double const* const* P, double* residuals,
   return evaluate(P, residuals, jac, true);
 }
 
+void PatchPrefetcher::record(const Vec2& uv, const CameraModel& Kh, const CameraModel& Kt, const SE3& T_ct_ch,
+                             double rho) const {
+  const Vec3 ray((uv.x() - Kh.cx) / Kh.fx, (uv.y() - Kh.cy) / Kh.fy, 1.0);
+  const Vec3 p = T_ct_ch.rotation() * ray + rho * T_ct_ch.translation();  // rho-scaled: the same pixel
+  if (!(p.z() > 1e-9)) return;
+  u_ = static_cast<float>(Kt.fx * p.x() / p.z() + Kt.cx);
+  v_ = static_cast<float>(Kt.fy * p.y() / p.z() + Kt.cy);
+}
+
+void PatchPrefetcher::prefetch(const GradientImage& im) const {
+  const int cu = static_cast<int>(u_), cv = static_cast<int>(v_);
+  // Rows and columns the pattern (radius 2) and its bilinear neighbours touch.
+  if (cu < kPatternRadius || cv < kPatternRadius || cu + kPatternRadius + 1 >= im.w ||
+      cv + kPatternRadius + 1 >= im.h)
+    return;
+  for (int y = cv - kPatternRadius; y <= cv + kPatternRadius + 1; ++y) {
+    const Eigen::Vector3f* row = &im.data[static_cast<size_t>(y) * im.w];
+    __builtin_prefetch(row + cu - kPatternRadius);
+    __builtin_prefetch(row + cu + kPatternRadius + 1);
+  }
+}
+
 bool PhotometricCost::evaluate(double const* const* P, double* residuals, double** jac, bool tangent) const {
   const SE3 T_w_bh = pose_from(P[0]), T_w_bt = pose_from(P[1]);
   const SE3 T_bt_bh = T_w_bt.inverse() * T_w_bh;
   const SE3 T_ct_ch = T_ct_b_ * T_bt_bh * T_b_ch_;
   const double rho = P[2][0];
+  prefetcher_.record(patch_.uv, K_host_, K_target_, T_ct_ch, rho);
   Eigen::Matrix<double, 8, 3, Eigen::RowMajor> J_p;
   Eigen::Matrix<double, 8, 2, Eigen::RowMajor> J_abh, J_abt;
   double J_rho[8];
@@ -179,6 +202,7 @@ StaticStereoCost::StaticStereoCost(const HostPatch& patch, const CameraModel& K_
     : patch_(patch), K_host_(K_host), K_target_(K_target), target_(target), T_ct_ch_(T_ct_ch), s_(settings) {}
 
 bool StaticStereoCost::Evaluate(double const* const* P, double* residuals, double** jac) const {
+  prefetcher_.record(patch_.uv, K_host_, K_target_, T_ct_ch_, P[0][0]);
   Eigen::Matrix<double, 8, 2, Eigen::RowMajor> J_abh, J_abt;
   double J_rho[8];
   evaluate_pattern(patch_, K_host_, K_target_, *target_, T_ct_ch_, P[0][0], P[1], P[2], s_, residuals, nullptr,

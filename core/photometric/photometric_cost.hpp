@@ -57,6 +57,25 @@ int evaluate_pattern(const HostPatch& patch, const CameraModel& K_host, const Ca
                      Eigen::Matrix<double, 8, 2, Eigen::RowMajor>* J_ab_host,
                      Eigen::Matrix<double, 8, 2, Eigen::RowMajor>* J_ab_target);
 
+/// Remembers where a residual's pattern centre last projected into its target image and, on
+/// request, prefetches the image rows the pattern will read there. The window's evaluation is
+/// bound by these scattered reads, and LM moves a projection by a fraction of a pixel per
+/// iteration, so the last position is a good address a few residuals ahead.
+class PatchPrefetcher {
+ public:
+  /// Records the centre pixel of the host pixel `uv` at inverse depth rho.
+  void record(const Vec2& uv, const CameraModel& K_host, const CameraModel& K_target, const SE3& T_ct_ch,
+              double rho) const;
+  void prefetch(const GradientImage& target) const;
+  /// The last recorded centre (-1, -1 before any): for tests and diagnostics.
+  Vec2 last_centre() const { return Vec2(u_, v_); }
+
+ private:
+  // Written by the cost's evaluations only (the solvers never evaluate one residual in two
+  // threads at once); a stale or torn value only prefetches the wrong lines.
+  mutable float u_ = -1, v_ = -1;
+};
+
 class PhotometricCost : public ceres::SizedCostFunction<8, 7, 7, 1, 2, 2>, public backend::TangentJacobianCost {
  public:
   /// Host camera h of body frame bh, target camera t of body frame bt. Images are pinhole.
@@ -66,6 +85,8 @@ class PhotometricCost : public ceres::SizedCostFunction<8, 7, 7, 1, 2, 2>, publi
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
   /// Pose Jacobians 8x6 (tangent) instead of 8x7.
   bool EvaluateTangent(double const* const* parameters, double* residuals, double** jacobians) const override;
+  void Prefetch() const override { prefetcher_.prefetch(*target_); }
+  const PatchPrefetcher& prefetcher() const { return prefetcher_; }
 
  private:
   bool evaluate(double const* const* parameters, double* residuals, double** jacobians, bool tangent) const;
@@ -74,13 +95,19 @@ class PhotometricCost : public ceres::SizedCostFunction<8, 7, 7, 1, 2, 2>, publi
   const GradientImage* target_;
   SE3 T_b_ch_, T_ct_b_;
   PhotometricResidualSettings s_;
+  PatchPrefetcher prefetcher_;
 };
 
-class StaticStereoCost : public ceres::SizedCostFunction<8, 1, 2, 2> {
+class StaticStereoCost : public ceres::SizedCostFunction<8, 1, 2, 2>, public backend::TangentJacobianCost {
  public:
   StaticStereoCost(const HostPatch& patch, const CameraModel& K_host, const CameraModel& K_target,
                    const GradientImage* target, const SE3& T_ct_ch, const PhotometricResidualSettings& settings);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  /// No pose blocks: the tangent Jacobians are the ambient ones.
+  bool EvaluateTangent(double const* const* parameters, double* residuals, double** jacobians) const override {
+    return Evaluate(parameters, residuals, jacobians);
+  }
+  void Prefetch() const override { prefetcher_.prefetch(*target_); }
 
  private:
   HostPatch patch_;
@@ -88,6 +115,7 @@ class StaticStereoCost : public ceres::SizedCostFunction<8, 1, 2, 2> {
   const GradientImage* target_;
   SE3 T_ct_ch_;
   PhotometricResidualSettings s_;
+  PatchPrefetcher prefetcher_;
 };
 
 /// Tangent (right-perturbation) Jacobian r x 6 -> ambient r x 7 for a [t, q xyzw] pose block:

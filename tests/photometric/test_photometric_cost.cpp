@@ -308,3 +308,32 @@ TEST(PhotometricPattern, SaturatedPixelsAreDropped) {
 
 }  // namespace
 }  // namespace vti::photometric
+
+namespace vti::photometric {
+namespace {
+
+// The prefetch hint: each evaluation records where the pattern centre projected (here checked
+// against the projection computed independently), and prefetching never changes a result.
+TEST(PhotometricCost, PrefetchRecordsTheCentreAndChangesNothing) {
+  Fixture f;
+  PoseCase pc(f);
+  const auto& x = pc.x;
+  const double* p[5] = {x[0].data(), x[1].data(), x[2].data(), x[3].data(), x[4].data()};
+  EXPECT_EQ(pc.cost.prefetcher().last_centre(), Vec2(-1, -1));
+  pc.cost.Prefetch();  // nothing recorded yet: a no-op
+  double r1[8], r2[8];
+  ASSERT_TRUE(pc.cost.Evaluate(p, r1, nullptr));
+  const SE3 T_w_bh(Quat(x[0][6], x[0][3], x[0][4], x[0][5]), Vec3(x[0].head<3>()));
+  const SE3 T_w_bt(Quat(x[1][6], x[1][3], x[1][4], x[1][5]), Vec3(x[1].head<3>()));
+  const SE3 T_b_c = PoseCase::T_b_c();
+  const Vec3 ray((93.3 - f.K.cx) / f.K.fx, (77.6 - f.K.cy) / f.K.fy, 1.0);
+  const Vec3 P = (T_b_c.inverse() * T_w_bt.inverse() * T_w_bh * T_b_c) * (ray / x[2][0]);
+  const Vec2 expected(f.K.fx * P.x() / P.z() + f.K.cx, f.K.fy * P.y() / P.z() + f.K.cy);
+  EXPECT_NEAR((pc.cost.prefetcher().last_centre() - expected).norm(), 0.0, 1e-3);
+  pc.cost.Prefetch();
+  ASSERT_TRUE(pc.cost.Evaluate(p, r2, nullptr));
+  for (int k = 0; k < 8; ++k) EXPECT_EQ(r1[k], r2[k]) << k;
+}
+
+}  // namespace
+}  // namespace vti::photometric
