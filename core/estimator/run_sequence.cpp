@@ -105,8 +105,8 @@ RunSummary run_sequence(const RunOptions& ro) {
           const double now = now_ms();
           if (last_out_ms >= 0) lat.add("pose_output_period", now - last_out_ms);
           last_out_ms = now;
-          if (ro.mode == Mode::kRealtime)
-            lat.add("pose_latency", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - due).count());
+          if (ro.mode == Mode::kRealtime)  // now_ms() is steady_clock time as well
+            lat.add("pose_latency", now - std::chrono::duration<double, std::milli>(due.time_since_epoch()).count());
         }
         bar.update(i + 1, e.valid ? (e.tracked ? "tracking" : "imu") : "no pose");
         sum.frames = static_cast<int>(i + 1);

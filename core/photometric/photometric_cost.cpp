@@ -22,7 +22,7 @@ int evaluate_pattern(const HostPatch& patch, const CameraModel& Kh, const Camera
                      const PhotometricResidualSettings& s, double* res,
                      Eigen::Matrix<double, 8, 3, Eigen::RowMajor>* J_p, double* J_rho,
                      Eigen::Matrix<double, 8, 2, Eigen::RowMajor>* J_abh,
-                     Eigen::Matrix<double, 8, 2, Eigen::RowMajor>* J_abt) {
+                     Eigen::Matrix<double, 8, 2, Eigen::RowMajor>* J_abt, const PatchPrefetcher* centre) {
   const AffineRelative aff = relative_affine(ab_host, ab_target, s.exposure_ratio);
   const Mat3 R = T_ct_ch.rotation();
   const Vec3& t = T_ct_ch.translation();
@@ -48,6 +48,7 @@ int evaluate_pattern(const HostPatch& patch, const CameraModel& Kh, const Camera
     }
     const double iz = 1.0 / p.z();
     const double u = Kt.fx * p.x() * iz + Kt.cx, v = Kt.fy * p.y() * iz + Kt.cy;
+    if (centre && kPattern[k][0] == 0 && kPattern[k][1] == 0) centre->record(u, v);
     if (!target.inside(u, v, s.border)) {
       zero_row();
       continue;
@@ -123,15 +124,6 @@ bool PhotometricCost::EvaluateTangent(double const* const* P, double* residuals,
   return evaluate(P, residuals, jac, true);
 }
 
-void PatchPrefetcher::record(const Vec2& uv, const CameraModel& Kh, const CameraModel& Kt, const SE3& T_ct_ch,
-                             double rho) const {
-  const Vec3 ray((uv.x() - Kh.cx) / Kh.fx, (uv.y() - Kh.cy) / Kh.fy, 1.0);
-  const Vec3 p = T_ct_ch.rotation() * ray + rho * T_ct_ch.translation();  // rho-scaled: the same pixel
-  if (!(p.z() > 1e-9)) return;
-  u_ = static_cast<float>(Kt.fx * p.x() / p.z() + Kt.cx);
-  v_ = static_cast<float>(Kt.fy * p.y() / p.z() + Kt.cy);
-}
-
 void PatchPrefetcher::prefetch(const GradientImage& im) const {
   const int cu = static_cast<int>(u_), cv = static_cast<int>(v_);
   // Rows and columns the pattern (radius 2) and its bilinear neighbours touch.
@@ -150,14 +142,13 @@ bool PhotometricCost::evaluate(double const* const* P, double* residuals, double
   const SE3 T_bt_bh = T_w_bt.inverse() * T_w_bh;
   const SE3 T_ct_ch = T_ct_b_ * T_bt_bh * T_b_ch_;
   const double rho = P[2][0];
-  prefetcher_.record(patch_.uv, K_host_, K_target_, T_ct_ch, rho);
   Eigen::Matrix<double, 8, 3, Eigen::RowMajor> J_p;
   Eigen::Matrix<double, 8, 2, Eigen::RowMajor> J_abh, J_abt;
   double J_rho[8];
   const bool want_pose = jac && (jac[0] || jac[1]);
   evaluate_pattern(patch_, K_host_, K_target_, *target_, T_ct_ch, rho, P[3], P[4], s_, residuals,
                    want_pose ? &J_p : nullptr, jac && jac[2] ? J_rho : nullptr, jac && jac[3] ? &J_abh : nullptr,
-                   jac && jac[4] ? &J_abt : nullptr);
+                   jac && jac[4] ? &J_abt : nullptr, &prefetcher_);
   if (!jac) return true;
   if (want_pose) {
     // Per pixel, with X_bh / X_bt the point in the host / target body frame and p = p_ct:
@@ -202,11 +193,11 @@ StaticStereoCost::StaticStereoCost(const HostPatch& patch, const CameraModel& K_
     : patch_(patch), K_host_(K_host), K_target_(K_target), target_(target), T_ct_ch_(T_ct_ch), s_(settings) {}
 
 bool StaticStereoCost::Evaluate(double const* const* P, double* residuals, double** jac) const {
-  prefetcher_.record(patch_.uv, K_host_, K_target_, T_ct_ch_, P[0][0]);
   Eigen::Matrix<double, 8, 2, Eigen::RowMajor> J_abh, J_abt;
   double J_rho[8];
   evaluate_pattern(patch_, K_host_, K_target_, *target_, T_ct_ch_, P[0][0], P[1], P[2], s_, residuals, nullptr,
-                   jac && jac[0] ? J_rho : nullptr, jac && jac[1] ? &J_abh : nullptr, jac && jac[2] ? &J_abt : nullptr);
+                   jac && jac[0] ? J_rho : nullptr, jac && jac[1] ? &J_abh : nullptr, jac && jac[2] ? &J_abt : nullptr,
+                   &prefetcher_);
   if (!jac) return true;
   if (jac[0]) std::copy(J_rho, J_rho + 8, jac[0]);
   if (jac[1]) Eigen::Map<Eigen::Matrix<double, 8, 2, Eigen::RowMajor>>{jac[1]} = J_abh;

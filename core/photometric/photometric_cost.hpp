@@ -46,26 +46,17 @@ struct PhotometricResidualSettings {
   double saturation = 0.0;
 };
 
-/// Evaluates the pattern for a given host->target camera transform. Shared by both costs and by
-/// energy evaluation outside Ceres. Outputs the 8 residuals; if `J_p` is non-null, d r_k / d p_ct
-/// (8x3, one row per pixel, zero rows for dropped pixels) and d r / d rho, d r / d ab (8x2 each).
-/// Returns the number of pattern pixels that projected inside.
-int evaluate_pattern(const HostPatch& patch, const CameraModel& K_host, const CameraModel& K_target,
-                     const GradientImage& target, const SE3& T_ct_ch, double rho, const double* ab_host,
-                     const double* ab_target, const PhotometricResidualSettings& s, double* residuals,
-                     Eigen::Matrix<double, 8, 3, Eigen::RowMajor>* J_p, double* J_rho,
-                     Eigen::Matrix<double, 8, 2, Eigen::RowMajor>* J_ab_host,
-                     Eigen::Matrix<double, 8, 2, Eigen::RowMajor>* J_ab_target);
-
 /// Remembers where a residual's pattern centre last projected into its target image and, on
 /// request, prefetches the image rows the pattern will read there. The window's evaluation is
 /// bound by these scattered reads, and LM moves a projection by a fraction of a pixel per
 /// iteration, so the last position is a good address a few residuals ahead.
 class PatchPrefetcher {
  public:
-  /// Records the centre pixel of the host pixel `uv` at inverse depth rho.
-  void record(const Vec2& uv, const CameraModel& K_host, const CameraModel& K_target, const SE3& T_ct_ch,
-              double rho) const;
+  /// Records the pattern centre's target pixel (evaluate_pattern computes it anyway).
+  void record(double u, double v) const {
+    u_ = static_cast<float>(u);
+    v_ = static_cast<float>(v);
+  }
   void prefetch(const GradientImage& target) const;
   /// The last recorded centre (-1, -1 before any): for tests and diagnostics.
   Vec2 last_centre() const { return Vec2(u_, v_); }
@@ -75,6 +66,20 @@ class PatchPrefetcher {
   // threads at once); a stale or torn value only prefetches the wrong lines.
   mutable float u_ = -1, v_ = -1;
 };
+
+/// Evaluates the pattern for a given host->target camera transform. Shared by both costs and by
+/// energy evaluation outside Ceres. Outputs the 8 residuals; if `J_p` is non-null, d r_k / d p_ct
+/// (8x3, one row per pixel, zero rows for dropped pixels) and d r / d rho, d r / d ab (8x2 each).
+/// Returns the number of pattern pixels that projected inside. A non-null `centre` records the
+/// pattern centre's target pixel for prefetching.
+int evaluate_pattern(const HostPatch& patch, const CameraModel& K_host, const CameraModel& K_target,
+                     const GradientImage& target, const SE3& T_ct_ch, double rho, const double* ab_host,
+                     const double* ab_target, const PhotometricResidualSettings& s, double* residuals,
+                     Eigen::Matrix<double, 8, 3, Eigen::RowMajor>* J_p, double* J_rho,
+                     Eigen::Matrix<double, 8, 2, Eigen::RowMajor>* J_ab_host,
+                     Eigen::Matrix<double, 8, 2, Eigen::RowMajor>* J_ab_target,
+                     const PatchPrefetcher* centre = nullptr);
+
 
 class PhotometricCost : public ceres::SizedCostFunction<8, 7, 7, 1, 2, 2>, public backend::TangentJacobianCost {
  public:
