@@ -129,7 +129,10 @@ void SchurLmProblem::add_residual(const ceres::CostFunction* cost, const ceres::
   if (points > 1) throw std::invalid_argument("SchurLmProblem::add_residual: a residual may touch at most one point block");
   residuals_.push_back({cost, loss, blocks});
   residual_block_ids_.push_back(std::move(ids));
-  tangent_costs_.push_back(dynamic_cast<const TangentJacobianCost*>(cost));
+  const auto* tangent = dynamic_cast<const TangentJacobianCost*>(cost);
+  tangent_costs_.push_back(tangent);
+  footprints_.push_back(tangent ? Footprint{static_cast<const char*>(dynamic_cast<const void*>(cost)), tangent->FootprintBytes()}
+                                : Footprint{});
 }
 
 void SchurLmProblem::export_to(ceres::Problem* problem) const {
@@ -197,8 +200,17 @@ bool SchurLmProblem::evaluate_part(size_t part_index, double* cost_out, Linearis
   // Two ahead: quick DAY-OUT stereo-rgb blocking, window solve mean 121-135 ms without, 99-112 ms
   // with it (three interleaved runs each; four ahead gave 103-105 ms), trajectories byte-identical.
   constexpr size_t kPrefetchAhead = 2;
+  // The cost objects themselves are scattered on the heap: their own data is requested further
+  // ahead, since the image prefetch (above) must read it.
+  constexpr size_t kObjectPrefetchAhead = 6;
   for (size_t j = 0; j < part.size(); ++j) {
     const int ri = part[j];
+    if (j + kObjectPrefetchAhead < part.size()) {
+      const int rn = part[j + kObjectPrefetchAhead];
+      const Footprint& fp = footprints_[rn];
+      for (int b = 0; b < fp.bytes; b += 64) __builtin_prefetch(fp.start + b);
+      __builtin_prefetch(residual_block_ids_[rn].data());
+    }
     if (j + kPrefetchAhead < part.size())
       if (const TangentJacobianCost* ahead = tangent_costs_[part[j + kPrefetchAhead]]) ahead->Prefetch();
     const FactorBlock& f = residuals_[ri];

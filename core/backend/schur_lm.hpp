@@ -112,6 +112,11 @@ class SchurLmProblem {
   // Looked up by address, never iterated: no effect on determinism.
   std::unordered_map<const double*, int> index_;
   std::vector<const TangentJacobianCost*> tangent_costs_;  // per residual, null when not provided
+  struct Footprint {
+    const char* start = nullptr;  // the most-derived cost object
+    int bytes = 0;                // TangentJacobianCost::FootprintBytes
+  };
+  std::vector<Footprint> footprints_;  // per residual
   // Set by solve(): the evaluation parts and the per-part frame systems.
   std::vector<std::vector<int>> parts_;
   int frame_dim_ = 0, n_points_ = 0;

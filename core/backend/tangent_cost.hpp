@@ -14,6 +14,9 @@ class TangentJacobianCost {
   /// A hint, issued a few residuals ahead of this one's evaluation: start loading the memory the
   /// evaluation will read (an image patch). Must not change any result.
   virtual void Prefetch() const {}
+  /// Bytes from the start of the most-derived object that an evaluation reads (its own data); the
+  /// solver prefetches them a few residuals ahead. 0: nothing to prefetch.
+  virtual int FootprintBytes() const { return 0; }
 };
 
 }  // namespace vti::backend

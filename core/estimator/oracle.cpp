@@ -113,7 +113,7 @@ double shifted_energy(const std::vector<GtPoint>& pts, const CameraModel& Kh, co
       const double u = Kt.fx * q.x() / q.z() + Kt.cx + dx, v = Kt.fy * q.y() / q.z() + Kt.cy + dy;
       if (!target.inside(u, v, 2)) continue;
       ih.push_back(p.patch.intensity[k]);
-      it.push_back(photometric::interpolate(target, u, v)[0]);
+      it.push_back(photometric::interpolate_intensity(target, u, v));
       w.push_back(p.patch.sqrt_weight[k] * p.patch.sqrt_weight[k]);
     }
   if (ih.size() < 20) return NAN;
@@ -257,7 +257,7 @@ nlohmann::json run_oracle(const std::string& sequence_dir, const EstimatorOption
                 const Vec3 q = T_c1_c0 * (ray / p.rho);
                 const double u = c1.K.fx * q.x() / q.z() + c1.K.cx + dx, v = c1.K.fy * q.y() / q.z() + c1.K.cy;
                 if (!L1.inside(u, v, 2)) continue;
-                const double r = photometric::interpolate(L1, u, v)[0] - a * p.patch.intensity[k] - b;
+                const double r = photometric::interpolate_intensity(L1, u, v) - a * p.patch.intensity[k] - b;
                 e += r * r, ++cnt;
               }
               if (cnt == photometric::kPatternSize && e < best) best = e, best_dx = dx;

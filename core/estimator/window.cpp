@@ -84,6 +84,11 @@ void SlidingWindow::build(backend::SchurLmProblem* problem, std::vector<std::uni
   }
   const auto& cam0 = rig_.cams[0];
   const SE3 T_c1_c0 = rig_.stereo() ? rig_.T_c1_c0() : SE3();
+  const auto temporal_pair = photometric::PhotometricCameraPair::make(cam0.K, cam0.K, cam0.T_b_c, cam0.T_b_c, s);
+  const auto stereo_pair =
+      rig_.stereo() ? std::make_shared<const photometric::StereoCameraPair>(
+                          photometric::StereoCameraPair{cam0.K, rig_.cams[1].K, T_c1_c0, s})
+                    : nullptr;
   // Per host: the point blocks with their stereo and prior residuals, then the temporal residuals
   // grouped by target keyframe, so that consecutive evaluations read one target image in the
   // order of the host's pixels (cache locality) rather than hopping between all of them.
@@ -106,8 +111,7 @@ void SlidingWindow::build(backend::SchurLmProblem* problem, std::vector<std::uni
       if (!any && !stereo) continue;
       problem->add_point_block(&p.rho, kMinInverseDepth);
       if (stereo) {
-        add(new photometric::StaticStereoCost(p.patch, cam0.K, rig_.cams[1].K, &host.frame->cams[1].pyramid.level(0),
-                                              T_c1_c0, s),
+        add(new photometric::StaticStereoCost(p.patch, stereo_pair, &host.frame->cams[1].pyramid.level(0)),
             {&p.rho, host.affine[0].data(), host.affine[1].data()}, photo_loss_.get());
         residuals->push_back({Residual::Kind::kStereo, h, h, pi, problem->num_residual_blocks() - 1});
       }
@@ -117,8 +121,7 @@ void SlidingWindow::build(backend::SchurLmProblem* problem, std::vector<std::uni
       Keyframe& tg = *kfs_[t];
       for (size_t pi : points_of_target[t]) {
         MapPoint& p = host.points[pi];
-        add(new photometric::PhotometricCost(p.patch, cam0.K, cam0.K, &tg.frame->cams[0].pyramid.level(0), cam0.T_b_c,
-                                             cam0.T_b_c, s),
+        add(new photometric::PhotometricCost(p.patch, temporal_pair, &tg.frame->cams[0].pyramid.level(0)),
             {host.pose.data(), tg.pose.data(), &p.rho, host.affine[0].data(), tg.affine[0].data()}, photo_loss_.get());
         residuals->push_back({Residual::Kind::kPhoto, h, t, pi, problem->num_residual_blocks() - 1});
       }

@@ -31,7 +31,7 @@ TrackingReference::TrackingReference(const photometric::ImagePyramid& ref, const
     for (const auto& [key, c] : cells) {
       const double u = c[0] / c[3], v = c[1] / c[3];
       if (!img.inside(u, v, 1.0)) continue;
-      lp.push_back({u, v, c[2] / c[3], photometric::interpolate(img, u, v)[0]});
+      lp.push_back({u, v, c[2] / c[3], photometric::interpolate_intensity(img, u, v)});
     }
     levels_.push_back(std::move(lp));
   }

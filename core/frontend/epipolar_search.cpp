@@ -1,6 +1,7 @@
 #include "core/frontend/epipolar_search.hpp"
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "core/photometric/affine.hpp"
@@ -14,8 +15,11 @@ namespace {
 
 // Energy of the pattern with the target pixel of the pattern centre at (u, v): DSO's trace
 // shifts the host pattern rigidly, which is accurate for the small baselines it works at.
+// The sum stops once it exceeds `stop_above` (every term is >= 0), returning the partial sum,
+// which is then also above it: the caller passes a bound beyond which the value cannot matter.
 double pattern_energy(const photometric::HostPatch& patch, const photometric::GradientImage& tg, double u, double v,
-                      double a, double b, double huber, bool* inside) {
+                      double a, double b, double huber, bool* inside,
+                      double stop_above = std::numeric_limits<double>::infinity()) {
   double e = 0;
   *inside = true;
   for (int k = 0; k < kPatternSize; ++k) {
@@ -24,12 +28,16 @@ double pattern_energy(const photometric::HostPatch& patch, const photometric::Gr
       *inside = false;
       return 1e30;
     }
-    const double r = photometric::interpolate(tg, x, y)[0] - (a * patch.intensity[k] + b);
+    const double r = photometric::interpolate_intensity(tg, x, y) - (a * patch.intensity[k] + b);
     const double ar = std::fabs(r);
     e += ar < huber ? r * r : huber * (2 * ar - huber);
+    if (e > stop_above) return e;
   }
   return e;
 }
+
+// Samples closer than this (in steps) to the best one do not count as its rival (second best).
+constexpr int kRivalExclusion = 2;
 
 }  // namespace
 
@@ -61,27 +69,36 @@ EpipolarResult epipolar_search(const photometric::HostPatch& patch, const Camera
   std::vector<double> energies(steps + 1), rhos(steps + 1);
   int best = -1;
   double best_e = 1e30;
+  const Vec3 r0 = R * ray, q0 = r0 + rho_lo * t, q1 = r0 + rho_hi * t;
+  // Exact pruning: of any two samples more than 2 * kRivalExclusion steps apart, one lies outside
+  // the final best's exclusion zone, so the second best is at most the larger of the two. A
+  // sample above the smallest such pair maximum (`irrelevant_above`) can be neither the best nor
+  // the second best, and its energy sum may stop early. Same results, a fraction of the reads.
+  double irrelevant_above = std::numeric_limits<double>::infinity();
+  double min_far_before = std::numeric_limits<double>::infinity();  // min energy up to i - 2k - 1
   for (int i = 0; i <= steps; ++i) {
     // Uniform in pixels along the segment: the inverse depth is not linear in pixels in general,
     // so invert the projection along the line for each step.
     const double f = static_cast<double>(i) / steps;
     // For a ray through the target centre the pixel is a projective function of rho; we sample
     // rho so that pixels are nearly uniform by linear interpolation in the homogeneous point.
-    const Vec3 q0 = R * ray + rho_lo * t, q1 = R * ray + rho_hi * t;
     const Vec3 q = (1 - f) * q0 / q0.z() + f * q1 / q1.z();  // on the line, uniform in pixels
     // Recover rho from q ~ R ray + rho t (least squares on the 2 image coordinates).
-    const Vec3 r0 = R * ray;
     const Vec2 A(t.x() - q.x() * t.z(), t.y() - q.y() * t.z());
     const Vec2 B(q.x() * r0.z() - r0.x(), q.y() * r0.z() - r0.y());
     const double rho = A.squaredNorm() > 1e-18 ? A.dot(B) / A.squaredNorm() : rho_lo;
     rhos[i] = rho;
     Vec2 uv;
     bool inside = false;
-    energies[i] = px_at(rho, &uv) ? pattern_energy(patch, tg, uv.x(), uv.y(), a, b, o.huber, &inside) : 1e30;
+    energies[i] =
+        px_at(rho, &uv) ? pattern_energy(patch, tg, uv.x(), uv.y(), a, b, o.huber, &inside, irrelevant_above) : 1e30;
     if (energies[i] < best_e) {
       best_e = energies[i];
       best = i;
     }
+    if (i - 2 * kRivalExclusion - 1 >= 0)
+      min_far_before = std::min(min_far_before, energies[i - 2 * kRivalExclusion - 1]);
+    if (o.prune_scan) irrelevant_above = std::min(irrelevant_above, std::max(energies[i], min_far_before));
   }
   if (best < 0 || best_e >= 1e29) {
     res.fail = EpipolarResult::Fail::kOutOfBounds;
@@ -90,7 +107,7 @@ EpipolarResult epipolar_search(const photometric::HostPatch& patch, const Camera
   // Second best outside the +-2 step neighbourhood of the minimum.
   double second = 1e30;
   for (int i = 0; i <= steps; ++i)
-    if (std::abs(i - best) > 2 && energies[i] < second) second = energies[i];
+    if (std::abs(i - best) > kRivalExclusion && energies[i] < second) second = energies[i];
   res.quality = second / std::max(best_e, 1e-6);
   // Gauss-Newton on rho around the best sample.
   double rho = rhos[best];

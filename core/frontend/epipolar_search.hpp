@@ -23,6 +23,9 @@ struct EpipolarSearchOptions {
   double min_rho = 0.005;           ///< inverse depth range searched for stereo [1/m] (200 m)
   double max_rho = 2.0;             ///< nearest depth searched: 0.5 m
   double huber = 9.0;
+  /// Stop a sample's energy sum once it can be neither the best nor the second best (exact: the
+  /// same result either way). Not a config key; tests switch it off to check the equality.
+  bool prune_scan = true;
   template <class V>
   void visit(V& v) {
     v.field("max_steps", max_steps, "epipolar search samples at most", 5, 5000);

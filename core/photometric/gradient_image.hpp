@@ -41,6 +41,16 @@ inline Eigen::Vector3d interpolate(const GradientImage& im, double x, double y, 
   return out;
 }
 
+/// The intensity channel of interpolate() alone, with the same arithmetic (so the same value bit
+/// for bit): for the searches that only compare intensities, a third of the work.
+inline double interpolate_intensity(const GradientImage& im, double x, double y) {
+  const int ix = static_cast<int>(std::floor(x)), iy = static_cast<int>(std::floor(y));
+  const double dx = x - ix, dy = y - iy;
+  const Eigen::Vector3f* p = &im.data[static_cast<size_t>(iy) * im.w + ix];
+  const double a = p[0][0], b = p[1][0], c = p[im.w][0], d = p[im.w + 1][0];
+  return (1 - dx) * (1 - dy) * a + dx * (1 - dy) * b + (1 - dx) * dy * c + dx * dy * d;
+}
+
 /// DSO's gradient-dependent weight: residuals on strong edges count less, since a sub-pixel
 /// misalignment there creates a large intensity error that says little about the pose.
 inline double gradient_weight(double grad_sq, double c) { return std::sqrt(c * c / (c * c + grad_sq)); }

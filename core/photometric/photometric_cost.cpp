@@ -110,11 +110,22 @@ SE3 pose_from(const double* p) {
 }
 }  // namespace
 
+std::shared_ptr<const PhotometricCameraPair> PhotometricCameraPair::make(const CameraModel& K_host,
+                                                                         const CameraModel& K_target, const SE3& T_b_ch,
+                                                                         const SE3& T_b_ct,
+                                                                         const PhotometricResidualSettings& settings) {
+  return std::make_shared<const PhotometricCameraPair>(
+      PhotometricCameraPair{K_host, K_target, T_b_ch, T_b_ct.inverse(), settings});
+}
+
 PhotometricCost::PhotometricCost(const HostPatch& patch, const CameraModel& K_host, const CameraModel& K_target,
                                  const GradientImage* target, const SE3& T_b_ch, const SE3& T_b_ct,
                                  const PhotometricResidualSettings& settings)
-    : patch_(patch), K_host_(K_host), K_target_(K_target), target_(target), T_b_ch_(T_b_ch),
-      T_ct_b_(T_b_ct.inverse()), s_(settings) {}
+    : PhotometricCost(patch, PhotometricCameraPair::make(K_host, K_target, T_b_ch, T_b_ct, settings), target) {}
+
+PhotometricCost::PhotometricCost(const HostPatch& patch, std::shared_ptr<const PhotometricCameraPair> cameras,
+                                 const GradientImage* target)
+    : patch_(patch), cams_(std::move(cameras)), target_(target) {}
 
 bool PhotometricCost::Evaluate(double const* const* P, double* residuals, double** jac) const {
   return evaluate(P, residuals, jac, false);
@@ -140,13 +151,14 @@ void PatchPrefetcher::prefetch(const GradientImage& im) const {
 bool PhotometricCost::evaluate(double const* const* P, double* residuals, double** jac, bool tangent) const {
   const SE3 T_w_bh = pose_from(P[0]), T_w_bt = pose_from(P[1]);
   const SE3 T_bt_bh = T_w_bt.inverse() * T_w_bh;
-  const SE3 T_ct_ch = T_ct_b_ * T_bt_bh * T_b_ch_;
+  const PhotometricCameraPair& c = *cams_;
+  const SE3 T_ct_ch = c.T_ct_b * T_bt_bh * c.T_b_ch;
   const double rho = P[2][0];
   Eigen::Matrix<double, 8, 3, Eigen::RowMajor> J_p;
   Eigen::Matrix<double, 8, 2, Eigen::RowMajor> J_abh, J_abt;
   double J_rho[8];
   const bool want_pose = jac && (jac[0] || jac[1]);
-  evaluate_pattern(patch_, K_host_, K_target_, *target_, T_ct_ch, rho, P[3], P[4], s_, residuals,
+  evaluate_pattern(patch_, c.K_host, c.K_target, *target_, T_ct_ch, rho, P[3], P[4], c.settings, residuals,
                    want_pose ? &J_p : nullptr, jac && jac[2] ? J_rho : nullptr, jac && jac[3] ? &J_abh : nullptr,
                    jac && jac[4] ? &J_abt : nullptr, &prefetcher_);
   if (!jac) return true;
@@ -155,8 +167,8 @@ bool PhotometricCost::evaluate(double const* const* P, double* residuals, double
     //   host   T_w_bh Exp(d):  dp/dv = R_ct_bh,  dp/dw = -R_ct_bh hat(X_bh)
     //   target T_w_bt Exp(d):  dp/dv = -R_ct_bt, dp/dw =  R_ct_bt hat(X_bt)
     // (R_ct_bt = R_ct_b). Written per pixel: cheaper than two 8x6x6 adjoint products.
-    const Mat3 R_ct_bh = (T_ct_b_ * T_bt_bh).rotation();
-    const Mat3 R_ct_b = T_ct_b_.rotation();
+    const Mat3 R_ct_bh = (c.T_ct_b * T_bt_bh).rotation();
+    const Mat3 R_ct_b = c.T_ct_b.rotation();
     using J86 = Eigen::Matrix<double, 8, 6, Eigen::RowMajor>;
     J86 Jh_local, Jt_local;
     // Tangent: straight into the caller's buffers.
@@ -168,9 +180,9 @@ bool PhotometricCost::evaluate(double const* const* P, double* residuals, double
         Jt.row(k).setZero();
         continue;
       }
-      const Vec3 ray((patch_.uv.x() + kPattern[k][0] - K_host_.cx) / K_host_.fx,
-                     (patch_.uv.y() + kPattern[k][1] - K_host_.cy) / K_host_.fy, 1.0);
-      const Vec3 X_bh = T_b_ch_ * (ray / rho);
+      const Vec3 ray((patch_.uv.x() + kPattern[k][0] - c.K_host.cx) / c.K_host.fx,
+                     (patch_.uv.y() + kPattern[k][1] - c.K_host.cy) / c.K_host.fy, 1.0);
+      const Vec3 X_bh = c.T_b_ch * (ray / rho);
       const Vec3 X_bt = T_bt_bh * X_bh;
       const Vec3 a = (g * R_ct_bh).transpose(), b = (g * R_ct_b).transpose();
       Jh.block<1, 3>(k, 0) = a.transpose();
@@ -190,12 +202,18 @@ bool PhotometricCost::evaluate(double const* const* P, double* residuals, double
 StaticStereoCost::StaticStereoCost(const HostPatch& patch, const CameraModel& K_host, const CameraModel& K_target,
                                    const GradientImage* target, const SE3& T_ct_ch,
                                    const PhotometricResidualSettings& settings)
-    : patch_(patch), K_host_(K_host), K_target_(K_target), target_(target), T_ct_ch_(T_ct_ch), s_(settings) {}
+    : StaticStereoCost(patch, std::make_shared<const StereoCameraPair>(StereoCameraPair{K_host, K_target, T_ct_ch, settings}),
+                       target) {}
+
+StaticStereoCost::StaticStereoCost(const HostPatch& patch, std::shared_ptr<const StereoCameraPair> cameras,
+                                   const GradientImage* target)
+    : patch_(patch), cams_(std::move(cameras)), target_(target) {}
 
 bool StaticStereoCost::Evaluate(double const* const* P, double* residuals, double** jac) const {
   Eigen::Matrix<double, 8, 2, Eigen::RowMajor> J_abh, J_abt;
   double J_rho[8];
-  evaluate_pattern(patch_, K_host_, K_target_, *target_, T_ct_ch_, P[0][0], P[1], P[2], s_, residuals, nullptr,
+  const StereoCameraPair& c = *cams_;
+  evaluate_pattern(patch_, c.K_host, c.K_target, *target_, c.T_ct_ch, P[0][0], P[1], P[2], c.settings, residuals, nullptr,
                    jac && jac[0] ? J_rho : nullptr, jac && jac[1] ? &J_abh : nullptr, jac && jac[2] ? &J_abt : nullptr,
                    &prefetcher_);
   if (!jac) return true;

@@ -17,6 +17,7 @@
 #include <ceres/sized_cost_function.h>
 
 #include <array>
+#include <memory>
 
 #include "core/backend/tangent_cost.hpp"
 #include "core/geometry/camera.hpp"
@@ -81,25 +82,46 @@ int evaluate_pattern(const HostPatch& patch, const CameraModel& K_host, const Ca
                      const PatchPrefetcher* centre = nullptr);
 
 
+/// What every PhotometricCost between one host camera and one target camera shares. Held once per
+/// camera pairing rather than in each residual: the window evaluates ~10k residuals per pass and
+/// each one's own data then stays within four cache lines (it was nine).
+struct PhotometricCameraPair {
+  CameraModel K_host, K_target;
+  SE3 T_b_ch;  ///< host camera in its body frame
+  SE3 T_ct_b;  ///< body frame in the target camera
+  PhotometricResidualSettings settings;
+  static std::shared_ptr<const PhotometricCameraPair> make(const CameraModel& K_host, const CameraModel& K_target,
+                                                           const SE3& T_b_ch, const SE3& T_b_ct,
+                                                           const PhotometricResidualSettings& settings);
+};
+
+/// The same for StaticStereoCost: two cameras of the rig at one instant.
+struct StereoCameraPair {
+  CameraModel K_host, K_target;
+  SE3 T_ct_ch;
+  PhotometricResidualSettings settings;
+};
+
 class PhotometricCost : public ceres::SizedCostFunction<8, 7, 7, 1, 2, 2>, public backend::TangentJacobianCost {
  public:
   /// Host camera h of body frame bh, target camera t of body frame bt. Images are pinhole.
   PhotometricCost(const HostPatch& patch, const CameraModel& K_host, const CameraModel& K_target,
                   const GradientImage* target, const SE3& T_b_ch, const SE3& T_b_ct,
                   const PhotometricResidualSettings& settings);
+  PhotometricCost(const HostPatch& patch, std::shared_ptr<const PhotometricCameraPair> cameras,
+                  const GradientImage* target);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
   /// Pose Jacobians 8x6 (tangent) instead of 8x7.
   bool EvaluateTangent(double const* const* parameters, double* residuals, double** jacobians) const override;
   void Prefetch() const override { prefetcher_.prefetch(*target_); }
+  int FootprintBytes() const override { return sizeof(*this); }
   const PatchPrefetcher& prefetcher() const { return prefetcher_; }
 
  private:
   bool evaluate(double const* const* parameters, double* residuals, double** jacobians, bool tangent) const;
   HostPatch patch_;
-  CameraModel K_host_, K_target_;
+  std::shared_ptr<const PhotometricCameraPair> cams_;
   const GradientImage* target_;
-  SE3 T_b_ch_, T_ct_b_;
-  PhotometricResidualSettings s_;
   PatchPrefetcher prefetcher_;
 };
 
@@ -107,19 +129,19 @@ class StaticStereoCost : public ceres::SizedCostFunction<8, 1, 2, 2>, public bac
  public:
   StaticStereoCost(const HostPatch& patch, const CameraModel& K_host, const CameraModel& K_target,
                    const GradientImage* target, const SE3& T_ct_ch, const PhotometricResidualSettings& settings);
+  StaticStereoCost(const HostPatch& patch, std::shared_ptr<const StereoCameraPair> cameras, const GradientImage* target);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
   /// No pose blocks: the tangent Jacobians are the ambient ones.
   bool EvaluateTangent(double const* const* parameters, double* residuals, double** jacobians) const override {
     return Evaluate(parameters, residuals, jacobians);
   }
   void Prefetch() const override { prefetcher_.prefetch(*target_); }
+  int FootprintBytes() const override { return sizeof(*this); }
 
  private:
   HostPatch patch_;
-  CameraModel K_host_, K_target_;
+  std::shared_ptr<const StereoCameraPair> cams_;
   const GradientImage* target_;
-  SE3 T_ct_ch_;
-  PhotometricResidualSettings s_;
   PatchPrefetcher prefetcher_;
 };
 

@@ -76,6 +76,34 @@ TEST(EpipolarSearch, StereoDepthMatchesTruth) {
   EXPECT_GT(good, static_cast<int>(0.9 * ok));
 }
 
+TEST(EpipolarSearch, PrunedScanGivesTheSameResultAsTheFullScan) {
+  Pair p;
+  const SE3 T_c0_c1(so3::exp(Vec3(0.002, -0.003, 0.001)), Vec3(0.3, 0.0, 0.0));
+  // Different texture in the target too: ambiguous and failing searches must agree as well.
+  const auto right = photometric::ImagePyramid::build(p.scene.render(p.K, p.T_w_ref * T_c0_c1));
+  const auto unrelated = photometric::ImagePyramid::build(vti::test::render_texture(320, 256, 11));
+  EpipolarSearchOptions pruned, full;
+  full.prune_scan = false;
+  int compared = 0, accepted = 0;
+  for (const auto* target : {&right, &unrelated})
+    for (size_t i = 0; i < p.points.size(); i += 3) {
+      const auto& pt = p.points[i];
+      const auto patch = photometric::make_host_patch(p.ref.level(0), Vec2(pt.u, pt.v), 50.0);
+      const auto a = epipolar_search(patch, p.K, p.K, target->level(0), T_c0_c1.inverse(), 0.005, 2.0, 1.0, 0.0, pruned);
+      const auto b = epipolar_search(patch, p.K, p.K, target->level(0), T_c0_c1.inverse(), 0.005, 2.0, 1.0, 0.0, full);
+      ASSERT_EQ(a.ok, b.ok) << i;
+      ASSERT_EQ(static_cast<int>(a.fail), static_cast<int>(b.fail)) << i;
+      ASSERT_EQ(a.rho, b.rho) << i;
+      ASSERT_EQ(a.quality, b.quality) << i;
+      ASSERT_EQ(a.energy, b.energy) << i;
+      ++compared;
+      accepted += a.ok;
+    }
+  EXPECT_GT(compared, 500);
+  EXPECT_GT(accepted, 100);              // the comparison covers real matches
+  EXPECT_LT(accepted, compared * 3 / 4);  // and rejected searches
+}
+
 TEST(KeyframePolicy, FlowAndBrightnessTriggerKeyframes) {
   KeyframePolicyOptions o;
   TrackingResult r;

@@ -63,6 +63,17 @@ TEST(Intensity, RealThermalFrameGetsUsableRange) {
   EXPECT_GT(sel.size(), 600u);
 }
 
+TEST(GradientImage, IntensityInterpolationIsTheFullInterpolationsFirstChannel) {
+  const auto pyr = ImagePyramid::build(vti::test::render_texture(96, 64, 5));
+  const GradientImage& g = pyr.level(0);
+  cv::RNG rng(3);
+  for (int i = 0; i < 2000; ++i) {
+    const double x = rng.uniform(1.0, g.w - 2.0), y = rng.uniform(1.0, g.h - 2.0);
+    // Bit for bit: the searches that use it must give the same results as before.
+    ASSERT_EQ(interpolate_intensity(g, x, y), interpolate(g, x, y)[0]) << x << " " << y;
+  }
+}
+
 TEST(PixelSelector, PicksTextureNotFlat) {
   // Left half textured, right half flat: candidates must concentrate on the left.
   cv::Mat img = vti::test::render_texture(320, 256, 4);

@@ -335,5 +335,26 @@ TEST(PhotometricCost, PrefetchRecordsTheCentreAndChangesNothing) {
   for (int k = 0; k < 8; ++k) EXPECT_EQ(r1[k], r2[k]) << k;
 }
 
+TEST(PhotometricCost, SharedCameraPairGivesTheSameResultInFourCacheLines) {
+  Fixture f;
+  PoseCase pc(f);
+  const auto pair = PhotometricCameraPair::make(f.K, f.K, PoseCase::T_b_c(), PoseCase::T_b_c(), f.s);
+  const PhotometricCost shared(make_host_patch(f.host, Vec2(93.3, 77.6), 50.0), pair, &f.target);
+  const auto& x = pc.x;
+  const double* p[5] = {x[0].data(), x[1].data(), x[2].data(), x[3].data(), x[4].data()};
+  double r1[8], r2[8], J1[8 * 7], J2[8 * 7];
+  double* j1[5] = {J1, nullptr, nullptr, nullptr, nullptr};
+  double* j2[5] = {J2, nullptr, nullptr, nullptr, nullptr};
+  ASSERT_TRUE(pc.cost.Evaluate(p, r1, j1));
+  ASSERT_TRUE(shared.Evaluate(p, r2, j2));
+  for (int k = 0; k < 8; ++k) EXPECT_EQ(r1[k], r2[k]) << k;
+  for (int k = 0; k < 8 * 7; ++k) EXPECT_EQ(J1[k], J2[k]) << k;
+  // What the solver prefetches per residual: the object, which must stay small (a regression to
+  // per-residual intrinsics and extrinsics would more than double it).
+  EXPECT_EQ(shared.FootprintBytes(), static_cast<int>(sizeof(PhotometricCost)));
+  EXPECT_LE(sizeof(PhotometricCost), 256u);
+  EXPECT_LE(sizeof(StaticStereoCost), 256u);
+}
+
 }  // namespace
 }  // namespace vti::photometric
