@@ -185,7 +185,8 @@ void add_AtB(const double* A, int ta, const double* B, int tb, int m, Eigen::Mat
 }
 }  // namespace
 
-bool SchurLmProblem::evaluate_part(size_t part_index, double* cost_out, Linearisation* lin) const {
+bool SchurLmProblem::evaluate_part(size_t part_index, double* cost_out, Linearisation* lin,
+                                   std::vector<double>* norms) const {
   const bool want_jacobians = lin != nullptr;
   const std::vector<int>& part = parts_[part_index];
   int max_rows = 0;
@@ -247,8 +248,8 @@ bool SchurLmProblem::evaluate_part(size_t part_index, double* cost_out, Linearis
     double rho[3] = {sq, 1.0, 0.0};
     if (f.loss) f.loss->Evaluate(sq, rho);
     cost += 0.5 * rho[0];
+    if (norms) (*norms)[ri] = sq;
     if (!want_jacobians) continue;
-    lin->squared_norms[ri] = sq;
     int point_param = -1;
     for (size_t i = 0; i < nb; ++i) {
       const Block& b = blocks_[ids[i]];
@@ -304,12 +305,17 @@ bool SchurLmProblem::evaluate_part(size_t part_index, double* cost_out, Linearis
   return std::isfinite(cost);
 }
 
-bool SchurLmProblem::evaluate(double* cost_out, Linearisation* lin) const {
+bool SchurLmProblem::evaluate(double* cost_out, Linearisation* lin, std::vector<double>* norms) const {
   const size_t n = parts_.size();
-  if (lin) lin->reset(frame_dim_, n_points_, n, residuals_.size());
+  if (lin) {
+    lin->reset(frame_dim_, n_points_, n, residuals_.size());
+    norms = &lin->squared_norms;
+  } else if (norms) {
+    norms->assign(residuals_.size(), 0.0);
+  }
   std::vector<double> costs(n, 0.0);
   std::vector<char> ok(n, 0);
-  run_parts(static_cast<int>(n), [&](int k) { ok[k] = evaluate_part(static_cast<size_t>(k), &costs[k], lin); });
+  run_parts(static_cast<int>(n), [&](int k) { ok[k] = evaluate_part(static_cast<size_t>(k), &costs[k], lin, norms); });
   double cost = 0;
   for (size_t k = 0; k < n; ++k) {
     if (!ok[k]) return false;
@@ -398,6 +404,7 @@ SchurLmSummary SchurLmProblem::solve(const SchurLmOptions& o) {
   // The current linearisation and the candidate's: a step is evaluated with its Jacobians, so an
   // accepted step (most of them) needs no second pass.
   Linearisation lin, trial;
+  std::vector<double> trial_norms;  // a candidate's |r_i|^2 when it was evaluated without Jacobians
   double cost = 0;
   {
     const auto tj = Clock::now();
@@ -495,9 +502,21 @@ SchurLmSummary SchurLmProblem::solve(const SchurLmOptions& o) {
       }
       save();
       apply_step(1.0);
+      // A candidate's Jacobians serve only the next iteration. After the last one there is none,
+      // and a candidate that the function tolerance stops at is discarded; the latter is
+      // expected when the model predicts a change below the tolerance. Those candidates are
+      // evaluated for their cost alone (the same value bit for bit), and the Jacobians follow
+      // only if the step is accepted after all.
+      const bool last_iteration = it + 1 == o.max_iterations;
+      const bool cost_first =
+          o.defer_candidate_jacobians && (last_iteration || model_change <= o.function_tolerance * cost);
+      sum.cost_only_candidates += cost_first;
+      auto evaluate_candidate = [&](double* c) {
+        return cost_first ? evaluate(c, nullptr, &trial_norms) : evaluate(c, &trial);
+      };
       const auto tr = Clock::now();
       double new_cost = 0;
-      bool ok = evaluate(&new_cost, &trial);
+      bool ok = evaluate_candidate(&new_cost);
       sum.jacobian_time_s += seconds_since(tr);
       // Ceres, on a problem with bounds, runs a projected Armijo line search along the step
       // before judging it; without it, a step that is good in direction but too long for the
@@ -527,7 +546,7 @@ SchurLmSummary SchurLmProblem::solve(const SchurLmOptions& o) {
         apply_step(found ? a : 1.0);
         if (found) {
           const auto tj = Clock::now();
-          ok = evaluate(&new_cost, &trial);
+          ok = evaluate_candidate(&new_cost);
           sum.jacobian_time_s += seconds_since(tj);
         }
       }
@@ -542,9 +561,21 @@ SchurLmSummary SchurLmProblem::solve(const SchurLmOptions& o) {
           break;
         }
         const double gain = (cost - new_cost) / model_change;
-        if (gain > o.min_relative_decrease) {
+        bool accepted = gain > o.min_relative_decrease;
+        if (accepted && cost_first && !last_iteration) {
+          // The Jacobians at the accepted candidate (the same cost again).
+          const auto tj = Clock::now();
+          double again = 0;
+          accepted = evaluate(&again, &trial);
+          sum.jacobian_time_s += seconds_since(tj);
+          ++sum.deferred_linearisations;
+        }
+        if (accepted) {
           cost = new_cost;
-          std::swap(lin, trial);
+          if (cost_first && last_iteration)
+            std::swap(lin.squared_norms, trial_norms);  // all that is read of lin after the loop
+          else
+            std::swap(lin, trial);
           ++sum.successful_steps;
           ++sum.iterations;
           radius = std::min(1e16, radius / std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * gain - 1.0, 3)));

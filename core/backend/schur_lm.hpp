@@ -43,6 +43,12 @@ struct SchurLmOptions {
   /// Projected Armijo line search along each step whose full length does not decrease the cost
   /// enough, as Ceres does on problems with bounds (the window's inverse depths have one).
   bool line_search = true;
+  /// Evaluate a candidate step for its cost alone when its Jacobians will probably go unused (the
+  /// last iteration, or a predicted change below the function tolerance), and linearise only if
+  /// it is accepted after all. The same result bit for bit for costs whose residuals do not
+  /// depend on whether Jacobians are asked for (the window's analytic ones; autodiff may differ
+  /// in the last bit). Off only to check that.
+  bool defer_candidate_jacobians = true;
 };
 
 struct SchurLmSummary {
@@ -52,6 +58,8 @@ struct SchurLmSummary {
   int iterations = 0;    ///< as Ceres' summary.iterations.size(): 1 + the steps completed (not a converging one)
   int successful_steps = 0, unsuccessful_steps = 0;
   int line_search_evaluations = 0;  ///< cost evaluations spent shortening steps
+  int cost_only_candidates = 0;     ///< candidates evaluated without Jacobians (defer_candidate_jacobians)
+  int deferred_linearisations = 0;  ///< of those, accepted ones linearised afterwards
   double initial_cost = 0, final_cost = 0;
   double jacobian_time_s = 0, residual_time_s = 0, linear_time_s = 0, total_time_s = 0;
 };
@@ -103,8 +111,10 @@ class SchurLmProblem {
   struct Linearisation;
   int block_index(const double* x) const;
   /// Cost (and with `lin` the normal equations, into its part-th frame system) of parts_[part].
-  bool evaluate_part(size_t part, double* cost, Linearisation* lin) const;
-  bool evaluate(double* cost, Linearisation* lin) const;
+  /// With `lin` also the normal equations and |r_i|^2 (into lin); without, |r_i|^2 into `norms`
+  /// when given. The cost is the same bit for bit either way.
+  bool evaluate_part(size_t part, double* cost, Linearisation* lin, std::vector<double>* norms) const;
+  bool evaluate(double* cost, Linearisation* lin, std::vector<double>* norms = nullptr) const;
 
   std::vector<Block> blocks_;
   std::vector<FactorBlock> residuals_;

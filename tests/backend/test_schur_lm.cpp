@@ -134,13 +134,14 @@ ceres::Solver::Summary solve_ceres(Scene& sc, int iterations, double ftol) {
   return sum;
 }
 
-SchurLmSummary solve_own(Scene& sc, int iterations, double ftol, int threads = 1) {
+SchurLmSummary solve_own(Scene& sc, int iterations, double ftol, int threads = 1, bool defer = true) {
   SchurLmProblem p;
   sc.fill(&p);
   SchurLmOptions o;
   o.max_iterations = iterations;
   o.function_tolerance = ftol;
   o.threads = threads;
+  o.defer_candidate_jacobians = defer;
   const auto sum = p.solve(o);
   // The squared norms left behind are those of the final state.
   EXPECT_EQ(p.squared_norms().size(), sc.factors.size());
@@ -231,6 +232,32 @@ TEST(SchurLm, IsDeterministic) {
   EXPECT_EQ(c.state(), d.state());
   EXPECT_LT(max_abs_diff(a.state(), c.state()), 1e-10);
   EXPECT_LT(max_abs_diff(a.state(), e.state()), 1e-10);
+}
+
+TEST(SchurLm, DeferredCandidateJacobiansChangeNothing) {
+  // Three ways a candidate is evaluated for its cost alone: in the last iteration; when the model
+  // predicts convergence and it comes; when it predicts convergence, but the step is accepted
+  // and linearised afterwards. The scene's costs are autodiff, whose value may differ in the
+  // last bit with and without Jacobians, so equality is to rounding here (the window's analytic
+  // costs give the same bits: its blocking trajectories are unchanged).
+  struct Case {
+    int iterations;
+    double ftol;
+    bool expect_deferred;
+  };
+  for (const Case& c : {Case{3, 1e-12, false}, Case{6, 1e-2, false}, Case{50, 0.8, true}}) {
+    Scene a, b;
+    const auto eager = solve_own(a, c.iterations, c.ftol, 1, false);
+    const auto lazy = solve_own(b, c.iterations, c.ftol, 1, true);  // also checks the final squared norms
+    EXPECT_LT(max_abs_diff(a.state(), b.state()), 1e-12) << c.iterations << " " << c.ftol;
+    EXPECT_NEAR(eager.final_cost, lazy.final_cost, 1e-12 * eager.initial_cost);
+    EXPECT_EQ(eager.iterations, lazy.iterations);
+    EXPECT_EQ(eager.successful_steps, lazy.successful_steps);
+    EXPECT_EQ(eager.termination, lazy.termination);
+    EXPECT_EQ(eager.cost_only_candidates, 0);
+    EXPECT_GT(lazy.cost_only_candidates, 0) << c.iterations << " " << c.ftol;
+    EXPECT_EQ(lazy.deferred_linearisations > 0, c.expect_deferred) << c.iterations << " " << c.ftol;
+  }
 }
 
 struct TwoPoints {
