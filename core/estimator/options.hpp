@@ -137,9 +137,16 @@ struct TrackingOptions {
   double max_failed_fraction = 0.5; ///< TF when more of them failed
   /// Mono: immature points created per keyframe (traced every frame; their cost grows with it).
   int max_immature_per_keyframe = 600;
+  /// Real-time mode: the thread that feeds frames (and tracks them) runs under SCHED_FIFO at this
+  /// priority, 0 = normal scheduling. Under the normal scheduler a waking tracker can wait for
+  /// the window's slice: quick DAY-OUT stereo-rgb real time, three interleaved pairs, pose period
+  /// P95 44.4 / 44.6 / 45.4 ms at 0 against 41.3 / 40.6 / 41.1 ms at 1. Falls back to normal
+  /// scheduling, with a warning, where the process may not use SCHED_FIFO.
+  int fifo_priority = 1;
   frontend::ImmaturePointOptions immature;
   template <class V>
   void visit(V& v) {
+    v.field("fifo_priority", fifo_priority, "real time: SCHED_FIFO priority of the tracking thread (0 = normal)", 0, 99);
     v.field("max_immature_per_keyframe", max_immature_per_keyframe, "mono: immature points created per keyframe", 0, 20000);
     v.section("immature", immature, "mono: immature-point tracing and activation");
     v.field("max_imu_disagreement_m", max_imu_disagreement_m, "reject tracking this far from the IMU prediction [m]", 0.0, 1000.0);

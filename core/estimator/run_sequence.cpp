@@ -4,10 +4,12 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <thread>
 
 #include "core/common/error.hpp"
 #include "core/common/progress.hpp"
+#include "core/common/thread_priority.hpp"
 #include "core/config/config.hpp"
 #include "core/estimator/frame_prefetcher.hpp"
 #include "core/io/dataset.hpp"
@@ -63,6 +65,16 @@ RunSummary run_sequence(const RunOptions& ro) {
     ProgressBar bar("vti run " + seq_name + " " + opts.name, n, !ro.progress);
     size_t imu_i = 0;
     double last_out_ms = -1;
+    // Real time: this thread tracks every frame as it arrives and must win a core the moment it
+    // wakes (TrackingOptions::fifo_priority); restored when the run ends.
+    std::optional<ScopedFifoPriority> fifo;
+    if (ro.mode == Mode::kRealtime && opts.tracking.fifo_priority > 0) {
+      fifo.emplace(opts.tracking.fifo_priority);
+      if (!fifo->active())
+        log.warn("tracking.fifo_priority {}: SCHED_FIFO not permitted here (needs CAP_SYS_NICE or RLIMIT_RTPRIO); "
+                 "tracking runs under normal scheduling",
+                 opts.tracking.fifo_priority);
+    }
     const auto t_start = std::chrono::steady_clock::now();
     auto due = t_start;  // real time: when the current frame 'arrived'
     // The camera 'driver': decodes up to 4 frames ahead on its own thread (frame_prefetcher.hpp),
@@ -89,6 +101,9 @@ RunSummary run_sequence(const RunOptions& ro) {
           // Frames arrive at the camera rate: wait for this frame's wall-clock time.
           due = t_start + std::chrono::nanoseconds(t - master[0].t_ns);
           std::this_thread::sleep_until(due);
+          // How late the replay's own wake-up was: what the estimator cannot make up for.
+          lat.add("frame_arrival_delay",
+                  std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - due).count());
         }
         while (imu_i < imu.size() && imu[imu_i].t_ns <= t) est.add_imu(imu[imu_i++]);
         // One sample past the frame lets the IMU be interpolated exactly at the stamp.
@@ -162,7 +177,7 @@ RunSummary run_sequence(const RunOptions& ro) {
   // window_optimisation is the keyframe job after keyframe_preprocess (the pyramids of the cameras
   // tracking does not use); the window_* entries after it are its parts.
   for (const char* k : {"preprocess", "frontend_tracking", "window_optimisation", "async_matching", "pose_output_period",
-                        "pose_latency", "image_io", "keyframe_preprocess", "window_new_points", "window_solve", "window_marginalisation",
+                        "pose_latency", "frame_arrival_delay", "image_io", "keyframe_preprocess", "window_new_points", "window_solve", "window_marginalisation",
                         "window_optimisation_cpu", "immature_tracing"}) {
     auto it = summaries.find(k);
     latency[k] = it == summaries.end() ? LatencySummary{}.to_json() : it->second.to_json();

@@ -46,6 +46,37 @@ TEST(ThreadPriority, IdlePolicyAppliesToTheCallingThreadAndIsInherited) {
   EXPECT_TRUE(child);
   EXPECT_FALSE(this_thread_has_idle_policy());
 }
+
+TEST(ThreadPriority, FifoAppliesToTheCallingThreadOnlyAndIsNotInherited) {
+  bool accepted = false, set = false, child = true;
+  std::thread t([&] {
+    accepted = set_this_thread_fifo(1);
+    set = this_thread_has_fifo_policy();
+    std::thread c([&] { child = this_thread_has_fifo_policy(); });
+    c.join();
+  });
+  t.join();
+  // Without the privilege (an unprivileged CI runner) the call must say so and change nothing.
+  EXPECT_EQ(set, accepted);
+  EXPECT_FALSE(child);  // reset on fork: started threads run normally
+  EXPECT_FALSE(this_thread_has_fifo_policy());
+  EXPECT_FALSE(set_this_thread_fifo(0));  // not a SCHED_FIFO priority
+}
+
+TEST(ThreadPriority, ScopedFifoRestoresTheNormalPolicy) {
+  bool inside = false, after = true, active = false;
+  std::thread t([&] {
+    {
+      ScopedFifoPriority fifo(2);
+      active = fifo.active();
+      inside = this_thread_has_fifo_policy();
+    }
+    after = this_thread_has_fifo_policy();
+  });
+  t.join();
+  EXPECT_EQ(inside, active);
+  EXPECT_FALSE(after);
+}
 #endif
 
 }  // namespace
