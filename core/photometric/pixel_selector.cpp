@@ -57,10 +57,12 @@ std::vector<SelectedPixel> select_once(const ImagePyramid& pyr, const std::vecto
   const GradientImage& g0 = pyr.level(0);
   const int L = std::min(3, pyr.levels());
   std::vector<SelectedPixel> out;
-  auto thr = [&](int x, int y) {
-    const int bx = std::min(nbx - 1, x / bs), by = std::min(nby - 1, y / bs);
-    return th[static_cast<size_t>(by) * nbx + bx];
-  };
+  // Block of each level-0 column and row, looked up: two integer divisions per visited pixel
+  // were most of a selection pass.
+  std::vector<int> block_of_x(g0.w), block_of_y(g0.h);
+  for (int x = 0; x < g0.w; ++x) block_of_x[x] = std::min(nbx - 1, x / bs);
+  for (int y = 0; y < g0.h; ++y) block_of_y[y] = std::min(nby - 1, y / bs);
+  auto thr = [&](int x, int y) { return th[static_cast<size_t>(block_of_y[y]) * nbx + block_of_x[x]]; };
   // Best pixel of a level-0 region above the squared threshold * factor^2 at pyramid level `lvl`.
   auto best_in = [&](int x0, int y0, int size, int lvl, double factor, SelectedPixel* sel) {
     const GradientImage& g = pyr.level(lvl);

@@ -11,6 +11,7 @@
 // Usage: bench_photometric [points_per_keyframe=150] [keyframes=8] [reps=5]
 #include <ceres/ceres.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -23,6 +24,7 @@
 #include "core/backend/schur_lm.hpp"
 #include "core/photometric/image_pyramid.hpp"
 #include "core/photometric/photometric_cost.hpp"
+#include "core/photometric/pixel_selector.hpp"
 #include "synthetic_images.hpp"
 
 namespace {
@@ -44,6 +46,7 @@ struct Window {
   std::vector<Point> points;
   std::vector<std::unique_ptr<PhotometricCost>> costs;
   std::vector<std::array<int, 2>> pairs;  ///< point, target of each cost
+  cv::Mat first_image;                     ///< keyframe 0's image (CV_32F)
 };
 
 Window make_window(int P, int K) {
@@ -69,6 +72,7 @@ Window make_window(int P, int K) {
         const Vec3 X = o + s * d;
         img.at<float>(y, x) = static_cast<float>(test::texture_value(200 * X.x(), 200 * X.y(), 3));
       }
+    if (k == 0) w.first_image = img;
     w.images.push_back(make_gradient_image(img));
     w.poses.push_back(backend::se3_to_block(T_w_c[k]));
     w.affine.push_back({0.0, 0.0});
@@ -123,6 +127,20 @@ int main(int argc, char** argv) {
   std::printf("window: %d keyframes x %d points, %zu photometric residual blocks (640x512)\n", K, P, w.costs.size());
   std::printf("cost_only  %7.0f ns/block\n", time_direct(w, false, reps));
   std::printf("cost_jac   %7.0f ns/block\n", time_direct(w, true, reps));
+  {
+    // A new keyframe's pixel selection (part of window_new_points) with the default options; the
+    // best of several runs, which the machine's noise disturbs least.
+    const auto pyr = ImagePyramid::build(w.first_image);
+    const PixelSelectorOptions so;
+    double best = 1e30;
+    size_t n = 0;
+    for (int r = 0; r < 15; ++r) {
+      const auto t0 = Clock::now();
+      n = select_pixels(pyr, so, 8).size();
+      best = std::min(best, ms_since(t0));
+    }
+    std::printf("select     %7.2f ms per 640x512 frame (%zu pixels, best of 15)\n", best, n);
+  }
 
   backend::PoseManifold manifold;
   ceres::Problem::Options po;
