@@ -40,13 +40,49 @@ LossCorrection loss_correction(const double rho[3], double sq_norm) {
 }
 /// J <- sqrt(rho') (J - alpha/|r|^2 r r^T J), with r the uncorrected residual.
 void correct_jacobian(const LossCorrection& c, const double* r, int rows, double* J, int cols) {
-  Eigen::Map<RowMat> Jm(J, rows, cols);
   if (c.alpha_sq_norm != 0) {
+    Eigen::Map<RowMat> Jm(J, rows, cols);
     const Eigen::Map<const Eigen::VectorXd> rv(r, rows);
     const Eigen::RowVectorXd rtJ = rv.transpose() * Jm;
     Jm -= c.alpha_sq_norm * rv * rtJ;
   }
-  Jm *= c.sqrt_rho1;
+  for (int i = 0; i < rows * cols; ++i) J[i] *= c.sqrt_rho1;  // a scaled loss (the window's): this only
+}
+
+// out[c] += sum_k J[k][c] v[k] (J row-major rows x cols), summed over k in order: the same bits
+// as the runtime-size loop, with the pattern's sizes unrolled.
+template <int M, int T>
+void add_Jt_v_fixed(const double* J, const double* v, double* out) {
+  for (int c = 0; c < T; ++c) {
+    double s = 0;
+    for (int k = 0; k < M; ++k) s += J[k * T + c] * v[k];
+    out[c] += s;
+  }
+}
+void add_Jt_v(const double* J, int cols, const double* v, int rows, double* out) {
+  if (rows == 8) {
+    if (cols == 6) return add_Jt_v_fixed<8, 6>(J, v, out);
+    if (cols == 2) return add_Jt_v_fixed<8, 2>(J, v, out);
+  }
+  for (int c = 0; c < cols; ++c) {
+    double s = 0;
+    for (int k = 0; k < rows; ++k) s += J[k * cols + c] * v[k];
+    out[c] += s;
+  }
+}
+// The same, accumulated term by term into out[c] (the point coupling's order).
+template <int M, int T>
+void add_Jt_v_inplace_fixed(const double* J, const double* v, double* out) {
+  for (int c = 0; c < T; ++c)
+    for (int k = 0; k < M; ++k) out[c] += J[k * T + c] * v[k];
+}
+void add_Jt_v_inplace(const double* J, int cols, const double* v, int rows, double* out) {
+  if (rows == 8) {
+    if (cols == 6) return add_Jt_v_inplace_fixed<8, 6>(J, v, out);
+    if (cols == 2) return add_Jt_v_inplace_fixed<8, 2>(J, v, out);
+  }
+  for (int c = 0; c < cols; ++c)
+    for (int k = 0; k < rows; ++k) out[c] += J[k * cols + c] * v[k];
 }
 }  // namespace
 
@@ -268,11 +304,7 @@ bool SchurLmProblem::evaluate_part(size_t part_index, double* cost_out, Linearis
     for (size_t a = 0; a < nb; ++a) {
       const Block& A = blocks_[ids[a]];
       if (!J[a] || A.point) continue;
-      for (int c = 0; c < A.tangent; ++c) {
-        double s = 0;
-        for (int k = 0; k < m; ++k) s += J[a][k * A.tangent + c] * res[k];
-        g[A.offset + c] += s;
-      }
+      add_Jt_v(J[a], A.tangent, res.data(), m, g.data() + A.offset);
       for (size_t b = 0; b < nb; ++b) {
         const Block& B = blocks_[ids[b]];
         if (!J[b] || B.point || B.offset > A.offset) continue;
@@ -296,9 +328,7 @@ bool SchurLmProblem::evaluate_part(size_t part_index, double* cost_out, Linearis
         P.w_start.push_back(static_cast<int>(P.w.size()));
         P.w.resize(P.w.size() + A.tangent, 0.0);
       }
-      double* w = P.w.data() + P.w_start[k];
-      for (int c = 0; c < A.tangent; ++c)
-        for (int r = 0; r < m; ++r) w[c] += J[a][r * A.tangent + c] * jpt[r];
+      add_Jt_v_inplace(J[a], A.tangent, jpt, m, P.w.data() + P.w_start[k]);
     }
   }
   *cost_out = cost;

@@ -7,7 +7,7 @@
 //               manifold products)
 // and, from the same perturbed start, one Ceres DENSE_SCHUR solve with Ceres' time breakdown and
 // one solve of the window's own Schur-complement LM (backend/schur_lm) with 1 and 2 threads, so
-// the ratio comes from one run on one machine.
+// the ratio comes from one run on one machine, then the best of `reps` one-thread solves.
 // Usage: bench_photometric [points_per_keyframe=150] [keyframes=8] [reps=5]
 #include <ceres/ceres.h>
 
@@ -201,28 +201,40 @@ int main(int argc, char** argv) {
               1e3 * sum.residual_evaluation_time_in_seconds, sum.num_residual_evaluations,
               1e3 * sum.linear_solver_time_in_seconds);
   const double ceres_cost = sum.final_cost;
-  for (int threads : {1, 2}) {
-    reset();
-    backend::SchurLmProblem own;
-    for (int k = 0; k < K; ++k) {
-      own.add_frame_block(w.poses[k].data(), 7, &manifold);
-      own.add_frame_block(w.affine[k].data(), 2);
+  for (int threads : {1, 2, 0}) {
+    // 0: one thread again, solved `reps` times from the same start and the best time kept (the
+    // figure to compare builds by on a noisy machine).
+    const int runs = threads == 0 ? std::max(1, reps) : 1;
+    double best_ms = 1e30;
+    backend::SchurLmSummary s2;
+    for (int run = 0; run < runs; ++run) {
+      reset();
+      backend::SchurLmProblem own;
+      for (int k = 0; k < K; ++k) {
+        own.add_frame_block(w.poses[k].data(), 7, &manifold);
+        own.add_frame_block(w.affine[k].data(), 2);
+      }
+      own.set_constant(w.poses[0].data());
+      for (auto& pt : w.points) own.add_point_block(&pt.rho, 1e-4);
+      for (size_t i = 0; i < w.costs.size(); ++i) {
+        auto& pt = w.points[w.pairs[i][0]];
+        const int t = w.pairs[i][1];
+        own.add_residual(w.costs[i].get(), nullptr,
+                         {w.poses[pt.host].data(), w.poses[t].data(), &pt.rho, w.affine[pt.host].data(), w.affine[t].data()});
+      }
+      backend::SchurLmOptions o;
+      o.max_iterations = 6;
+      o.function_tolerance = so.function_tolerance;
+      o.threads = std::max(1, threads);
+      const auto t1 = Clock::now();
+      s2 = own.solve(o);
+      best_ms = std::min(best_ms, ms_since(t1));
     }
-    own.set_constant(w.poses[0].data());
-    for (auto& pt : w.points) own.add_point_block(&pt.rho, 1e-4);
-    for (size_t i = 0; i < w.costs.size(); ++i) {
-      auto& pt = w.points[w.pairs[i][0]];
-      const int t = w.pairs[i][1];
-      own.add_residual(w.costs[i].get(), nullptr,
-                       {w.poses[pt.host].data(), w.poses[t].data(), &pt.rho, w.affine[pt.host].data(), w.affine[t].data()});
+    const double ms = best_ms;
+    if (threads == 0) {
+      std::printf("schur_lm   %7.1f ms (1 thread, best of %d)\n", ms, runs);
+      continue;
     }
-    backend::SchurLmOptions o;
-    o.max_iterations = 6;
-    o.function_tolerance = so.function_tolerance;
-    o.threads = threads;
-    const auto t1 = Clock::now();
-    const auto s2 = own.solve(o);
-    const double ms = ms_since(t1);
     std::printf("schur_lm   %7.1f ms (%d thread%s, %.2fx Ceres): %d iterations, jacobians %.1f, linear %.1f ms; final cost %.6g (Ceres %.6g)\n",
                 ms, threads, threads > 1 ? "s" : "", ceres_ms / ms, s2.iterations, 1e3 * s2.jacobian_time_s,
                 1e3 * s2.linear_time_s, s2.final_cost, ceres_cost);
