@@ -46,7 +46,9 @@ void correct_jacobian(const LossCorrection& c, const double* r, int rows, double
     const Eigen::RowVectorXd rtJ = rv.transpose() * Jm;
     Jm -= c.alpha_sq_norm * rv * rtJ;
   }
-  for (int i = 0; i < rows * cols; ++i) J[i] *= c.sqrt_rho1;  // a scaled loss (the window's): this only
+  // For a scaled loss (the window's photometric one) this scale is all; a plain loop, since the
+  // dynamic-size Eigen map cost more than the product here.
+  for (int i = 0; i < rows * cols; ++i) J[i] *= c.sqrt_rho1;
 }
 
 // out[c] += sum_k J[k][c] v[k] (J row-major rows x cols), summed over k in order: the same bits
@@ -431,8 +433,9 @@ SchurLmSummary SchurLmProblem::solve(const SchurLmOptions& o) {
       }
     }
   };
-  // The current linearisation and the candidate's: a step is evaluated with its Jacobians, so an
-  // accepted step (most of them) needs no second pass.
+  // The current linearisation and the candidate's: a step is normally evaluated with its
+  // Jacobians, so an accepted step needs no second pass (see defer_candidate_jacobians below for
+  // the candidates evaluated for their cost first).
   Linearisation lin, trial;
   std::vector<double> trial_norms;  // a candidate's |r_i|^2 when it was evaluated without Jacobians
   double cost = 0;

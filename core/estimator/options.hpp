@@ -140,7 +140,7 @@ struct TrackingOptions {
   /// Real-time mode: the thread that feeds frames (and tracks them) runs under SCHED_FIFO at this
   /// priority, 0 = normal scheduling. Under the normal scheduler a waking tracker can wait for
   /// the window's slice: quick DAY-OUT stereo-rgb real time, three interleaved pairs, pose period
-  /// P95 44.4 / 44.6 / 45.4 ms at 0 against 41.3 / 40.6 / 41.1 ms at 1. Falls back to normal
+  /// P95 44.6 / 44.2 / 44.2 ms at 0 against 41.0 / 40.9 / 40.6 ms at 1. Falls back to normal
   /// scheduling, with a warning, where the process may not use SCHED_FIFO.
   int fifo_priority = 1;
   frontend::ImmaturePointOptions immature;

@@ -52,17 +52,20 @@ std::vector<float> block_thresholds(const GradientImage& g, int bs, double offse
 
 namespace {
 
-std::vector<SelectedPixel> select_once(const ImagePyramid& pyr, const std::vector<float>& th, int nbx, int nby,
-                                       int bs, int d, double fallback, int border) {
+/// The smoothed block thresholds with each level-0 column's and row's block, looked up: two
+/// integer divisions per visited pixel were most of a selection pass.
+struct BlockThresholds {
+  std::vector<float> th;
+  int nbx = 0, nby = 0;
+  std::vector<int> block_of_x, block_of_y;
+  float at(int x, int y) const { return th[static_cast<size_t>(block_of_y[y]) * nbx + block_of_x[x]]; }
+};
+
+std::vector<SelectedPixel> select_once(const ImagePyramid& pyr, const BlockThresholds& bt, int d, double fallback,
+                                       int border) {
   const GradientImage& g0 = pyr.level(0);
   const int L = std::min(3, pyr.levels());
   std::vector<SelectedPixel> out;
-  // Block of each level-0 column and row, looked up: two integer divisions per visited pixel
-  // were most of a selection pass.
-  std::vector<int> block_of_x(g0.w), block_of_y(g0.h);
-  for (int x = 0; x < g0.w; ++x) block_of_x[x] = std::min(nbx - 1, x / bs);
-  for (int y = 0; y < g0.h; ++y) block_of_y[y] = std::min(nby - 1, y / bs);
-  auto thr = [&](int x, int y) { return th[static_cast<size_t>(block_of_y[y]) * nbx + block_of_x[x]]; };
   // Best pixel of a level-0 region above the squared threshold * factor^2 at pyramid level `lvl`.
   auto best_in = [&](int x0, int y0, int size, int lvl, double factor, SelectedPixel* sel) {
     const GradientImage& g = pyr.level(lvl);
@@ -74,7 +77,7 @@ std::vector<SelectedPixel> select_once(const ImagePyramid& pyr, const std::vecto
         const int X = x * s + s / 2, Y = y * s + s / 2;  // representative level-0 pixel
         if (X < border || Y < border || X >= g0.w - border || Y >= g0.h - border) continue;
         if (x >= g.w || y >= g.h) continue;
-        const double t = thr(X, Y) * factor;
+        const double t = bt.at(X, Y) * factor;
         const double gs = g.grad_sq(x, y);
         if (gs > t * t && gs > best) {
           best = gs;
@@ -123,15 +126,19 @@ std::vector<SelectedPixel> select_once(const ImagePyramid& pyr, const std::vecto
 
 std::vector<SelectedPixel> select_pixels(const ImagePyramid& pyr, const PixelSelectorOptions& o, int border) {
   const GradientImage& g0 = pyr.level(0);
-  int nbx = 0, nby = 0;
-  const auto th = block_thresholds(g0, o.block_size, o.threshold_offset, &nbx, &nby);
+  BlockThresholds bt;
+  bt.th = block_thresholds(g0, o.block_size, o.threshold_offset, &bt.nbx, &bt.nby);
+  bt.block_of_x.resize(g0.w);
+  bt.block_of_y.resize(g0.h);
+  for (int x = 0; x < g0.w; ++x) bt.block_of_x[x] = std::min(bt.nbx - 1, x / o.block_size);
+  for (int y = 0; y < g0.h; ++y) bt.block_of_y[y] = std::min(bt.nby - 1, y / o.block_size);
   // Start from the cell size a uniform spread would need, then adapt as DSO does: the count
   // scales roughly with 1/d^2.
   double d = std::sqrt(static_cast<double>(g0.w) * g0.h / std::max(1, o.target_points)) * 0.6;
   std::vector<SelectedPixel> best;
   for (int it = 0; it < o.iterations; ++it) {
     const int di = std::max(1, static_cast<int>(std::lround(d)));
-    auto sel = select_once(pyr, th, nbx, nby, o.block_size, di, o.fallback_factor, border);
+    auto sel = select_once(pyr, bt, di, o.fallback_factor, border);
     best = std::move(sel);
     const double ratio = static_cast<double>(best.size()) / o.target_points;
     if (ratio > 0.8 && ratio < 1.25) break;
