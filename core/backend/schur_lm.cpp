@@ -207,6 +207,30 @@ void add_AtB_fixed(const double* A, const double* B, Eigen::MatrixXd& C, int ra,
 // C (lower-left block of the frame system at rows ra, cols cb) += A^T B for row-major m x ta and
 // m x tb Jacobians. The photometric pattern's sizes (8 rows; pose 6, affine 2) get fixed-size
 // products; anything else plain loops.
+// C's diagonal block at (ra, ra) += A^T A, lower triangle only: nothing reads a diagonal block's
+// upper half (the Cholesky, the model's product and the Jacobi scaling all use the lower
+// triangle), and that half is 15 of a 6x6 block's 36 entries.
+template <int M, int T>
+void add_AtA_lower_fixed(const double* A, Eigen::MatrixXd& C, int ra) {
+  for (int c = 0; c < T; ++c)
+    for (int r = c; r < T; ++r) {
+      double s = 0;
+      for (int k = 0; k < M; ++k) s += A[k * T + r] * A[k * T + c];
+      C(ra + r, ra + c) += s;
+    }
+}
+void add_AtA_lower(const double* A, int t, int m, Eigen::MatrixXd& C, int ra) {
+  if (m == 8) {
+    if (t == 6) return add_AtA_lower_fixed<8, 6>(A, C, ra);
+    if (t == 2) return add_AtA_lower_fixed<8, 2>(A, C, ra);
+  }
+  for (int c = 0; c < t; ++c)
+    for (int r = c; r < t; ++r) {
+      double s = 0;
+      for (int k = 0; k < m; ++k) s += A[k * t + r] * A[k * t + c];
+      C(ra + r, ra + c) += s;
+    }
+}
 void add_AtB(const double* A, int ta, const double* B, int tb, int m, Eigen::MatrixXd& C, int ra, int cb) {
   if (m == 8) {
     if (ta == 6 && tb == 6) return add_AtB_fixed<8, 6, 6>(A, B, C, ra, cb);
@@ -310,7 +334,10 @@ bool SchurLmProblem::evaluate_part(size_t part_index, double* cost_out, Linearis
       for (size_t b = 0; b < nb; ++b) {
         const Block& B = blocks_[ids[b]];
         if (!J[b] || B.point || B.offset > A.offset) continue;
-        add_AtB(J[a], A.tangent, J[b], B.tangent, m, H, A.offset, B.offset);
+        if (B.offset == A.offset)
+          add_AtA_lower(J[a], A.tangent, m, H, A.offset);
+        else
+          add_AtB(J[a], A.tangent, J[b], B.tangent, m, H, A.offset, B.offset);
       }
     }
     if (point_param < 0) continue;
@@ -480,9 +507,10 @@ SchurLmSummary SchurLmProblem::solve(const SchurLmOptions& o) {
           const Block& B = blocks_[P.blocks[b]];
           if (B.offset > A.offset) continue;
           const double* wb = P.w.data() + P.w_start[b];
+          const bool diagonal = a == b;  // lower triangle only, as above
           for (int c = 0; c < B.tangent; ++c) {
             const double wbc = wb[c] * inv;
-            for (int r = 0; r < A.tangent; ++r) S(A.offset + r, B.offset + c) -= wa[r] * wbc;
+            for (int r = diagonal ? c : 0; r < A.tangent; ++r) S(A.offset + r, B.offset + c) -= wa[r] * wbc;
           }
         }
       }

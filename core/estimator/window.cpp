@@ -111,7 +111,7 @@ void SlidingWindow::build(backend::SchurLmProblem* problem, std::vector<std::uni
       if (!any && !stereo) continue;
       problem->add_point_block(&p.rho, kMinInverseDepth);
       if (stereo) {
-        add(new photometric::StaticStereoCost(p.patch, stereo_pair, &host.frame->cams[1].pyramid.level(0)),
+        add(new photometric::StaticStereoCost(p.patch, stereo_pair, photometric::IntensityImage::of(host.frame->cams[1].pyramid.image(0))),
             {&p.rho, host.affine[0].data(), host.affine[1].data()}, photo_loss_.get());
         residuals->push_back({Residual::Kind::kStereo, h, h, pi, problem->num_residual_blocks() - 1});
       }
@@ -121,7 +121,7 @@ void SlidingWindow::build(backend::SchurLmProblem* problem, std::vector<std::uni
       Keyframe& tg = *kfs_[t];
       for (size_t pi : points_of_target[t]) {
         MapPoint& p = host.points[pi];
-        add(new photometric::PhotometricCost(p.patch, temporal_pair, &tg.frame->cams[0].pyramid.level(0)),
+        add(new photometric::PhotometricCost(p.patch, temporal_pair, photometric::IntensityImage::of(tg.frame->cams[0].pyramid.image(0))),
             {host.pose.data(), tg.pose.data(), &p.rho, host.affine[0].data(), tg.affine[0].data()}, photo_loss_.get());
         residuals->push_back({Residual::Kind::kPhoto, h, t, pi, problem->num_residual_blocks() - 1});
       }

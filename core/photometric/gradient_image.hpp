@@ -2,6 +2,7 @@
 // One pyramid level: intensity and its central-difference gradient, interleaved per pixel
 // (I, dI/dx, dI/dy) so a bilinear lookup touches one cache line per row, as in DSO.
 #include <Eigen/Core>
+#include <opencv2/core/mat.hpp>
 #include <cmath>
 #include <vector>
 
@@ -23,6 +24,19 @@ struct GradientImage {
   }
 };
 
+namespace detail {
+/// The bilinear blend shared by both image types, so that they agree bit for bit.
+inline Eigen::Vector3d bilinear(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                                const Eigen::Vector3d& d, double dx, double dy, bool exact_gradient) {
+  Eigen::Vector3d out = (1 - dx) * (1 - dy) * a + dx * (1 - dy) * b + (1 - dx) * dy * c + dx * dy * d;
+  if (exact_gradient) {
+    out[1] = (1 - dy) * (b[0] - a[0]) + dy * (d[0] - c[0]);
+    out[2] = (1 - dx) * (c[0] - a[0]) + dx * (d[0] - b[0]);
+  }
+  return out;
+}
+}  // namespace detail
+
 /// Bilinear interpolation of (I, gx, gy). The caller guarantees 0 <= x < w-1, 0 <= y < h-1.
 /// With `exact_gradient` the gradient is the derivative of the bilinear intensity surface itself
 /// (piecewise smooth; used by Jacobian tests to check the chain rule exactly); otherwise it is the
@@ -31,14 +45,53 @@ inline Eigen::Vector3d interpolate(const GradientImage& im, double x, double y, 
   const int ix = static_cast<int>(std::floor(x)), iy = static_cast<int>(std::floor(y));
   const double dx = x - ix, dy = y - iy;
   const Eigen::Vector3f* p = &im.data[static_cast<size_t>(iy) * im.w + ix];
-  const Eigen::Vector3d a = p[0].cast<double>(), b = p[1].cast<double>();
-  const Eigen::Vector3d c = p[im.w].cast<double>(), d = p[im.w + 1].cast<double>();
-  Eigen::Vector3d out = (1 - dx) * (1 - dy) * a + dx * (1 - dy) * b + (1 - dx) * dy * c + dx * dy * d;
-  if (exact_gradient) {
-    out[1] = (1 - dy) * (b[0] - a[0]) + dy * (d[0] - c[0]);
-    out[2] = (1 - dx) * (c[0] - a[0]) + dx * (d[0] - b[0]);
+  return detail::bilinear(p[0].cast<double>(), p[1].cast<double>(), p[im.w].cast<double>(),
+                          p[im.w + 1].cast<double>(), dx, dy, exact_gradient);
+}
+
+/// A view of a float intensity image (row-major, contiguous; not owned) that yields the same
+/// (I, gx, gy) as the GradientImage made from it, computing the central differences on the fly.
+/// The window's residuals read their targets through it: a third of the bytes of the interleaved
+/// image, and the window's 16 full-resolution targets then fit the cache far better (60 -> 20 MiB).
+struct IntensityImage {
+  int w = 0, h = 0;
+  const float* data = nullptr;
+
+  /// A view of a CV_32FC1 continuous image, which must outlive the view.
+  static IntensityImage of(const cv::Mat& grey_f32);
+  bool inside(double x, double y, double border) const {
+    return x >= border && y >= border && x < w - 1 - border && y < h - 1 - border;
   }
-  return out;
+  /// make_gradient_image's value at an integer pixel, with its one-sided differences at the edges.
+  Eigen::Vector3d at(int x, int y) const {
+    const float* r = data + static_cast<size_t>(y) * w;
+    const float* ru = y > 0 ? r - w : r;
+    const float* rd = y < h - 1 ? r + w : r;
+    const int xl = x > 0 ? x - 1 : x, xr = x < w - 1 ? x + 1 : x;
+    const float sx = (x > 0 && x < w - 1) ? 0.5f : 1.0f, sy = (y > 0 && y < h - 1) ? 0.5f : 1.0f;
+    return Eigen::Vector3f(r[x], sx * (r[xr] - r[xl]), sy * (rd[x] - ru[x])).cast<double>();
+  }
+};
+
+/// interpolate() for an IntensityImage: the same value bit for bit as on its GradientImage.
+inline Eigen::Vector3d interpolate(const IntensityImage& im, double x, double y, bool exact_gradient = false) {
+  const int ix = static_cast<int>(std::floor(x)), iy = static_cast<int>(std::floor(y));
+  const double dx = x - ix, dy = y - iy;
+  if (ix < 1 || iy < 1 || ix + 2 >= im.w || iy + 2 >= im.h)
+    return detail::bilinear(im.at(ix, iy), im.at(ix + 1, iy), im.at(ix, iy + 1), im.at(ix + 1, iy + 1), dx, dy,
+                            exact_gradient);
+  // Interior (every lookup of the window's residuals): the 4x4 neighbourhood without edge cases,
+  // with at()'s float arithmetic.
+  const float* r1 = im.data + static_cast<size_t>(iy) * im.w + ix;
+  const float* r0 = r1 - im.w;
+  const float* r2 = r1 + im.w;
+  const float* r3 = r2 + im.w;
+  const Eigen::Vector3f a(r1[0], 0.5f * (r1[1] - r1[-1]), 0.5f * (r2[0] - r0[0]));
+  const Eigen::Vector3f b(r1[1], 0.5f * (r1[2] - r1[0]), 0.5f * (r2[1] - r0[1]));
+  const Eigen::Vector3f c(r2[0], 0.5f * (r2[1] - r2[-1]), 0.5f * (r3[0] - r1[0]));
+  const Eigen::Vector3f d(r2[1], 0.5f * (r2[2] - r2[0]), 0.5f * (r3[1] - r1[1]));
+  return detail::bilinear(a.cast<double>(), b.cast<double>(), c.cast<double>(), d.cast<double>(), dx, dy,
+                          exact_gradient);
 }
 
 /// The intensity channel of interpolate() alone, with the same arithmetic (so the same value bit

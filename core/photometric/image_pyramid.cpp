@@ -14,6 +14,11 @@ int pyramid_levels(int w, int h, int max_levels, int min_pixels) {
   return n;
 }
 
+IntensityImage IntensityImage::of(const cv::Mat& img) {
+  require(img.type() == CV_32FC1 && img.isContinuous(), "IntensityImage::of expects a continuous CV_32FC1 image");
+  return IntensityImage{img.cols, img.rows, img.ptr<float>(0)};
+}
+
 GradientImage make_gradient_image(const cv::Mat& img) {
   require(img.type() == CV_32FC1, "make_gradient_image expects CV_32FC1");
   GradientImage g;

@@ -17,48 +17,57 @@ HostPatch make_host_patch(const GradientImage& host, const Vec2& uv, double grad
   return p;
 }
 
-int evaluate_pattern(const HostPatch& patch, const CameraModel& Kh, const CameraModel& Kt, const GradientImage& target,
+template <class Image>
+int evaluate_pattern(const HostPatch& patch, const CameraModel& Kh, const CameraModel& Kt, const Image& target,
                      const SE3& T_ct_ch, double rho, const double* ab_host, const double* ab_target,
                      const PhotometricResidualSettings& s, double* res,
                      Eigen::Matrix<double, 8, 3, Eigen::RowMajor>* J_p, double* J_rho,
                      Eigen::Matrix<double, 8, 2, Eigen::RowMajor>* J_abh,
-                     Eigen::Matrix<double, 8, 2, Eigen::RowMajor>* J_abt, const PatchPrefetcher* centre) {
+                     Eigen::Matrix<double, 8, 2, Eigen::RowMajor>* J_abt, const PatchPrefetcher* centre,
+                     Eigen::Matrix<double, 8, 3, Eigen::RowMajor>* p_ct) {
+  auto zero_row = [&](int k) {
+    res[k] = 0;
+    if (J_p) J_p->row(k).setZero();
+    if (J_rho) J_rho[k] = 0;
+    if (J_abh) J_abh->row(k).setZero();
+    if (J_abt) J_abt->row(k).setZero();
+    if (p_ct) p_ct->row(k).setZero();
+  };
+  if (!(rho > 1e-9)) {
+    for (int k = 0; k < kPatternSize; ++k) zero_row(k);
+    return 0;
+  }
   const AffineRelative aff = relative_affine(ab_host, ab_target, s.exposure_ratio);
   const Mat3 R = T_ct_ch.rotation();
   const Vec3& t = T_ct_ch.translation();
+  // The pattern's rays differ from the centre's by fixed steps along the host image axes, so the
+  // rotated ray of pixel k is R ray_c + dx_k R e_x / fx + dy_k R e_y / fy: one division per
+  // residual instead of three per pixel.
+  const double inv_rho = 1.0 / rho;
+  const Vec3 R_ray_c = R * Vec3((patch.uv.x() - Kh.cx) / Kh.fx, (patch.uv.y() - Kh.cy) / Kh.fy, 1.0);
+  const Vec3 R_step_x = R.col(0) / Kh.fx, R_step_y = R.col(1) / Kh.fy;
   int inside = 0;
   for (int k = 0; k < kPatternSize; ++k) {
-    auto zero_row = [&] {
-      res[k] = 0;
-      if (J_p) J_p->row(k).setZero();
-      if (J_rho) J_rho[k] = 0;
-      if (J_abh) J_abh->row(k).setZero();
-      if (J_abt) J_abt->row(k).setZero();
-    };
-    const Vec3 ray((patch.uv.x() + kPattern[k][0] - Kh.cx) / Kh.fx, (patch.uv.y() + kPattern[k][1] - Kh.cy) / Kh.fy, 1.0);
-    if (!(rho > 1e-9)) {
-      zero_row();
-      continue;
-    }
-    const Vec3 R_ray = R * ray;
-    const Vec3 p = R_ray / rho + t;
+    const Vec3 R_ray = R_ray_c + kPattern[k][0] * R_step_x + kPattern[k][1] * R_step_y;
+    const Vec3 p = R_ray * inv_rho + t;
     if (p.z() < 1e-6) {
-      zero_row();
+      zero_row(k);
       continue;
     }
     const double iz = 1.0 / p.z();
     const double u = Kt.fx * p.x() * iz + Kt.cx, v = Kt.fy * p.y() * iz + Kt.cy;
     if (centre && kPattern[k][0] == 0 && kPattern[k][1] == 0) centre->record(u, v);
     if (!target.inside(u, v, s.border)) {
-      zero_row();
+      zero_row(k);
       continue;
     }
     const Eigen::Vector3d It = interpolate(target, u, v, s.exact_gradient);
     if (s.saturation > 0 && (It[0] >= s.saturation || patch.intensity[k] >= s.saturation)) {
-      zero_row();
+      zero_row(k);
       continue;
     }
     ++inside;
+    if (p_ct) p_ct->row(k) = p.transpose();
     const double raw = It[0] - (aff.a * patch.intensity[k] + aff.b);
     const double sw = patch.sqrt_weight[k];
     double dh = 1;
@@ -66,11 +75,10 @@ int evaluate_pattern(const HostPatch& patch, const CameraModel& Kh, const Camera
     const double f = sw * dh;  // d res / d raw
     if (J_p || J_rho) {
       // d raw / d p = grad I_t * d pi / d p.
-      Eigen::RowVector3d dr_dp(It[1] * Kt.fx * iz, It[2] * Kt.fy * iz,
-                               -(It[1] * Kt.fx * p.x() + It[2] * Kt.fy * p.y()) * iz * iz);
-      dr_dp *= f;
-      if (J_p) J_p->row(k) = dr_dp;
-      if (J_rho) J_rho[k] = -dr_dp.dot(R_ray) / (rho * rho);
+      const double gx = f * It[1] * Kt.fx * iz, gy = f * It[2] * Kt.fy * iz;
+      const double gz = -(gx * p.x() + gy * p.y()) * iz;
+      if (J_p) J_p->row(k) << gx, gy, gz;
+      if (J_rho) J_rho[k] = -(gx * R_ray.x() + gy * R_ray.y() + gz * R_ray.z()) * inv_rho * inv_rho;
     }
     // raw = I_t - a I_h - b_t + a b_h with a = exp(a_t - a_h) e.
     const double dA = aff.a * (patch.intensity[k] - ab_host[1]);
@@ -85,6 +93,16 @@ int evaluate_pattern(const HostPatch& patch, const CameraModel& Kh, const Camera
   }
   return inside;
 }
+template int evaluate_pattern<GradientImage>(const HostPatch&, const CameraModel&, const CameraModel&,
+                                             const GradientImage&, const SE3&, double, const double*, const double*,
+                                             const PhotometricResidualSettings&, double*, PatternJacobian3*, double*,
+                                             PatternJacobian2*, PatternJacobian2*, const PatchPrefetcher*,
+                                             PatternJacobian3*);
+template int evaluate_pattern<IntensityImage>(const HostPatch&, const CameraModel&, const CameraModel&,
+                                              const IntensityImage&, const SE3&, double, const double*, const double*,
+                                              const PhotometricResidualSettings&, double*, PatternJacobian3*, double*,
+                                              PatternJacobian2*, PatternJacobian2*, const PatchPrefetcher*,
+                                              PatternJacobian3*);
 
 void lift_pose_jacobian_rows(const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>>& Jt,
                              const double* pose, double* out) {
@@ -119,12 +137,12 @@ std::shared_ptr<const PhotometricCameraPair> PhotometricCameraPair::make(const C
 }
 
 PhotometricCost::PhotometricCost(const HostPatch& patch, const CameraModel& K_host, const CameraModel& K_target,
-                                 const GradientImage* target, const SE3& T_b_ch, const SE3& T_b_ct,
+                                 const IntensityImage& target, const SE3& T_b_ch, const SE3& T_b_ct,
                                  const PhotometricResidualSettings& settings)
     : PhotometricCost(patch, PhotometricCameraPair::make(K_host, K_target, T_b_ch, T_b_ct, settings), target) {}
 
 PhotometricCost::PhotometricCost(const HostPatch& patch, std::shared_ptr<const PhotometricCameraPair> cameras,
-                                 const GradientImage* target)
+                                 const IntensityImage& target)
     : patch_(patch), cams_(std::move(cameras)), target_(target) {}
 
 bool PhotometricCost::Evaluate(double const* const* P, double* residuals, double** jac) const {
@@ -135,16 +153,16 @@ bool PhotometricCost::EvaluateTangent(double const* const* P, double* residuals,
   return evaluate(P, residuals, jac, true);
 }
 
-void PatchPrefetcher::prefetch(const GradientImage& im) const {
+void PatchPrefetcher::prefetch(const IntensityImage& im) const {
   const int cu = static_cast<int>(u_), cv = static_cast<int>(v_);
-  // Rows and columns the pattern (radius 2) and its bilinear neighbours touch.
-  if (cu < kPatternRadius || cv < kPatternRadius || cu + kPatternRadius + 1 >= im.w ||
-      cv + kPatternRadius + 1 >= im.h)
-    return;
-  for (int y = cv - kPatternRadius; y <= cv + kPatternRadius + 1; ++y) {
-    const Eigen::Vector3f* row = &im.data[static_cast<size_t>(y) * im.w];
-    __builtin_prefetch(row + cu - kPatternRadius);
-    __builtin_prefetch(row + cu + kPatternRadius + 1);
+  // Rows and columns the pattern (radius 2), its bilinear neighbours and their central
+  // differences touch: 8 floats (32 bytes) in each of 8 rows.
+  constexpr int r = kPatternRadius + 1;
+  if (cu < r || cv < r || cu + r + 1 >= im.w || cv + r + 1 >= im.h) return;
+  for (int y = cv - r; y <= cv + r + 1; ++y) {
+    const float* row = im.data + static_cast<size_t>(y) * im.w;
+    __builtin_prefetch(row + cu - r);
+    __builtin_prefetch(row + cu + r + 1);
   }
 }
 
@@ -152,44 +170,42 @@ bool PhotometricCost::evaluate(double const* const* P, double* residuals, double
   const SE3 T_w_bh = pose_from(P[0]), T_w_bt = pose_from(P[1]);
   const SE3 T_bt_bh = T_w_bt.inverse() * T_w_bh;
   const PhotometricCameraPair& c = *cams_;
-  const SE3 T_ct_ch = c.T_ct_b * T_bt_bh * c.T_b_ch;
+  const SE3 T_ct_bh = c.T_ct_b * T_bt_bh;
+  const SE3 T_ct_ch = T_ct_bh * c.T_b_ch;
   const double rho = P[2][0];
-  Eigen::Matrix<double, 8, 3, Eigen::RowMajor> J_p;
+  using J83 = Eigen::Matrix<double, 8, 3, Eigen::RowMajor>;
+  J83 J_p, p_ct;
   Eigen::Matrix<double, 8, 2, Eigen::RowMajor> J_abh, J_abt;
   double J_rho[8];
   const bool want_pose = jac && (jac[0] || jac[1]);
-  evaluate_pattern(patch_, c.K_host, c.K_target, *target_, T_ct_ch, rho, P[3], P[4], c.settings, residuals,
+  evaluate_pattern(patch_, c.K_host, c.K_target, target_, T_ct_ch, rho, P[3], P[4], c.settings, residuals,
                    want_pose ? &J_p : nullptr, jac && jac[2] ? J_rho : nullptr, jac && jac[3] ? &J_abh : nullptr,
-                   jac && jac[4] ? &J_abt : nullptr, &prefetcher_);
+                   jac && jac[4] ? &J_abt : nullptr, &prefetcher_, want_pose ? &p_ct : nullptr);
   if (!jac) return true;
   if (want_pose) {
-    // Per pixel, with X_bh / X_bt the point in the host / target body frame and p = p_ct:
+    // Per pixel k, with g = d r_k / d p (row) and p the point in the target camera:
     //   host   T_w_bh Exp(d):  dp/dv = R_ct_bh,  dp/dw = -R_ct_bh hat(X_bh)
-    //   target T_w_bt Exp(d):  dp/dv = -R_ct_bt, dp/dw =  R_ct_bt hat(X_bt)
-    // (R_ct_bt = R_ct_b). Written per pixel: cheaper than two 8x6x6 adjoint products.
-    const Mat3 R_ct_bh = (c.T_ct_b * T_bt_bh).rotation();
-    const Mat3 R_ct_b = c.T_ct_b.rotation();
+    //   target T_w_bt Exp(d):  dp/dv = -R_ct_b,  dp/dw =  R_ct_b hat(X_bt)
+    // Since R_ct_bh X_bh = p - t_ct_bh and R_ct_b X_bt = p - t_ct_b, the rotation rows are
+    // ((p - t_ct_bh) x g) R_ct_bh and -((p - t_ct_b) x g) R_ct_b: everything comes from p and g,
+    // and the 8 rows go through each rotation as one 8x3 product. Dropped pixels have g = 0.
+    J83 C_h, C_t;
+    const Vec3& t_h = T_ct_bh.translation();
+    const Vec3& t_t = c.T_ct_b.translation();
+    for (int k = 0; k < kPatternSize; ++k) {
+      const Vec3 g = J_p.row(k).transpose(), p = p_ct.row(k).transpose();
+      C_h.row(k) = (p - t_h).cross(g).transpose();
+      C_t.row(k) = (p - t_t).cross(g).transpose();
+    }
+    const Mat3 R_ct_bh = T_ct_bh.rotation(), R_ct_b = c.T_ct_b.rotation();
     using J86 = Eigen::Matrix<double, 8, 6, Eigen::RowMajor>;
     J86 Jh_local, Jt_local;
     // Tangent: straight into the caller's buffers.
     Eigen::Map<J86> Jh(tangent && jac[0] ? jac[0] : Jh_local.data()), Jt(tangent && jac[1] ? jac[1] : Jt_local.data());
-    for (int k = 0; k < kPatternSize; ++k) {
-      const Eigen::RowVector3d g = J_p.row(k);
-      if (g.isZero()) {
-        Jh.row(k).setZero();
-        Jt.row(k).setZero();
-        continue;
-      }
-      const Vec3 ray((patch_.uv.x() + kPattern[k][0] - c.K_host.cx) / c.K_host.fx,
-                     (patch_.uv.y() + kPattern[k][1] - c.K_host.cy) / c.K_host.fy, 1.0);
-      const Vec3 X_bh = c.T_b_ch * (ray / rho);
-      const Vec3 X_bt = T_bt_bh * X_bh;
-      const Vec3 a = (g * R_ct_bh).transpose(), b = (g * R_ct_b).transpose();
-      Jh.block<1, 3>(k, 0) = a.transpose();
-      Jh.block<1, 3>(k, 3) = X_bh.cross(a).transpose();  // -a^T hat(X) = (X x a)^T
-      Jt.block<1, 3>(k, 0) = -b.transpose();
-      Jt.block<1, 3>(k, 3) = b.cross(X_bt).transpose();  // b^T hat(X) = (b x X)^T
-    }
+    Jh.leftCols<3>().noalias() = J_p * R_ct_bh;
+    Jh.rightCols<3>().noalias() = C_h * R_ct_bh;
+    Jt.leftCols<3>().noalias() = -J_p * R_ct_b;
+    Jt.rightCols<3>().noalias() = -C_t * R_ct_b;
     if (!tangent && jac[0]) lift_pose_jacobian_rows(Jh, P[0], jac[0]);
     if (!tangent && jac[1]) lift_pose_jacobian_rows(Jt, P[1], jac[1]);
   }
@@ -200,20 +216,20 @@ bool PhotometricCost::evaluate(double const* const* P, double* residuals, double
 }
 
 StaticStereoCost::StaticStereoCost(const HostPatch& patch, const CameraModel& K_host, const CameraModel& K_target,
-                                   const GradientImage* target, const SE3& T_ct_ch,
+                                   const IntensityImage& target, const SE3& T_ct_ch,
                                    const PhotometricResidualSettings& settings)
     : StaticStereoCost(patch, std::make_shared<const StereoCameraPair>(StereoCameraPair{K_host, K_target, T_ct_ch, settings}),
                        target) {}
 
 StaticStereoCost::StaticStereoCost(const HostPatch& patch, std::shared_ptr<const StereoCameraPair> cameras,
-                                   const GradientImage* target)
+                                   const IntensityImage& target)
     : patch_(patch), cams_(std::move(cameras)), target_(target) {}
 
 bool StaticStereoCost::Evaluate(double const* const* P, double* residuals, double** jac) const {
   Eigen::Matrix<double, 8, 2, Eigen::RowMajor> J_abh, J_abt;
   double J_rho[8];
   const StereoCameraPair& c = *cams_;
-  evaluate_pattern(patch_, c.K_host, c.K_target, *target_, c.T_ct_ch, P[0][0], P[1], P[2], c.settings, residuals, nullptr,
+  evaluate_pattern(patch_, c.K_host, c.K_target, target_, c.T_ct_ch, P[0][0], P[1], P[2], c.settings, residuals, nullptr,
                    jac && jac[0] ? J_rho : nullptr, jac && jac[1] ? &J_abh : nullptr, jac && jac[2] ? &J_abt : nullptr,
                    &prefetcher_);
   if (!jac) return true;

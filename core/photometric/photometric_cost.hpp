@@ -58,7 +58,7 @@ class PatchPrefetcher {
     u_ = static_cast<float>(u);
     v_ = static_cast<float>(v);
   }
-  void prefetch(const GradientImage& target) const;
+  void prefetch(const IntensityImage& target) const;
   /// The last recorded centre (-1, -1 before any): for tests and diagnostics.
   Vec2 last_centre() const { return Vec2(u_, v_); }
 
@@ -72,14 +72,17 @@ class PatchPrefetcher {
 /// energy evaluation outside Ceres. Outputs the 8 residuals; if `J_p` is non-null, d r_k / d p_ct
 /// (8x3, one row per pixel, zero rows for dropped pixels) and d r / d rho, d r / d ab (8x2 each).
 /// Returns the number of pattern pixels that projected inside. A non-null `centre` records the
-/// pattern centre's target pixel for prefetching.
-int evaluate_pattern(const HostPatch& patch, const CameraModel& K_host, const CameraModel& K_target,
-                     const GradientImage& target, const SE3& T_ct_ch, double rho, const double* ab_host,
-                     const double* ab_target, const PhotometricResidualSettings& s, double* residuals,
-                     Eigen::Matrix<double, 8, 3, Eigen::RowMajor>* J_p, double* J_rho,
-                     Eigen::Matrix<double, 8, 2, Eigen::RowMajor>* J_ab_host,
-                     Eigen::Matrix<double, 8, 2, Eigen::RowMajor>* J_ab_target,
-                     const PatchPrefetcher* centre = nullptr);
+/// pattern centre's target pixel for prefetching. A non-null `p_ct` receives each pixel's point in the
+/// target camera (zero rows for dropped pixels), from which the pose Jacobians follow.
+/// `Image` is GradientImage or IntensityImage (the same values; see gradient_image.hpp).
+using PatternJacobian3 = Eigen::Matrix<double, 8, 3, Eigen::RowMajor>;
+using PatternJacobian2 = Eigen::Matrix<double, 8, 2, Eigen::RowMajor>;
+template <class Image>
+int evaluate_pattern(const HostPatch& patch, const CameraModel& K_host, const CameraModel& K_target, const Image& target,
+                     const SE3& T_ct_ch, double rho, const double* ab_host, const double* ab_target,
+                     const PhotometricResidualSettings& s, double* residuals, PatternJacobian3* J_p, double* J_rho,
+                     PatternJacobian2* J_ab_host, PatternJacobian2* J_ab_target, const PatchPrefetcher* centre = nullptr,
+                     PatternJacobian3* p_ct = nullptr);
 
 
 /// What every PhotometricCost between one host camera and one target camera shares. Held once per
@@ -106,14 +109,14 @@ class PhotometricCost : public ceres::SizedCostFunction<8, 7, 7, 1, 2, 2>, publi
  public:
   /// Host camera h of body frame bh, target camera t of body frame bt. Images are pinhole.
   PhotometricCost(const HostPatch& patch, const CameraModel& K_host, const CameraModel& K_target,
-                  const GradientImage* target, const SE3& T_b_ch, const SE3& T_b_ct,
+                  const IntensityImage& target, const SE3& T_b_ch, const SE3& T_b_ct,
                   const PhotometricResidualSettings& settings);
   PhotometricCost(const HostPatch& patch, std::shared_ptr<const PhotometricCameraPair> cameras,
-                  const GradientImage* target);
+                  const IntensityImage& target);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
   /// Pose Jacobians 8x6 (tangent) instead of 8x7.
   bool EvaluateTangent(double const* const* parameters, double* residuals, double** jacobians) const override;
-  void Prefetch() const override { prefetcher_.prefetch(*target_); }
+  void Prefetch() const override { prefetcher_.prefetch(target_); }
   int FootprintBytes() const override { return sizeof(*this); }
   const PatchPrefetcher& prefetcher() const { return prefetcher_; }
 
@@ -121,27 +124,27 @@ class PhotometricCost : public ceres::SizedCostFunction<8, 7, 7, 1, 2, 2>, publi
   bool evaluate(double const* const* parameters, double* residuals, double** jacobians, bool tangent) const;
   HostPatch patch_;
   std::shared_ptr<const PhotometricCameraPair> cams_;
-  const GradientImage* target_;
+  IntensityImage target_;
   PatchPrefetcher prefetcher_;
 };
 
 class StaticStereoCost : public ceres::SizedCostFunction<8, 1, 2, 2>, public backend::TangentJacobianCost {
  public:
   StaticStereoCost(const HostPatch& patch, const CameraModel& K_host, const CameraModel& K_target,
-                   const GradientImage* target, const SE3& T_ct_ch, const PhotometricResidualSettings& settings);
-  StaticStereoCost(const HostPatch& patch, std::shared_ptr<const StereoCameraPair> cameras, const GradientImage* target);
+                   const IntensityImage& target, const SE3& T_ct_ch, const PhotometricResidualSettings& settings);
+  StaticStereoCost(const HostPatch& patch, std::shared_ptr<const StereoCameraPair> cameras, const IntensityImage& target);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
   /// No pose blocks: the tangent Jacobians are the ambient ones.
   bool EvaluateTangent(double const* const* parameters, double* residuals, double** jacobians) const override {
     return Evaluate(parameters, residuals, jacobians);
   }
-  void Prefetch() const override { prefetcher_.prefetch(*target_); }
+  void Prefetch() const override { prefetcher_.prefetch(target_); }
   int FootprintBytes() const override { return sizeof(*this); }
 
  private:
   HostPatch patch_;
   std::shared_ptr<const StereoCameraPair> cams_;
-  const GradientImage* target_;
+  IntensityImage target_;
   PatchPrefetcher prefetcher_;
 };
 

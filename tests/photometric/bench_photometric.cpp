@@ -36,6 +36,7 @@ double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std
 struct Window {
   CameraModel K;
   std::vector<GradientImage> images;
+  std::vector<cv::Mat> grey;  ///< the images' intensities, which the costs read
   std::vector<backend::PoseBlock> poses;
   std::vector<std::array<double, 2>> affine;
   struct Point {
@@ -74,6 +75,7 @@ Window make_window(int P, int K) {
       }
     if (k == 0) w.first_image = img;
     w.images.push_back(make_gradient_image(img));
+    w.grey.push_back(img);
     w.poses.push_back(backend::se3_to_block(T_w_c[k]));
     w.affine.push_back({0.0, 0.0});
   }
@@ -91,7 +93,7 @@ Window make_window(int P, int K) {
   for (size_t p = 0; p < w.points.size(); ++p)
     for (int t = 0; t < K; ++t) {
       if (t == w.points[p].host) continue;
-      w.costs.emplace_back(new PhotometricCost(w.points[p].patch, w.K, w.K, &w.images[t], SE3(), SE3(), settings));
+      w.costs.emplace_back(new PhotometricCost(w.points[p].patch, w.K, w.K, IntensityImage::of(w.grey[t]), SE3(), SE3(), settings));
       w.pairs.push_back({static_cast<int>(p), t});
     }
   return w;

@@ -74,6 +74,25 @@ TEST(GradientImage, IntensityInterpolationIsTheFullInterpolationsFirstChannel) {
   }
 }
 
+// The window's residuals read their targets through an IntensityImage (gradients on the fly):
+// every value, at the edges included, must be the GradientImage's bit for bit.
+TEST(IntensityImage, InterpolationIsTheGradientImagesBitForBit) {
+  const cv::Mat img = vti::test::render_texture(96, 64, 5);
+  const GradientImage g = make_gradient_image(img);
+  const IntensityImage v = IntensityImage::of(img);
+  ASSERT_EQ(v.w, g.w);
+  ASSERT_EQ(v.h, g.h);
+  for (int y = 0; y < g.h; ++y)
+    for (int x = 0; x < g.w; ++x) ASSERT_EQ(v.at(x, y), g.at(x, y).cast<double>()) << x << " " << y;
+  cv::RNG rng(4);
+  for (int i = 0; i < 4000; ++i) {
+    const double x = rng.uniform(0.0, g.w - 1.0001), y = rng.uniform(0.0, g.h - 1.0001);
+    const bool exact = i % 2 == 1;
+    ASSERT_EQ(interpolate(v, x, y, exact), interpolate(g, x, y, exact)) << x << " " << y;
+  }
+  EXPECT_THROW(IntensityImage::of(img(cv::Rect(1, 1, 40, 30))), std::exception);  // not continuous
+}
+
 TEST(PixelSelector, PicksTextureNotFlat) {
   // Left half textured, right half flat: candidates must concentrate on the left.
   cv::Mat img = vti::test::render_texture(320, 256, 4);

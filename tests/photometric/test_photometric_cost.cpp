@@ -45,6 +45,7 @@ struct Fixture {
   cv::Mat host_img = vti::test::render_texture(200, 160, 2);
   GradientImage target = make_gradient_image(target_img);
   GradientImage host = make_gradient_image(host_img);
+  IntensityImage target_view = IntensityImage::of(target_img);
   CameraModel K = pinhole(200, 160);
   PhotometricResidualSettings s;
   Fixture() {
@@ -57,7 +58,7 @@ struct Fixture {
 // parameter vectors [T_w_bh, T_w_bt, rho, ab_host, ab_target].
 struct PoseCase {
   explicit PoseCase(const Fixture& f)
-      : cost(make_host_patch(f.host, Vec2(93.3, 77.6), 50.0), f.K, f.K, &f.target, T_b_c(), T_b_c(), f.s) {
+      : cost(make_host_patch(f.host, Vec2(93.3, 77.6), 50.0), f.K, f.K, f.target_view, T_b_c(), T_b_c(), f.s) {
     const SE3 T_w_bh(so3::exp(Vec3(0.1, 0.2, -0.1)), Vec3(1, 2, 0.5));
     const SE3 T_w_bt = T_w_bh * SE3(so3::exp(Vec3(0.02, -0.03, 0.01)), Vec3(0.1, -0.05, 0.08));
     x = {pose_vec(T_w_bh), pose_vec(T_w_bt), VectorXd::Constant(1, 0.4), (VectorXd(2) << 0.1, 3.0).finished(),
@@ -169,7 +170,7 @@ TEST(StaticStereoCost, JacobiansMatchNumeric) {
   Fixture f;
   const SE3 T_cr_cl(so3::exp(Vec3(0.005, 0.01, -0.004)), Vec3(-0.3, 0.002, 0.001));
   const HostPatch patch = make_host_patch(f.host, Vec2(120.4, 60.2), 50.0);
-  StaticStereoCost cost(patch, f.K, f.K, &f.target, T_cr_cl, f.s);
+  StaticStereoCost cost(patch, f.K, f.K, f.target_view, T_cr_cl, f.s);
   std::vector<VectorXd> x = {VectorXd::Constant(1, 0.25), (VectorXd(2) << 0.02, 1.0).finished(),
                              (VectorXd(2) << 0.1, -4.0).finished()};
   auto eval = [&](const std::vector<VectorXd>& xs, std::vector<MatrixXd>* J) {
@@ -339,7 +340,7 @@ TEST(PhotometricCost, SharedCameraPairGivesTheSameResultInFourCacheLines) {
   Fixture f;
   PoseCase pc(f);
   const auto pair = PhotometricCameraPair::make(f.K, f.K, PoseCase::T_b_c(), PoseCase::T_b_c(), f.s);
-  const PhotometricCost shared(make_host_patch(f.host, Vec2(93.3, 77.6), 50.0), pair, &f.target);
+  const PhotometricCost shared(make_host_patch(f.host, Vec2(93.3, 77.6), 50.0), pair, f.target_view);
   const auto& x = pc.x;
   const double* p[5] = {x[0].data(), x[1].data(), x[2].data(), x[3].data(), x[4].data()};
   double r1[8], r2[8], J1[8 * 7], J2[8 * 7];
