@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -169,6 +170,11 @@ void SchurLmProblem::add_residual(const ceres::CostFunction* cost, const ceres::
   residual_block_ids_.push_back(std::move(ids));
   const auto* tangent = dynamic_cast<const TangentJacobianCost*>(cost);
   tangent_costs_.push_back(tangent);
+  // The pair path needs blocks 0 and 1 to be distinct 6-d frame blocks (poses).
+  const std::vector<int>& rids = residual_block_ids_.back();
+  relative_pose_.push_back(relative_pose_enabled_ && tangent && tangent->HasRelativePoseMap() && rids.size() >= 2 &&
+                           rids[0] != rids[1] && !blocks_[rids[0]].point && !blocks_[rids[1]].point &&
+                           blocks_[rids[0]].tangent == 6 && blocks_[rids[1]].tangent == 6);
   footprints_.push_back(tangent ? Footprint{static_cast<const char*>(dynamic_cast<const void*>(cost)), tangent->FootprintBytes()}
                                 : Footprint{});
 }
@@ -247,6 +253,23 @@ void add_AtB(const double* A, int ta, const double* B, int tb, int m, Eigen::Mat
 }
 }  // namespace
 
+namespace {
+// The normal equations of the residuals of one part that share their blocks and whose blocks 0
+// and 1 are a relative pose pair (TangentJacobianCost::HasRelativePoseMap): summed over the
+// "reduced" blocks (every frame block but block 1), and expanded to the full blocks once per
+// evaluation with J_1 = J_0 M. For the window: one (host, target, cameras) pair's points.
+struct PairAccumulator {
+  std::vector<int> ids;      // the residual's block ids, -1 for the point
+  std::vector<int> reduced;  // parameter indices of the reduced frame blocks, in order
+  std::vector<int> start;    // per parameter: offset in the reduced system (-1: not in it)
+  int dim = 0;
+  Eigen::MatrixXd G;  // reduced J^T J, lower triangle
+  Eigen::VectorXd g;
+  Eigen::Matrix<double, 6, 6, Eigen::RowMajor> M;
+  bool active = false;
+};
+}  // namespace
+
 bool SchurLmProblem::evaluate_part(size_t part_index, double* cost_out, Linearisation* lin,
                                    std::vector<double>* norms) const {
   const bool want_jacobians = lin != nullptr;
@@ -259,6 +282,44 @@ bool SchurLmProblem::evaluate_part(size_t part_index, double* cost_out, Linearis
   std::vector<std::vector<double>> jac_amb, jac_tan;
   std::vector<double*> J;  // per parameter: rows x tangent (null when constant)
   double cost = 0;
+  std::vector<PairAccumulator> pairs(want_jacobians ? part_pair_count_[part_index] : 0);
+  // Adds a pair's sums to the part's frame system: H_full = E^T G E, g_full = E^T g with E the
+  // identity on the reduced blocks plus M from block 0 into block 1.
+  auto flush_pair = [&](PairAccumulator& pair) {
+    if (!pair.active) return;
+    pair.active = false;
+    const size_t nb = pair.ids.size();
+    std::vector<int> full_start(nb, -1);
+    int full_dim = 0;
+    for (size_t i = 0; i < nb; ++i) {
+      if (pair.start[i] < 0 && i != 1) continue;
+      full_start[i] = full_dim;
+      full_dim += blocks_[pair.ids[i]].tangent;
+    }
+    Eigen::MatrixXd E = Eigen::MatrixXd::Zero(pair.dim, full_dim);
+    for (int i : pair.reduced) {
+      const int t = blocks_[pair.ids[i]].tangent;
+      E.block(pair.start[i], full_start[i], t, t).setIdentity();
+    }
+    E.block<6, 6>(pair.start[0], full_start[1]) = pair.M;
+    const Eigen::MatrixXd G = pair.G.selfadjointView<Eigen::Lower>();
+    const Eigen::MatrixXd H_full = E.transpose() * G * E;
+    const Eigen::VectorXd g_full = E.transpose() * pair.g;
+    Eigen::MatrixXd& H = lin->H_part[part_index];
+    Eigen::VectorXd& g = lin->g_part[part_index];
+    for (size_t a = 0; a < nb; ++a) {
+      if (full_start[a] < 0) continue;
+      const Block& A = blocks_[pair.ids[a]];
+      g.segment(A.offset, A.tangent) += g_full.segment(full_start[a], A.tangent);
+      for (size_t b = 0; b < nb; ++b) {
+        if (full_start[b] < 0) continue;
+        const Block& B = blocks_[pair.ids[b]];
+        if (B.offset > A.offset) continue;
+        H.block(A.offset, B.offset, A.tangent, B.tangent) +=
+            H_full.block(full_start[a], full_start[b], A.tangent, B.tangent);
+      }
+    }
+  };
   // How many residuals ahead the next image reads are announced (TangentJacobianCost::Prefetch).
   // Two ahead: quick DAY-OUT stereo-rgb blocking, window solve mean 121-135 ms without, 99-112 ms
   // with it (three interleaved runs each; four ahead gave 103-105 ms), trajectories byte-identical.
@@ -281,6 +342,8 @@ bool SchurLmProblem::evaluate_part(size_t part_index, double* cost_out, Linearis
     const TangentJacobianCost* tangent_cost = tangent_costs_[ri];
     const int m = f.cost->num_residuals();
     const size_t nb = ids.size();
+    // Relative-pose path (pair_slot_ set by solve(): both poses free).
+    const bool relative = want_jacobians && pair_slot_[ri] >= 0;
     params.resize(nb);
     jac_ptrs.assign(nb, nullptr);
     J.assign(nb, nullptr);
@@ -291,7 +354,7 @@ bool SchurLmProblem::evaluate_part(size_t part_index, double* cost_out, Linearis
     for (size_t i = 0; i < nb; ++i) {
       const Block& b = blocks_[ids[i]];
       params[i] = b.x;
-      if (!want_jacobians || b.constant) continue;
+      if (!want_jacobians || b.constant || (relative && i == 1)) continue;
       jac_tan[i].resize(static_cast<size_t>(m) * b.tangent);
       J[i] = jac_tan[i].data();
       if (tangent_cost || !b.manifold) {
@@ -325,19 +388,52 @@ bool SchurLmProblem::evaluate_part(size_t part_index, double* cost_out, Linearis
         if (J[i]) correct_jacobian(c, res.data(), m, J[i], blocks_[ids[i]].tangent);
       for (int k = 0; k < m; ++k) res[k] *= c.residual_scaling;
     }
-    Eigen::MatrixXd& H = lin->H_part[part_index];
-    Eigen::VectorXd& g = lin->g_part[part_index];
-    for (size_t a = 0; a < nb; ++a) {
-      const Block& A = blocks_[ids[a]];
-      if (!J[a] || A.point) continue;
-      add_Jt_v(J[a], A.tangent, res.data(), m, g.data() + A.offset);
-      for (size_t b = 0; b < nb; ++b) {
-        const Block& B = blocks_[ids[b]];
-        if (!J[b] || B.point || B.offset > A.offset) continue;
-        if (B.offset == A.offset)
-          add_AtA_lower(J[a], A.tangent, m, H, A.offset);
-        else
-          add_AtB(J[a], A.tangent, J[b], B.tangent, m, H, A.offset, B.offset);
+    PairAccumulator* pair_ptr = relative ? &pairs[pair_slot_[ri]] : nullptr;
+    if (relative) {
+      PairAccumulator& pair = *pair_ptr;
+      if (!pair.active) {
+        pair.ids.clear();
+        for (size_t i = 0; i < nb; ++i) pair.ids.push_back(blocks_[ids[i]].point ? -1 : ids[i]);
+        pair.reduced.clear();
+        pair.start.assign(nb, -1);
+        pair.dim = 0;
+        for (size_t i = 0; i < nb; ++i) {
+          if (!J[i] || blocks_[ids[i]].point) continue;
+          pair.reduced.push_back(static_cast<int>(i));
+          pair.start[i] = pair.dim;
+          pair.dim += blocks_[ids[i]].tangent;
+        }
+        pair.G.setZero(pair.dim, pair.dim);
+        pair.g.setZero(pair.dim);
+        tangent_cost->RelativePoseMap(blocks_[ids[0]].x, blocks_[ids[1]].x, pair.M.data());
+        pair.active = true;
+      }
+      for (int a : pair.reduced) {
+        const Block& A = blocks_[ids[a]];
+        add_Jt_v(J[a], A.tangent, res.data(), m, pair.g.data() + pair.start[a]);
+        for (int b : pair.reduced) {
+          if (pair.start[b] > pair.start[a]) continue;
+          if (a == b)
+            add_AtA_lower(J[a], A.tangent, m, pair.G, pair.start[a]);
+          else
+            add_AtB(J[a], A.tangent, J[b], blocks_[ids[b]].tangent, m, pair.G, pair.start[a], pair.start[b]);
+        }
+      }
+    } else {
+      Eigen::MatrixXd& H = lin->H_part[part_index];
+      Eigen::VectorXd& g = lin->g_part[part_index];
+      for (size_t a = 0; a < nb; ++a) {
+        const Block& A = blocks_[ids[a]];
+        if (!J[a] || A.point) continue;
+        add_Jt_v(J[a], A.tangent, res.data(), m, g.data() + A.offset);
+        for (size_t b = 0; b < nb; ++b) {
+          const Block& B = blocks_[ids[b]];
+          if (!J[b] || B.point || B.offset > A.offset) continue;
+          if (B.offset == A.offset)
+            add_AtA_lower(J[a], A.tangent, m, H, A.offset);
+          else
+            add_AtB(J[a], A.tangent, J[b], B.tangent, m, H, A.offset, B.offset);
+        }
       }
     }
     if (point_param < 0) continue;
@@ -347,19 +443,37 @@ bool SchurLmProblem::evaluate_part(size_t part_index, double* cost_out, Linearis
       P.h += jpt[k] * jpt[k];
       P.g += jpt[k] * res[k];
     }
+    auto coupling = [&P](int id, int tangent) {
+      size_t k = 0;
+      while (k < P.blocks.size() && P.blocks[k] != id) ++k;
+      if (k == P.blocks.size()) {
+        P.blocks.push_back(id);
+        P.w_start.push_back(static_cast<int>(P.w.size()));
+        P.w.resize(P.w.size() + tangent, 0.0);
+      }
+      return P.w.data() + P.w_start[k];
+    };
     for (size_t a = 0; a < nb; ++a) {
       const Block& A = blocks_[ids[a]];
       if (!J[a] || A.point) continue;
-      size_t k = 0;
-      while (k < P.blocks.size() && P.blocks[k] != ids[a]) ++k;
-      if (k == P.blocks.size()) {
-        P.blocks.push_back(ids[a]);
-        P.w_start.push_back(static_cast<int>(P.w.size()));
-        P.w.resize(P.w.size() + A.tangent, 0.0);
+      if (relative && a == 0) {
+        // J_1^T J_p = M^T (J_0^T J_p).
+        double w0[6] = {0, 0, 0, 0, 0, 0};
+        add_Jt_v_inplace(J[0], 6, jpt, m, w0);
+        double* out0 = coupling(ids[0], 6);
+        for (int r = 0; r < 6; ++r) out0[r] += w0[r];
+        double* out1 = coupling(ids[1], 6);
+        for (int c = 0; c < 6; ++c) {
+          double v = 0;
+          for (int r = 0; r < 6; ++r) v += pair_ptr->M(r, c) * w0[r];
+          out1[c] += v;
+        }
+        continue;
       }
-      add_Jt_v_inplace(J[a], A.tangent, jpt, m, P.w.data() + P.w_start[k]);
+      add_Jt_v_inplace(J[a], A.tangent, jpt, m, coupling(ids[a], A.tangent));
     }
   }
+  for (PairAccumulator& pair : pairs) flush_pair(pair);  // slot order: deterministic
   *cost_out = cost;
   return std::isfinite(cost);
 }
@@ -427,6 +541,21 @@ SchurLmSummary SchurLmProblem::solve(const SchurLmOptions& o) {
     parts_.assign(T, {});
     for (size_t ri = 0; ri < residuals_.size(); ++ri)
       parts_[point_of[ri] < 0 ? 0 : part_of_point[point_of[ri]]].push_back(static_cast<int>(ri));
+    // Relative-pose residuals with both poses free share one accumulator per part and block
+    // tuple (the point's place marked, so one slot has one parameter layout).
+    pair_slot_.assign(residuals_.size(), -1);
+    part_pair_count_.assign(T, 0);
+    for (int k = 0; k < T; ++k) {
+      std::map<std::vector<int>, int> slots;
+      for (int ri : parts_[k]) {
+        const auto& ids = residual_block_ids_[ri];
+        if (!relative_pose_[ri] || blocks_[ids[0]].constant || blocks_[ids[1]].constant) continue;
+        std::vector<int> key;
+        for (int id : ids) key.push_back(blocks_[id].point ? -1 : id);
+        pair_slot_[ri] = slots.emplace(std::move(key), static_cast<int>(slots.size())).first->second;
+      }
+      part_pair_count_[k] = static_cast<int>(slots.size());
+    }
   }
   Eigen::VectorXd dx = Eigen::VectorXd::Zero(F), dp = Eigen::VectorXd::Zero(n_points);
   // Snapshot storage for rejected steps.

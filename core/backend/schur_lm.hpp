@@ -81,6 +81,9 @@ class SchurLmProblem {
   void set_constant(double* x);
   /// Every block must have been added before; at most one of them a point block.
   void add_residual(const ceres::CostFunction* cost, const ceres::LossFunction* loss, const std::vector<double*>& blocks);
+  /// Off: every residual's blocks are summed one by one, as for costs without a relative pose
+  /// map (for tests of the pair path; affects residuals added afterwards).
+  void set_relative_pose_pairs(bool on) { relative_pose_enabled_ = on; }
 
   bool has_block(const double* x) const;
   const ceres::Manifold* manifold(const double* x) const;
@@ -122,6 +125,8 @@ class SchurLmProblem {
   // Looked up by address, never iterated: no effect on determinism.
   std::unordered_map<const double*, int> index_;
   std::vector<const TangentJacobianCost*> tangent_costs_;  // per residual, null when not provided
+  std::vector<char> relative_pose_;  // per residual: summed per pose pair (TangentJacobianCost::HasRelativePoseMap)
+  bool relative_pose_enabled_ = true;
   struct Footprint {
     const char* start = nullptr;  // the most-derived cost object
     int bytes = 0;                // TangentJacobianCost::FootprintBytes
@@ -129,6 +134,8 @@ class SchurLmProblem {
   std::vector<Footprint> footprints_;  // per residual
   // Set by solve(): the evaluation parts and the per-part frame systems.
   std::vector<std::vector<int>> parts_;
+  std::vector<int> pair_slot_;        // per residual: its pose pair's accumulator in its part, -1 none
+  std::vector<int> part_pair_count_;  // per part: accumulators
   int frame_dim_ = 0, n_points_ = 0;
   std::vector<double> squared_norms_;
 };

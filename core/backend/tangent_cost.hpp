@@ -17,6 +17,14 @@ class TangentJacobianCost {
   /// Bytes from the start of the most-derived object that an evaluation reads (its own data); the
   /// solver prefetches them a few residuals ahead. 0: nothing to prefetch.
   virtual int FootprintBytes() const { return 0; }
+  /// Optional: parameter blocks 0 and 1 are poses (tangent size 6) that the residual depends on
+  /// only through their relative pose, so that d r / d x_1 = (d r / d x_0) M for a 6x6 M of the
+  /// two poses alone (the photometric residual: M = -Adj(T_0^-1 T_1)). The solver then asks for
+  /// block 0's Jacobian only (jacobians[1] null) and sums the normal equations once per pose
+  /// pair instead of once per residual, as DSO does with its relative-pose Hessians.
+  virtual bool HasRelativePoseMap() const { return false; }
+  /// Writes M (6x6, row-major) for poses x_0 and x_1.
+  virtual void RelativePoseMap(const double* /*pose0*/, const double* /*pose1*/, double* /*M*/) const {}
 };
 
 }  // namespace vti::backend

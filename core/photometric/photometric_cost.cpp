@@ -194,18 +194,22 @@ bool PhotometricCost::evaluate(double const* const* P, double* residuals, double
     const Vec3& t_t = c.T_ct_b.translation();
     for (int k = 0; k < kPatternSize; ++k) {
       const Vec3 g = J_p.row(k).transpose(), p = p_ct.row(k).transpose();
-      C_h.row(k) = (p - t_h).cross(g).transpose();
-      C_t.row(k) = (p - t_t).cross(g).transpose();
+      if (jac[0]) C_h.row(k) = (p - t_h).cross(g).transpose();
+      if (jac[1]) C_t.row(k) = (p - t_t).cross(g).transpose();
     }
     const Mat3 R_ct_bh = T_ct_bh.rotation(), R_ct_b = c.T_ct_b.rotation();
     using J86 = Eigen::Matrix<double, 8, 6, Eigen::RowMajor>;
     J86 Jh_local, Jt_local;
     // Tangent: straight into the caller's buffers.
     Eigen::Map<J86> Jh(tangent && jac[0] ? jac[0] : Jh_local.data()), Jt(tangent && jac[1] ? jac[1] : Jt_local.data());
-    Jh.leftCols<3>().noalias() = J_p * R_ct_bh;
-    Jh.rightCols<3>().noalias() = C_h * R_ct_bh;
-    Jt.leftCols<3>().noalias() = -J_p * R_ct_b;
-    Jt.rightCols<3>().noalias() = -C_t * R_ct_b;
+    if (jac[0]) {
+      Jh.leftCols<3>().noalias() = J_p * R_ct_bh;
+      Jh.rightCols<3>().noalias() = C_h * R_ct_bh;
+    }
+    if (jac[1]) {
+      Jt.leftCols<3>().noalias() = -J_p * R_ct_b;
+      Jt.rightCols<3>().noalias() = -C_t * R_ct_b;
+    }
     if (!tangent && jac[0]) lift_pose_jacobian_rows(Jh, P[0], jac[0]);
     if (!tangent && jac[1]) lift_pose_jacobian_rows(Jt, P[1], jac[1]);
   }
@@ -213,6 +217,12 @@ bool PhotometricCost::evaluate(double const* const* P, double* residuals, double
   if (jac[3]) Eigen::Map<Eigen::Matrix<double, 8, 2, Eigen::RowMajor>>{jac[3]} = J_abh;
   if (jac[4]) Eigen::Map<Eigen::Matrix<double, 8, 2, Eigen::RowMajor>>{jac[4]} = J_abt;
   return true;
+}
+
+void PhotometricCost::RelativePoseMap(const double* pose_host, const double* pose_target, double* M) const {
+  // T_w_bt Exp(d) changes T_bt_bh to Exp(-d) T_bt_bh = T_bt_bh Exp(-Adj(T_bh_bt) d) (first order).
+  const Mat6 A = -(pose_from(pose_host).inverse() * pose_from(pose_target)).adjoint();
+  Eigen::Map<Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>{M} = A;
 }
 
 StaticStereoCost::StaticStereoCost(const HostPatch& patch, const CameraModel& K_host, const CameraModel& K_target,

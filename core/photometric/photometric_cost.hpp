@@ -118,6 +118,9 @@ class PhotometricCost : public ceres::SizedCostFunction<8, 7, 7, 1, 2, 2>, publi
   bool EvaluateTangent(double const* const* parameters, double* residuals, double** jacobians) const override;
   void Prefetch() const override { prefetcher_.prefetch(target_); }
   int FootprintBytes() const override { return sizeof(*this); }
+  /// The residual sees the poses only through T_bt_bh: d r / d target = -(d r / d host) Adj(T_bh_bt).
+  bool HasRelativePoseMap() const override { return true; }
+  void RelativePoseMap(const double* pose_host, const double* pose_target, double* M) const override;
   const PatchPrefetcher& prefetcher() const { return prefetcher_; }
 
  private:

@@ -153,6 +153,30 @@ TEST(PhotometricCost, TangentJacobiansMatchNumeric) {
   }
 }
 
+// The solver's per-pose-pair path rests on d r / d target = (d r / d host) M with M from the two
+// poses alone; and asking for the host block only must give the same host Jacobian.
+TEST(PhotometricCost, TargetPoseJacobianIsTheHostsTimesTheRelativePoseMap) {
+  Fixture f;
+  PoseCase pc(f);
+  const auto& x = pc.x;
+  const double* p[5] = {x[0].data(), x[1].data(), x[2].data(), x[3].data(), x[4].data()};
+  using J86 = Eigen::Matrix<double, 8, 6, Eigen::RowMajor>;
+  J86 Jh, Jt, Jh_only;
+  double r[8], r_only[8];
+  double* both[5] = {Jh.data(), Jt.data(), nullptr, nullptr, nullptr};
+  double* host_only[5] = {Jh_only.data(), nullptr, nullptr, nullptr, nullptr};
+  ASSERT_TRUE(pc.cost.EvaluateTangent(p, r, both));
+  ASSERT_TRUE(pc.cost.EvaluateTangent(p, r_only, host_only));
+  EXPECT_EQ(Jh, Jh_only);
+  for (int k = 0; k < 8; ++k) EXPECT_EQ(r[k], r_only[k]);
+  ASSERT_TRUE(pc.cost.HasRelativePoseMap());
+  Eigen::Matrix<double, 6, 6, Eigen::RowMajor> M;
+  pc.cost.RelativePoseMap(x[0].data(), x[1].data(), M.data());
+  const J86 predicted = Jh * M;
+  EXPECT_GT(Jt.norm(), 1e-3);
+  EXPECT_LT((predicted - Jt).norm(), 1e-9 * Jt.norm()) << "\n" << predicted << "\n\n" << Jt;
+}
+
 TEST(PhotometricCost, HuberTransformIsExactHuber) {
   // 0.5 * r'^2 must equal the Huber loss on both sides of the threshold.
   for (double r : {-30.0, -9.5, -3.0, 0.0, 2.0, 9.0, 15.0, 100.0}) {
