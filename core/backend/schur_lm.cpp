@@ -621,28 +621,44 @@ SchurLmSummary SchurLmProblem::solve(const SchurLmOptions& o) {
     if (seconds_since(t0) > o.max_time_s) break;
     const auto tl = Clock::now();
     const double mu = 1.0 / radius;
-    Eigen::MatrixXd S = lin.H;
-    Eigen::VectorXd gr = lin.g;
-    for (int i = 0; i < F; ++i) S(i, i) += mu * damping(lin.H(i, i), scale_frame[i]);
-    for (int j = 0; j < n_points; ++j) {
-      const auto& P = lin.points[j];
-      h_damped[j] = P.h + mu * damping(P.h, scale_point[j]);
-      const double inv = 1.0 / h_damped[j];
-      for (size_t a = 0; a < P.blocks.size(); ++a) {
-        const Block& A = blocks_[P.blocks[a]];
-        const double* wa = P.w.data() + P.w_start[a];
-        for (int r = 0; r < A.tangent; ++r) gr[A.offset + r] -= wa[r] * P.g * inv;
-        for (size_t b = 0; b < P.blocks.size(); ++b) {
-          const Block& B = blocks_[P.blocks[b]];
-          if (B.offset > A.offset) continue;
-          const double* wb = P.w.data() + P.w_start[b];
-          const bool diagonal = a == b;  // lower triangle only, as above
-          for (int c = 0; c < B.tangent; ++c) {
-            const double wbc = wb[c] * inv;
-            for (int r = diagonal ? c : 0; r < A.tangent; ++r) S(A.offset + r, B.offset + c) -= wa[r] * wbc;
+    // The points' Schur complement, sum_j w_j w_j^T / h_j, in fixed point ranges on the
+    // evaluation threads, subtracted in part order (deterministic for a given thread count).
+    const int T = std::max(1, o.threads);
+    std::vector<Eigen::MatrixXd> S_points(T);
+    std::vector<Eigen::VectorXd> g_points(T);
+    run_parts(T, [&](int k) {
+      Eigen::MatrixXd& Sk = S_points[k];
+      Eigen::VectorXd& gk = g_points[k];
+      Sk.setZero(F, F);
+      gk.setZero(F);
+      const auto [first, last] = part_range(static_cast<size_t>(n_points), T, k);
+      for (size_t j = first; j < last; ++j) {
+        const auto& P = lin.points[j];
+        h_damped[j] = P.h + mu * damping(P.h, scale_point[j]);
+        const double inv = 1.0 / h_damped[j];
+        for (size_t a = 0; a < P.blocks.size(); ++a) {
+          const Block& A = blocks_[P.blocks[a]];
+          const double* wa = P.w.data() + P.w_start[a];
+          for (int r = 0; r < A.tangent; ++r) gk[A.offset + r] += wa[r] * P.g * inv;
+          for (size_t b = 0; b < P.blocks.size(); ++b) {
+            const Block& B = blocks_[P.blocks[b]];
+            if (B.offset > A.offset) continue;
+            const double* wb = P.w.data() + P.w_start[b];
+            const bool diagonal = a == b;  // lower triangle only, as above
+            for (int c = 0; c < B.tangent; ++c) {
+              const double wbc = wb[c] * inv;
+              for (int r = diagonal ? c : 0; r < A.tangent; ++r) Sk(A.offset + r, B.offset + c) += wa[r] * wbc;
+            }
           }
         }
       }
+    });
+    Eigen::MatrixXd S = lin.H;
+    Eigen::VectorXd gr = lin.g;
+    for (int i = 0; i < F; ++i) S(i, i) += mu * damping(lin.H(i, i), scale_frame[i]);
+    for (int k = 0; k < T; ++k) {
+      S.triangularView<Eigen::Lower>() -= S_points[k];
+      gr -= g_points[k];
     }
     bool step_valid = true;
     if (F > 0) {
