@@ -2,6 +2,10 @@
 
 #include "core/photometric/affine.hpp"
 
+#include <cstring>
+
+#include "core/backend/parameter_blocks.hpp"
+
 namespace vti::photometric {
 
 HostPatch make_host_patch(const GradientImage& host, const Vec2& uv, double gradient_c) {
@@ -17,9 +21,12 @@ HostPatch make_host_patch(const GradientImage& host, const Vec2& uv, double grad
   return p;
 }
 
+namespace {
+// evaluate_pattern with the host-to-target camera transform as (R, t): the window's cost keeps
+// them between residuals of one pose pair (RelativePoseCache below).
 template <class Image>
-int evaluate_pattern(const HostPatch& patch, const CameraModel& Kh, const CameraModel& Kt, const Image& target,
-                     const SE3& T_ct_ch, double rho, const double* ab_host, const double* ab_target,
+int evaluate_pattern_rt(const HostPatch& patch, const CameraModel& Kh, const CameraModel& Kt, const Image& target,
+                     const Mat3& R, const Vec3& t, double rho, const double* ab_host, const double* ab_target,
                      const PhotometricResidualSettings& s, double* res,
                      Eigen::Matrix<double, 8, 3, Eigen::RowMajor>* J_p, double* J_rho,
                      Eigen::Matrix<double, 8, 2, Eigen::RowMajor>* J_abh,
@@ -38,8 +45,6 @@ int evaluate_pattern(const HostPatch& patch, const CameraModel& Kh, const Camera
     return 0;
   }
   const AffineRelative aff = relative_affine(ab_host, ab_target, s.exposure_ratio);
-  const Mat3 R = T_ct_ch.rotation();
-  const Vec3& t = T_ct_ch.translation();
   // The pattern's rays differ from the centre's by fixed steps along the host image axes, so the
   // rotated ray of pixel k is R ray_c + dx_k R e_x / fx + dy_k R e_y / fy: one division per
   // residual instead of three per pixel.
@@ -92,6 +97,17 @@ int evaluate_pattern(const HostPatch& patch, const CameraModel& Kh, const Camera
     }
   }
   return inside;
+}
+}  // namespace
+
+template <class Image>
+int evaluate_pattern(const HostPatch& patch, const CameraModel& Kh, const CameraModel& Kt, const Image& target,
+                     const SE3& T_ct_ch, double rho, const double* ab_host, const double* ab_target,
+                     const PhotometricResidualSettings& s, double* res, PatternJacobian3* J_p, double* J_rho,
+                     PatternJacobian2* J_abh, PatternJacobian2* J_abt, const PatchPrefetcher* centre,
+                     PatternJacobian3* p_ct) {
+  return evaluate_pattern_rt(patch, Kh, Kt, target, T_ct_ch.rotation(), T_ct_ch.translation(), rho, ab_host,
+                             ab_target, s, res, J_p, J_rho, J_abh, J_abt, centre, p_ct);
 }
 template int evaluate_pattern<GradientImage>(const HostPatch&, const CameraModel&, const CameraModel&,
                                              const GradientImage&, const SE3&, double, const double*, const double*,
@@ -166,21 +182,57 @@ void PatchPrefetcher::prefetch(const IntensityImage& im) const {
   }
 }
 
-bool PhotometricCost::evaluate(double const* const* P, double* residuals, double** jac, bool tangent) const {
-  const SE3 T_w_bh = pose_from(P[0]), T_w_bt = pose_from(P[1]);
+namespace {
+// The camera transforms of the last pose pair and extrinsics this thread evaluated. The window
+// adds a host's residuals target by target, so consecutive evaluations mostly share them; the
+// key is every input they are computed from (compared as bytes: a spurious difference only
+// recomputes), so a hit gives the same values bit for bit.
+struct RelativePoseCache {
+  double host[backend::kPoseSize] = {}, target[backend::kPoseSize] = {};
+  SE3 T_ct_b, T_b_ch;
+  Mat3 R_ct_ch, R_ct_bh, R_ct_b;
+  Vec3 t_ct_ch, t_ct_bh;
+  bool valid = false;
+};
+thread_local RelativePoseCache t_relative_pose;
+
+const RelativePoseCache& relative_pose(const double* host, const double* target, const PhotometricCameraPair& c) {
+  RelativePoseCache& rc = t_relative_pose;
+  constexpr size_t kPoseBytes = sizeof(double) * backend::kPoseSize;
+  if (rc.valid && std::memcmp(rc.host, host, kPoseBytes) == 0 && std::memcmp(rc.target, target, kPoseBytes) == 0 &&
+      std::memcmp(&rc.T_ct_b, &c.T_ct_b, sizeof(SE3)) == 0 && std::memcmp(&rc.T_b_ch, &c.T_b_ch, sizeof(SE3)) == 0)
+    return rc;
+  const SE3 T_w_bh = pose_from(host), T_w_bt = pose_from(target);
   const SE3 T_bt_bh = T_w_bt.inverse() * T_w_bh;
-  const PhotometricCameraPair& c = *cams_;
   const SE3 T_ct_bh = c.T_ct_b * T_bt_bh;
   const SE3 T_ct_ch = T_ct_bh * c.T_b_ch;
+  std::memcpy(rc.host, host, kPoseBytes);
+  std::memcpy(rc.target, target, kPoseBytes);
+  rc.T_ct_b = c.T_ct_b;
+  rc.T_b_ch = c.T_b_ch;
+  rc.R_ct_ch = T_ct_ch.rotation();
+  rc.t_ct_ch = T_ct_ch.translation();
+  rc.R_ct_bh = T_ct_bh.rotation();
+  rc.t_ct_bh = T_ct_bh.translation();
+  rc.R_ct_b = c.T_ct_b.rotation();
+  rc.valid = true;
+  return rc;
+}
+}  // namespace
+
+bool PhotometricCost::evaluate(double const* const* P, double* residuals, double** jac, bool tangent) const {
+  const PhotometricCameraPair& c = *cams_;
+  const RelativePoseCache& rp = relative_pose(P[0], P[1], c);
   const double rho = P[2][0];
   using J83 = Eigen::Matrix<double, 8, 3, Eigen::RowMajor>;
   J83 J_p, p_ct;
   Eigen::Matrix<double, 8, 2, Eigen::RowMajor> J_abh, J_abt;
   double J_rho[8];
   const bool want_pose = jac && (jac[0] || jac[1]);
-  evaluate_pattern(patch_, c.K_host, c.K_target, target_, T_ct_ch, rho, P[3], P[4], c.settings, residuals,
-                   want_pose ? &J_p : nullptr, jac && jac[2] ? J_rho : nullptr, jac && jac[3] ? &J_abh : nullptr,
-                   jac && jac[4] ? &J_abt : nullptr, &prefetcher_, want_pose ? &p_ct : nullptr);
+  evaluate_pattern_rt(patch_, c.K_host, c.K_target, target_, rp.R_ct_ch, rp.t_ct_ch, rho, P[3], P[4], c.settings,
+                      residuals, want_pose ? &J_p : nullptr, jac && jac[2] ? J_rho : nullptr,
+                      jac && jac[3] ? &J_abh : nullptr, jac && jac[4] ? &J_abt : nullptr, &prefetcher_,
+                      want_pose ? &p_ct : nullptr);
   if (!jac) return true;
   if (want_pose) {
     // Per pixel k, with g = d r_k / d p (row) and p the point in the target camera:
@@ -190,14 +242,15 @@ bool PhotometricCost::evaluate(double const* const* P, double* residuals, double
     // ((p - t_ct_bh) x g) R_ct_bh and -((p - t_ct_b) x g) R_ct_b: everything comes from p and g,
     // and the 8 rows go through each rotation as one 8x3 product. Dropped pixels have g = 0.
     J83 C_h, C_t;
-    const Vec3& t_h = T_ct_bh.translation();
+    const Vec3& t_h = rp.t_ct_bh;
     const Vec3& t_t = c.T_ct_b.translation();
     for (int k = 0; k < kPatternSize; ++k) {
       const Vec3 g = J_p.row(k).transpose(), p = p_ct.row(k).transpose();
       if (jac[0]) C_h.row(k) = (p - t_h).cross(g).transpose();
       if (jac[1]) C_t.row(k) = (p - t_t).cross(g).transpose();
     }
-    const Mat3 R_ct_bh = T_ct_bh.rotation(), R_ct_b = c.T_ct_b.rotation();
+    const Mat3& R_ct_bh = rp.R_ct_bh;
+    const Mat3& R_ct_b = rp.R_ct_b;
     using J86 = Eigen::Matrix<double, 8, 6, Eigen::RowMajor>;
     J86 Jh_local, Jt_local;
     // Tangent: straight into the caller's buffers.

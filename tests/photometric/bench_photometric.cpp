@@ -90,11 +90,15 @@ Window make_window(int P, int K) {
       w.points.push_back({k, make_host_patch(w.images[k], uv, 50.0), 1.0 / s});
     }
   PhotometricResidualSettings settings;
-  for (size_t p = 0; p < w.points.size(); ++p)
+  // In the window's order: host by host, each host's points target by target.
+  for (int h = 0; h < K; ++h)
     for (int t = 0; t < K; ++t) {
-      if (t == w.points[p].host) continue;
-      w.costs.emplace_back(new PhotometricCost(w.points[p].patch, w.K, w.K, IntensityImage::of(w.grey[t]), SE3(), SE3(), settings));
-      w.pairs.push_back({static_cast<int>(p), t});
+      if (t == h) continue;
+      for (size_t p = 0; p < w.points.size(); ++p) {
+        if (w.points[p].host != h) continue;
+        w.costs.emplace_back(new PhotometricCost(w.points[p].patch, w.K, w.K, IntensityImage::of(w.grey[t]), SE3(), SE3(), settings));
+        w.pairs.push_back({static_cast<int>(p), t});
+      }
     }
   return w;
 }
