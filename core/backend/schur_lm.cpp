@@ -617,19 +617,8 @@ SchurLmSummary SchurLmProblem::solve(const SchurLmOptions& o) {
   for (int i = 0; i < F; ++i) scale_frame[i] = 1.0 / (1.0 + std::sqrt(lin.H(i, i)));
   for (int j = 0; j < n_points; ++j) scale_point[j] = 1.0 / (1.0 + std::sqrt(lin.points[j].h));
   auto damping = [](double d, double s) { return std::clamp(d * s * s, 1e-6, 1e32) / (s * s); };
-  // The time budget: an iteration is not started if it would end past max_time_s, judged by the
-  // longest one so far (a check at the start alone overran the budget by most of an iteration,
-  // ~15 ms on the window).
-  double longest_iteration_s = 0;
-  auto iteration_start = Clock::now();
   for (int it = 0; it < o.max_iterations; ++it) {
-    const auto now = Clock::now();
-    if (it > 0) longest_iteration_s = std::max(longest_iteration_s, std::chrono::duration<double>(now - iteration_start).count());
-    iteration_start = now;
-    if (seconds_since(t0) + longest_iteration_s > o.max_time_s) {
-      sum.time_limited = true;
-      break;
-    }
+    if (seconds_since(t0) > o.max_time_s) break;
     const auto tl = Clock::now();
     const double mu = 1.0 / radius;
     // The points' Schur complement, sum_j w_j w_j^T / h_j, in fixed point ranges on the

@@ -33,7 +33,7 @@ struct SchurLmOptions {
   int max_iterations = 6;             ///< LM steps (accepted or not)
   double function_tolerance = 1e-3;   ///< converged when |cost change| / cost falls below this
   double parameter_tolerance = 1e-8;  ///< converged when |dx| <= tol * (|x| + tol)
-  double max_time_s = 1e6;            ///< no iteration starts that would end after this (judged by the longest so far)
+  double max_time_s = 1e6;            ///< no new iteration starts after this
   /// Evaluation threads. The residuals are split by point into this many fixed parts whose sums
   /// are added in a fixed order, so a given value gives the same result bit for bit on any
   /// machine; different values differ by rounding.
@@ -60,7 +60,6 @@ struct SchurLmSummary {
   int line_search_evaluations = 0;  ///< cost evaluations spent shortening steps
   int cost_only_candidates = 0;     ///< candidates evaluated without Jacobians (defer_candidate_jacobians)
   int deferred_linearisations = 0;  ///< of those, accepted ones linearised afterwards
-  bool time_limited = false;        ///< stopped by max_time_s
   double initial_cost = 0, final_cost = 0;
   double jacobian_time_s = 0, residual_time_s = 0, linear_time_s = 0, total_time_s = 0;
 };

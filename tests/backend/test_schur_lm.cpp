@@ -260,27 +260,6 @@ TEST(SchurLm, DeferredCandidateJacobiansChangeNothing) {
   }
 }
 
-TEST(SchurLm, TimeBudgetStopsBeforeAnIterationThatWouldOverrun) {
-  // A budget already spent: no step is taken, the state is the evaluated start, and the summary
-  // says why. (How long iterations take is the benchmarks' business, not a test's.)
-  Scene a, b;
-  const std::vector<double> start = a.state();
-  SchurLmProblem p;
-  a.fill(&p);
-  SchurLmOptions o;
-  o.max_iterations = 50;
-  o.max_time_s = 1e-12;
-  const auto spent = p.solve(o);
-  EXPECT_TRUE(spent.usable);
-  EXPECT_TRUE(spent.time_limited);
-  EXPECT_EQ(spent.iterations, 1);
-  EXPECT_EQ(spent.final_cost, spent.initial_cost);
-  EXPECT_EQ(max_abs_diff(a.state(), start), 0.0);
-  const auto free = solve_own(b, 50, 1e-14);  // no budget
-  EXPECT_FALSE(free.time_limited);
-  EXPECT_GT(free.iterations, 1);
-}
-
 struct TwoPoints {
   template <class T>
   bool operator()(const T* a, const T* b, T* r) const {
