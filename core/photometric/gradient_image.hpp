@@ -52,7 +52,7 @@ inline Eigen::Vector3d interpolate(const GradientImage& im, double x, double y, 
 /// A view of a float intensity image (row-major, contiguous; not owned) that yields the same
 /// (I, gx, gy) as the GradientImage made from it, computing the central differences on the fly.
 /// The window's residuals read their targets through it: a third of the bytes of the interleaved
-/// image, and the window's 16 full-resolution targets then fit the cache far better (60 -> 20 MiB).
+/// image (the window's 16 full-resolution targets: ~63 -> 21 MiB of scattered reads).
 struct IntensityImage {
   int w = 0, h = 0;
   const float* data = nullptr;

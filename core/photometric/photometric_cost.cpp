@@ -26,12 +26,10 @@ namespace {
 // them between residuals of one pose pair (RelativePoseCache below).
 template <class Image>
 int evaluate_pattern_rt(const HostPatch& patch, const CameraModel& Kh, const CameraModel& Kt, const Image& target,
-                     const Mat3& R, const Vec3& t, double rho, const double* ab_host, const double* ab_target,
-                     const PhotometricResidualSettings& s, double* res,
-                     Eigen::Matrix<double, 8, 3, Eigen::RowMajor>* J_p, double* J_rho,
-                     Eigen::Matrix<double, 8, 2, Eigen::RowMajor>* J_abh,
-                     Eigen::Matrix<double, 8, 2, Eigen::RowMajor>* J_abt, const PatchPrefetcher* centre,
-                     Eigen::Matrix<double, 8, 3, Eigen::RowMajor>* p_ct) {
+                        const Mat3& R, const Vec3& t, double rho, const double* ab_host, const double* ab_target,
+                        const PhotometricResidualSettings& s, double* res, PatternJacobian3* J_p, double* J_rho,
+                        PatternJacobian2* J_abh, PatternJacobian2* J_abt, const PatchPrefetcher* centre,
+                        PatternJacobian3* p_ct) {
   auto zero_row = [&](int k) {
     res[k] = 0;
     if (J_p) J_p->row(k).setZero();
