@@ -210,9 +210,6 @@ void add_AtB_fixed(const double* A, const double* B, Eigen::MatrixXd& C, int ra,
   C.block<TA, TB>(ra, cb).noalias() += Eigen::Map<const MA>(A).transpose() * Eigen::Map<const MB>(B);
 }
 
-// C (lower-left block of the frame system at rows ra, cols cb) += A^T B for row-major m x ta and
-// m x tb Jacobians. The photometric pattern's sizes (8 rows; pose 6, affine 2) get fixed-size
-// products; anything else plain loops.
 // C's diagonal block at (ra, ra) += A^T A, lower triangle only: nothing reads a diagonal block's
 // upper half (the Cholesky, the model's product and the Jacobi scaling all use the lower
 // triangle), and that half is 15 of a 6x6 block's 36 entries.
@@ -237,6 +234,9 @@ void add_AtA_lower(const double* A, int t, int m, Eigen::MatrixXd& C, int ra) {
       C(ra + r, ra + c) += s;
     }
 }
+// C (lower-left block of the frame system at rows ra, cols cb) += A^T B for row-major m x ta and
+// m x tb Jacobians. The photometric pattern's sizes (8 rows; pose 6, affine 2) get fixed-size
+// products; anything else plain loops.
 void add_AtB(const double* A, int ta, const double* B, int tb, int m, Eigen::MatrixXd& C, int ra, int cb) {
   if (m == 8) {
     if (ta == 6 && tb == 6) return add_AtB_fixed<8, 6, 6>(A, B, C, ra, cb);
@@ -281,6 +281,7 @@ bool SchurLmProblem::evaluate_part(size_t part_index, double* cost_out, Linearis
   std::vector<double*> jac_ptrs;
   std::vector<std::vector<double>> jac_amb, jac_tan;
   std::vector<double*> J;  // per parameter: rows x tangent (null when constant)
+  std::vector<int> frame_params;
   double cost = 0;
   std::vector<PairAccumulator> pairs(want_jacobians ? part_pair_count_[part_index] : 0);
   // Adds a pair's sums to the part's frame system: H_full = E^T G E, g_full = E^T g with E the
@@ -388,6 +389,22 @@ bool SchurLmProblem::evaluate_part(size_t part_index, double* cost_out, Linearis
         if (J[i]) correct_jacobian(c, res.data(), m, J[i], blocks_[ids[i]].tangent);
       for (int k = 0; k < m; ++k) res[k] *= c.residual_scaling;
     }
+    // J^T r and the lower triangle of J^T J of the frame parameters `params`, into C and c at
+    // offset_of(parameter): the pair accumulators' reduced system or the part's frame system.
+    auto add_normal_equations = [&](const std::vector<int>& params, auto offset_of, Eigen::MatrixXd& C, double* c) {
+      for (int a : params) {
+        const int ta = blocks_[ids[a]].tangent, oa = offset_of(a);
+        add_Jt_v(J[a], ta, res.data(), m, c + oa);
+        for (int b : params) {
+          const int ob = offset_of(b);
+          if (ob > oa) continue;
+          if (a == b)
+            add_AtA_lower(J[a], ta, m, C, oa);
+          else
+            add_AtB(J[a], ta, J[b], blocks_[ids[b]].tangent, m, C, oa, ob);
+        }
+      }
+    };
     PairAccumulator* pair_ptr = relative ? &pairs[pair_slot_[ri]] : nullptr;
     if (relative) {
       PairAccumulator& pair = *pair_ptr;
@@ -408,33 +425,13 @@ bool SchurLmProblem::evaluate_part(size_t part_index, double* cost_out, Linearis
         tangent_cost->RelativePoseMap(blocks_[ids[0]].x, blocks_[ids[1]].x, pair.M.data());
         pair.active = true;
       }
-      for (int a : pair.reduced) {
-        const Block& A = blocks_[ids[a]];
-        add_Jt_v(J[a], A.tangent, res.data(), m, pair.g.data() + pair.start[a]);
-        for (int b : pair.reduced) {
-          if (pair.start[b] > pair.start[a]) continue;
-          if (a == b)
-            add_AtA_lower(J[a], A.tangent, m, pair.G, pair.start[a]);
-          else
-            add_AtB(J[a], A.tangent, J[b], blocks_[ids[b]].tangent, m, pair.G, pair.start[a], pair.start[b]);
-        }
-      }
+      add_normal_equations(pair.reduced, [&pair](int i) { return pair.start[i]; }, pair.G, pair.g.data());
     } else {
-      Eigen::MatrixXd& H = lin->H_part[part_index];
-      Eigen::VectorXd& g = lin->g_part[part_index];
-      for (size_t a = 0; a < nb; ++a) {
-        const Block& A = blocks_[ids[a]];
-        if (!J[a] || A.point) continue;
-        add_Jt_v(J[a], A.tangent, res.data(), m, g.data() + A.offset);
-        for (size_t b = 0; b < nb; ++b) {
-          const Block& B = blocks_[ids[b]];
-          if (!J[b] || B.point || B.offset > A.offset) continue;
-          if (B.offset == A.offset)
-            add_AtA_lower(J[a], A.tangent, m, H, A.offset);
-          else
-            add_AtB(J[a], A.tangent, J[b], B.tangent, m, H, A.offset, B.offset);
-        }
-      }
+      frame_params.clear();
+      for (size_t i = 0; i < nb; ++i)
+        if (J[i] && !blocks_[ids[i]].point) frame_params.push_back(static_cast<int>(i));
+      add_normal_equations(frame_params, [&](int i) { return blocks_[ids[i]].offset; }, lin->H_part[part_index],
+                           lin->g_part[part_index].data());
     }
     if (point_param < 0) continue;
     auto& P = lin->points[blocks_[ids[point_param]].offset];
