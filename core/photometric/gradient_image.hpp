@@ -62,14 +62,20 @@ struct IntensityImage {
   bool inside(double x, double y, double border) const {
     return x >= border && y >= border && x < w - 1 - border && y < h - 1 - border;
   }
-  /// make_gradient_image's value at an integer pixel, with its one-sided differences at the edges.
-  Eigen::Vector3d at(int x, int y) const {
+  /// (I, gx, gy) at an integer pixel: central differences, one-sided at the edges. The one
+  /// definition of the gradient: make_gradient_image stores these values.
+  Eigen::Vector3f at(int x, int y) const {
     const float* r = data + static_cast<size_t>(y) * w;
+    if (x > 0 && x < w - 1 && y > 0 && y < h - 1) return interior(r + x, w);
     const float* ru = y > 0 ? r - w : r;
     const float* rd = y < h - 1 ? r + w : r;
     const int xl = x > 0 ? x - 1 : x, xr = x < w - 1 ? x + 1 : x;
     const float sx = (x > 0 && x < w - 1) ? 0.5f : 1.0f, sy = (y > 0 && y < h - 1) ? 0.5f : 1.0f;
-    return Eigen::Vector3f(r[x], sx * (r[xr] - r[xl]), sy * (rd[x] - ru[x])).cast<double>();
+    return Eigen::Vector3f(r[x], sx * (r[xr] - r[xl]), sy * (rd[x] - ru[x]));
+  }
+  /// at() for a pixel off the edges, `p` pointing at it in an image of row stride `w`.
+  static Eigen::Vector3f interior(const float* p, int w) {
+    return Eigen::Vector3f(p[0], 0.5f * (p[1] - p[-1]), 0.5f * (p[w] - p[-w]));
   }
 };
 
@@ -78,18 +84,13 @@ inline Eigen::Vector3d interpolate(const IntensityImage& im, double x, double y,
   const int ix = static_cast<int>(std::floor(x)), iy = static_cast<int>(std::floor(y));
   const double dx = x - ix, dy = y - iy;
   if (ix < 1 || iy < 1 || ix + 2 >= im.w || iy + 2 >= im.h)
-    return detail::bilinear(im.at(ix, iy), im.at(ix + 1, iy), im.at(ix, iy + 1), im.at(ix + 1, iy + 1), dx, dy,
+    return detail::bilinear(im.at(ix, iy).cast<double>(), im.at(ix + 1, iy).cast<double>(),
+                            im.at(ix, iy + 1).cast<double>(), im.at(ix + 1, iy + 1).cast<double>(), dx, dy,
                             exact_gradient);
-  // Interior (every lookup of the window's residuals): the 4x4 neighbourhood without edge cases,
-  // with at()'s float arithmetic.
-  const float* r1 = im.data + static_cast<size_t>(iy) * im.w + ix;
-  const float* r0 = r1 - im.w;
-  const float* r2 = r1 + im.w;
-  const float* r3 = r2 + im.w;
-  const Eigen::Vector3f a(r1[0], 0.5f * (r1[1] - r1[-1]), 0.5f * (r2[0] - r0[0]));
-  const Eigen::Vector3f b(r1[1], 0.5f * (r1[2] - r1[0]), 0.5f * (r2[1] - r0[1]));
-  const Eigen::Vector3f c(r2[0], 0.5f * (r2[1] - r2[-1]), 0.5f * (r3[0] - r1[0]));
-  const Eigen::Vector3f d(r2[1], 0.5f * (r2[2] - r2[0]), 0.5f * (r3[1] - r1[1]));
+  // Interior (every lookup of the window's residuals): no edge cases.
+  const float* p = im.data + static_cast<size_t>(iy) * im.w + ix;
+  const Eigen::Vector3f a = IntensityImage::interior(p, im.w), b = IntensityImage::interior(p + 1, im.w);
+  const Eigen::Vector3f c = IntensityImage::interior(p + im.w, im.w), d = IntensityImage::interior(p + im.w + 1, im.w);
   return detail::bilinear(a.cast<double>(), b.cast<double>(), c.cast<double>(), d.cast<double>(), dx, dy,
                           exact_gradient);
 }

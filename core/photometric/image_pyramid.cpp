@@ -21,21 +21,23 @@ IntensityImage IntensityImage::of(const cv::Mat& img) {
 
 GradientImage make_gradient_image(const cv::Mat& img) {
   require(img.type() == CV_32FC1, "make_gradient_image expects CV_32FC1");
+  const cv::Mat dense = img.isContinuous() ? img : img.clone();
+  const IntensityImage view = IntensityImage::of(dense);
   GradientImage g;
   g.w = img.cols;
   g.h = img.rows;
   g.data.resize(static_cast<size_t>(g.w) * g.h);
   for (int y = 0; y < g.h; ++y) {
-    const float* r = img.ptr<float>(y);
-    const float* ru = img.ptr<float>(y > 0 ? y - 1 : y);
-    const float* rd = img.ptr<float>(y < g.h - 1 ? y + 1 : y);
-    const float sy = (y > 0 && y < g.h - 1) ? 0.5f : 1.0f;
-    for (int x = 0; x < g.w; ++x) {
-      const int xl = x > 0 ? x - 1 : x, xr = x < g.w - 1 ? x + 1 : x;
-      const float sx = (x > 0 && x < g.w - 1) ? 0.5f : 1.0f;
-      g.data[static_cast<size_t>(y) * g.w + x] =
-          Eigen::Vector3f(r[x], sx * (r[xr] - r[xl]), sy * (rd[x] - ru[x]));
+    Eigen::Vector3f* out = &g.data[static_cast<size_t>(y) * g.w];
+    if (y == 0 || y == g.h - 1 || g.w < 3) {
+      for (int x = 0; x < g.w; ++x) out[x] = view.at(x, y);
+      continue;
     }
+    // The row's inner pixels without at()'s edge tests (the same values).
+    const float* row = view.data + static_cast<size_t>(y) * g.w;
+    out[0] = view.at(0, y);
+    for (int x = 1; x < g.w - 1; ++x) out[x] = IntensityImage::interior(row + x, g.w);
+    out[g.w - 1] = view.at(g.w - 1, y);
   }
   return g;
 }

@@ -83,7 +83,7 @@ TEST(IntensityImage, InterpolationIsTheGradientImagesBitForBit) {
   ASSERT_EQ(v.w, g.w);
   ASSERT_EQ(v.h, g.h);
   for (int y = 0; y < g.h; ++y)
-    for (int x = 0; x < g.w; ++x) ASSERT_EQ(v.at(x, y), g.at(x, y).cast<double>()) << x << " " << y;
+    for (int x = 0; x < g.w; ++x) ASSERT_EQ(v.at(x, y), g.at(x, y)) << x << " " << y;
   cv::RNG rng(4);
   for (int i = 0; i < 4000; ++i) {
     const double x = rng.uniform(0.0, g.w - 1.0001), y = rng.uniform(0.0, g.h - 1.0001);
