@@ -1,7 +1,6 @@
 // Importers: a fixture in each system's documented output format -> poses in our convention
 // (body/IMU frame, ns). Plus the hand-computed camera->body frame change and the JPL quaternion.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <fstream>
@@ -15,11 +14,8 @@ namespace vti::baselines {
 namespace bl = ::vti::baselines;  // gtest fixtures have a member named Setup()
 namespace {
 
-// ctest runs every case in its own process, possibly in parallel: folders must not be shared.
-std::string pid_temp_dir(const std::string& name) { return test::temp_dir(name + "_" + std::to_string(::getpid())); }
-
 std::string fixture(const std::string& name, const std::string& text) {
-  const std::string dir = pid_temp_dir("baselines_import_" + name);
+  const std::string dir = test::process_temp_dir("baselines_import_" + name);
   const std::string path = dir + "/" + name;
   std::ofstream(path) << text;
   return path;

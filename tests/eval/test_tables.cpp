@@ -41,7 +41,7 @@ std::string read(const std::string& path) {
 }
 
 std::string tree() {
-  const std::string root = vti::test::temp_dir("eval_tables_tree");
+  const std::string root = vti::test::process_temp_dir("eval_tables_tree");
   make_run(root, "mono-rgb", "DAY-OUT", "ok", 1.5, 0.300, 0.9, 0.050);
   make_run(root, "stereo-rgb", "DAY-OUT", "ok", 1.0, 0.200, 0.5, 0.040);
   make_run(root, "stereo-tir", "DAY-OUT", "TF", 0, 0, 0, 0);

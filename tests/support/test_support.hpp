@@ -22,8 +22,8 @@ std::string build_dir();
 
 /// A fresh, empty temporary directory for one test (removed at process exit is not promised).
 std::string temp_dir(const std::string& name);
-/// temp_dir(name + "_" + pid): for data a fixture shares between its cases, which CTest runs
-/// as parallel processes.
+/// temp_dir(name + "_" + pid): for a folder that a helper makes for several cases, which CTest
+/// runs as parallel processes (a fixed name races: one case removes what another is writing).
 std::string process_temp_dir(const std::string& name);
 
 /// Central-difference Jacobian of f at x, where x is perturbed by `plus(x, delta)` (a manifold
