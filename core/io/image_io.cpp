@@ -9,13 +9,14 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
+#include <optional>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
 #include "core/common/error.hpp"
 #include "core/io/csv.hpp"
+#include "core/io/png_decode.hpp"
 
 namespace fs = std::filesystem;
 
@@ -53,7 +54,11 @@ std::vector<unsigned char> slurp(const std::string& path) {
   require(fs::is_regular_file(path), "image file not found", {path});
   std::ifstream in(path, std::ios::binary);
   require(in.good(), "cannot open image file", {path});
-  return std::vector<unsigned char>(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  // One read of the file's size (a byte-wise stream iterator cost a few % of a real-time run).
+  std::vector<unsigned char> bytes(static_cast<size_t>(fs::file_size(path)));
+  in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  require(in.gcount() == static_cast<std::streamsize>(bytes.size()), "cannot read image file", {path});
+  return bytes;
 }
 
 void check_expectation(const std::string& path, const cv::Mat& m, const ImageExpectation& e) {
@@ -80,7 +85,10 @@ cv::Mat read_image(const std::string& path, const ImageExpectation& expect) {
   if (f == Format::kUnknown) throw Error("unrecognised image content (not PNG, JPEG or TIFF)", {path});
   if (f == Format::kExr) throw Error("an OpenEXR file; read it with read_exr_depth", {path});
   // imdecode decides the codec from the bytes, so a PNG named .tiff decodes as the PNG it is.
-  cv::Mat m = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
+  // Sensor PNGs take the faster decoder first (same pixels; png_decode.hpp).
+  std::optional<cv::Mat> fast;
+  if (f == Format::kPng) fast = decode_png_fast(bytes);
+  cv::Mat m = fast ? std::move(*fast) : cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
   if (m.empty()) throw Error("cannot decode image (corrupt or truncated file)", {path});
   if (m.depth() != CV_8U && m.depth() != CV_16U)
     throw Error("unsupported sample type " + depth_name(m.depth()) + " (8- or 16-bit expected)", {path, 0, "bit depth"});
