@@ -82,14 +82,17 @@ RunSummary run_sequence(const RunOptions& ro) {
     // must get a core when a frame is due (real-time pose period P95 on quick DAY-OUT, idle
     // 2-core machine: 47.6/48.6 ms at nice 0, 44.7/45.5 ms at nice 8).
     constexpr int kDecoderNice = 8;
+    // The estimator works on intensities only, so the driver delivers grey, as a camera set to
+    // mono8 would: an RGB frame is converted while it is decoded instead of on the tracking
+    // thread (the same grey values, read_grey_image).
     FramePrefetcher frames(
         [&](size_t i) {
           FrameSet f;
           f.t_ns = master[i].t_ns;
-          f.images.push_back(io::read_image(master[i].path));
+          f.images.push_back(io::read_grey_image(master[i].path));
           for (size_t c = 1; c < labels.size(); ++c) {
             auto it = others[c].find(f.t_ns);
-            f.images.push_back(it == others[c].end() ? cv::Mat() : io::read_image(it->second));
+            f.images.push_back(it == others[c].end() ? cv::Mat() : io::read_grey_image(it->second));
           }
           return f;
         },

@@ -79,7 +79,11 @@ void check_expectation(const std::string& path, const cv::Mat& m, const ImageExp
 
 }  // namespace
 
-cv::Mat read_image(const std::string& path, const ImageExpectation& expect) {
+namespace {
+
+// The file's samples, 1 or 3 channels (alpha dropped); with `to_grey` the fast PNG path may
+// already deliver 8-bit colour as grey.
+cv::Mat decode_file(const std::string& path, bool to_grey) {
   const std::vector<unsigned char> bytes = slurp(path);
   const Format f = sniff(bytes);
   if (f == Format::kUnknown) throw Error("unrecognised image content (not PNG, JPEG or TIFF)", {path});
@@ -87,7 +91,7 @@ cv::Mat read_image(const std::string& path, const ImageExpectation& expect) {
   // imdecode decides the codec from the bytes, so a PNG named .tiff decodes as the PNG it is.
   // Sensor PNGs take the faster decoder first (same pixels; png_decode.hpp).
   std::optional<cv::Mat> fast;
-  if (f == Format::kPng) fast = decode_png_fast(bytes);
+  if (f == Format::kPng) fast = decode_png_fast(bytes, to_grey);
   cv::Mat m = fast ? std::move(*fast) : cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
   if (m.empty()) throw Error("cannot decode image (corrupt or truncated file)", {path});
   if (m.depth() != CV_8U && m.depth() != CV_16U)
@@ -99,7 +103,24 @@ cv::Mat read_image(const std::string& path, const ImageExpectation& expect) {
   } else if (m.channels() != 1 && m.channels() != 3) {
     throw Error("unsupported channel count " + std::to_string(m.channels()), {path, 0, "channels"});
   }
+  return m;
+}
+
+}  // namespace
+
+cv::Mat read_image(const std::string& path, const ImageExpectation& expect) {
+  cv::Mat m = decode_file(path, false);
   check_expectation(path, m, expect);
+  return m;
+}
+
+cv::Mat read_grey_image(const std::string& path) {
+  cv::Mat m = decode_file(path, true);
+  if (m.channels() == 3) {
+    cv::Mat g;
+    cv::cvtColor(m, g, cv::COLOR_BGR2GRAY);
+    m = g;
+  }
   return m;
 }
 

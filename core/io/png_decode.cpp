@@ -107,6 +107,14 @@ void store_row(const unsigned char* src, unsigned char* dst, int width, int chan
   }
 }
 
+// cv::cvtColor(COLOR_BGR2GRAY) on 8-bit samples (OpenCV 4's 15-bit fixed point, weights summing
+// to 2^15; the test compares all 2^24 colours with cvtColor).
+void store_row_grey(const unsigned char* src, unsigned char* dst, int width, int channels) {
+  constexpr int kShift = 15, kR = 9798, kG = 19235, kB = 3735;
+  for (int x = 0; x < width; ++x, src += channels)
+    dst[x] = static_cast<unsigned char>((kR * src[0] + kG * src[1] + kB * src[2] + (1 << (kShift - 1))) >> kShift);
+}
+
 struct Header {
   uint32_t width = 0, height = 0;
   int bit_depth = 0, channels = 0;
@@ -134,7 +142,7 @@ std::optional<Header> parse_header(const unsigned char* d, uint32_t len) {
 
 }  // namespace
 
-std::optional<cv::Mat> decode_png_fast(const std::vector<unsigned char>& bytes) {
+std::optional<cv::Mat> decode_png_fast(const std::vector<unsigned char>& bytes, bool to_grey) {
   if (bytes.size() < sizeof(kSignature) || std::memcmp(bytes.data(), kSignature, sizeof(kSignature)) != 0)
     return std::nullopt;
   std::optional<Header> header;
@@ -193,14 +201,19 @@ std::optional<cv::Mat> decode_png_fast(const std::vector<unsigned char>& bytes) 
     return std::nullopt;
 
   const int depth = h.bit_depth == 16 ? CV_16U : CV_8U;
-  cv::Mat image(static_cast<int>(h.height), static_cast<int>(h.width), CV_MAKETYPE(depth, h.channels == 1 ? 1 : 3));
+  const bool grey_out = to_grey && h.bit_depth == 8 && h.channels > 1;
+  cv::Mat image(static_cast<int>(h.height), static_cast<int>(h.width),
+                CV_MAKETYPE(depth, h.channels == 1 || grey_out ? 1 : 3));
   const std::vector<unsigned char> zero_row(static_cast<size_t>(row_bytes), 0);
   const unsigned char* prev = zero_row.data();
   for (uint32_t y = 0; y < h.height; ++y) {
     unsigned char* line = raw.get() + static_cast<size_t>(y) * static_cast<size_t>(row_bytes + 1);
     unsigned char* row = line + 1;
     if (!unfilter_row(line[0], row, prev, static_cast<size_t>(row_bytes), bytes_per_pixel)) return std::nullopt;
-    store_row(row, image.ptr(static_cast<int>(y)), static_cast<int>(h.width), h.channels, h.bit_depth);
+    if (grey_out)
+      store_row_grey(row, image.ptr(static_cast<int>(y)), static_cast<int>(h.width), h.channels);
+    else
+      store_row(row, image.ptr(static_cast<int>(y)), static_cast<int>(h.width), h.channels, h.bit_depth);
     prev = row;
   }
   return image;

@@ -16,6 +16,10 @@ namespace vti::io {
 /// Returns nullopt for any other PNG and for any stream it cannot verify (bad chunk CRC, bad
 /// zlib data or checksum, a sample count that does not match the header), so that the caller
 /// hands those bytes to OpenCV and keeps OpenCV's verdict on them.
-std::optional<cv::Mat> decode_png_fast(const std::vector<unsigned char>& bytes);
+/// With `to_grey`, 8-bit RGB/RGBA comes back as one grey channel, the value
+/// cv::cvtColor(COLOR_BGR2GRAY) gives (ITU-R 601 weights in 15-bit fixed point), converted while
+/// the rows are stored, so the colour image is never written out; grey and 16-bit files are
+/// returned as without it (16-bit colour stays colour: the caller converts).
+std::optional<cv::Mat> decode_png_fast(const std::vector<unsigned char>& bytes, bool to_grey = false);
 
 }  // namespace vti::io

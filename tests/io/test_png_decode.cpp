@@ -70,6 +70,52 @@ TEST(PngFastDecoder, EqualsOpenCvOnEveryLayoutAndEncoderSetting) {
   EXPECT_EQ(checked, 18);
 }
 
+TEST(PngFastDecoder, GreyOutputIsOpenCvsColourToGrey) {
+  // Every 8-bit colour once (4096 x 4096 pixels), then noise with alpha.
+  for (int type : {CV_8UC3, CV_8UC4}) {
+    cv::Mat colour(type == CV_8UC3 ? 4096 : 64, type == CV_8UC3 ? 4096 : 96, type);
+    if (type == CV_8UC3) {
+      for (int i = 0; i < 4096 * 4096; ++i)
+        for (int c = 0; c < 3; ++c) colour.data[3 * i + c] = static_cast<unsigned char>(i >> (8 * c));
+    } else {
+      cv::randu(colour, cv::Scalar::all(0), cv::Scalar::all(256));
+    }
+    Bytes png;
+    ASSERT_TRUE(cv::imencode(".png", colour, png));
+    cv::Mat expected;
+    cv::cvtColor(opencv_decode(png), expected, cv::COLOR_BGR2GRAY);
+    const std::optional<cv::Mat> grey = decode_png_fast(png, true);
+    ASSERT_TRUE(grey.has_value()) << type;
+    EXPECT_TRUE(identical(*grey, expected)) << type;
+  }
+  // 16-bit colour and grey files are not converted by the decoder (read_grey_image does it).
+  Bytes png16;
+  ASSERT_TRUE(cv::imencode(".png", test_image(CV_16UC3, 9), png16));
+  ASSERT_TRUE(decode_png_fast(png16, true).has_value());
+  EXPECT_EQ(decode_png_fast(png16, true)->channels(), 3);
+  Bytes grey8;
+  ASSERT_TRUE(cv::imencode(".png", test_image(CV_8UC1, 10), grey8));
+  EXPECT_TRUE(identical(*decode_png_fast(grey8, true), opencv_decode(grey8)));
+}
+
+TEST(ImageIo, ReadGreyImageConvertsEveryFormatAsOpenCvDoes) {
+  const std::string dir = test::temp_dir("image_read_grey");
+  cv::Mat colour8(40, 50, CV_8UC3), colour16 = test_image(CV_16UC3, 11);
+  cv::randu(colour8, cv::Scalar::all(0), cv::Scalar::all(256));
+  const std::vector<std::pair<std::string, cv::Mat>> files = {
+      {"c8.png", colour8}, {"c16.png", colour16}, {"c8.tiff", colour8}, {"g16.png", test_image(CV_16UC1, 12)}};
+  for (const auto& [name, image] : files) {
+    const std::string path = dir + "/" + name;
+    ASSERT_TRUE(cv::imwrite(path, image)) << name;
+    cv::Mat expected = cv::imread(path, cv::IMREAD_UNCHANGED);
+    if (expected.channels() == 3) cv::cvtColor(expected, expected, cv::COLOR_BGR2GRAY);
+    const cv::Mat grey = read_grey_image(path);
+    EXPECT_EQ(grey.channels(), 1) << name;
+    EXPECT_TRUE(identical(grey, expected)) << name;
+  }
+  EXPECT_THROW(read_grey_image(dir + "/missing.png"), Error);
+}
+
 void put32(Bytes& b, uint32_t v) {
   for (int s = 24; s >= 0; s -= 8) b.push_back(static_cast<unsigned char>(v >> s));
 }
