@@ -11,8 +11,9 @@
 
 namespace vti::estimator {
 
-/// Raw images in the order of SensorOptions::cameras; an empty Mat = no image from that camera
-/// (a thermal frame lost to a NUC).
+/// Raw images in the order of SensorOptions::cameras (8- or 16-bit; grey or colour, colour is
+/// converted to grey in preprocessing; `vti run` delivers grey); an empty Mat = no image from
+/// that camera (a thermal frame lost to a NUC).
 struct FrameSet {
   Timestamp t_ns = 0;
   std::vector<cv::Mat> images;
