@@ -77,10 +77,6 @@ void check_expectation(const std::string& path, const cv::Mat& m, const ImageExp
                 {path, 0, "channels"});
 }
 
-}  // namespace
-
-namespace {
-
 // The file's samples, 1 or 3 channels (alpha dropped); with `to_grey` the fast PNG path may
 // already deliver 8-bit colour as grey.
 cv::Mat decode_file(const std::string& path, bool to_grey) {

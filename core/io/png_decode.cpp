@@ -146,12 +146,8 @@ std::optional<cv::Mat> decode_png_fast(const std::vector<unsigned char>& bytes, 
   if (bytes.size() < sizeof(kSignature) || std::memcmp(bytes.data(), kSignature, sizeof(kSignature)) != 0)
     return std::nullopt;
   std::optional<Header> header;
-  // The zlib stream is IDAT's data; several IDAT chunks are joined into zlib_stream, one (what
-  // encoders write for camera frames) is read in place.
-  const unsigned char* stream = nullptr;
-  size_t stream_size = 0;
-  int idat_chunks = 0;
-  std::vector<unsigned char> zlib_stream;
+  std::vector<unsigned char> zlib_stream;  // the IDAT chunks' data, joined (libpng writes 8 KiB chunks)
+  zlib_stream.reserve(bytes.size());
   bool ended = false;
   for (size_t p = sizeof(kSignature); p + 12 <= bytes.size() && !ended;) {
     const uint32_t len = be32(&bytes[p]);
@@ -165,13 +161,7 @@ std::optional<cv::Mat> decode_png_fast(const std::vector<unsigned char>& bytes, 
       if (!header) return std::nullopt;
     } else if (is_chunk(type, "IDAT")) {
       if (!header) return std::nullopt;
-      if (++idat_chunks == 2) zlib_stream.assign(stream, stream + stream_size);
-      if (idat_chunks >= 2) {
-        zlib_stream.insert(zlib_stream.end(), data, data + len);
-      } else {
-        stream = data;
-        stream_size = len;
-      }
+      zlib_stream.insert(zlib_stream.end(), data, data + len);
     } else if (is_chunk(type, "IEND")) {
       ended = true;
     } else if (!is_metadata_chunk(type)) {
@@ -179,11 +169,7 @@ std::optional<cv::Mat> decode_png_fast(const std::vector<unsigned char>& bytes, 
     }
     p += 12 + len;
   }
-  if (idat_chunks >= 2) {
-    stream = zlib_stream.data();
-    stream_size = zlib_stream.size();
-  }
-  if (!ended || !header || stream_size == 0) return std::nullopt;
+  if (!ended || !header || zlib_stream.empty()) return std::nullopt;
 
   const Header& h = *header;
   const size_t bytes_per_pixel = static_cast<size_t>(h.channels) * static_cast<size_t>(h.bit_depth / 8);
@@ -196,7 +182,7 @@ std::optional<cv::Mat> decode_png_fast(const std::vector<unsigned char>& bytes, 
       libdeflate_alloc_decompressor(), &libdeflate_free_decompressor);
   if (!inflater) return std::nullopt;
   // Without an actual-size output the call fails unless the stream inflates to exactly this size.
-  if (libdeflate_zlib_decompress(inflater.get(), stream, stream_size, raw.get(),
+  if (libdeflate_zlib_decompress(inflater.get(), zlib_stream.data(), zlib_stream.size(), raw.get(),
                                  static_cast<size_t>(inflated_bytes), nullptr) != LIBDEFLATE_SUCCESS)
     return std::nullopt;
 
