@@ -102,6 +102,14 @@ cv::Mat decode_file(const std::string& path, bool to_grey) {
   return m;
 }
 
+// 3-channel (BGR) samples to one grey channel; grey passes through.
+cv::Mat to_grey(const cv::Mat& m) {
+  if (m.channels() != 3) return m;
+  cv::Mat g;
+  cv::cvtColor(m, g, cv::COLOR_BGR2GRAY);
+  return g;
+}
+
 }  // namespace
 
 cv::Mat read_image(const std::string& path, const ImageExpectation& expect) {
@@ -110,31 +118,12 @@ cv::Mat read_image(const std::string& path, const ImageExpectation& expect) {
   return m;
 }
 
-cv::Mat read_grey_image(const std::string& path) {
-  cv::Mat m = decode_file(path, true);
-  if (m.channels() == 3) {
-    cv::Mat g;
-    cv::cvtColor(m, g, cv::COLOR_BGR2GRAY);
-    m = g;
-  }
-  return m;
-}
+cv::Mat read_grey_image(const std::string& path) { return to_grey(decode_file(path, true)); }
 
 cv::Mat read_grey_float(const std::string& path, const ImageExpectation& expect) {
-  ImageExpectation e = expect;
-  const int want_channels = e.channels;
-  e.channels = 0;  // the caller's channel expectation applies to the file, checked below
-  cv::Mat m = read_image(path, e);
-  if (want_channels > 0 && m.channels() != want_channels)
-    throw Error("image has " + std::to_string(m.channels()) + " channels, expected " + std::to_string(want_channels),
-                {path, 0, "channels"});
-  if (m.channels() == 3) {
-    cv::Mat g;
-    cv::cvtColor(m, g, cv::COLOR_BGR2GRAY);
-    m = g;
-  }
+  // The expectation (channels included) applies to the file, before the conversion.
   cv::Mat f;
-  m.convertTo(f, CV_32F);  // 16-bit counts are kept as counts, no rescaling
+  to_grey(read_image(path, expect)).convertTo(f, CV_32F);  // 16-bit counts are kept as counts
   return f;
 }
 

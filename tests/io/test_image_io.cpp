@@ -87,6 +87,9 @@ TEST(ImageIo, GreyFloatConvertsColourAndKeepsCounts) {
   cv::Mat counts(4, 4, CV_16UC1, cv::Scalar(12345));
   write_png(dir + "/counts.png", counts);
   EXPECT_FLOAT_EQ(read_grey_float(dir + "/counts.png").at<float>(2, 3), 12345.f);
+  // A channel expectation is the file's (3 here), not the grey result's.
+  EXPECT_EQ(read_grey_float(dir + "/bgr.png", {0, 0, -1, 3}).channels(), 1);
+  expect_error([&] { read_grey_float(dir + "/bgr.png", {0, 0, -1, 1}); }, dir + "/bgr.png", 0, "channels");
 }
 
 TEST(ImageIo, ExrDepthRoundTripIsBitExact) {

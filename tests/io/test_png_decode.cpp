@@ -91,8 +91,9 @@ TEST(PngFastDecoder, GreyOutputIsOpenCvsColourToGrey) {
   // 16-bit colour and grey files are not converted by the decoder (read_grey_image does it).
   Bytes png16;
   ASSERT_TRUE(cv::imencode(".png", test_image(CV_16UC3, 9), png16));
-  ASSERT_TRUE(decode_png_fast(png16, true).has_value());
-  EXPECT_EQ(decode_png_fast(png16, true)->channels(), 3);
+  const std::optional<cv::Mat> colour16 = decode_png_fast(png16, true);
+  ASSERT_TRUE(colour16.has_value());
+  EXPECT_EQ(colour16->channels(), 3);
   Bytes grey8;
   ASSERT_TRUE(cv::imencode(".png", test_image(CV_8UC1, 10), grey8));
   EXPECT_TRUE(identical(*decode_png_fast(grey8, true), opencv_decode(grey8)));
