@@ -25,7 +25,7 @@ void MarginalizationInfo::add_residual_block(const ceres::CostFunction* cost, co
     require(it == sizes_.end() || it->second == sizes[k], "marginalisation: parameter block used with two sizes");
     sizes_[blocks[k]] = sizes[k];
   }
-  residuals_.push_back({cost, loss, blocks});
+  residuals_.push_back({cost, loss, blocks, dynamic_cast<const TangentJacobianCost*>(cost)});
 }
 
 void MarginalizationInfo::set_manifold(double* block, const ceres::Manifold* manifold) { manifolds_[block] = manifold; }
@@ -59,12 +59,6 @@ void MarginalizationInfo::add_from_problem(const SchurLmProblem& problem, const 
 
 int MarginalizationInfo::ambient_size(double* block) const { return sizes_.at(block); }
 
-int MarginalizationInfo::tangent_size(double* block) const {
-  auto it = manifolds_.find(block);
-  if (it != manifolds_.end() && it->second) return it->second->TangentSize();
-  return ambient_size(block);
-}
-
 namespace {
 /// PlusJacobian (ambient x tangent) of a block, identity for Euclidean blocks.
 RowMat plus_jacobian(const ceres::Manifold* m, const double* x, int ambient) {
@@ -85,79 +79,136 @@ Eigen::MatrixXd symmetric_pinv(const Eigen::MatrixXd& A, double eps) {
 }  // namespace
 
 bool MarginalizationInfo::marginalize(const std::vector<double*>& drop) {
-  const std::unordered_set<double*> drop_set(drop.begin(), drop.end());
+  // Every block the residuals touch, numbered in order of first appearance.
+  std::unordered_map<double*, int> index;
+  std::vector<double*> ptr;
+  std::vector<int> tangent, ambient;
+  std::vector<const ceres::Manifold*> manifold;
+  std::vector<char> pose_manifold;
+  std::vector<std::vector<int>> res_blocks(residuals_.size());
+  for (size_t i = 0; i < residuals_.size(); ++i)
+    for (double* b : residuals_[i].blocks) {
+      const auto [it, fresh] = index.emplace(b, static_cast<int>(ptr.size()));
+      if (fresh) {
+        ptr.push_back(b);
+        auto m = manifolds_.find(b);
+        manifold.push_back(m == manifolds_.end() ? nullptr : m->second);
+        pose_manifold.push_back(dynamic_cast<const PoseManifold*>(manifold.back()) != nullptr);
+        ambient.push_back(ambient_size(b));
+        tangent.push_back(manifold.back() ? manifold.back()->TangentSize() : ambient.back());
+      }
+      res_blocks[i].push_back(it->second);
+    }
+  const int nb = static_cast<int>(ptr.size());
+  std::vector<char> is_dropped(nb, 0);
+  std::vector<int> dropped;
+  for (double* d : drop) {
+    auto it = index.find(d);
+    if (it != index.end() && !is_dropped[it->second]) {
+      is_dropped[it->second] = 1;
+      dropped.push_back(it->second);
+    }
+  }
   // Dropped blocks that share no residual with each other (typically the points hosted by the
   // dropped keyframe) have a block-diagonal H among themselves and are eliminated one by one
-  // (stage 1); the rest of the dropped blocks (the keyframe states) are eliminated densely
-  // (stage 2). Sequential elimination equals the joint Schur complement, at a fraction of the
-  // cost of a dense pseudo-inverse over hundreds of points.
-  std::vector<double*> dropped;
-  for (double* d : drop)
-    if (sizes_.count(d) && std::find(dropped.begin(), dropped.end(), d) == dropped.end()) dropped.push_back(d);
-  std::stable_sort(dropped.begin(), dropped.end(),
-                   [&](double* a, double* b) { return tangent_size(a) < tangent_size(b); });
-  std::unordered_map<double*, std::unordered_set<double*>> coupled;  // dropped-dropped adjacency
-  for (const auto& res : residuals_)
-    for (double* a : res.blocks)
-      if (drop_set.count(a))
-        for (double* b : res.blocks)
-          if (b != a && drop_set.count(b)) coupled[a].insert(b);
-  std::vector<double*> stage1, stage2;
-  std::unordered_set<double*> in_stage1;
-  for (double* d : dropped) {
-    bool free = true;
-    for (double* c : coupled[d])
-      if (in_stage1.count(c)) free = false;
+  // (stage 1) from sparse couplings; the rest of the dropped blocks (the keyframe states) are
+  // eliminated densely (stage 2). Sequential elimination equals the joint Schur complement, and
+  // H is never formed over the points: only over the keyframe states, dropped and kept.
+  std::stable_sort(dropped.begin(), dropped.end(), [&](int a, int b) { return tangent[a] < tangent[b]; });
+  std::vector<std::vector<int>> coupled(nb);  // dropped-dropped adjacency
+  for (const auto& rb : res_blocks)
+    for (int a : rb)
+      if (is_dropped[a])
+        for (int b : rb)
+          if (b != a && is_dropped[b]) coupled[a].push_back(b);
+  constexpr int kNone = -1;
+  std::vector<int> stage1_of(nb, kNone);  // position among the stage-1 blocks
+  std::vector<int> stage1, stage2;
+  for (int d : dropped) {
+    const bool free = std::none_of(coupled[d].begin(), coupled[d].end(), [&](int c) { return stage1_of[c] != kNone; });
     if (free) {
+      stage1_of[d] = static_cast<int>(stage1.size());
       stage1.push_back(d);
-      in_stage1.insert(d);
     } else {
       stage2.push_back(d);
     }
   }
-  std::unordered_map<double*, int> offset;
-  int m = 0, m1 = 0;
-  std::vector<std::pair<int, int>> stage1_blocks;  // (offset, size)
-  for (double* d : stage1) {
-    offset[d] = m;
-    stage1_blocks.emplace_back(m, tangent_size(d));
-    m += tangent_size(d);
-  }
-  m1 = m;
-  for (double* d : stage2) {
-    offset[d] = m;
-    m += tangent_size(d);
+  // Dense offsets: the stage-2 blocks, then the kept blocks in order of first appearance.
+  std::vector<int> dense_offset(nb, kNone);
+  int m2 = 0;
+  for (int d : stage2) {
+    dense_offset[d] = m2;
+    m2 += tangent[d];
   }
   kept_.clear();
   kept_tangent_offset_.clear();
   int n = 0;
-  for (const auto& res : residuals_)
-    for (double* b : res.blocks)
-      if (!drop_set.count(b) && !offset.count(b)) {
-        offset[b] = m + n;
-        kept_.push_back(b);
+  for (const auto& rb : res_blocks)
+    for (int b : rb)
+      if (!is_dropped[b] && dense_offset[b] == kNone) {
+        dense_offset[b] = m2 + n;
+        kept_.push_back(ptr[b]);
         kept_tangent_offset_.push_back(n);
-        n += tangent_size(b);
+        n += tangent[b];
       }
   if (n == 0) return false;
 
-  const int N = m + n;
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(N, N);
-  Eigen::VectorXd g = Eigen::VectorXd::Zero(N);
+  // Each block's PlusJacobian once (the same at every residual); empty for Euclidean blocks.
+  std::vector<RowMat> plus(nb);
+  for (int b = 0; b < nb; ++b)
+    if (manifold[b]) plus[b] = plus_jacobian(manifold[b], ptr[b], ambient[b]);
+
+  // A stage-1 block's own H and g, and its coupling W = J_dense^T J_own to each dense block.
+  struct Stage1 {
+    Eigen::MatrixXd H;
+    Eigen::VectorXd g;
+    std::vector<std::pair<int, Eigen::MatrixXd>> W;  // (dense block, tangent(dense) x tangent(own))
+  };
+  std::vector<Stage1> s1(stage1.size());
+  for (size_t k = 0; k < stage1.size(); ++k) {
+    s1[k].H.setZero(tangent[stage1[k]], tangent[stage1[k]]);
+    s1[k].g.setZero(tangent[stage1[k]]);
+  }
+  auto coupling = [](Stage1& s, int block, int rows, int cols) -> Eigen::MatrixXd& {
+    for (auto& [b, W] : s.W)
+      if (b == block) return W;
+    s.W.emplace_back(block, Eigen::MatrixXd::Zero(rows, cols));
+    return s.W.back().second;
+  };
+
+  const int D = m2 + n;
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(D, D);  // lower triangle accumulated
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(D);
   cost_lin_ = 0;
-  for (const auto& res : residuals_) {
+  std::vector<RowMat> J_amb, J_tan;
+  std::vector<double*> jac_ptrs;
+  Eigen::VectorXd r, Jtr;
+  Eigen::MatrixXd Jd, JtJ, Wd;
+  std::vector<int> cols;
+  for (size_t i = 0; i < residuals_.size(); ++i) {
+    const auto& res = residuals_[i];
+    const auto& rb = res_blocks[i];
     const int nr = res.cost->num_residuals();
     const auto& sizes = res.cost->parameter_block_sizes();
-    Eigen::VectorXd r(nr);
-    std::vector<RowMat> J_amb(res.blocks.size());
-    std::vector<double*> jac_ptrs(res.blocks.size());
-    for (size_t k = 0; k < res.blocks.size(); ++k) {
-      J_amb[k].resize(nr, sizes[k]);
-      jac_ptrs[k] = J_amb[k].data();
+    const size_t nk = rb.size();
+    r.resize(nr);
+    if (J_amb.size() < nk) {
+      J_amb.resize(nk);
+      J_tan.resize(nk);
     }
-    std::vector<const double*> params(res.blocks.begin(), res.blocks.end());
-    if (!res.cost->Evaluate(params.data(), r.data(), jac_ptrs.data()))
-      throw Error("marginalisation: a residual block failed to evaluate at the linearisation point");
+    jac_ptrs.resize(nk);
+    // Our own costs give pose Jacobians in the PoseManifold's tangent directly (as the window's
+    // solver asks for them); other costs and manifolds go through ambient x PlusJacobian.
+    const bool tangent_face =
+        res.tangent && std::all_of(rb.begin(), rb.end(), [&](int b) { return !manifold[b] || pose_manifold[b]; });
+    for (size_t k = 0; k < nk; ++k) {
+      RowMat& J = tangent_face ? J_tan[k] : J_amb[k];
+      J.resize(nr, tangent_face ? tangent[rb[k]] : sizes[k]);
+      jac_ptrs[k] = J.data();
+    }
+    const bool ok = tangent_face ? res.tangent->EvaluateTangent(res.blocks.data(), r.data(), jac_ptrs.data())
+                                 : res.cost->Evaluate(res.blocks.data(), r.data(), jac_ptrs.data());
+    if (!ok) throw Error("marginalisation: a residual block failed to evaluate at the linearisation point");
     const double sq = r.squaredNorm();
     cost_lin_ += sq;
     // Robust loss: scale residual and Jacobian by sqrt(rho'(s)) (Ceres' first-order model
@@ -169,50 +220,86 @@ bool MarginalizationInfo::marginalize(const std::vector<double*>& drop) {
       scale = std::sqrt(std::max(rho[1], 0.0));
     }
     r *= scale;
-    std::vector<Eigen::MatrixXd> J_tan(res.blocks.size());
-    for (size_t k = 0; k < res.blocks.size(); ++k) {
-      auto it = manifolds_.find(res.blocks[k]);
-      const ceres::Manifold* man = it == manifolds_.end() ? nullptr : it->second;
-      J_tan[k] = scale * J_amb[k] * plus_jacobian(man, res.blocks[k], sizes[k]);
+    int own = kNone;  // this residual's stage-1 block (at most one, by the split above)
+    for (size_t k = 0; k < nk; ++k) {
+      if (tangent_face) {
+        if (scale != 1.0) J_tan[k] *= scale;
+      } else if (manifold[rb[k]]) {
+        J_tan[k].noalias() = scale * J_amb[k] * plus[rb[k]];
+      } else {
+        J_tan[k] = scale * J_amb[k];
+      }
+      if (stage1_of[rb[k]] != kNone) own = static_cast<int>(k);
     }
-    for (size_t a = 0; a < res.blocks.size(); ++a) {
-      const int oa = offset.at(res.blocks[a]);
-      const int na = static_cast<int>(J_tan[a].cols());
-      g.segment(oa, na) += J_tan[a].transpose() * r;
-      for (size_t b = 0; b < res.blocks.size(); ++b) {
-        const int ob = offset.at(res.blocks[b]);
-        H.block(oa, ob, na, J_tan[b].cols()) += J_tan[a].transpose() * J_tan[b];
+    // The dense blocks' columns side by side: one J^T J per residual, scattered into H.
+    int Ld = 0;
+    for (size_t k = 0; k < nk; ++k)
+      if (static_cast<int>(k) != own) Ld += tangent[rb[k]];
+    Jd.resize(nr, Ld);
+    cols.clear();
+    for (size_t k = 0; k < nk; ++k) {
+      if (static_cast<int>(k) == own) continue;
+      Jd.middleCols(static_cast<int>(cols.size()), tangent[rb[k]]) = J_tan[k];
+      for (int c = 0; c < tangent[rb[k]]; ++c) cols.push_back(dense_offset[rb[k]] + c);
+    }
+    JtJ.noalias() = Jd.transpose() * Jd;
+    Jtr.noalias() = Jd.transpose() * r;
+    for (int i = 0; i < Ld; ++i) {
+      g[cols[i]] += Jtr[i];
+      for (int j = 0; j < Ld; ++j)
+        if (cols[j] <= cols[i]) H(cols[i], cols[j]) += JtJ(i, j);
+    }
+    if (own != kNone) {
+      Stage1& s = s1[stage1_of[rb[own]]];
+      const RowMat& Js = J_tan[own];
+      s.H.noalias() += Js.transpose() * Js;
+      s.g.noalias() += Js.transpose() * r;
+      Wd.noalias() = Jd.transpose() * Js;
+      int row = 0;
+      for (size_t k = 0; k < nk; ++k) {
+        if (static_cast<int>(k) == own) continue;
+        const int tb = tangent[rb[k]];
+        coupling(s, rb[k], tb, static_cast<int>(Js.cols())) += Wd.middleRows(row, tb);
+        row += tb;
       }
     }
   }
 
-  // Stage 1: eliminate the mutually independent dropped blocks one at a time into the rest.
-  const int nr = N - m1;
-  Eigen::MatrixXd R = H.bottomRightCorner(nr, nr);
-  Eigen::VectorXd gR = g.tail(nr);
-  for (const auto& [o, t] : stage1_blocks) {
-    const Eigen::MatrixXd inv = symmetric_pinv(H.block(o, o, t, t), opt_.eigen_threshold);
-    const Eigen::MatrixXd Hrs = H.block(m1, o, nr, t);
-    // Rows of Hrs are zero outside the blocks this one shares residuals with; skip them.
-    std::vector<int> nz;
-    for (int i = 0; i < nr; ++i)
-      if (Hrs.row(i).squaredNorm() > 0) nz.push_back(i);
-    const Eigen::MatrixXd K = Hrs * inv;  // nr x t
-    for (int a : nz) {
-      gR[a] -= K.row(a).dot(g.segment(o, t));
-      for (int b : nz) R(a, b) -= K.row(a).dot(Hrs.row(b));
+  // Stage 1: H -= W H_ss^+ W^T over each block's couplings (lower triangle), g -= W H_ss^+ g_s,
+  // with the couplings gathered into one matrix so that the update is one product and a scatter.
+  std::vector<int> rows;
+  Eigen::MatrixXd W;
+  for (Stage1& s : s1) {
+    const int t = static_cast<int>(s.H.rows());
+    const Eigen::MatrixXd inv = t == 1 ? Eigen::MatrixXd::Constant(1, 1, s.H(0, 0) > opt_.eigen_threshold ? 1.0 / s.H(0, 0) : 0.0)
+                                       : symmetric_pinv(s.H, opt_.eigen_threshold);
+    int L = 0;
+    for (const auto& c : s.W) L += static_cast<int>(c.second.rows());
+    rows.clear();
+    W.resize(L, t);
+    for (const auto& [b, Wb] : s.W) {
+      W.middleRows(static_cast<int>(rows.size()), Wb.rows()) = Wb;
+      for (int k = 0; k < Wb.rows(); ++k) rows.push_back(dense_offset[b] + k);
+    }
+    const Eigen::MatrixXd K = W * inv;
+    const Eigen::VectorXd dg = K * s.g;
+    const Eigen::MatrixXd U = K * W.transpose();
+    for (int i = 0; i < L; ++i) {
+      g[rows[i]] -= dg[i];
+      for (int j = 0; j < L; ++j)
+        if (rows[j] <= rows[i]) H(rows[i], rows[j]) -= U(i, j);
     }
   }
+  H.triangularView<Eigen::StrictlyUpper>() = H.transpose();
   // Stage 2: dense elimination of the remaining dropped blocks.
-  const int m2 = m - m1;
   if (m2 > 0) {
-    const Eigen::MatrixXd Hdd_inv = symmetric_pinv(R.topLeftCorner(m2, m2), opt_.eigen_threshold);
-    const Eigen::MatrixXd Hkd = R.bottomLeftCorner(n, m2);
-    H_star_ = R.bottomRightCorner(n, n) - Hkd * Hdd_inv * Hkd.transpose();
-    b_star_ = gR.tail(n) - Hkd * Hdd_inv * gR.head(m2);
+    const Eigen::MatrixXd Hdd_inv = symmetric_pinv(H.topLeftCorner(m2, m2), opt_.eigen_threshold);
+    const Eigen::MatrixXd Hkd = H.bottomLeftCorner(n, m2);
+    H_star_ = H.bottomRightCorner(n, n) - Hkd * Hdd_inv * Hkd.transpose();
+    b_star_ = g.tail(n) - Hkd * Hdd_inv * g.head(m2);
   } else {
-    H_star_ = R;
-    b_star_ = gR;
+    H_star_ = H;
+    b_star_ = g;
   }
   H_star_ = 0.5 * (H_star_ + H_star_.transpose());
 
@@ -225,17 +312,17 @@ bool MarginalizationInfo::marginalize(const std::vector<double*>& drop) {
   r_lin_.resize(static_cast<int>(keep.size()));
   for (size_t k = 0; k < keep.size(); ++k) {
     const Eigen::VectorXd v = es.eigenvectors().col(keep[k]);
-    const double s = S[keep[k]];
-    J_lin_.row(static_cast<int>(k)) = std::sqrt(s) * v.transpose();
-    r_lin_[static_cast<int>(k)] = v.dot(b_star_) / std::sqrt(s);
+    const double sv = S[keep[k]];
+    J_lin_.row(static_cast<int>(k)) = std::sqrt(sv) * v.transpose();
+    r_lin_[static_cast<int>(k)] = v.dot(b_star_) / std::sqrt(sv);
   }
 
   x_lin_.clear();
   kept_manifolds_.clear();
   for (double* b : kept_) {
-    x_lin_.emplace_back(b, b + ambient_size(b));
-    auto it = manifolds_.find(b);
-    kept_manifolds_.push_back(it == manifolds_.end() ? nullptr : it->second);
+    const int id = index.at(b);
+    x_lin_.emplace_back(b, b + ambient[id]);
+    kept_manifolds_.push_back(manifold[id]);
   }
   return !keep.empty();
 }

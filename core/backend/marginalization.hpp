@@ -26,6 +26,7 @@
 #include <ceres/problem.h>
 
 #include "core/backend/schur_lm.hpp"
+#include "core/backend/tangent_cost.hpp"
 
 #include <Eigen/Core>
 #include <map>
@@ -87,9 +88,9 @@ class MarginalizationInfo {
     const ceres::CostFunction* cost;
     const ceres::LossFunction* loss;
     std::vector<double*> blocks;
+    const TangentJacobianCost* tangent;  ///< the cost's tangent face, if it has one
   };
   int ambient_size(double* block) const;
-  int tangent_size(double* block) const;
 
   MarginalizationOptions opt_;
   std::vector<Residual> residuals_;

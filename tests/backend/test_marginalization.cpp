@@ -4,6 +4,8 @@
 
 #include <ceres/ceres.h>
 
+#include <unordered_map>
+
 #include "core/backend/imu_factor.hpp"
 #include "core/backend/marginalization.hpp"
 #include "core/backend/state_prior_factor.hpp"
@@ -132,6 +134,79 @@ TEST(Marginalization, ReproducesDenseSchurComplement) {
   EXPECT_LT((J.transpose() * r - b_star).norm(), 1e-9 * std::max(1.0, b_star.norm()));
   // Jacobian of the factor (numeric, Euclidean blocks).
   EXPECT_TRUE(test::check_cost_jacobians(*f, {lp.x2, lp.x3}, {false, false}, 1e-8, 1e-8));
+}
+
+TEST(Marginalization, ManyPointBlocksEqualTheJointSchurComplement) {
+  // A window in miniature: a dropped frame block f, 40 dropped one-dimensional "points" seen from
+  // f and from kept frames k1, k2 (some residuals touch f, the point and a kept frame at once),
+  // a kept point q, and a residual between f and k1. The points are eliminated one by one and f
+  // densely; the result must equal the joint Schur complement over every dropped block.
+  std::srand(7);
+  std::vector<double> f = {0.1, 0.2, -0.3}, k1 = {1.0, -0.5, 0.25}, k2 = {0.4, 0.6}, q = {0.9};
+  std::vector<std::vector<double>> pts(40, std::vector<double>(1));
+  for (auto& p : pts) p[0] = 0.5 + 0.01 * (std::rand() % 100);
+  std::vector<std::unique_ptr<LinearCost>> costs;
+  std::vector<std::vector<double*>> blocks;
+  auto add = [&](std::vector<double*> b, std::vector<int> sizes, int rows) {
+    int cols = 0;
+    for (int s : sizes) cols += s;
+    costs.push_back(std::make_unique<LinearCost>(Eigen::MatrixXd::Random(rows, cols), Eigen::VectorXd::Random(rows), sizes));
+    blocks.push_back(std::move(b));
+  };
+  add({f.data()}, {3}, 3);
+  add({f.data(), k1.data()}, {3, 3}, 4);
+  add({q.data(), f.data(), k2.data()}, {1, 3, 2}, 3);
+  for (size_t i = 0; i < pts.size(); ++i) {
+    add({pts[i].data(), f.data()}, {1, 3}, 2);
+    if (i % 3 == 0) add({pts[i].data(), k1.data()}, {1, 3}, 2);
+    if (i % 3 == 1) add({pts[i].data(), k2.data()}, {1, 2}, 2);
+    if (i % 3 == 2) add({pts[i].data(), f.data(), k1.data()}, {1, 3, 3}, 2);
+  }
+  std::vector<double*> drop = {f.data()};
+  for (auto& p : pts) drop.push_back(p.data());
+  MarginalizationInfo info;
+  for (size_t c = 0; c < costs.size(); ++c) info.add_residual_block(costs[c].get(), nullptr, blocks[c]);
+  ASSERT_TRUE(info.marginalize(drop));
+
+  // Dense reference in the order [dropped..., kept...] with the kept order of the factor.
+  std::vector<double*> order = drop;
+  for (double* k : info.kept_blocks()) order.push_back(k);
+  std::unordered_map<const double*, int> off, size;
+  int N = 0;
+  for (size_t c = 0; c < costs.size(); ++c)
+    for (size_t k = 0; k < blocks[c].size(); ++k) size[blocks[c][k]] = costs[c]->parameter_block_sizes()[k];
+  for (double* b : order) {
+    off[b] = N;
+    N += size.at(b);
+  }
+  ASSERT_EQ(N, 3 + 40 + 3 + 2 + 1);
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(N, N);
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(N);
+  for (size_t c = 0; c < costs.size(); ++c) {
+    const int nr = costs[c]->num_residuals();
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(nr, N);
+    std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jb(blocks[c].size());
+    std::vector<double*> jp;
+    std::vector<const double*> pp;
+    for (size_t k = 0; k < blocks[c].size(); ++k) {
+      Jb[k].resize(nr, size.at(blocks[c][k]));
+      jp.push_back(Jb[k].data());
+      pp.push_back(blocks[c][k]);
+    }
+    Eigen::VectorXd r(nr);
+    costs[c]->Evaluate(pp.data(), r.data(), jp.data());
+    for (size_t k = 0; k < blocks[c].size(); ++k) J.middleCols(off.at(blocks[c][k]), Jb[k].cols()) = Jb[k];
+    H += J.transpose() * J;
+    g += J.transpose() * r;
+  }
+  const int m = 3 + 40, n = N - m;
+  const Eigen::MatrixXd Hdd = H.topLeftCorner(m, m), Hkd = H.bottomLeftCorner(n, m);
+  const Eigen::MatrixXd H_star = H.bottomRightCorner(n, n) - Hkd * Hdd.ldlt().solve(Hkd.transpose());
+  const Eigen::VectorXd b_star = g.tail(n) - Hkd * Hdd.ldlt().solve(g.head(m));
+  EXPECT_LT((info.schur_hessian() - H_star).norm(), 1e-9 * H_star.norm());
+  EXPECT_LT((info.schur_gradient() - b_star).norm(), 1e-9 * std::max(1.0, b_star.norm()));
+  // Not vacuous: the points' elimination changes the kept blocks' Hessian.
+  EXPECT_GT((H.bottomRightCorner(n, n) - H_star).norm(), 1e-3 * H_star.norm());
 }
 
 TEST(Marginalization, PriorGivesTheSameSolutionAsTheFullProblem) {
