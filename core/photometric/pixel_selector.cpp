@@ -61,53 +61,96 @@ struct BlockThresholds {
   float at(int x, int y) const { return th[static_cast<size_t>(block_of_y[y]) * nbx + block_of_x[x]]; }
 };
 
-std::vector<SelectedPixel> select_once(const ImagePyramid& pyr, const BlockThresholds& bt, int d, double fallback,
-                                       int border) {
+/// Per pyramid level, each pixel's squared gradient where it passes its block's threshold (times
+/// the level's factor) and lies inside the border, else 0: computed once per frame, so that the
+/// cell-size adaptation passes only look for maxima instead of re-testing every pixel each time.
+struct Candidates {
+  struct Level {
+    int w = 0, h = 0;
+    std::vector<float> score;
+  };
+  std::vector<Level> levels;
+};
+
+Candidates candidates(const ImagePyramid& pyr, const BlockThresholds& bt, double fallback, int border) {
   const GradientImage& g0 = pyr.level(0);
   const int L = std::min(3, pyr.levels());
-  std::vector<SelectedPixel> out;
-  // Best pixel of a level-0 region above the squared threshold * factor^2 at pyramid level `lvl`.
-  auto best_in = [&](int x0, int y0, int size, int lvl, double factor, SelectedPixel* sel) {
+  Candidates c;
+  c.levels.resize(L);
+  for (int lvl = 0; lvl < L; ++lvl) {
     const GradientImage& g = pyr.level(lvl);
     const int s = 1 << lvl;
-    double best = 0;
-    bool found = false;
-    for (int y = y0 / s; y < (y0 + size) / s; ++y)
-      for (int x = x0 / s; x < (x0 + size) / s; ++x) {
-        const int X = x * s + s / 2, Y = y * s + s / 2;  // representative level-0 pixel
-        if (X < border || Y < border || X >= g0.w - border || Y >= g0.h - border) continue;
-        if (x >= g.w || y >= g.h) continue;
-        const double t = bt.at(X, Y) * factor;
-        const double gs = g.grad_sq(x, y);
-        if (gs > t * t && gs > best) {
-          best = gs;
-          sel->x = X;
-          sel->y = Y;
-          sel->level = lvl;
-          sel->grad = std::sqrt(g0.grad_sq(X, Y));
-          found = true;
+    const double factor = lvl == 0 ? 1.0 : lvl == 1 ? fallback : fallback * fallback;
+    auto& out = c.levels[lvl];
+    out.w = g.w;
+    out.h = g.h;
+    out.score.assign(static_cast<size_t>(g.w) * g.h, 0.0f);
+    // Inside the border: representative level-0 pixels X = x s + s/2 in [border, w0 - border).
+    const int x_lo = std::max(0, (border - s / 2 + s - 1) / s), x_hi = std::min(g.w, (g0.w - border - s / 2 + s - 1) / s);
+    for (int y = 0; y < g.h; ++y) {
+      const int Y = y * s + s / 2;
+      if (Y < border || Y >= g0.h - border) continue;
+      const Eigen::Vector3f* px = &g.data[static_cast<size_t>(y) * g.w];
+      float* row = out.score.data() + static_cast<size_t>(y) * g.w;
+      // One squared threshold per run of pixels in the same block.
+      for (int x = x_lo; x < x_hi;) {
+        const int block = bt.block_of_x[x * s + s / 2];
+        const double t = bt.th[static_cast<size_t>(bt.block_of_y[Y]) * bt.nbx + block] * factor;
+        const double t2 = t * t;
+        for (; x < x_hi && bt.block_of_x[x * s + s / 2] == block; ++x) {
+          const float gs = px[x][1] * px[x][1] + px[x][2] * px[x][2];
+          if (gs > t2) row[x] = gs;
         }
       }
-    return found;
+    }
+  }
+  return c;
+}
+
+std::vector<SelectedPixel> select_once(const ImagePyramid& pyr, const Candidates& cand, int d) {
+  const GradientImage& g0 = pyr.level(0);
+  const int L = static_cast<int>(cand.levels.size());
+  std::vector<SelectedPixel> out;
+  // Best pixel of a level-0 region above the threshold at pyramid level `lvl` (first of equals).
+  auto best_in = [&](int x0, int y0, int size, int lvl, SelectedPixel* sel) {
+    const auto& c = cand.levels[lvl];
+    const int s = 1 << lvl;
+    float best = 0;
+    int bx = -1, by = -1;
+    const int xe = std::min((x0 + size) / s, c.w), ye = std::min((y0 + size) / s, c.h);
+    for (int y = y0 / s; y < ye; ++y) {
+      const float* row = c.score.data() + static_cast<size_t>(y) * c.w;
+      for (int x = x0 / s; x < xe; ++x)
+        if (row[x] > best) {
+          best = row[x];
+          bx = x;
+          by = y;
+        }
+    }
+    if (bx < 0) return false;
+    sel->x = bx * s + s / 2;
+    sel->y = by * s + s / 2;
+    sel->level = lvl;
+    sel->grad = std::sqrt(g0.grad_sq(sel->x, sel->y));
+    return true;
   };
   for (int y2 = 0; y2 < g0.h; y2 += 4 * d)
     for (int x2 = 0; x2 < g0.w; x2 += 4 * d) {
       bool any2 = false;
-      std::vector<SelectedPixel> cand2;
       for (int y1 = y2; y1 < y2 + 4 * d; y1 += 2 * d)
         for (int x1 = x2; x1 < x2 + 4 * d; x1 += 2 * d) {
           bool any1 = false;
           for (int y0 = y1; y0 < y1 + 2 * d; y0 += d)
             for (int x0 = x1; x0 < x1 + 2 * d; x0 += d) {
               SelectedPixel s;
-              if (best_in(x0, y0, d, 0, 1.0, &s)) {
+              if (best_in(x0, y0, d, 0, &s)) {
                 out.push_back(s);
                 any1 = true;
               }
             }
           if (!any1 && L > 1) {
             SelectedPixel s;
-            if (best_in(x1, y1, 2 * d, 1, fallback, &s)) {
+            if (best_in(x1, y1, 2 * d, 1, &s)) {
               out.push_back(s);
               any1 = true;
             }
@@ -116,7 +159,7 @@ std::vector<SelectedPixel> select_once(const ImagePyramid& pyr, const BlockThres
         }
       if (!any2 && L > 2) {
         SelectedPixel s;
-        if (best_in(x2, y2, 4 * d, 2, fallback * fallback, &s)) out.push_back(s);
+        if (best_in(x2, y2, 4 * d, 2, &s)) out.push_back(s);
       }
     }
   return out;
@@ -135,10 +178,11 @@ std::vector<SelectedPixel> select_pixels(const ImagePyramid& pyr, const PixelSel
   // Start from the cell size a uniform spread would need, then adapt as DSO does: the count
   // scales roughly with 1/d^2.
   double d = std::sqrt(static_cast<double>(g0.w) * g0.h / std::max(1, o.target_points)) * 0.6;
+  const Candidates cand = candidates(pyr, bt, o.fallback_factor, border);
   std::vector<SelectedPixel> best;
   for (int it = 0; it < o.iterations; ++it) {
     const int di = std::max(1, static_cast<int>(std::lround(d)));
-    auto sel = select_once(pyr, bt, di, o.fallback_factor, border);
+    auto sel = select_once(pyr, cand, di);
     best = std::move(sel);
     const double ratio = static_cast<double>(best.size()) / o.target_points;
     if (ratio > 0.8 && ratio < 1.25) break;
