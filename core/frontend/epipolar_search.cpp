@@ -14,23 +14,27 @@ using photometric::kPatternSize;
 namespace {
 
 // Energy of the pattern with the target pixel of the pattern centre at (u, v): DSO's trace
-// shifts the host pattern rigidly, which is accurate for the small baselines it works at.
-// The sum stops once it exceeds `stop_above` (every term is >= 0), returning the partial sum,
-// which is then also above it: the caller passes a bound beyond which the value cannot matter.
+// shifts the host pattern rigidly, which is accurate for the small baselines it works at. The
+// shift also keeps the bilinear weights of all 8 pixels equal (integer offsets), so they are
+// computed once. The sum stops once it exceeds `stop_above` (every term is >= 0), returning the
+// partial sum, which is then also above it: the caller passes a bound beyond which the value
+// cannot matter. 1e30 when a pattern pixel's lookup would leave the image.
 double pattern_energy(const photometric::HostPatch& patch, const photometric::GradientImage& tg, double u, double v,
-                      double a, double b, double huber, bool* inside,
-                      double stop_above = std::numeric_limits<double>::infinity()) {
+                      double a, double b, double huber, double stop_above = std::numeric_limits<double>::infinity()) {
+  constexpr int r = photometric::kPatternRadius;
+  if (!tg.inside(u - r, v - r, 1.0) || !tg.inside(u + r, v + r, 1.0)) return 1e30;
+  const int ix = static_cast<int>(std::floor(u)), iy = static_cast<int>(std::floor(v));
+  const double dx = u - ix, dy = v - iy;
+  const double w00 = (1 - dx) * (1 - dy), w10 = dx * (1 - dy), w01 = (1 - dx) * dy, w11 = dx * dy;
+  const Eigen::Vector3f* centre = &tg.data[static_cast<size_t>(iy) * tg.w + ix];
+  const int w = tg.w;
   double e = 0;
-  *inside = true;
   for (int k = 0; k < kPatternSize; ++k) {
-    const double x = u + kPattern[k][0], y = v + kPattern[k][1];
-    if (!tg.inside(x, y, 1.0)) {
-      *inside = false;
-      return 1e30;
-    }
-    const double r = photometric::interpolate_intensity(tg, x, y) - (a * patch.intensity[k] + b);
-    const double ar = std::fabs(r);
-    e += ar < huber ? r * r : huber * (2 * ar - huber);
+    const Eigen::Vector3f* p = centre + kPattern[k][1] * w + kPattern[k][0];
+    const double I = w00 * p[0][0] + w10 * p[1][0] + w01 * p[w][0] + w11 * p[w + 1][0];
+    const double res = I - (a * patch.intensity[k] + b);
+    const double ar = std::fabs(res);
+    e += ar < huber ? res * res : huber * (2 * ar - huber);
     if (e > stop_above) return e;
   }
   return e;
@@ -66,10 +70,23 @@ EpipolarResult epipolar_search(const photometric::HostPatch& patch, const Camera
   const double len = (u1 - u0).norm();
   res.pixel_length = len;
   const int steps = std::clamp(static_cast<int>(std::ceil(len / o.step_px)), 1, o.max_steps);
-  std::vector<double> energies(steps + 1), rhos(steps + 1);
+  std::vector<double> energies(steps + 1);
   int best = -1;
   double best_e = 1e30;
+  // The segment's samples are uniform in pixels: the points R ray + rho t for rho in
+  // [rho_lo, rho_hi] lie on one 3-D line, whose image is the line from u0 to u1, so sample i is
+  // at u0 + (i / steps) (u1 - u0). Its inverse depth is recovered only where it is needed.
   const Vec3 r0 = R * ray, q0 = r0 + rho_lo * t, q1 = r0 + rho_hi * t;
+  const Vec3 n0 = q0 / q0.z(), n1 = q1 / q1.z();
+  auto rho_at = [&](int i) {
+    const double f = static_cast<double>(i) / steps;
+    const Vec3 q = (1 - f) * n0 + f * n1;
+    // q ~ R ray + rho t: least squares on the 2 image coordinates.
+    const Vec2 A(t.x() - q.x() * t.z(), t.y() - q.y() * t.z());
+    const Vec2 B(q.x() * r0.z() - r0.x(), q.y() * r0.z() - r0.y());
+    return A.squaredNorm() > 1e-18 ? A.dot(B) / A.squaredNorm() : rho_lo;
+  };
+  const Vec2 du = (u1 - u0) / steps;
   // Exact pruning: of any two samples more than 2 * kRivalExclusion steps apart, one lies outside
   // the final best's exclusion zone, so the second best is at most the larger of the two. A
   // sample above the smallest such pair maximum (`irrelevant_above`) can be neither the best nor
@@ -77,21 +94,8 @@ EpipolarResult epipolar_search(const photometric::HostPatch& patch, const Camera
   double irrelevant_above = std::numeric_limits<double>::infinity();
   double min_far_before = std::numeric_limits<double>::infinity();  // min energy up to i - 2k - 1
   for (int i = 0; i <= steps; ++i) {
-    // Uniform in pixels along the segment: the inverse depth is not linear in pixels in general,
-    // so invert the projection along the line for each step.
-    const double f = static_cast<double>(i) / steps;
-    // For a ray through the target centre the pixel is a projective function of rho; we sample
-    // rho so that pixels are nearly uniform by linear interpolation in the homogeneous point.
-    const Vec3 q = (1 - f) * q0 / q0.z() + f * q1 / q1.z();  // on the line, uniform in pixels
-    // Recover rho from q ~ R ray + rho t (least squares on the 2 image coordinates).
-    const Vec2 A(t.x() - q.x() * t.z(), t.y() - q.y() * t.z());
-    const Vec2 B(q.x() * r0.z() - r0.x(), q.y() * r0.z() - r0.y());
-    const double rho = A.squaredNorm() > 1e-18 ? A.dot(B) / A.squaredNorm() : rho_lo;
-    rhos[i] = rho;
-    Vec2 uv;
-    bool inside = false;
-    energies[i] =
-        px_at(rho, &uv) ? pattern_energy(patch, tg, uv.x(), uv.y(), a, b, o.huber, &inside, irrelevant_above) : 1e30;
+    const Vec2 uv = i == steps ? u1 : Vec2(u0 + static_cast<double>(i) * du);
+    energies[i] = pattern_energy(patch, tg, uv.x(), uv.y(), a, b, o.huber, irrelevant_above);
     if (energies[i] < best_e) {
       best_e = energies[i];
       best = i;
@@ -100,6 +104,7 @@ EpipolarResult epipolar_search(const photometric::HostPatch& patch, const Camera
       min_far_before = std::min(min_far_before, energies[i - 2 * kRivalExclusion - 1]);
     if (o.prune_scan) irrelevant_above = std::min(irrelevant_above, std::max(energies[i], min_far_before));
   }
+  const double rho_first = rho_at(0), rho_last = rho_at(steps);
   if (best < 0 || best_e >= 1e29) {
     res.fail = EpipolarResult::Fail::kOutOfBounds;
     return res;
@@ -110,7 +115,8 @@ EpipolarResult epipolar_search(const photometric::HostPatch& patch, const Camera
     if (std::abs(i - best) > kRivalExclusion && energies[i] < second) second = energies[i];
   res.quality = second / std::max(best_e, 1e-6);
   // Gauss-Newton on rho around the best sample.
-  double rho = rhos[best];
+  const double rho_best = rho_at(best);
+  double rho = rho_best;
   for (int it = 0; it < o.gn_iterations; ++it) {
     double H = 0, g = 0;
     const Vec3 p = R * ray + rho * t;
@@ -134,20 +140,19 @@ EpipolarResult epipolar_search(const photometric::HostPatch& patch, const Camera
     }
     if (!ok || H < 1e-12) break;
     const double step = -g / H;
-    const double rho_new = std::clamp(rho + step, std::min(rhos.front(), rhos.back()), std::max(rhos.front(), rhos.back()));
+    const double rho_new = std::clamp(rho + step, std::min(rho_first, rho_last), std::max(rho_first, rho_last));
     rho = rho_new;
     if (std::fabs(step) * duv.norm() < 0.01) break;
   }
   Vec2 uv;
-  bool inside = false;
-  res.energy = px_at(rho, &uv) ? pattern_energy(patch, tg, uv.x(), uv.y(), a, b, o.huber, &inside) : 1e30;
+  res.energy = px_at(rho, &uv) ? pattern_energy(patch, tg, uv.x(), uv.y(), a, b, o.huber) : 1e30;
   if (res.energy > energies[best]) {
-    rho = rhos[best];
+    rho = rho_best;
     res.energy = energies[best];
   }
   res.rho = rho;
   // +-1 px interval along the line (the search resolution); the caller narrows it by re-tracing.
-  const double drho_px = steps > 0 ? std::fabs(rhos.back() - rhos.front()) / std::max(1.0, len) : 0;
+  const double drho_px = steps > 0 ? std::fabs(rho_last - rho_first) / std::max(1.0, len) : 0;
   res.rho_min = std::max(0.0, rho - drho_px);
   res.rho_max = rho + drho_px;
   if (res.energy > o.max_energy_per_px * kPatternSize) {
