@@ -505,6 +505,7 @@ bool SchurLmProblem::evaluate(double* cost_out, Linearisation* lin, std::vector<
 
 SchurLmSummary SchurLmProblem::solve(const SchurLmOptions& o) {
   const auto t0 = Clock::now();
+  const double clock_origin = o.clock_s ? o.clock_s() : 0.0;
   SchurLmSummary sum;
   // Offsets: free frame blocks in insertion order, points numbered.
   frame_dim_ = 0;
@@ -614,8 +615,23 @@ SchurLmSummary SchurLmProblem::solve(const SchurLmOptions& o) {
   for (int i = 0; i < F; ++i) scale_frame[i] = 1.0 / (1.0 + std::sqrt(lin.H(i, i)));
   for (int j = 0; j < n_points; ++j) scale_point[j] = 1.0 / (1.0 + std::sqrt(lin.points[j].h));
   auto damping = [](double d, double s) { return std::clamp(d * s * s, 1e-6, 1e32) / (s * s); };
+  // The time cap is kept by forecast: with the longest iteration so far as the estimate, no
+  // iteration starts that would end past the cap, and the one after which no other would fit is
+  // the last (its candidate is evaluated for its cost alone, see defer_candidate_jacobians).
+  double previous_start = -1, longest_iteration = 0;
+  bool last_by_time = false;
+  auto elapsed = [&] { return o.clock_s ? o.clock_s() - clock_origin : seconds_since(t0); };
   for (int it = 0; it < o.max_iterations; ++it) {
-    if (seconds_since(t0) > o.max_time_s) break;
+    const double start = elapsed();
+    if (previous_start >= 0) longest_iteration = std::max(longest_iteration, start - previous_start);
+    previous_start = start;
+    if (last_by_time || start > o.max_time_s) break;
+    if (it > 0 && start + longest_iteration > o.max_time_s) {
+      sum.stopped_by_time = true;
+      break;
+    }
+    last_by_time = it > 0 && start + 2 * longest_iteration > o.max_time_s;
+    sum.stopped_by_time = last_by_time;
     const auto tl = Clock::now();
     const double mu = 1.0 / radius;
     // The points' Schur complement, sum_j w_j w_j^T / h_j, in fixed point ranges on the
@@ -710,7 +726,7 @@ SchurLmSummary SchurLmProblem::solve(const SchurLmOptions& o) {
       // expected when the model predicts a change below the tolerance. Those candidates are
       // evaluated for their cost alone (the same value bit for bit), and the Jacobians follow
       // only if the step is accepted after all.
-      const bool last_iteration = it + 1 == o.max_iterations;
+      const bool last_iteration = it + 1 == o.max_iterations || last_by_time;
       const bool cost_first =
           o.defer_candidate_jacobians && (last_iteration || model_change <= o.function_tolerance * cost);
       sum.cost_only_candidates += cost_first;

@@ -22,6 +22,7 @@
 #include <ceres/manifold.h>
 #include <ceres/problem.h>
 
+#include <functional>
 #include <unordered_map>
 #include <vector>
 
@@ -33,7 +34,11 @@ struct SchurLmOptions {
   int max_iterations = 6;             ///< LM steps (accepted or not)
   double function_tolerance = 1e-3;   ///< converged when |cost change| / cost falls below this
   double parameter_tolerance = 1e-8;  ///< converged when |dx| <= tol * (|x| + tol)
-  double max_time_s = 1e6;            ///< no new iteration starts after this
+  /// Time cap of one solve: an iteration starts only if, at the length of the longest one so far,
+  /// it ends before this (the first always starts unless the initial evaluation overran).
+  double max_time_s = 1e6;
+  /// The clock max_time_s is kept by [s, any origin]; empty: the steady clock. Tests script it.
+  std::function<double()> clock_s;
   /// Evaluation threads. The residuals are split by point into this many fixed parts whose sums
   /// are added in a fixed order, so a given value gives the same result bit for bit on any
   /// machine; different values differ by rounding.
@@ -60,6 +65,7 @@ struct SchurLmSummary {
   int line_search_evaluations = 0;  ///< cost evaluations spent shortening steps
   int cost_only_candidates = 0;     ///< candidates evaluated without Jacobians (defer_candidate_jacobians)
   int deferred_linearisations = 0;  ///< of those, accepted ones linearised afterwards
+  bool stopped_by_time = false;     ///< iterations were left out to keep max_time_s
   double initial_cost = 0, final_cost = 0;
   double jacobian_time_s = 0, residual_time_s = 0, linear_time_s = 0, total_time_s = 0;
 };

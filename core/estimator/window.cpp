@@ -138,10 +138,10 @@ void SlidingWindow::solve_with_schur_lm(backend::SchurLmProblem& problem, Window
   const backend::SchurLmSummary sum = problem.solve(so);
   if (log_)
     log_->debug("solve: schur-lm jac {:.1f} ms res {:.1f} ms lin {:.1f} ms total {:.1f} ms ok {} bad {} term {} "
-                "cost-only {} deferred {}",
+                "cost-only {} deferred {} time-capped {}",
                 1e3 * sum.jacobian_time_s, 1e3 * sum.residual_time_s, 1e3 * sum.linear_time_s,
                 1e3 * sum.total_time_s, sum.successful_steps, sum.unsuccessful_steps, static_cast<int>(sum.termination),
-                sum.cost_only_candidates, sum.deferred_linearisations);
+                sum.cost_only_candidates, sum.deferred_linearisations, sum.stopped_by_time ? 1 : 0);
   st->ok = sum.usable;
   st->iterations = sum.iterations;
   st->initial_cost = sum.initial_cost;

@@ -234,6 +234,31 @@ TEST(SchurLm, IsDeterministic) {
   EXPECT_LT(max_abs_diff(a.state(), e.state()), 1e-10);
 }
 
+TEST(SchurLm, TimeCapLeavesOutTheIterationThatWouldOverrunIt) {
+  // A scripted clock: every reading is 10 ms after the previous one, so each iteration lasts
+  // 10 ms. With a 35 ms cap the iterations start at 10 and 20 ms; a third, starting at 30 ms,
+  // would end past the cap and is left out, so the second is the last one: the same state bit
+  // for bit as a solve of two iterations (whose last candidate also goes without Jacobians).
+  Scene capped, two;
+  SchurLmProblem p;
+  capped.fill(&p);
+  SchurLmOptions o;
+  o.max_iterations = 50;
+  o.function_tolerance = 1e-15;
+  o.max_time_s = 0.035;
+  double now = 0;
+  o.clock_s = [&] { return now += 0.01; };
+  const SchurLmSummary sum = p.solve(o);
+  EXPECT_TRUE(sum.stopped_by_time);
+  EXPECT_EQ(sum.successful_steps + sum.unsuccessful_steps, 2);
+  const SchurLmSummary ref = solve_own(two, 2, 1e-15);
+  EXPECT_FALSE(ref.stopped_by_time);
+  EXPECT_EQ(capped.state(), two.state());
+  // Without the cap the solve goes on (the check above is not vacuous).
+  Scene free_run;
+  EXPECT_GT(solve_own(free_run, 50, 1e-15).successful_steps + 0, 2);
+}
+
 TEST(SchurLm, DeferredCandidateJacobiansChangeNothing) {
   // Three ways a candidate is evaluated for its cost alone: in the last iteration; when the model
   // predicts convergence and it comes; when it predicts convergence, but the step is accepted
