@@ -625,13 +625,11 @@ SchurLmSummary SchurLmProblem::solve(const SchurLmOptions& o) {
     const double start = elapsed();
     if (previous_start >= 0) longest_iteration = std::max(longest_iteration, start - previous_start);
     previous_start = start;
-    if (last_by_time || start > o.max_time_s) break;
-    if (it > 0 && start + longest_iteration > o.max_time_s) {
+    if (last_by_time || start > o.max_time_s || (it > 0 && start + longest_iteration > o.max_time_s)) {
       sum.stopped_by_time = true;
       break;
     }
     last_by_time = it > 0 && start + 2 * longest_iteration > o.max_time_s;
-    sum.stopped_by_time = last_by_time;
     const auto tl = Clock::now();
     const double mu = 1.0 / radius;
     // The points' Schur complement, sum_j w_j w_j^T / h_j, in fixed point ranges on the

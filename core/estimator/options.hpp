@@ -76,7 +76,9 @@ struct WindowOptions {
   /// Converged once an iteration lowers the cost by less than this fraction: most solves then
   /// stop after 2-4 iterations instead of running into max_iterations for 0.1% gains.
   double function_tolerance = 1e-3;
-  double max_solver_time_s = 0.08;  ///< time cap per solve (0.08 s keeps the backend near camera rate)
+  /// Time cap per solve, real-time mode: an iteration that would end past it (at the length of
+  /// the longest one so far) is left out. 0.08 s keeps the backend near the camera rate.
+  double max_solver_time_s = 0.08;
   /// Real-time mode: nice value of the window thread (Linux, per thread). The window is throughput
   /// work and the tracking thread is latency work on a 2-core budget: a lower priority lets the
   /// scheduler give tracking a core as soon as a frame arrives, instead of sharing it evenly.
@@ -103,7 +105,7 @@ struct WindowOptions {
     v.field("solver_threads", solver_threads, "schur-lm: residual evaluation threads (fixed split: deterministic)", 1, 16);
     v.field("max_iterations", max_iterations, "LM iterations per window solve", 1, 100);
     v.field("function_tolerance", function_tolerance, "converged when the relative cost decrease is below this", 1e-12, 0.1);
-    v.field("max_solver_time_s", max_solver_time_s, "time cap of one window solve in realtime mode [s] (blocking mode has none: determinism)", 0.001, 10.0);
+    v.field("max_solver_time_s", max_solver_time_s, "time cap of one window solve in realtime mode [s]: no iteration starts that would end past it (blocking mode has none: determinism)", 0.001, 10.0);
     v.field("backend_nice", backend_nice, "realtime: nice value of the window thread (0 = same as tracking)", 0, 19);
     v.field("backend_idle_policy", backend_idle_policy, "realtime: run the window thread under SCHED_IDLE (Linux): tracking preempts it at once");
     v.field("min_point_fraction", min_point_fraction, "marginalise a keyframe with fewer visible points", 0.0, 1.0);
