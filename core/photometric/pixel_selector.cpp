@@ -58,7 +58,6 @@ struct BlockThresholds {
   std::vector<float> th;
   int nbx = 0, nby = 0;
   std::vector<int> block_of_x, block_of_y;
-  float at(int x, int y) const { return th[static_cast<size_t>(block_of_y[y]) * nbx + block_of_x[x]]; }
 };
 
 /// Per pyramid level, each pixel's squared gradient where it passes its block's threshold (times
@@ -90,7 +89,6 @@ Candidates candidates(const ImagePyramid& pyr, const BlockThresholds& bt, double
     for (int y = 0; y < g.h; ++y) {
       const int Y = y * s + s / 2;
       if (Y < border || Y >= g0.h - border) continue;
-      const Eigen::Vector3f* px = &g.data[static_cast<size_t>(y) * g.w];
       float* row = out.score.data() + static_cast<size_t>(y) * g.w;
       // One squared threshold per run of pixels in the same block.
       for (int x = x_lo; x < x_hi;) {
@@ -98,7 +96,7 @@ Candidates candidates(const ImagePyramid& pyr, const BlockThresholds& bt, double
         const double t = bt.th[static_cast<size_t>(bt.block_of_y[Y]) * bt.nbx + block] * factor;
         const double t2 = t * t;
         for (; x < x_hi && bt.block_of_x[x * s + s / 2] == block; ++x) {
-          const float gs = px[x][1] * px[x][1] + px[x][2] * px[x][2];
+          const float gs = g.grad_sq(x, y);
           if (gs > t2) row[x] = gs;
         }
       }
