@@ -5,6 +5,9 @@
 
 #include <random>
 
+#include <ceres/loss_function.h>
+
+#include "core/backend/marginalization.hpp"
 #include "core/backend/parameter_blocks.hpp"
 #include "core/backend/schur_lm.hpp"
 #include "core/photometric/image_pyramid.hpp"
@@ -124,6 +127,59 @@ TEST(SchurLm, PosePairPathGivesTheResidualByResidualSolution) {
         for (int j = 0; j < 7; ++j) EXPECT_NEAR(a.poses[k][j], b.poses[k][j], 1e-9) << k << " " << j;
       for (size_t p = 0; p < a.rho.size(); ++p) EXPECT_NEAR(a.rho[p], b.rho[p], 1e-9 * b.rho[p]) << p;
     }
+}
+
+/// A cost's ambient face alone: hides TangentJacobianCost, so marginalisation takes the
+/// Evaluate x PlusJacobian path.
+class AmbientOnly : public ceres::CostFunction {
+ public:
+  explicit AmbientOnly(const ceres::CostFunction& c) : c_(c) {
+    set_num_residuals(c.num_residuals());
+    *mutable_parameter_block_sizes() = c.parameter_block_sizes();
+  }
+  bool Evaluate(double const* const* p, double* r, double** J) const override { return c_.Evaluate(p, r, J); }
+
+ private:
+  const ceres::CostFunction& c_;
+};
+
+TEST(Marginalization, TangentFaceOfThePhotometricCostEqualsTheAmbientPath) {
+  // Marginalise frame 0 (pose, affine) and its points from the small window, once with the
+  // photometric costs' tangent Jacobians and once through their ambient ones: the same prior.
+  SmallWindow w;
+  backend::PoseManifold manifold;
+  ceres::HuberLoss huber(5.0);
+  std::vector<std::unique_ptr<AmbientOnly>> ambient;
+  auto prior = [&](bool tangent, Eigen::MatrixXd* H, Eigen::VectorXd* g) {
+    backend::MarginalizationInfo info;
+    std::vector<double*> drop = {w.poses[0].data(), w.affine[0].data()};
+    for (size_t i = 0; i < w.costs.size(); ++i) {
+      const int p = w.pairs[i][0], t = w.pairs[i][1];
+      if (w.host[p] != 0 && t != 0) continue;
+      const ceres::CostFunction* c = w.costs[i].get();
+      if (!tangent) {
+        ambient.push_back(std::make_unique<AmbientOnly>(*c));
+        c = ambient.back().get();
+      }
+      info.add_residual_block(c, i % 2 ? &huber : nullptr,
+                              {w.poses[w.host[p]].data(), w.poses[t].data(), &w.rho[p], w.affine[w.host[p]].data(),
+                               w.affine[t].data()});
+    }
+    for (size_t p = 0; p < w.rho.size(); ++p)
+      if (w.host[p] == 0) drop.push_back(&w.rho[p]);
+    for (auto& pose : w.poses) info.set_manifold(pose.data(), &manifold);
+    ASSERT_TRUE(info.marginalize(drop));
+    *H = info.schur_hessian();
+    *g = info.schur_gradient();
+  };
+  Eigen::MatrixXd H_t, H_a;
+  Eigen::VectorXd g_t, g_a;
+  prior(true, &H_t, &g_t);
+  prior(false, &H_a, &g_a);
+  ASSERT_EQ(H_t.rows(), 3 * (6 + 2) + 30);  // frames 1-3 and the 30 points they host
+  EXPECT_GT(H_t.norm(), 0);
+  EXPECT_LT((H_t - H_a).norm(), 1e-9 * H_a.norm());
+  EXPECT_LT((g_t - g_a).norm(), 1e-9 * g_a.norm());
 }
 
 }  // namespace
