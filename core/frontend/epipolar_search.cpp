@@ -23,16 +23,10 @@ double pattern_energy(const photometric::HostPatch& patch, const photometric::Gr
                       double a, double b, double huber, double stop_above = std::numeric_limits<double>::infinity()) {
   constexpr int r = photometric::kPatternRadius;
   if (!tg.inside(u - r, v - r, 1.0) || !tg.inside(u + r, v + r, 1.0)) return 1e30;
-  const int ix = static_cast<int>(std::floor(u)), iy = static_cast<int>(std::floor(v));
-  const double dx = u - ix, dy = v - iy;
-  const double w00 = (1 - dx) * (1 - dy), w10 = dx * (1 - dy), w01 = (1 - dx) * dy, w11 = dx * dy;
-  const Eigen::Vector3f* centre = &tg.data[static_cast<size_t>(iy) * tg.w + ix];
-  const int w = tg.w;
+  const auto centre = photometric::BilinearLookup::at(tg, u, v);
   double e = 0;
   for (int k = 0; k < kPatternSize; ++k) {
-    const Eigen::Vector3f* p = centre + kPattern[k][1] * w + kPattern[k][0];
-    const double I = w00 * p[0][0] + w10 * p[1][0] + w01 * p[w][0] + w11 * p[w + 1][0];
-    const double res = I - (a * patch.intensity[k] + b);
+    const double res = centre.intensity(kPattern[k][0], kPattern[k][1]) - (a * patch.intensity[k] + b);
     const double ar = std::fabs(res);
     e += ar < huber ? res * res : huber * (2 * ar - huber);
     if (e > stop_above) return e;
@@ -104,11 +98,11 @@ EpipolarResult epipolar_search(const photometric::HostPatch& patch, const Camera
       min_far_before = std::min(min_far_before, energies[i - 2 * kRivalExclusion - 1]);
     if (o.prune_scan) irrelevant_above = std::min(irrelevant_above, std::max(energies[i], min_far_before));
   }
-  const double rho_first = rho_at(0), rho_last = rho_at(steps);
   if (best < 0 || best_e >= 1e29) {
     res.fail = EpipolarResult::Fail::kOutOfBounds;
     return res;
   }
+  const double rho_first = rho_at(0), rho_last = rho_at(steps);
   // Second best outside the +-2 step neighbourhood of the minimum.
   double second = 1e30;
   for (int i = 0; i <= steps; ++i)

@@ -95,14 +95,31 @@ inline Eigen::Vector3d interpolate(const IntensityImage& im, double x, double y,
                           exact_gradient);
 }
 
+/// A bilinear lookup's top-left sample and weights. Lookups at the same fractional offset share
+/// them (a pattern shifted by whole pixels), so they are computed once and read per pixel. The
+/// intensity has interpolate()'s arithmetic, so the same value bit for bit.
+struct BilinearLookup {
+  const Eigen::Vector3f* top_left = nullptr;
+  int stride = 0;
+  double w00 = 0, w10 = 0, w01 = 0, w11 = 0;
+  /// The caller guarantees 0 <= x < w-1, 0 <= y < h-1 (and so for every shifted read).
+  static BilinearLookup at(const GradientImage& im, double x, double y) {
+    const int ix = static_cast<int>(std::floor(x)), iy = static_cast<int>(std::floor(y));
+    const double dx = x - ix, dy = y - iy;
+    return {&im.data[static_cast<size_t>(iy) * im.w + ix], im.w, (1 - dx) * (1 - dy), dx * (1 - dy), (1 - dx) * dy,
+            dx * dy};
+  }
+  /// The intensity at the lookup shifted by (sx, sy) whole pixels.
+  double intensity(int sx = 0, int sy = 0) const {
+    const Eigen::Vector3f* p = top_left + sy * stride + sx;
+    return w00 * p[0][0] + w10 * p[1][0] + w01 * p[stride][0] + w11 * p[stride + 1][0];
+  }
+};
+
 /// The intensity channel of interpolate() alone, with the same arithmetic (so the same value bit
 /// for bit): for the searches that only compare intensities, a third of the work.
 inline double interpolate_intensity(const GradientImage& im, double x, double y) {
-  const int ix = static_cast<int>(std::floor(x)), iy = static_cast<int>(std::floor(y));
-  const double dx = x - ix, dy = y - iy;
-  const Eigen::Vector3f* p = &im.data[static_cast<size_t>(iy) * im.w + ix];
-  const double a = p[0][0], b = p[1][0], c = p[im.w][0], d = p[im.w + 1][0];
-  return (1 - dx) * (1 - dy) * a + dx * (1 - dy) * b + (1 - dx) * dy * c + dx * dy * d;
+  return BilinearLookup::at(im, x, y).intensity();
 }
 
 /// DSO's gradient-dependent weight: residuals on strong edges count less, since a sub-pixel
