@@ -70,11 +70,23 @@ RowMat plus_jacobian(const ceres::Manifold* m, const double* x, int ambient) {
 
 /// Pseudo-inverse of a symmetric matrix, zeroing eigenvalues under eps (rank-deficient gauges).
 Eigen::MatrixXd symmetric_pinv(const Eigen::MatrixXd& A, double eps) {
+  // 1x1 (every inverse depth): the eigen-decomposition's own result, without its set-up.
+  if (A.size() == 1) return Eigen::MatrixXd::Constant(1, 1, A(0, 0) > eps ? 1.0 / A(0, 0) : 0.0);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (A + A.transpose()));
   const Eigen::VectorXd s = es.eigenvalues();
   Eigen::VectorXd inv(s.size());
   for (int i = 0; i < s.size(); ++i) inv[i] = s[i] > eps ? 1.0 / s[i] : 0.0;
   return es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose();
+}
+/// H(idx, idx) += sign M and g(idx) += sign v, the lower triangle of H only (idx: the rows and
+/// columns of M in H).
+void scatter_lower(const std::vector<int>& idx, const Eigen::MatrixXd& M, const Eigen::VectorXd& v, double sign,
+                   Eigen::MatrixXd* H, Eigen::VectorXd* g) {
+  for (size_t i = 0; i < idx.size(); ++i) {
+    (*g)[idx[i]] += sign * v[static_cast<int>(i)];
+    for (size_t j = 0; j < idx.size(); ++j)
+      if (idx[j] <= idx[i]) (*H)(idx[i], idx[j]) += sign * M(static_cast<int>(i), static_cast<int>(j));
+  }
 }
 }  // namespace
 
@@ -244,11 +256,7 @@ bool MarginalizationInfo::marginalize(const std::vector<double*>& drop) {
     }
     JtJ.noalias() = Jd.transpose() * Jd;
     Jtr.noalias() = Jd.transpose() * r;
-    for (int i = 0; i < Ld; ++i) {
-      g[cols[i]] += Jtr[i];
-      for (int j = 0; j < Ld; ++j)
-        if (cols[j] <= cols[i]) H(cols[i], cols[j]) += JtJ(i, j);
-    }
+    scatter_lower(cols, JtJ, Jtr, 1.0, &H, &g);
     if (own != kNone) {
       Stage1& s = s1[stage1_of[rb[own]]];
       const RowMat& Js = J_tan[own];
@@ -271,8 +279,7 @@ bool MarginalizationInfo::marginalize(const std::vector<double*>& drop) {
   Eigen::MatrixXd W;
   for (Stage1& s : s1) {
     const int t = static_cast<int>(s.H.rows());
-    const Eigen::MatrixXd inv = t == 1 ? Eigen::MatrixXd::Constant(1, 1, s.H(0, 0) > opt_.eigen_threshold ? 1.0 / s.H(0, 0) : 0.0)
-                                       : symmetric_pinv(s.H, opt_.eigen_threshold);
+    const Eigen::MatrixXd inv = symmetric_pinv(s.H, opt_.eigen_threshold);
     int L = 0;
     for (const auto& c : s.W) L += static_cast<int>(c.second.rows());
     rows.clear();
@@ -282,13 +289,7 @@ bool MarginalizationInfo::marginalize(const std::vector<double*>& drop) {
       for (int k = 0; k < Wb.rows(); ++k) rows.push_back(dense_offset[b] + k);
     }
     const Eigen::MatrixXd K = W * inv;
-    const Eigen::VectorXd dg = K * s.g;
-    const Eigen::MatrixXd U = K * W.transpose();
-    for (int i = 0; i < L; ++i) {
-      g[rows[i]] -= dg[i];
-      for (int j = 0; j < L; ++j)
-        if (rows[j] <= rows[i]) H(rows[i], rows[j]) -= U(i, j);
-    }
+    scatter_lower(rows, K * W.transpose(), K * s.g, -1.0, &H, &g);
   }
   H.triangularView<Eigen::StrictlyUpper>() = H.transpose();
   // Stage 2: dense elimination of the remaining dropped blocks.
