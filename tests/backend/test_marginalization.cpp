@@ -66,34 +66,46 @@ struct LinearProblem {
     add({x3.data()}, {2}, 2);
   }
   /// Dense H, g = J^T r over [x1, x2, x3] at the current values.
-  void dense(Eigen::MatrixXd* H, Eigen::VectorXd* g) const {
-    const std::vector<const double*> order = {x1.data(), x2.data(), x3.data()};
-    const std::vector<int> off = {0, 2, 5};
-    *H = Eigen::MatrixXd::Zero(7, 7);
-    *g = Eigen::VectorXd::Zero(7);
-    for (size_t c = 0; c < costs.size(); ++c) {
-      const int nr = costs[c]->num_residuals();
-      Eigen::MatrixXd J = Eigen::MatrixXd::Zero(nr, 7);
-      std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jb(blocks[c].size());
-      std::vector<double*> jp;
-      std::vector<const double*> pp;
-      for (size_t k = 0; k < blocks[c].size(); ++k) {
-        Jb[k].resize(nr, costs[c]->parameter_block_sizes()[k]);
-        jp.push_back(Jb[k].data());
-        pp.push_back(blocks[c][k]);
-      }
-      Eigen::VectorXd r(nr);
-      costs[c]->Evaluate(pp.data(), r.data(), jp.data());
-      for (size_t k = 0; k < blocks[c].size(); ++k) {
-        int idx = 0;
-        while (order[idx] != blocks[c][k]) ++idx;
-        J.middleCols(off[idx], Jb[k].cols()) = Jb[k];
-      }
-      *H += J.transpose() * J;
-      *g += J.transpose() * r;
-    }
-  }
+  void dense(Eigen::MatrixXd* H, Eigen::VectorXd* g) const;
 };
+
+/// Dense normal equations H = J^T J, g = J^T r of the residual blocks, with the parameter blocks
+/// stacked in `order` (every block the residuals touch).
+void dense_normal_equations(const std::vector<std::unique_ptr<LinearCost>>& costs,
+                            const std::vector<std::vector<double*>>& blocks, const std::vector<const double*>& order,
+                            Eigen::MatrixXd* H, Eigen::VectorXd* g) {
+  std::unordered_map<const double*, int> off, size;
+  for (size_t c = 0; c < costs.size(); ++c)
+    for (size_t k = 0; k < blocks[c].size(); ++k) size[blocks[c][k]] = costs[c]->parameter_block_sizes()[k];
+  int N = 0;
+  for (const double* b : order) {
+    off[b] = N;
+    N += size.at(b);
+  }
+  *H = Eigen::MatrixXd::Zero(N, N);
+  *g = Eigen::VectorXd::Zero(N);
+  for (size_t c = 0; c < costs.size(); ++c) {
+    const int nr = costs[c]->num_residuals();
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(nr, N);
+    std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jb(blocks[c].size());
+    std::vector<double*> jp;
+    std::vector<const double*> pp;
+    for (size_t k = 0; k < blocks[c].size(); ++k) {
+      Jb[k].resize(nr, size.at(blocks[c][k]));
+      jp.push_back(Jb[k].data());
+      pp.push_back(blocks[c][k]);
+    }
+    Eigen::VectorXd r(nr);
+    costs[c]->Evaluate(pp.data(), r.data(), jp.data());
+    for (size_t k = 0; k < blocks[c].size(); ++k) J.middleCols(off.at(blocks[c][k]), Jb[k].cols()) = Jb[k];
+    *H += J.transpose() * J;
+    *g += J.transpose() * r;
+  }
+}
+
+void LinearProblem::dense(Eigen::MatrixXd* H, Eigen::VectorXd* g) const {
+  dense_normal_equations(costs, blocks, {x1.data(), x2.data(), x3.data()}, H, g);
+}
 
 TEST(Marginalization, ReproducesDenseSchurComplement) {
   LinearProblem lp;
@@ -169,36 +181,13 @@ TEST(Marginalization, ManyPointBlocksEqualTheJointSchurComplement) {
   ASSERT_TRUE(info.marginalize(drop));
 
   // Dense reference in the order [dropped..., kept...] with the kept order of the factor.
-  std::vector<double*> order = drop;
-  for (double* k : info.kept_blocks()) order.push_back(k);
-  std::unordered_map<const double*, int> off, size;
-  int N = 0;
-  for (size_t c = 0; c < costs.size(); ++c)
-    for (size_t k = 0; k < blocks[c].size(); ++k) size[blocks[c][k]] = costs[c]->parameter_block_sizes()[k];
-  for (double* b : order) {
-    off[b] = N;
-    N += size.at(b);
-  }
+  std::vector<const double*> order(drop.begin(), drop.end());
+  order.insert(order.end(), info.kept_blocks().begin(), info.kept_blocks().end());
+  Eigen::MatrixXd H;
+  Eigen::VectorXd g;
+  dense_normal_equations(costs, blocks, order, &H, &g);
+  const int N = static_cast<int>(H.rows());
   ASSERT_EQ(N, 3 + 40 + 3 + 2 + 1);
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(N, N);
-  Eigen::VectorXd g = Eigen::VectorXd::Zero(N);
-  for (size_t c = 0; c < costs.size(); ++c) {
-    const int nr = costs[c]->num_residuals();
-    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(nr, N);
-    std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jb(blocks[c].size());
-    std::vector<double*> jp;
-    std::vector<const double*> pp;
-    for (size_t k = 0; k < blocks[c].size(); ++k) {
-      Jb[k].resize(nr, size.at(blocks[c][k]));
-      jp.push_back(Jb[k].data());
-      pp.push_back(blocks[c][k]);
-    }
-    Eigen::VectorXd r(nr);
-    costs[c]->Evaluate(pp.data(), r.data(), jp.data());
-    for (size_t k = 0; k < blocks[c].size(); ++k) J.middleCols(off.at(blocks[c][k]), Jb[k].cols()) = Jb[k];
-    H += J.transpose() * J;
-    g += J.transpose() * r;
-  }
   const int m = 3 + 40, n = N - m;
   const Eigen::MatrixXd Hdd = H.topLeftCorner(m, m), Hkd = H.bottomLeftCorner(n, m);
   const Eigen::MatrixXd H_star = H.bottomRightCorner(n, n) - Hkd * Hdd.ldlt().solve(Hkd.transpose());
