@@ -1,6 +1,7 @@
 // bench_matcher: the figures behind core/matching/README.md.
 //   bench_matcher llvip   [--data DIR] [--descriptor goh|ngf|lss|all] [--scale S] [--search PX]
 //   bench_matcher latency [--descriptor ...] [--runs N]   (one 640x512 pair, one core)
+//   bench_matcher latency --sequence DIR [--config F] [--every N]   (its keyframe pairs, one core)
 //   bench_matcher gates   --sequence DIR [--every N] [--config F] [--csv F]  (each candidate's fate vs GT)
 //   bench_matcher reach   --sequence DIR [--pair K]   (GT disparity histogram of the shared pixels)
 //   bench_matcher align   --sequence DIR [--pair K]   (GT-warped TIR against RGB: residual shifts)
@@ -32,7 +33,7 @@ using namespace vti::matching;
 namespace {
 
 std::vector<std::string> kinds_of(const std::string& d) {
-  if (d == "all") return {"goh", "ngf", "lss"};
+  if (d == "all") return {"goh", "ngf", "ngf2", "lss", "dasc"};
   return {d};
 }
 
@@ -265,6 +266,33 @@ int run_reach(const std::string& seq, int pair) {
 }
 
 
+// The configured matcher on a generated sequence's keyframe-rate pairs (every Nth pair with GT
+// depth and TIR), one after another on one core: rectification, matching and triangulation per
+// pair, as the asynchronous worker runs them. Image decoding and Fieldscale are outside the timer.
+int run_sequence_latency(const std::string& seq, int every, const MatchingOptions& mo) {
+  const io::Dataset ds = io::Dataset::open(seq);
+  const std::vector<GtPair> pairs = gt_pairs(ds);
+  PairGeometry g(ds.calibration().camera("cam0"), ds.calibration().camera("cam3"), mo.rectify);
+  g.min_depth_m = mo.triangulation.min_depth_m;
+  g.max_depth_m = mo.triangulation.max_depth_m;
+  const std::unique_ptr<Matcher> matcher = make_matcher(builtin_matchers(), mo);
+  thermal::Fieldscale fs(mo.fieldscale);
+  LatencyRegistry reg;
+  size_t priors = 0, n = 0;
+  for (size_t k = 0; k < pairs.size(); k += std::max(1, every), ++n) {
+    MatchRequest req;
+    req.rgb_grey = read_grey(pairs[k].rgb_path);
+    req.tir_8u = fs.process(io::read_image(pairs[k].tir_path));
+    ScopedTimer t(reg, "pair");
+    priors += run_match_pipeline(*matcher, g, mo.triangulation, req).priors.size();
+  }
+  if (n == 0) { std::fprintf(stderr, "no pairs with depth and TIR under %s\n", seq.c_str()); return 1; }
+  const auto st = summarize_latency(reg.samples("pair"));
+  std::printf("latency %s %s one-core: median=%.1fms p95=%.1fms min=%.1fms pairs=%zu priors=%zu\n", mo.matcher.c_str(),
+              seq.c_str(), st.median_ms, st.p95_ms, st.min_ms, n, priors);
+  return 0;
+}
+
 // Which check rejects what, against the truth: every candidate's fate (match_rectified's trace)
 // on generated pairs, with its best disparity compared with the GT disparity of its rectified
 // pixel. "right" = within 5% of the GT disparity (the prior inlier gate), "far" = GT d below the
@@ -351,12 +379,21 @@ int main(int argc, char** argv) {
   llvip->add_option("--data", data, "folder holding vi/ and ir/");
   llvip->add_option("--scale", scale, "resample factor (0.5 = 640x512)");
   llvip->add_option("--search", search, "disparity search half-range [px]");
-  auto* lat = app.add_subcommand("latency", "one 640x512 pair through rectification, matching and triangulation");
+  auto* lat = app.add_subcommand(
+      "latency", "one 640x512 pair (or a sequence's keyframe pairs) through rectification, matching and triangulation");
   lat->add_option("--runs", runs, "repetitions");
+  std::string lat_seq, lat_config;
+  int lat_every = 4;
+  lat->add_option("--sequence", lat_seq, "instead of the synthetic pair: a generated sequence's keyframe pairs, with the configured matcher");
+  lat->add_option("--config", lat_config, "matching config for --sequence (JSON); default: in-code defaults");
+  lat->add_option("--every", lat_every, "with --sequence: every Nth pair with depth and TIR");
   for (auto* s : {llvip, lat}) {
-    s->add_option("--descriptor", desc, "goh|ngf|lss|all");
+    s->add_option("--descriptor", desc, "goh|ngf|ngf2|lss|dasc|all");
+    s->add_flag("--tir-candidates", opt.tir_candidates, "also pick candidates in the TIR image");
+    s->add_option("--tir-cell", opt.tir_grid_cell_px, "TIR-side candidate grid cell [px] (0 = --cell)");
     s->add_option("--cell", opt.grid_cell_px, "candidate grid cell [px]");
     s->add_option("--uniqueness", opt.uniqueness_ratio, "uniqueness ratio");
+    s->add_flag("--uniqueness-basin", opt.uniqueness_basin, "runner-up from outside the best's basin");
     s->add_option("--min-score", opt.min_score, "minimum similarity");
     s->add_option("--split", opt.split_tolerance_px, "half-window agreement tolerance [px] (0 = off)");
     s->add_option("--tir-gradient", opt.min_tir_gradient, "TIR centre gradient floor (0 = off)");
@@ -393,5 +430,6 @@ int main(int argc, char** argv) {
   if (reach->parsed()) return run_reach(seq, pair);
   cv::setNumThreads(1);  // the latency target is per core
   if (llvip->parsed()) return run_llvip(data, desc, scale, search, opt);
+  if (!lat_seq.empty()) return run_sequence_latency(lat_seq, lat_every, lat_config.empty() ? MatchingOptions{} : config::load_file<MatchingOptions>(lat_config));
   return run_latency(desc, runs, opt);
 }

@@ -6,7 +6,7 @@ namespace vti::matching {
 
 MatcherRegistry builtin_matchers() {
   MatcherRegistry reg;
-  for (const char* kind : {"goh", "ngf", "lss"}) {
+  for (const char* kind : {"goh", "ngf", "lss", "dasc", "ngf2"}) {
     reg.add(std::string("cpu-") + kind, [kind](const nlohmann::json& j) {
       CpuMatcherOptions o;
       o.descriptor = kind;

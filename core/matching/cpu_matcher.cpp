@@ -14,79 +14,97 @@ namespace {
 // Element groups of a descriptor: the full window and its four halves (left, right, top,
 // bottom of the pixel). A window straddling a depth edge sees two disparities; its halves then
 // disagree, which is how such matches are caught.
-constexpr int kParts = 5;  // 0 full, 1 x<0, 2 x>0, 3 y<0, 4 y>0
+constexpr int kParts = 5;  // 1 x<0, 2 x>0, 3 y<0, 4 y>0 (0: the full window, or no half)
 
+// Which halves each descriptor element belongs to.
 struct Layout {
-  explicit Layout(const DenseDescriptor& d) : n(d.size()), part(static_cast<size_t>(d.size()) * 2) {
+  explicit Layout(const DenseDescriptor& d) : n(d.size()), part_x(n), part_y(n) {
     for (int i = 0; i < n; ++i) {
-      part[2 * i] = d.side_x(i) < 0 ? 1 : (d.side_x(i) > 0 ? 2 : -1);
-      part[2 * i + 1] = d.side_y(i) < 0 ? 3 : (d.side_y(i) > 0 ? 4 : -1);
+      part_x[i] = d.side_x(i) < 0 ? 1 : (d.side_x(i) > 0 ? 2 : 0);
+      part_y[i] = d.side_y(i) < 0 ? 3 : (d.side_y(i) > 0 ? 4 : 0);
     }
   }
   int n;
-  std::vector<int> part;  // two part indices per element (-1 = none)
+  std::vector<int> part_x, part_y;  // 1 / 2 (x < 0 / > 0), 3 / 4 (y < 0 / > 0), 0 = neither half
 };
 
-struct Desc {
-  const float* v = nullptr;  // normalised descriptor
-  float energy = 0;          // before normalisation
-  float norm2[kParts] = {};  // squared norm of each part of v
-};
-
-// Normalised descriptors of one image row, computed on first use: candidates on the same row
-// share their search range, so each descriptor is extracted once per row.
-class RowCache {
+// The normalised descriptors of one image row, element-major (DenseDescriptor::extract_row),
+// with each pixel's squared norm per half. Candidates are visited row by row and share the
+// row; element-major storage lets every search below run over the disparities with unit
+// stride, one descriptor element at a time (the per-disparity sums keep the element order,
+// so each cost equals the plain dot product of the two descriptors bit for bit).
+class DescriptorRow {
  public:
-  RowCache(const DenseDescriptor& d, const Layout& layout)
-      : d_(d), lay_(layout), n_(d.size()), buf_(static_cast<size_t>(d.width()) * n_), desc_(d.width()), state_(d.width(), 0) {}
-  /// nullptr when the pixel has no descriptor or is featureless.
-  const Desc* get(int x, int y) {
-    if (y != row_) {
-      std::fill(state_.begin(), state_.end(), 0);
-      row_ = y;
-    }
-    if (!d_.valid(x, y)) return nullptr;
-    char& s = state_[x];
-    if (s == 0) {
-      float* p = buf_.data() + static_cast<size_t>(x) * n_;
-      Desc& q = desc_[x];
-      q.v = p;
-      q.energy = d_.extract(x, y, p);
-      for (float& e : q.norm2) e = 0;
-      for (int i = 0; i < n_; ++i) {
-        const float w = p[i] * p[i];
-        q.norm2[0] += w;
-        if (lay_.part[2 * i] >= 0) q.norm2[lay_.part[2 * i]] += w;
-        if (lay_.part[2 * i + 1] >= 0) q.norm2[lay_.part[2 * i + 1]] += w;
-      }
-      s = q.energy > 0 ? 1 : 2;
-    }
-    return s == 1 ? &desc_[x] : nullptr;
+  DescriptorRow(const DenseDescriptor& d, const Layout& layout)
+      : d_(d), lay_(layout), n_(d.size()), w_(d.width()), v_(static_cast<size_t>(n_) * w_), energy_(w_),
+        norm2_(static_cast<size_t>(kParts) * w_) {}
+  void load(int y) {
+    if (y == row_) return;
+    row_ = y;
+    d_.extract_row(y, v_.data(), energy_.data());
+    have_norm2_ = false;
+  }
+  /// The loaded row has a descriptor with structure at x.
+  bool ok(int x) const { return energy_[x] > 0; }
+  float energy(int x) const { return energy_[x]; }
+  /// Squared norm of the half `part` (1..4) of the descriptor at x; computed for the whole row
+  /// on first use (only candidates that reach the half-window check need it).
+  float norm2(int part, int x) {
+    if (!have_norm2_) compute_norm2();
+    return norm2_[static_cast<size_t>(part) * w_ + x];
+  }
+  const float* element(int k) const { return v_.data() + static_cast<size_t>(k) * w_; }
+  void copy(int x, float* out) const {
+    for (int k = 0; k < n_; ++k) out[k] = element(k)[x];
   }
 
  private:
+  void compute_norm2() {
+    have_norm2_ = true;
+    std::fill(norm2_.begin(), norm2_.end(), 0.f);
+    for (int k = 0; k < n_; ++k) {
+      const float* e = element(k);
+      float* hx = norm2_.data() + static_cast<size_t>(lay_.part_x[k]) * w_;
+      float* hy = norm2_.data() + static_cast<size_t>(lay_.part_y[k]) * w_;
+      for (int x = 0; x < w_; ++x) {
+        const float q = e[x] * e[x];
+        hx[x] += q;
+        hy[x] += q;
+      }
+    }
+  }
   const DenseDescriptor& d_;
   const Layout& lay_;
-  int n_;
-  std::vector<float> buf_;
-  std::vector<Desc> desc_;
-  std::vector<char> state_;
+  int n_, w_;
+  std::vector<float> v_, energy_, norm2_;
   int row_ = -1;
+  bool have_norm2_ = false;
 };
 
-// Cost (1 - cosine) of the full window and of each half.
-void part_costs(const Desc& a, const Desc& b, const Layout& lay, float out[kParts]) {
-  float dot[kParts] = {};
-  for (int i = 0; i < lay.n; ++i) {
-    const float w = a.v[i] * b.v[i];
-    dot[0] += w;
-    if (lay.part[2 * i] >= 0) dot[lay.part[2 * i]] += w;
-    if (lay.part[2 * i + 1] >= 0) dot[lay.part[2 * i + 1]] += w;
+// dots[j] = a . (descriptor of `row` at x0 + j), j in [0, count).
+void dots_along_row(const float* a, const DescriptorRow& row, int n, int x0, int count, float* dots) {
+  std::fill(dots, dots + count, 0.f);
+  for (int k = 0; k < n; ++k) {
+    const float ak = a[k];
+    const float* e = row.element(k) + x0;
+    for (int j = 0; j < count; ++j) dots[j] += ak * e[j];
   }
-  out[0] = 1.f - dot[0];
-  for (int k = 1; k < kParts; ++k) {
-    const float nn = a.norm2[k] * b.norm2[k];
-    out[k] = nn > 1e-12f ? 1.f - dot[k] / std::sqrt(nn) : 1.f;
+}
+
+// The halves' dots (dots[part * count + j], part 1..4) of a against the descriptors of `row`
+// at x0 + j.
+void half_dots_along_row(const float* a, const DescriptorRow& row, const Layout& lay, int x0, int count, float* dots) {
+  std::fill(dots, dots + static_cast<size_t>(kParts) * count, 0.f);
+  for (int k = 0; k < lay.n; ++k) {
+    const float ak = a[k];
+    const float* e = row.element(k) + x0;
+    float* hx = dots + static_cast<size_t>(lay.part_x[k]) * count;
+    float* hy = dots + static_cast<size_t>(lay.part_y[k]) * count;
+    for (int j = 0; j < count; ++j) {
+      const float w = ak * e[j];
+      hx[j] += w;
+      hy[j] += w;
+    }
   }
 }
 
@@ -97,21 +115,26 @@ inline float cosine_cost(const float* a, const float* b, int n) {
   return 1.f - s;
 }
 
-inline float full_cost(const Desc& a, const Desc& b, int n) { return cosine_cost(a.v, b.v, n); }
-
 struct SearchResult {
   int best = 0;          // index into the cost array
   double cost = 1, second = 1;
 };
 
-// Best and second-best (at least 2 steps away, so the best's own flank does not count).
-SearchResult best_of(const float* cost, int n) {
+// Best and second-best. The runner-up is taken at least 2 steps away, so the best's own flank
+// does not count; with `basin`, outside the whole basin the best sits in (the costs rising
+// monotonically on both sides), so a broad minimum is not its own competitor.
+SearchResult best_of(const float* cost, int n, bool basin = false) {
   SearchResult r;
   r.best = static_cast<int>(std::min_element(cost, cost + n) - cost);
   r.cost = cost[r.best];
   r.second = 2.0;
+  int lo = r.best - 1, hi = r.best + 1;
+  if (basin) {
+    while (lo > 0 && cost[lo - 1] >= cost[lo]) --lo;
+    while (hi < n - 1 && cost[hi + 1] >= cost[hi]) ++hi;
+  }
   for (int i = 0; i < n; ++i)
-    if (std::abs(i - r.best) >= 2) r.second = std::min<double>(r.second, cost[i]);
+    if (i < lo || i > hi) r.second = std::min<double>(r.second, cost[i]);
   return r;
 }
 
@@ -165,7 +188,8 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
   require(d_max >= d_min, "empty disparity range", {"", 0, "depth range"});
   const DescriptorKind kind = parse_descriptor_kind(opt.descriptor);
   const float eps = static_cast<float>(opt.ngf_eps);
-  const DenseDescriptor L(left, kind, eps), R(right, kind, eps);
+  const float cw = static_cast<float>(opt.ngf2_coarse_weight);
+  const DenseDescriptor L(left, kind, eps, cw), R(right, kind, eps, cw);
   const Layout lay(L);
   const int n = L.size(), W = left.cols, H = left.rows;
   // Pixels whose whole descriptor window (plus the gradient/blur support) has image content.
@@ -272,9 +296,9 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
     return s / double(std::max(1, (x1 - x0) * (y1 - y0)));
   };
 
-  RowCache left_rows(L, lay), right_rows(R, lay);
+  DescriptorRow left_row(L, lay), right_row(R, lay);
   const bool split = opt.split_tolerance_px > 0;
-  std::vector<float> cost[kParts], back, fine, tmp(n);
+  std::vector<float> cost[kParts], back, fine, tmp(n), dl(n), dr(n), dots;
   std::vector<RectifiedMatch> out;
   std::vector<size_t> out_trace;  // trace index of each match in `out`
   if (trace) trace->clear();
@@ -299,8 +323,10 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
       cur.rgb_sat = box_fraction(sat_l, p.x, p.y, r);
       cur.rgb_dark = box_fraction(dark_l, p.x, p.y, r);
     }
-    const Desc* dl = left_rows.get(p.x, p.y);
-    if (!dl) { fate(p, CandidateFate::kNoDescriptor, NAN); continue; }
+    left_row.load(p.y);
+    right_row.load(p.y);
+    if (!L.valid(p.x, p.y) || !left_row.ok(p.x)) { fate(p, CandidateFate::kNoDescriptor, NAN); continue; }
+    left_row.copy(p.x, dl.data());
     // Right pixel x - d must have a full descriptor.
     int dlo = std::max(dlo_all, p.x - (W - 1 - r)), dhi = std::min(dhi_all, p.x - r);
     double g = NAN;
@@ -329,21 +355,14 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
     }
     if (dhi - dlo < 2) { fate(p, CandidateFate::kRangeEdge, NAN); continue; }
     const int nd = dhi - dlo + 1;
-    for (int k = 0; k < (split ? kParts : 1); ++k) cost[k].assign(nd, 1.f);
+    cost[0].assign(nd, 1.f);
     const uint8_t* okr = ok_r.ptr<uint8_t>(p.y);
-    for (int d = dlo; d <= dhi; ++d) {
-      if (!okr[p.x - d]) continue;
-      const Desc* dr = right_rows.get(p.x - d, p.y);
-      if (!dr) continue;
-      if (split) {
-        float pc[kParts];
-        part_costs(*dl, *dr, lay, pc);
-        for (int k = 0; k < kParts; ++k) cost[k][d - dlo] = pc[k];
-      } else {
-        cost[0][d - dlo] = full_cost(*dl, *dr, n);
-      }
-    }
-    const SearchResult s = best_of(cost[0].data(), nd);
+    // Right pixels p.x - dhi .. p.x - dlo: dots[j] belongs to d = dhi - j.
+    dots.resize(static_cast<size_t>(kParts) * nd);
+    dots_along_row(dl.data(), right_row, n, p.x - dhi, nd, dots.data());
+    for (int d = dlo; d <= dhi; ++d)
+      if (okr[p.x - d] && right_row.ok(p.x - d)) cost[0][d - dlo] = 1.f - dots[dhi - d];
+    const SearchResult s = best_of(cost[0].data(), nd, opt.uniqueness_basin);
     const double score = 1.0 - s.cost;
     if (score < opt.min_score) { fate(p, CandidateFate::kScore, dlo + s.best); continue; }
     if (s.best == 0 || s.best == nd - 1) { fate(p, CandidateFate::kRangeEdge, dlo + s.best); continue; }
@@ -373,7 +392,7 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
         const int x0 = static_cast<int>(std::floor(xr));
         if (!R.valid(x0, p.y) || !R.valid(x0 + 1, p.y) || !okr[std::min(W - 1, x0 + 1)] || !okr[x0]) continue;
         R.extract_subpixel(xr, p.y, tmp.data());
-        fine[i + steps] = cosine_cost(dl->v, tmp.data(), n);
+        fine[i + steps] = cosine_cost(dl.data(), tmp.data(), n);
       }
       const int b = static_cast<int>(std::min_element(fine.begin(), fine.end()) - fine.begin());
       disparity = d1 + (b - steps + subpixel(fine.data(), static_cast<int>(fine.size()), b)) * opt.subpixel_step;
@@ -399,8 +418,11 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
     // The thermal side must carry structure of its own: Fieldscale + CLAHE turns flat TIR into
     // noise, which a normalised descriptor turns into full-strength random vectors.
     const int xr = p.x - d1;
-    const Desc* dr = right_rows.get(xr, p.y);
-    if (!dr || dr->energy < opt.min_energy || dl->energy < opt.min_energy) { fate(p, CandidateFate::kEnergy, disparity); continue; }
+    if (!right_row.ok(xr) || right_row.energy(xr) < opt.min_energy || left_row.energy(p.x) < opt.min_energy) {
+      fate(p, CandidateFate::kEnergy, disparity);
+      continue;
+    }
+    right_row.copy(xr, dr.data());
 
     // Centre check: the RGB edge the candidate sits on must exist in the TIR at the match, with
     // the same orientation modulo pi (a window can match on its surroundings while its centre
@@ -419,6 +441,18 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
     // Depth-edge / mixed-window check: each half of the window must agree on the disparity.
     double split_dev = 0;
     if (split) {
+      // The halves' costs over the whole range, only for the few candidates that get this far
+      // (most fail the similarity or uniqueness check first).
+      half_dots_along_row(dl.data(), right_row, lay, p.x - dhi, nd, dots.data());
+      for (int k = 1; k < kParts; ++k) {
+        cost[k].assign(nd, 1.f);
+        const float nl = left_row.norm2(k, p.x);
+        for (int d = dlo; d <= dhi; ++d) {
+          if (!okr[p.x - d] || !right_row.ok(p.x - d)) continue;
+          const float nn = nl * right_row.norm2(k, p.x - d);
+          if (nn > 1e-12f) cost[k][d - dlo] = 1.f - dots[static_cast<size_t>(k) * nd + (dhi - d)] / std::sqrt(nn);
+        }
+      }
       // The disparity error a prior may carry grows with d (a 5% inverse-depth gate), so the
       // halves may disagree more at near range.
       const double split_tol = std::max(opt.split_tolerance_px, opt.split_rel * disparity);
@@ -438,13 +472,13 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
       ehi = std::min(ehi, static_cast<int>(std::ceil(g + opt.guide_radius_px)));
     }
     if (ehi < elo) { fate(p, CandidateFate::kLeftRight, disparity); continue; }
-    back.assign(ehi - elo + 1, 1.f);
+    const int ne = ehi - elo + 1;
+    back.assign(ne, 1.f);
+    dots.resize(std::max(dots.size(), static_cast<size_t>(ne)));
+    dots_along_row(dr.data(), left_row, n, xr + elo, ne, dots.data());
     const uint8_t* okl = ok_l.ptr<uint8_t>(p.y);
-    for (int d = elo; d <= ehi; ++d) {
-      if (!okl[xr + d]) continue;
-      const Desc* q = left_rows.get(xr + d, p.y);
-      if (q) back[d - elo] = full_cost(*q, *dr, n);
-    }
+    for (int d = elo; d <= ehi; ++d)
+      if (okl[xr + d] && left_row.ok(xr + d)) back[d - elo] = 1.f - dots[d - elo];
     const int b2 = static_cast<int>(std::min_element(back.begin(), back.end()) - back.begin());
     const double d2 = elo + b2 + subpixel(back.data(), static_cast<int>(back.size()), b2);
     cur.lr_diff = std::abs(d2 - disparity);
@@ -477,7 +511,9 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
       rc = r2;
       const double sc = std::ldexp(1.0, level);                   // pixels of the full image per coarse pixel
       const double tol = opt.coarse_tolerance_px * sc / 2.0;       // 1x at level 1, 2x at level 2, ...
-      const DenseDescriptor Lc(lc, kind, eps), Rc(rc, kind, eps);
+      const DenseDescriptor Lc(lc, kind, eps, cw), Rc(rc, kind, eps, cw);
+      const Layout lay_c(Lc);
+      DescriptorRow left_c(Lc, lay_c), right_c(Rc, lay_c);
       const int rr = Lc.radius(), Wc = lc.cols;
       std::vector<RectifiedMatch> kept;
       std::vector<size_t> kept_trace;
@@ -485,16 +521,21 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
         const RectifiedMatch& m = out[mi];
         auto reject = [&] { if (trace) (*trace)[out_trace[mi]].fate = CandidateFate::kCoarse; };
         const int xc = static_cast<int>(std::lround(m.left.x() / sc)), yc = static_cast<int>(std::lround(m.left.y() / sc));
-        if (!Lc.valid(xc, yc) || Lc.extract(xc, yc, a.data()) <= 0) { reject(); continue; }
+        if (!Lc.valid(xc, yc)) { reject(); continue; }
+        left_c.load(yc);
+        right_c.load(yc);
+        if (!left_c.ok(xc)) { reject(); continue; }
+        left_c.copy(xc, a.data());
         const int lo = std::max(static_cast<int>(std::floor(d_min / sc)), xc - (Wc - 1 - rr));
         const int hi = std::min(static_cast<int>(std::ceil(d_max / sc)), xc - rr);
         if (hi < lo) { reject(); continue; }
         cc.assign(hi - lo + 1, 1.f);
+        b.resize(std::max(b.size(), static_cast<size_t>(hi - lo + 1)));
+        dots_along_row(a.data(), right_c, n, xc - hi, hi - lo + 1, b.data());  // b[j]: d = hi - j
         for (int d = lo; d <= hi; ++d) {
           const int xr = xc - d;
           const int xf = std::clamp(static_cast<int>(sc * xr), 0, W - 1), yf = std::clamp(static_cast<int>(sc * yc), 0, H - 1);
-          if (!ok_r.at<uint8_t>(yf, xf) || Rc.extract(xr, yc, b.data()) <= 0) continue;
-          cc[d - lo] = cosine_cost(a.data(), b.data(), n);
+          if (ok_r.at<uint8_t>(yf, xf) && right_c.ok(xr)) cc[d - lo] = 1.f - b[hi - d];
         }
         const int bi = static_cast<int>(std::min_element(cc.begin(), cc.end()) - cc.begin());
         const double dc = sc * (lo + bi + subpixel(cc.data(), static_cast<int>(cc.size()), bi));
@@ -520,9 +561,15 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
     // repeated-texture mismatch far off its neighbours' disparity stands alone.
     const double R2 = opt.support_radius_px * opt.support_radius_px;
     std::vector<RectifiedMatch> kept;
+    // `out` runs in candidate order (rows top to bottom): the neighbours of a match lie in a
+    // band of rows around it.
+    auto row_below = [&](double y) {
+      return static_cast<size_t>(std::lower_bound(out.begin(), out.end(), y, [](const RectifiedMatch& m, double v) { return m.left.y() < v; }) - out.begin());
+    };
     for (size_t i = 0; i < out.size(); ++i) {
       int support = 0;
-      for (size_t j = 0; j < out.size() && support < opt.min_support; ++j) {
+      const size_t j_end = row_below(out[i].left.y() + opt.support_radius_px + 1);
+      for (size_t j = row_below(out[i].left.y() - opt.support_radius_px); j < j_end && support < opt.min_support; ++j) {
         if (j == i) continue;
         const double dist2 = (out[i].left - out[j].left).squaredNorm();
         if (dist2 > R2) continue;
@@ -533,6 +580,51 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
       else if (trace) (*trace)[out_trace[i]].fate = CandidateFate::kSupport;
     }
     out.swap(kept);
+  }
+  return out;
+}
+
+std::vector<RectifiedMatch> match_rectified_tir_side(const cv::Mat& left, const cv::Mat& right, double d_min, double d_max,
+                                                     const CpuMatcherOptions& opt, int* candidates, const cv::Mat& valid_left,
+                                                     const cv::Mat& valid_right, std::vector<CandidateTrace>* trace) {
+  // Mirroring both rectified images turns x_tir = x_rgb - d into x'_rgb = x'_tir - d, so the
+  // same search with the roles swapped picks its candidates on TIR edges: those are mostly
+  // shape and material boundaries, which the RGB image shares more often than its own texture.
+  auto mirror = [](const cv::Mat& m) { cv::Mat f; if (!m.empty()) cv::flip(m, f, 1); return f; };
+  // The sensor checks follow the modality, not the side: the candidate floor is now the TIR's,
+  // the centre-edge check at the match the RGB's (with the RGB noise floor: a dark frame's
+  // noise must not pass as the RGB edge a thermal edge is matched to).
+  CpuMatcherOptions o = opt;
+  o.min_gradient = opt.min_tir_gradient;
+  o.noise_snr_rgb = opt.noise_snr_tir;
+  o.min_tir_gradient = opt.min_gradient;
+  o.noise_snr_tir = opt.noise_snr_rgb;
+  if (opt.tir_grid_cell_px > 0) o.grid_cell_px = opt.tir_grid_cell_px;
+  auto rev = match_rectified(mirror(right), mirror(left), d_min, d_max, o, candidates, mirror(valid_right), mirror(valid_left), trace);
+  const double W1 = left.cols - 1;
+  for (auto& m : rev) {
+    m.right = Vec2(W1 - m.left.x(), m.left.y());
+    m.left = Vec2(m.right.x() + m.disparity, m.right.y());
+  }
+  if (trace)
+    for (auto& t : *trace) t.left = Vec2(W1 - t.left.x(), t.left.y());  // the TIR candidate, in the TIR image
+  return rev;
+}
+
+std::vector<RectifiedMatch> match_rectified_both_sides(const cv::Mat& left, const cv::Mat& right, double d_min, double d_max,
+                                                       const CpuMatcherOptions& opt, int* candidates, const cv::Mat& valid_left,
+                                                       const cv::Mat& valid_right, std::vector<CandidateTrace>* trace,
+                                                       std::vector<CandidateTrace>* tir_trace) {
+  auto out = match_rectified(left, right, d_min, d_max, opt, candidates, valid_left, valid_right, trace);
+  if (!opt.tir_candidates) return out;
+  int tir_candidates = 0;
+  const auto rev = match_rectified_tir_side(left, right, d_min, d_max, opt, &tir_candidates, valid_left, valid_right, tir_trace);
+  if (candidates) *candidates += tir_candidates;
+  const size_t n_rgb_side = out.size();
+  for (const auto& m : rev) {
+    bool duplicate = false;
+    for (size_t i = 0; i < n_rgb_side && !duplicate; ++i) duplicate = (out[i].left - m.left).squaredNorm() < 4.0;
+    if (!duplicate) out.push_back(m);
   }
   return out;
 }
@@ -563,9 +655,14 @@ MatchSet CpuMatcher::match_traced(const MatchRequest& req, const PairGeometry& g
   // rejection histogram (MatchSet::candidate_fates), a few kB per pair.
   std::vector<CandidateTrace> local;
   std::vector<CandidateTrace>* tr = trace ? trace : &local;
-  const auto rm = match_rectified(left, right, d_min, d_max, options_, &set.candidates, rect.valid_left(),
-                                  rect.valid_right(), tr);
+  std::vector<CandidateTrace> tir_trace;
+  const auto rm = match_rectified_both_sides(left, right, d_min, d_max, options_, &set.candidates, rect.valid_left(),
+                                             rect.valid_right(), tr, &tir_trace);
   for (const auto& t : *tr) ++set.candidate_fates[candidate_fate_name(t.fate)];
+  for (const auto& t : tir_trace) {
+    ++set.tir_side_fates[candidate_fate_name(t.fate)];
+    ++set.candidate_fates[candidate_fate_name(t.fate)];
+  }
   set.matches.reserve(rm.size());
   for (const auto& m : rm) {
     Correspondence c;

@@ -16,10 +16,12 @@ namespace vti::matching {
 struct CpuMatcherOptions {
   std::string descriptor = "ngf";   // chosen by measurement, see core/matching/README.md
   double ngf_eps = 4.0;             // NGF edge scale (0..255 gradient units)
-  int grid_cell_px = 12;            // one candidate per cell of the rectified RGB image (6 doubles DAY-OUT's priors at 4x the latency)
+  double ngf2_coarse_weight = 1.0;  // ngf2: weight of the coarse half against the fine half
+  int grid_cell_px = 12;            // one candidate per cell of the rectified RGB image
   double min_gradient = 6.0;        // candidate gradient floor (0..255 scale, Sobel/8)
   double min_score = 0.55;          // cosine similarity floor of the best match
   double uniqueness_ratio = 1.8;    // second-best cost / best cost, cost = 1 - similarity
+  bool uniqueness_basin = false;    // runner-up from outside the best's basin (else: >= 2 px away)
   double min_margin = 0.0;          // best minus runner-up similarity (at least 2 px away)
   double lr_tolerance_px = 0.3;     // left-right consistency on sub-pixel disparities
   double split_tolerance_px = 0.5;  // half-window disparity agreement (depth edges); 0 = off
@@ -47,16 +49,25 @@ struct CpuMatcherOptions {
   double min_curvature = 0.02;      // fine cost's second derivative at its minimum [1/px^2]; 0 = off
   double min_depth_m = 1.0;         // nearest searched depth; 0 = from PairGeometry (README: gross errors at d > 200 px)
   double max_depth_m = 0.0;         // 0 = from PairGeometry
+  bool tir_candidates = false;      // also pick candidates in the TIR image and search the RGB row for them
+  int tir_grid_cell_px = 0;         // the TIR-side candidates' grid cell [px]; 0 = grid_cell_px
 
   template <class V>
   void visit(V& v) {
-    v.choice("descriptor", descriptor, "modality-robust descriptor", {"goh", "ngf", "lss"});
+    v.field("tir_candidates", tir_candidates,
+            "also pick candidates in the rectified TIR image (same grid and checks, roles swapped) and search the RGB row; "
+            "matches within 2 px of an RGB-side one are dropped");
+    v.field("tir_grid_cell_px", tir_grid_cell_px, "grid cell of the TIR-side candidates [px]; 0 = grid_cell_px", 0, 128);
+    v.choice("descriptor", descriptor, "modality-robust descriptor", {"goh", "ngf", "lss", "dasc", "ngf2"});
     v.field("ngf_eps", ngf_eps,
             "NGF edge scale: gradients well above it count fully, weaker ones (texture, noise) less (0..255 scale)", 0.1, 255.0);
+    v.field("ngf2_coarse_weight", ngf2_coarse_weight, "ngf2: weight of the coarse (twice-smoothed, 9-px cell) half", 0.0, 10.0);
     v.field("grid_cell_px", grid_cell_px, "candidate grid cell size in the rectified RGB image [px]", 4, 128);
     v.field("min_gradient", min_gradient, "minimum RGB gradient of a candidate (0..255 scale)", 0.0, 255.0);
     v.field("min_score", min_score, "minimum descriptor similarity of an accepted match", -1.0, 1.0);
     v.field("uniqueness_ratio", uniqueness_ratio, "second-best cost over best cost must reach this", 1.0, 10.0);
+    v.field("uniqueness_basin", uniqueness_basin,
+            "take the second-best from outside the best's basin (costs rising monotonically from it) instead of >= 2 px away");
     v.field("min_margin", min_margin, "the runner-up (at least 2 px away) must be this much less similar than the best", 0.0, 1.0);
     v.field("lr_tolerance_px", lr_tolerance_px, "left-right consistency tolerance on sub-pixel disparities [px]", 0.0, 10.0);
     v.field("split_tolerance_px", split_tolerance_px,
@@ -166,6 +177,24 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
                                             const cv::Mat& valid_right = cv::Mat(),
                                             std::vector<CandidateTrace>* trace = nullptr);
 
+/// The TIR-side search (options.tir_candidates): candidates picked in the rectified TIR image
+/// (`right`) and searched along the RGB row, with the sensor checks following the modality.
+/// Matches and trace are in the same frame as match_rectified's (left = RGB), except that a
+/// trace entry's `left` is the TIR candidate pixel.
+std::vector<RectifiedMatch> match_rectified_tir_side(const cv::Mat& left, const cv::Mat& right, double d_min, double d_max,
+                                                     const CpuMatcherOptions& options, int* candidates = nullptr,
+                                                     const cv::Mat& valid_left = cv::Mat(), const cv::Mat& valid_right = cv::Mat(),
+                                                     std::vector<CandidateTrace>* trace = nullptr);
+
+/// match_rectified, then (options.tir_candidates) the TIR-side matches not within 2 px of an
+/// RGB-side one appended. `candidates` counts both sides; `tir_trace` gets the TIR side's fates.
+std::vector<RectifiedMatch> match_rectified_both_sides(const cv::Mat& left, const cv::Mat& right, double d_min, double d_max,
+                                                       const CpuMatcherOptions& options, int* candidates = nullptr,
+                                                       const cv::Mat& valid_left = cv::Mat(),
+                                                       const cv::Mat& valid_right = cv::Mat(),
+                                                       std::vector<CandidateTrace>* trace = nullptr,
+                                                       std::vector<CandidateTrace>* tir_trace = nullptr);
+
 class CpuMatcher : public Matcher {
  public:
   explicit CpuMatcher(CpuMatcherOptions options = {}) : options_(std::move(options)) {}
@@ -175,6 +204,7 @@ class CpuMatcher : public Matcher {
   }
   /// match() with every candidate's fate in rectified coordinates (diagnostics, bench_matcher gates).
   MatchSet match_traced(const MatchRequest& request, const PairGeometry& geometry, std::vector<CandidateTrace>* trace);
+
   const CpuMatcherOptions& options() const { return options_; }
 
  private:

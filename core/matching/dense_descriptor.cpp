@@ -11,7 +11,9 @@ DescriptorKind parse_descriptor_kind(const std::string& name) {
   if (name == "goh") return DescriptorKind::kGoh;
   if (name == "ngf") return DescriptorKind::kNgf;
   if (name == "lss") return DescriptorKind::kLss;
-  throw Error("unknown descriptor '" + name + "' (known: goh, ngf, lss)", {"", 0, "descriptor"});
+  if (name == "dasc") return DescriptorKind::kDasc;
+  if (name == "ngf2") return DescriptorKind::kNgf2;
+  throw Error("unknown descriptor '" + name + "' (known: goh, ngf, ngf2, lss, dasc)", {"", 0, "descriptor"});
 }
 
 std::string descriptor_kind_name(DescriptorKind k) {
@@ -19,6 +21,8 @@ std::string descriptor_kind_name(DescriptorKind k) {
     case DescriptorKind::kGoh: return "goh";
     case DescriptorKind::kNgf: return "ngf";
     case DescriptorKind::kLss: return "lss";
+    case DescriptorKind::kDasc: return "dasc";
+    case DescriptorKind::kNgf2: return "ngf2";
   }
   return "?";
 }
@@ -50,16 +54,12 @@ void gradients(const cv::Mat& f, cv::Mat* gx, cv::Mat* gy) {
   cv::Sobel(f, *gy, CV_32F, 0, 1, 3, 1.0 / 8.0, 0, cv::BORDER_REPLICATE);
 }
 
-void interleave(const std::vector<cv::Mat>& planes, std::vector<float>* field) {
-  const int C = static_cast<int>(planes.size());
+void stack_planes(const std::vector<cv::Mat>& planes, std::vector<float>* field) {
   const int H = planes[0].rows, W = planes[0].cols;
-  field->assign(static_cast<size_t>(H) * W * C, 0.f);
-  for (int c = 0; c < C; ++c)
-    for (int y = 0; y < H; ++y) {
-      const float* src = planes[c].ptr<float>(y);
-      float* dst = field->data() + (static_cast<size_t>(y) * W) * C + c;
-      for (int x = 0; x < W; ++x) dst[static_cast<size_t>(x) * C] = src[x];
-    }
+  field->resize(static_cast<size_t>(H) * W * planes.size());
+  float* dst = field->data();
+  for (const cv::Mat& p : planes)
+    for (int y = 0; y < H; ++y, dst += W) std::copy(p.ptr<float>(y), p.ptr<float>(y) + W, dst);
 }
 
 // 4x4 cells of 4 px around the pixel (SIFT-like layout): cell centres at -6, -2, 2, 6.
@@ -70,13 +70,75 @@ std::vector<cv::Point> cell_grid_4x4() {
   return o;
 }
 
+// NGF's two channels, the normalised gradient field in doubled-angle form, pooled in `pool` boxes.
+void ngf_planes(const cv::Mat& f, float ngf_eps, cv::Size pool, std::vector<cv::Mat>* planes) {
+  cv::Mat gx, gy;
+  gradients(f, &gx, &gy);
+  const float eps2 = ngf_eps * ngf_eps;  // edge scale on the 0..255 gradient scale
+  cv::Mat c2(f.size(), CV_32F), s2(f.size(), CV_32F);
+  for (int y = 0; y < f.rows; ++y) {
+    const float* px = gx.ptr<float>(y);
+    const float* py = gy.ptr<float>(y);
+    float* pc = c2.ptr<float>(y);
+    float* ps = s2.ptr<float>(y);
+    for (int x = 0; x < f.cols; ++x) {
+      const float g2 = px[x] * px[x] + py[x] * py[x];
+      const float inv = 1.0f / (g2 + eps2);
+      pc[x] = (px[x] * px[x] - py[x] * py[x]) * inv;  // doubled angle: invariant to g -> -g
+      ps[x] = 2.0f * px[x] * py[x] * inv;
+    }
+  }
+  for (cv::Mat* p : {&c2, &s2}) {
+    cv::boxFilter(*p, *p, CV_32F, pool, cv::Point(-1, -1), true, cv::BORDER_REPLICATE);
+    planes->push_back(*p);
+  }
+}
+
+// DASC's self-correlation channels (Kim et al. 2015), with box instead of edge-aware patch
+// weights: channel k at q is the normalised cross-correlation of the 5x5 patches centred at
+// q - h_k and q + h_k of the same image. An affine change of intensity, a negative gain (polarity
+// flip) included, leaves every channel unchanged; the variance floor makes featureless patches
+// correlate with nothing (0) instead of with their noise.
+constexpr int kDascPatchRadius = 3;
+constexpr int kDascMaxHalfOffset = 6;
+void dasc_planes(const cv::Mat& f, std::vector<cv::Mat>* planes) {
+  static const cv::Point kHalfOffsets[] = {{3, 0}, {0, 3}, {2, 2}, {2, -2}, {6, 0}, {0, 6}, {4, 4}, {4, -4}};
+  const cv::Size patch(2 * kDascPatchRadius + 1, 2 * kDascPatchRadius + 1);
+  const float var_floor = 4.0f;  // grey levels^2: below it a patch counts as flat
+  const int pad = kDascMaxHalfOffset;
+  cv::Mat mean, mean_sq, var;
+  cv::boxFilter(f, mean, CV_32F, patch, cv::Point(-1, -1), true, cv::BORDER_REPLICATE);
+  cv::boxFilter(f.mul(f), mean_sq, CV_32F, patch, cv::Point(-1, -1), true, cv::BORDER_REPLICATE);
+  var = mean_sq - mean.mul(mean);
+  cv::max(var, var_floor, var);
+  cv::Mat fp, mp, vp;
+  cv::copyMakeBorder(f, fp, pad, pad, pad, pad, cv::BORDER_REPLICATE);
+  cv::copyMakeBorder(mean, mp, pad, pad, pad, pad, cv::BORDER_REPLICATE);
+  cv::copyMakeBorder(var, vp, pad, pad, pad, pad, cv::BORDER_REPLICATE);
+  for (const cv::Point& h : kHalfOffsets) {
+    const cv::Rect minus(pad - h.x, pad - h.y, f.cols, f.rows), plus(pad + h.x, pad + h.y, f.cols, f.rows);
+    cv::Mat cross;
+    cv::boxFilter(fp(minus).mul(fp(plus)), cross, CV_32F, patch, cv::Point(-1, -1), true, cv::BORDER_REPLICATE);
+    cv::Mat ncc = cross - mp(minus).mul(mp(plus));
+    cv::Mat norm;
+    cv::sqrt(vp(minus).mul(vp(plus)), norm);
+    cv::divide(ncc, norm, ncc);
+    planes->push_back(ncc);
+  }
+}
+
 }  // namespace
 
-DenseDescriptor::DenseDescriptor(const cv::Mat& image, DescriptorKind kind, float ngf_eps) {
+DenseDescriptor::DenseDescriptor(const cv::Mat& image, DescriptorKind kind, float ngf_eps, float coarse_weight) {
   width_ = image.cols;
   height_ = image.rows;
   std::vector<cv::Point> offsets;
   std::vector<cv::Mat> planes;
+  struct ChannelGroup {
+    std::vector<cv::Point> offsets;
+    int channel_begin, channel_end;
+  };
+  std::vector<ChannelGroup> groups;
   const cv::Size pool(5, 5);  // cell pooling window (slightly overlapping 4-px cells)
 
   if (kind == DescriptorKind::kGoh) {
@@ -103,31 +165,32 @@ DenseDescriptor::DenseDescriptor(const cv::Mat& image, DescriptorKind kind, floa
       }
     }
     cv::boxFilter(hist, hist, CV_32F, pool, cv::Point(-1, -1), true, cv::BORDER_REPLICATE);
-    channels_ = bins;
-    field_.assign(hist.ptr<float>(), hist.ptr<float>() + static_cast<size_t>(f.rows) * f.cols * bins);
+    cv::split(hist, planes);
     offsets = cell_grid_4x4();
     radius_ = 6 + 2 + 2;
   } else if (kind == DescriptorKind::kNgf) {
-    cv::Mat f = to_float_smoothed(image, 1.0), gx, gy;
-    gradients(f, &gx, &gy);
-    const float eps2 = ngf_eps * ngf_eps;  // edge scale on the 0..255 gradient scale
-    cv::Mat c2(f.size(), CV_32F), s2(f.size(), CV_32F);
-    for (int y = 0; y < f.rows; ++y) {
-      const float* px = gx.ptr<float>(y);
-      const float* py = gy.ptr<float>(y);
-      float* pc = c2.ptr<float>(y);
-      float* ps = s2.ptr<float>(y);
-      for (int x = 0; x < f.cols; ++x) {
-        const float g2 = px[x] * px[x] + py[x] * py[x];
-        const float inv = 1.0f / (g2 + eps2);
-        pc[x] = (px[x] * px[x] - py[x] * py[x]) * inv;  // doubled angle: invariant to g -> -g
-        ps[x] = 2.0f * px[x] * py[x] * inv;
-      }
-    }
-    planes = {c2, s2};
-    for (auto& p : planes) cv::boxFilter(p, p, CV_32F, pool, cv::Point(-1, -1), true, cv::BORDER_REPLICATE);
+    ngf_planes(to_float_smoothed(image, 1.0), ngf_eps, pool, &planes);
     offsets = cell_grid_4x4();
     radius_ = 6 + 2 + 2;
+  } else if (kind == DescriptorKind::kNgf2) {
+    // The fine NGF, and beside it the same field at twice the scale (gradients of a sigma-2
+    // image, 9-px cells 8 px apart): the coarse half sees the shapes both modalities share
+    // around a fine edge that may be one modality's texture. `coarse_weight` scales it against
+    // the fine half (README: 0.7 keeps matches on the real LLVIP pairs, but more wrong ones on
+    // the generated sequences than 1).
+    ngf_planes(to_float_smoothed(image, 1.0), ngf_eps, pool, &planes);
+    ngf_planes(to_float_smoothed(image, 2.0), ngf_eps, cv::Size(9, 9), &planes);
+    planes[2] *= coarse_weight;
+    planes[3] *= coarse_weight;
+    std::vector<cv::Point> coarse;
+    for (const auto& o : cell_grid_4x4()) coarse.emplace_back(2 * o.x, 2 * o.y);
+    groups = {{cell_grid_4x4(), 0, 2}, {coarse, 2, 4}};
+    radius_ = 12 + 4 + 2;
+  } else if (kind == DescriptorKind::kDasc) {
+    dasc_planes(to_float_smoothed(image, 1.0), &planes);
+    offsets = cell_grid_4x4();
+    radius_ = 6 + kDascMaxHalfOffset + kDascPatchRadius + 1;
+    zero_mean_ = true;
   } else {
     cv::Mat f = to_float_smoothed(image, 1.0);
     // 16 self-similarity offsets on two rings (radius 3 and 6, 8 directions each).
@@ -164,37 +227,96 @@ DenseDescriptor::DenseDescriptor(const cv::Mat& image, DescriptorKind kind, floa
     radius_ = 4 + 6 + 1 + 1;
     zero_mean_ = true;
   }
-  if (!planes.empty()) {
-    channels_ = static_cast<int>(planes.size());
-    interleave(planes, &field_);
-  }
-  for (const auto& o : offsets) {
-    offsets_.push_back((o.y * width_ + o.x) * channels_);
-    for (int c = 0; c < channels_; ++c) {
-      side_x_.push_back(o.x < 0 ? -1 : (o.x > 0 ? 1 : 0));
-      side_y_.push_back(o.y < 0 ? -1 : (o.y > 0 ? 1 : 0));
-    }
-  }
+  channels_ = static_cast<int>(planes.size());
+  stack_planes(planes, &field_);
+  const int plane_size = width_ * height_;
+  // Every channel at every offset, unless the kind sampled its channel groups on grids of their own.
+  if (groups.empty()) groups.push_back({offsets, 0, channels_});
+  for (const auto& g : groups)
+    for (const auto& o : g.offsets)
+      for (int c = g.channel_begin; c < g.channel_end; ++c) {
+        elements_.push_back(c * plane_size + o.y * width_ + o.x);
+        side_x_.push_back(o.x < 0 ? -1 : (o.x > 0 ? 1 : 0));
+        side_y_.push_back(o.y < 0 ? -1 : (o.y > 0 ? 1 : 0));
+      }
   // SIFT-style clipping only for the histogram kind: one dominant edge should not own the vector.
   clip_ = kind == DescriptorKind::kGoh ? 0.2f : 0.0f;
 }
 
 float DenseDescriptor::extract(int x, int y, float* out) const {
-  const float* base = field_.data() + (static_cast<size_t>(y) * width_ + x) * channels_;
-  int k = 0;
-  for (int off : offsets_)
-    for (int c = 0; c < channels_; ++c) out[k++] = base[off + c];
+  const float* base = field_.data() + static_cast<size_t>(y) * width_ + x;
+  const int n = size();
+  for (int k = 0; k < n; ++k) out[k] = base[elements_[k]];
   return normalise(out);
 }
 
 float DenseDescriptor::extract_subpixel(double x, int y, float* out) const {
   const int x0 = static_cast<int>(std::floor(x));
   const float a = static_cast<float>(x - x0);
-  const float* base = field_.data() + (static_cast<size_t>(y) * width_ + x0) * channels_;
-  int k = 0;
-  for (int off : offsets_)
-    for (int c = 0; c < channels_; ++c, ++k) out[k] = (1 - a) * base[off + c] + a * base[off + channels_ + c];
+  const float* base = field_.data() + static_cast<size_t>(y) * width_ + x0;
+  const int n = size();
+  for (int k = 0; k < n; ++k) out[k] = (1 - a) * base[elements_[k]] + a * base[elements_[k] + 1];
   return normalise(out);
+}
+
+void DenseDescriptor::extract_row(int y, float* out, float* energy) const {
+  const int n = size(), W = width_;
+  if (y < radius_ || y >= height_ - radius_) {
+    std::fill(out, out + static_cast<size_t>(n) * W, 0.f);
+    std::fill(energy, energy + W, 0.f);
+    return;
+  }
+  const int x0 = radius_, x1 = width_ - radius_;
+  const float* base = field_.data() + static_cast<size_t>(y) * W;
+  auto element = [&](int k) { return out + static_cast<size_t>(k) * W; };
+  // The same arithmetic as normalise(), pixel by pixel over the elements in order, with the
+  // pixels as the inner loop; the gather and the first sum share one pass.
+  std::fill(energy, energy + W, 0.f);
+  std::vector<float> acc(W, 0.f);
+  for (int k = 0; k < n; ++k) {
+    float* e = element(k);
+    std::fill(e, e + x0, 0.f);
+    std::fill(e + x1, e + W, 0.f);
+    const float* src = base + elements_[k];
+    if (zero_mean_) {
+      for (int x = x0; x < x1; ++x) acc[x] += (e[x] = src[x]);
+    } else {
+      for (int x = x0; x < x1; ++x) {
+        const float v = src[x];
+        e[x] = v;
+        energy[x] += v * v;
+      }
+    }
+  }
+  if (zero_mean_) {
+    for (int x = x0; x < x1; ++x) acc[x] /= n;
+    for (int k = 0; k < n; ++k) {
+      float* e = element(k);
+      for (int x = x0; x < x1; ++x) {
+        e[x] -= acc[x];
+        energy[x] += e[x] * e[x];
+      }
+    }
+  }
+  for (int x = x0; x < x1; ++x) acc[x] = energy[x] <= 1e-12f ? 0.f : 1.0f / std::sqrt(energy[x]);
+  for (int x = x0; x < x1; ++x)
+    if (energy[x] <= 1e-12f) energy[x] = 0;
+  if (clip_ > 0) {
+    std::vector<float> e2(W, 0.f);
+    for (int k = 0; k < n; ++k) {
+      float* e = element(k);
+      for (int x = x0; x < x1; ++x) {
+        const float v = std::min(e[x] * acc[x], clip_);
+        e[x] = v;
+        e2[x] += v * v;
+      }
+    }
+    for (int x = x0; x < x1; ++x) acc[x] = energy[x] > 0 ? 1.0f / std::sqrt(std::max(e2[x], 1e-12f)) : 0.f;
+  }
+  for (int k = 0; k < n; ++k) {
+    float* e = element(k);
+    for (int x = x0; x < x1; ++x) e[x] *= acc[x];
+  }
 }
 
 float DenseDescriptor::normalise(float* out) const {

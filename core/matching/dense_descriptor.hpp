@@ -12,25 +12,31 @@
 //  - kLss: local self-similarity (Shechtman & Irani 2007, in the dense spirit of DASC): channel k
 //    is exp(-SSD(patch(p), patch(p + o_k)) / v(p)), comparing the image with itself, so it
 //    carries structure but no intensity or polarity; sampled on a 3x3 grid, zero-mean, L2.
+//  - kNgf2: NGF at two scales: the fine one above and the field of a twice-smoothed image pooled
+//    in 9-px cells 8 px apart, weighted by `coarse_weight` (64-d).
+//  - kDasc: dense adaptive self-correlation (Kim et al. 2015) with box patch weights: channel k is
+//    the NCC of the 5x5 patches at p - h_k and p + h_k (8 half-offsets up to 4 px),
+//    sampled on the 4x4 cell grid, zero-mean, L2 (128-d).
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
 namespace vti::matching {
 
-enum class DescriptorKind { kGoh, kNgf, kLss };
-DescriptorKind parse_descriptor_kind(const std::string& name);  // "goh" | "ngf" | "lss"
+enum class DescriptorKind { kGoh, kNgf, kLss, kDasc, kNgf2 };
+DescriptorKind parse_descriptor_kind(const std::string& name);  // "goh" | "ngf" | "ngf2" | "lss" | "dasc"
 std::string descriptor_kind_name(DescriptorKind k);
 
 class DenseDescriptor {
  public:
   /// `image` is CV_8UC1 (or CV_32FC1 on a 0..255 scale). `ngf_eps`: NGF's edge scale (0..255
   /// gradient units): gradients well above it count fully, weaker ones (texture) less.
-  DenseDescriptor(const cv::Mat& image, DescriptorKind kind, float ngf_eps = 4.f);
+  /// `coarse_weight`: kNgf2's coarse half relative to its fine half.
+  DenseDescriptor(const cv::Mat& image, DescriptorKind kind, float ngf_eps = 4.f, float coarse_weight = 1.0f);
 
   int width() const { return width_; }
   int height() const { return height_; }
-  int size() const { return static_cast<int>(offsets_.size()) * channels_; }
+  int size() const { return static_cast<int>(elements_.size()); }
   /// Pixels nearer the border than this have no full descriptor.
   int radius() const { return radius_; }
   bool valid(int x, int y) const {
@@ -39,6 +45,10 @@ class DenseDescriptor {
   /// Writes the normalised descriptor at (x, y) into out[0..size()). Returns its energy before
   /// normalisation (0 = featureless, the descriptor is then all zeros).
   float extract(int x, int y, float* out) const;
+  /// Every descriptor of row y at once, element-major: element k of pixel x at out[k * width() + x]
+  /// (out holds size() * width() floats), with each pixel's energy in energy[x] (width() floats).
+  /// The values are extract()'s, bit for bit; pixels without a full descriptor get zeros.
+  void extract_row(int y, float* out, float* energy) const;
   /// The descriptor at a sub-pixel column x (linear interpolation of the field between the two
   /// neighbouring columns, then the same normalisation). valid() must hold for both columns.
   float extract_subpixel(double x, int y, float* out) const;
@@ -52,8 +62,8 @@ class DenseDescriptor {
   bool zero_mean_ = false;
   float clip_ = 0.f;
   float normalise(float* out) const;
-  std::vector<float> field_;  // height x width x channels, interleaved
-  std::vector<int> offsets_;  // as linear offsets into field_ / channels_
+  std::vector<float> field_;  // channels planes of height x width
+  std::vector<int> elements_;  // per descriptor element: its linear offset into field_ from the pixel
   std::vector<int> side_x_, side_y_;  // per descriptor element
 };
 

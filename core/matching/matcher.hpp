@@ -49,7 +49,7 @@ class MatcherRegistry {
   std::map<std::string, Factory> factories_;
 };
 
-/// A registry holding the built-in matchers ("cpu-goh", "cpu-lss", "cpu-ngf").
+/// A registry holding the built-in matchers ("cpu-goh", "cpu-ngf", "cpu-ngf2", "cpu-lss", "cpu-dasc").
 MatcherRegistry builtin_matchers();
 
 }  // namespace vti::matching

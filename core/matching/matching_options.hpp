@@ -11,7 +11,7 @@
 namespace vti::matching {
 
 struct MatchingOptions {
-  std::string matcher = "cpu-ngf";  // registry name; see core/matching/README.md for the choice
+  std::string matcher = "cpu-ngf"; // registry name; see core/matching/README.md for the choice
   CpuMatcherOptions cpu;            // used by the cpu-* matchers (descriptor follows the name)
   TriangulationOptions triangulation;
   RectifyOptions rectify;           // the cam0/cam3 rectified frame the CPU matcher works in
@@ -20,7 +20,7 @@ struct MatchingOptions {
 
   template <class V>
   void visit(V& v) {
-    v.field("matcher", matcher, "matcher name in the registry (cpu-goh, cpu-ngf, cpu-lss)");
+    v.field("matcher", matcher, "matcher name in the registry (cpu-goh, cpu-ngf, cpu-ngf2, cpu-lss, cpu-dasc)");
     v.section("cpu", cpu, "options of the built-in CPU matcher");
     v.section("triangulation", triangulation, "gates turning matches into priors or seeds");
     v.section("rectify", rectify, "rectification of the cam0/cam3 pair (focal policy, region)");

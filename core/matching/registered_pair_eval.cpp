@@ -19,7 +19,7 @@ RegisteredPairStats evaluate_registered_pair(const cv::Mat& visible, const cv::M
   }
   RegisteredPairStats s;
   const double t0 = now_ms();
-  const auto m = match_rectified(l, r, -search_px, search_px, options, &s.candidates);
+  const auto m = match_rectified_both_sides(l, r, -search_px, search_px, options, &s.candidates);
   s.ms = now_ms() - t0;
   s.matches = static_cast<int>(m.size());
   if (m.empty()) return s;

@@ -38,6 +38,7 @@ struct MatchSet {
   /// How many candidates each of the matcher's own checks rejected (name -> count, "accepted"
   /// included); empty for matchers that do not report it.
   std::map<std::string, int> candidate_fates;
+  std::map<std::string, int> tir_side_fates;  ///< the TIR-side candidates' share of candidate_fates (tir_candidates)
 };
 
 /// Why a match became a seed instead of a prior. kNone means it is a prior.

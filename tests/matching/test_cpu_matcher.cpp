@@ -49,7 +49,7 @@ TEST(DenseDescriptor, InvariantToContrastPolarityFlip) {
   cv::Mat a, b;
   tex.convertTo(a, CV_8U);
   b = 255 - a;
-  for (const char* name : {"goh", "ngf", "lss"}) {
+  for (const char* name : {"goh", "ngf", "ngf2", "lss", "dasc"}) {
     const DenseDescriptor da(a, parse_descriptor_kind(name)), db(b, parse_descriptor_kind(name));
     std::vector<float> va(da.size()), vb(db.size());
     double min_sim = 1.0;
@@ -66,13 +66,44 @@ TEST(DenseDescriptor, InvariantToContrastPolarityFlip) {
   EXPECT_THROW(parse_descriptor_kind("census"), Error);
 }
 
+TEST(DenseDescriptor, RowExtractionEqualsPixelExtractionBitForBit) {
+  // The matcher reads whole rows (extract_row); the sub-pixel search and the registered-pair
+  // evaluation read single pixels (extract). Both must give the same descriptor, bit for bit,
+  // for every kind (GOH's clipping and the zero-mean kinds included), and zeros off the border.
+  cv::Mat img;
+  blob_texture(140, 64, 3).convertTo(img, CV_8U);
+  img.colRange(40, 100).setTo(90);  // a flat band wider than any window: featureless descriptors (energy 0)
+  for (const char* name : {"goh", "ngf", "ngf2", "lss", "dasc"}) {
+    const DenseDescriptor d(img, parse_descriptor_kind(name));
+    const int n = d.size(), W = d.width();
+    std::vector<float> row(static_cast<size_t>(n) * W), energy(W), one(n);
+    int compared = 0, featureless = 0;
+    for (int y = 0; y < d.height(); y += 5) {
+      d.extract_row(y, row.data(), energy.data());
+      for (int x = 0; x < W; ++x) {
+        if (!d.valid(x, y)) {
+          ASSERT_EQ(energy[x], 0.f) << name;
+          continue;
+        }
+        const float e = d.extract(x, y, one.data());
+        ASSERT_EQ(e, energy[x]) << name << " at " << x << "," << y;
+        for (int k = 0; k < n; ++k) ASSERT_EQ(one[k], row[static_cast<size_t>(k) * W + x]) << name << " element " << k;
+        ++compared;
+        featureless += e == 0;
+      }
+    }
+    EXPECT_GT(compared, 100) << name;
+    EXPECT_GT(featureless, 0) << name << ": the flat band must be covered";
+  }
+}
+
 TEST(CpuMatcher, RecoversDisparityOnASyntheticCrossModalPair) {
   const int W = 320, H = 240, d_true = 17;
   const cv::Mat tex = blob_texture(W + d_true, H, 2);
   cv::Mat left;
   tex(cv::Rect(0, 0, W, H)).convertTo(left, CV_8U);  // left(x) = tex(x)
   const cv::Mat right = thermalise(tex(cv::Rect(d_true, 0, W, H)).clone(), 3);  // right(x - d) = left(x)
-  for (const char* name : {"goh", "ngf", "lss"}) {
+  for (const char* name : {"goh", "ngf", "ngf2", "lss", "dasc"}) {
     CpuMatcherOptions o;
     o.descriptor = name;
     int candidates = 0;
@@ -98,6 +129,8 @@ TEST(CpuMatcher, NoMatchTouchesTheInvalidRectificationFill) {
   valid_l.colRange(edge, W).setTo(0);
   valid_r.colRange(edge - 30, W).setTo(0);
   CpuMatcherOptions o;  // the other gates off: the mask alone must keep the fill edge out
+  o.descriptor = "ngf";  // the window and grid this 320 px pair was laid out for
+  o.grid_cell_px = 12;
   o.split_tolerance_px = 0;
   o.coarse_tolerance_px = 0;
   o.min_support = 0;
@@ -136,7 +169,10 @@ TEST(CpuMatcher, HalfWindowCheckRejectsWindowsOverADepthEdge) {
     return std::abs(m.disparity - (m.left.x() >= edge ? 20.0 : 10.0)) <= 1.0;
   };
   auto near_edge = [&](const RectifiedMatch& m) { return std::abs(m.left.x() - edge) < 8; };
+  // NGF's 16-px window: ngf2's wider one loses the matches near this edge to other checks even
+  // without the half-window check, so it could not show what this check does.
   CpuMatcherOptions on, off;
+  on.descriptor = off.descriptor = "ngf";
   off.split_tolerance_px = 0;
   int wrong_on = 0, wrong_off = 0, near_on = 0, near_off = 0;
   const auto a = match_rectified(left, right, 2, 40, on), b = match_rectified(left, right, 2, 40, off);

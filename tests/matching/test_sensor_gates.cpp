@@ -1,7 +1,8 @@
 // The sensor-aware checks of the CPU matcher on synthetic pairs with a known answer: the noise
 // estimate itself, the noise-relative candidate floor (weak edges in a noisy image are rejected,
 // strong ones kept), the clipped-window check (a saturated blob whose outline sits at a
-// different disparity in each image) and the cost-curvature floor (exactly the sharp minima kept).
+// different disparity in each image), the cost-curvature floor (exactly the sharp minima kept)
+// and the TIR-side candidates (right disparities, no duplicates, the RGB noise floor kept).
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
@@ -11,6 +12,7 @@
 #include "core/config/config.hpp"
 #include "core/matching/cpu_matcher.hpp"
 #include "core/matching/matching_options.hpp"
+#include "synthetic_rig.hpp"
 
 namespace vti::matching {
 namespace {
@@ -121,6 +123,79 @@ TEST(CpuMatcher, NoiseRelativeFloorRejectsWeakEdgesInANoisyImageAndKeepsStrongOn
   int wc, sc, gc;
   count(match_rectified(left, right, 2, 40, on), &wc, &sc, &gc);
   EXPECT_GT(wc, 5) << "a noise-free image must keep its weak edges";
+}
+
+// A fronto-parallel scene at a known disparity seen by identical pinholes 0.3 m apart (the
+// rectification is the identity): RGB `rgb`, TIR `tir`, both already shifted by d.
+struct PlanePair {
+  std::shared_ptr<PairGeometry> geometry = std::make_shared<PairGeometry>(test::make_pinhole("cam0", 320, 240, 300, 0.0),
+                                                                          test::make_pinhole("cam3", 320, 240, 300, 0.3));
+  int d = static_cast<int>(std::lround(geometry->rectifier.fb() / 6.0));
+  MatchRequest request(const cv::Mat& scene, double rgb_noise, double tir_noise) const {
+    MatchRequest req;
+    req.keyframe_id = 1;
+    req.rgb_grey = add_noise(scene(cv::Rect(0, 0, 320, 240)), rgb_noise, 31);
+    req.tir_8u = add_noise(thermal_response(scene(cv::Rect(d, 0, 320, 240)).clone()), tir_noise, 32);
+    return req;
+  }
+};
+
+TEST(CpuMatcher, TirSideCandidatesAddMatchesAtTheTrueDisparityAndNoDuplicates) {
+  const PlanePair pp;
+  const MatchRequest req = pp.request(blobs(320 + pp.d, 240, 21, 0, 255), 1.0, 1.0);
+  CpuMatcherOptions rgb_only, both;
+  rgb_only.tir_candidates = false;
+  both.tir_candidates = true;
+  const MatchSet a = CpuMatcher(rgb_only).match(req, *pp.geometry);
+  const MatchSet b = CpuMatcher(both).match(req, *pp.geometry);
+  EXPECT_TRUE(a.tir_side_fates.empty());
+  ASSERT_GT(a.matches.size(), 40u);
+  ASSERT_GE(b.matches.size(), a.matches.size() + 10) << "the TIR side must add matches of its own";
+  EXPECT_GT(b.tir_side_fates.at("accepted"), 0);
+  for (size_t i = 0; i < b.matches.size(); ++i) {
+    const Correspondence& m = b.matches[i];
+    // Identity rectification: the disparity is the column difference of the raw pixels. A
+    // mirrored coordinate or a sign slip in the swapped search puts it far off.
+    EXPECT_NEAR(m.uv_rgb.x() - m.uv_tir.x(), pp.d, 1.0) << "match " << i;
+    EXPECT_NEAR(m.uv_rgb.y(), m.uv_tir.y(), 0.5);
+    if (i < a.matches.size()) {
+      EXPECT_EQ(m.uv_rgb, a.matches[i].uv_rgb) << "the RGB-side matches come first, unchanged";
+      continue;
+    }
+    for (size_t j = 0; j < a.matches.size(); ++j)
+      ASSERT_GE((m.uv_rgb - a.matches[j].uv_rgb).norm(), 2.0) << "TIR-side match " << i << " duplicates RGB-side match " << j;
+  }
+}
+
+TEST(CpuMatcher, TirSideCandidatesKeepTheRgbNoiseFloor) {
+  // Strong blobs left of x = 160, weak ones right of it; the RGB is noisy (sigma 4, a dark
+  // frame), the TIR clean. TIR-side candidates find the weak half's thermal edges; the RGB
+  // edges they are matched to are a few RGB noise sigmas strong, which the RGB noise floor must
+  // still reject (the floors follow the modality, not the side of the search).
+  const PlanePair pp;
+  const int split_x = 160;
+  cv::Mat scene = blobs(320 + pp.d, 240, 11, 0, 255, true);
+  blobs(320 + pp.d, 240, 12, 100, 160).colRange(split_x, 320 + pp.d).copyTo(scene.colRange(split_x, 320 + pp.d));
+  const MatchRequest req = pp.request(scene, 4.0, 0.0);
+  CpuMatcherOptions floor_on = without_sensor_checks();
+  floor_on.min_tir_gradient = 4;
+  floor_on.noise_snr_rgb = 6.0;
+  floor_on.tir_candidates = true;
+  CpuMatcherOptions floor_off = floor_on;
+  floor_off.noise_snr_rgb = 0;
+  auto weak_half = [&](const CpuMatcherOptions& o, int* strong) {
+    int weak = 0;
+    *strong = 0;
+    for (const auto& m : CpuMatcher(o).match(req, *pp.geometry).matches) {
+      weak += m.uv_rgb.x() >= split_x + 12;
+      *strong += m.uv_rgb.x() < split_x - 12;
+    }
+    return weak;
+  };
+  int strong_on = 0, strong_off = 0;
+  EXPECT_GT(weak_half(floor_off, &strong_off), 5) << "without the floor the weak half must match, else this test cannot fail";
+  EXPECT_EQ(weak_half(floor_on, &strong_on), 0);
+  EXPECT_GT(strong_on, 30) << "the strong half keeps its matches";
 }
 
 TEST(CpuMatcher, ClippedWindowCheckRejectsSaturatedOutlines) {
