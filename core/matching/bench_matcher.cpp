@@ -388,8 +388,8 @@ int main(int argc, char** argv) {
   lat->add_option("--config", lat_config, "matching config for --sequence (JSON); default: in-code defaults");
   lat->add_option("--every", lat_every, "with --sequence: every Nth pair with depth and TIR");
   for (auto* s : {llvip, lat}) {
-    s->add_option("--descriptor", desc, "goh|ngf|ngf2|lss|dasc|all");
-    s->add_flag("--tir-candidates", opt.tir_candidates, "also pick candidates in the TIR image");
+    s->add_option("--descriptor", desc, "goh|ngf|ngf2|lss|dasc|all (default all)");
+    s->add_flag("--tir-candidates,!--no-tir-candidates", opt.tir_candidates, "also pick candidates in the TIR image (default on)");
     s->add_option("--tir-cell", opt.tir_grid_cell_px, "TIR-side candidate grid cell [px] (0 = --cell)");
     s->add_option("--cell", opt.grid_cell_px, "candidate grid cell [px]");
     s->add_option("--uniqueness", opt.uniqueness_ratio, "uniqueness ratio");

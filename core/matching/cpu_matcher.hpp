@@ -14,10 +14,10 @@
 namespace vti::matching {
 
 struct CpuMatcherOptions {
-  std::string descriptor = "ngf";   // chosen by measurement, see core/matching/README.md
+  std::string descriptor = "ngf2";  // chosen by measurement, see core/matching/README.md
   double ngf_eps = 4.0;             // NGF edge scale (0..255 gradient units)
   double ngf2_coarse_weight = 1.0;  // ngf2: weight of the coarse half against the fine half
-  int grid_cell_px = 12;            // one candidate per cell of the rectified RGB image
+  int grid_cell_px = 8;             // one candidate per cell of the rectified RGB image
   double min_gradient = 6.0;        // candidate gradient floor (0..255 scale, Sobel/8)
   double min_score = 0.55;          // cosine similarity floor of the best match
   double uniqueness_ratio = 1.8;    // second-best cost / best cost, cost = 1 - similarity
@@ -29,7 +29,7 @@ struct CpuMatcherOptions {
   double min_energy = 0.0;          // descriptor energy floor on both sides; 0 = off
   double coarse_tolerance_px = 1.5; // half-resolution search must agree within this [px]; 0 = off
   int coarse_levels = 1;            // pyramid levels of the coarse check (tolerance doubles per level)
-  int min_support = 2;              // neighbouring matches at a compatible disparity required; 0 = off
+  int min_support = 4;              // neighbouring matches at a compatible disparity required; 0 = off
   double support_radius_px = 40.0;  // neighbourhood of the support check (rectified RGB) [px]
   double support_slope = 0.15;      // allowed disparity change per pixel of distance (slanted surfaces)
   double min_tir_gradient = 8.0;    // TIR gradient floor at the matched centre (0..255 scale); 0 = off
@@ -49,7 +49,7 @@ struct CpuMatcherOptions {
   double min_curvature = 0.02;      // fine cost's second derivative at its minimum [1/px^2]; 0 = off
   double min_depth_m = 1.0;         // nearest searched depth; 0 = from PairGeometry (README: gross errors at d > 200 px)
   double max_depth_m = 0.0;         // 0 = from PairGeometry
-  bool tir_candidates = false;      // also pick candidates in the TIR image and search the RGB row for them
+  bool tir_candidates = true;       // also pick candidates in the TIR image and search the RGB row for them
   int tir_grid_cell_px = 0;         // the TIR-side candidates' grid cell [px]; 0 = grid_cell_px
 
   template <class V>

@@ -11,7 +11,7 @@
 namespace vti::matching {
 
 struct MatchingOptions {
-  std::string matcher = "cpu-ngf"; // registry name; see core/matching/README.md for the choice
+  std::string matcher = "cpu-ngf2";  // registry name; see core/matching/README.md for the choice
   CpuMatcherOptions cpu;            // used by the cpu-* matchers (descriptor follows the name)
   TriangulationOptions triangulation;
   RectifyOptions rectify;           // the cam0/cam3 rectified frame the CPU matcher works in
