@@ -2,7 +2,7 @@
 //   bench_matcher llvip   [--data DIR] [--descriptor goh|ngf|lss|all] [--scale S] [--search PX]
 //   bench_matcher latency [--descriptor ...] [--runs N]   (one 640x512 pair, one core)
 //   bench_matcher latency --sequence DIR [--config F] [--every N]   (its keyframe pairs, one core)
-//   bench_matcher gates   --sequence DIR [--every N] [--config F] [--csv F]  (each candidate's fate vs GT)
+//   bench_matcher gates   --sequence DIR [--every N] [--config F] [--csv F]  (each RGB-side candidate's fate vs GT)
 //   bench_matcher reach   --sequence DIR [--pair K]   (GT disparity histogram of the shared pixels)
 //   bench_matcher align   --sequence DIR [--pair K]   (GT-warped TIR against RGB: residual shifts)
 // Prints one line per pair / descriptor; nothing here is a test assertion.

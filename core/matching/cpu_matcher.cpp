@@ -275,7 +275,7 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
       return m;
     };
     const int glo = static_cast<int>(std::floor(d_min / gs)), ghi = static_cast<int>(std::ceil(d_max / gs));
-    if (ghi > glo + 2) guide = sgm_disparity(lg, rg, content(valid_left), content(valid_right), kind, glo, ghi, opt.guide, eps);
+    if (ghi > glo + 2) guide = sgm_disparity(lg, rg, content(valid_left), content(valid_right), kind, glo, ghi, opt.guide, eps, cw);
   }
 
   // Clipped pixels: integral images of the clipped masks (>= clip_level; <= 5 for the trace only).

@@ -22,7 +22,8 @@ cv::Mat erode_ok(const cv::Mat& ok, int radius) {
 
 // All normalised descriptors of an image (row-major, n floats each); `has` marks valid ones.
 struct DescImage {
-  DescImage(const cv::Mat& img, const cv::Mat& content, DescriptorKind kind, float eps) : d(img, kind, eps), n(d.size()) {
+  DescImage(const cv::Mat& img, const cv::Mat& content, DescriptorKind kind, float eps, float coarse_weight)
+      : d(img, kind, eps, coarse_weight), n(d.size()) {
     // A window must lie wholly on image content (the fill's border is an edge of neither scene).
     const cv::Mat ok = erode_ok(content, d.radius() + 1);
     W = img.cols;
@@ -63,12 +64,13 @@ bool winner(const float* s, int nd, double uniqueness, int* best, double* sub) {
 }  // namespace
 
 cv::Mat sgm_disparity(const cv::Mat& left, const cv::Mat& right, const cv::Mat& ok_left, const cv::Mat& ok_right,
-                      DescriptorKind kind, int d_min, int d_max, const SgmGuideOptions& o, float ngf_eps) {
+                      DescriptorKind kind, int d_min, int d_max, const SgmGuideOptions& o, float ngf_eps,
+                      float coarse_weight) {
   require(left.type() == CV_8UC1 && right.type() == CV_8UC1 && left.size() == right.size(),
           "sgm_disparity expects two CV_8UC1 images of one size");
   require(d_max > d_min, "sgm_disparity: empty disparity range");
   const int W = left.cols, H = left.rows, nd = d_max - d_min + 1;
-  const DescImage L(left, ok_left, kind, ngf_eps), R(right, ok_right, kind, ngf_eps);
+  const DescImage L(left, ok_left, kind, ngf_eps, coarse_weight), R(right, ok_right, kind, ngf_eps, coarse_weight);
   const int n = L.n;
   // Matching cost C(x, y, d) = 1 - cosine; 1 (uninformative) where either side has none.
   std::vector<float> C(static_cast<size_t>(W) * H * nd, 1.f);

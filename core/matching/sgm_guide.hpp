@@ -24,6 +24,6 @@ struct SgmGuideOptions {
 /// wholly on it).
 cv::Mat sgm_disparity(const cv::Mat& left, const cv::Mat& right, const cv::Mat& ok_left, const cv::Mat& ok_right,
                       DescriptorKind kind, int d_min, int d_max, const SgmGuideOptions& options,
-                      float ngf_eps = 4.f);
+                      float ngf_eps = 4.f, float coarse_weight = 1.f);
 
 }  // namespace vti::matching
