@@ -620,10 +620,15 @@ std::vector<RectifiedMatch> match_rectified_both_sides(const cv::Mat& left, cons
   int tir_candidates = 0;
   const auto rev = match_rectified_tir_side(left, right, d_min, d_max, opt, &tir_candidates, valid_left, valid_right, tir_trace);
   if (candidates) *candidates += tir_candidates;
+  // The RGB-side matches run in row order: a duplicate lies within the rows y +- 2.
   const size_t n_rgb_side = out.size();
+  auto row_below = [&](double y) {
+    return std::lower_bound(out.begin(), out.begin() + n_rgb_side, y, [](const RectifiedMatch& a, double v) { return a.left.y() < v; });
+  };
   for (const auto& m : rev) {
     bool duplicate = false;
-    for (size_t i = 0; i < n_rgb_side && !duplicate; ++i) duplicate = (out[i].left - m.left).squaredNorm() < 4.0;
+    for (auto it = row_below(m.left.y() - 2.0), end = row_below(m.left.y() + 2.0); it != end && !duplicate; ++it)
+      duplicate = (it->left - m.left).squaredNorm() < 4.0;
     if (!duplicate) out.push_back(m);
   }
   return out;
