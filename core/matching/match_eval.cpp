@@ -115,7 +115,9 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
   // Every prior with its GT, for offline analysis of the error structure.
   std::ofstream csv(out_dir + "/match_priors.csv");
   csv << "pair,u_rgb,v_rgb,u_tir,v_tir,disparity_px,rho_hat,rho_gt,rel_error,score,on_depth_edge\n";
-  const size_t show = chosen.size() / 2;  // the pair drawn in the PNG
+  // The PNG shows the pair with the most priors (a pair without any shows nothing).
+  cv::Mat best_png;
+  size_t best_priors = 0;
   for (size_t k = 0; k < chosen.size(); ++k) {
     const int64_t t = chosen[k].t_ns;
     MatchRequest req;
@@ -180,8 +182,9 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
                       {"latency_ms", out.compute_ms},
                       {"fieldscale_ms", fs_ms.back()}});
 
-    if (k == show) {
-      // Matches coloured by error: left the RGB image (priors), right the rectified TIR.
+    if (best_png.empty() || out.priors.size() > best_priors) {
+      best_priors = out.priors.size();
+      // Matches coloured by error: left the RGB image (priors), right the Fieldscale TIR.
       cv::Mat canvas;
       cv::cvtColor(req.rgb_grey, canvas, cv::COLOR_GRAY2BGR);
       cv::Mat tir_bgr;
@@ -198,11 +201,16 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
       tir_bgr.copyTo(both(cv::Rect(canvas.cols, 0, tir_bgr.cols, tir_bgr.rows)));
       cv::putText(both, "priors: green <2%, yellow <5%, red >=5% rel. depth error, blue no GT; grey: seeds",
                   {8, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {255, 255, 255}, 1, cv::LINE_AA);
-      io::write_png(out_dir + "/match_eval.png", both);
+      char label[96];
+      std::snprintf(label, sizeof label, "pair %zu (t = %.2f s): %zu priors, %zu seeds", k, t * 1e-9, out.priors.size(),
+                    out.seeds.size());
+      cv::putText(both, label, {8, 38}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {255, 255, 255}, 1, cv::LINE_AA);
+      best_png = both;
     }
     bar.update(k + 1);
   }
   bar.finish();
+  if (!best_png.empty()) io::write_png(out_dir + "/match_eval.png", best_png);
 
   nlohmann::json spreads = nlohmann::json::array();
   std::vector<double> sp;

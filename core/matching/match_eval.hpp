@@ -1,7 +1,8 @@
 #pragma once
 // `vti match-eval`: run the matcher on keyframe-rate RGB/TIR pairs of a generated sequence and
 // compare each triangulated point with the ground-truth depth (mav0/depth/cam0/*.exr, Z-depth in
-// metres, 0 = no surface). Writes <out>/match_eval.json and <out>/match_eval.png.
+// metres, 0 = no surface). Writes <out>/match_eval.json, <out>/match_priors.csv
+// and <out>/match_eval.png (the pair with the most priors).
 #include <nlohmann/json.hpp>
 #include <string>
 

@@ -10,11 +10,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <random>
 
 #include "core/common/log.hpp"
 #include "core/io/dataset.hpp"
 #include "core/io/image_io.hpp"
+#include "core/matching/match_eval.hpp"
 #include "core/matching/matcher.hpp"
 #include "core/matching/prior_scoring.hpp"
 #include "core/matching/triangulation.hpp"
@@ -159,6 +161,36 @@ TEST(MatchGroundTruth, ExactCorrespondencesBecomeInlierPriors) {
   const PriorScore b = score_priors(biased, z0, cam0, PriorScoringOptions{});
   EXPECT_EQ(b.inliers, 0u);
   for (double e : b.disparity_error_px) EXPECT_GT(e, 0.0);
+}
+
+TEST(MatchEval, WritesTheIssuesKeysAPerPairRecordAndTheFigure) {
+  // `vti match-eval` on the tiny sequence: the top-level keys and per-pair fields the issue
+  // names, one record per evaluated pair, the per-prior CSV and the PNG.
+  const io::Dataset& ds = tiny_sequence();
+  const std::string out = test::process_temp_dir("match_eval_out");
+  MatchEvalOptions eval;
+  eval.quiet = true;
+  const nlohmann::json j = run_match_eval(ds.root(), out, MatchingOptions{}, eval, Logger::silent());
+  for (const char* key : {"priors_per_pair_median", "prior_inlier_rate", "median_rel_depth_error", "latency_ms_median", "pairs"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  ASSERT_TRUE(j["pairs"].is_array());
+  ASSERT_GT(j["pairs"].size(), 0u);
+  EXPECT_EQ(j["pairs"].size(), j["pairs_evaluated"].get<size_t>());
+  int candidates = 0;
+  for (const auto& p : j["pairs"]) {
+    candidates += p["candidates"].get<int>();
+    for (const char* key : {"n_priors", "n_seeds", "inlier_rate", "median_rel_depth_error", "latency_ms"})
+      EXPECT_TRUE(p.contains(key)) << key;
+    EXPECT_GT(p["latency_ms"].get<double>(), 0.0);
+    // The matcher's rejection histogram covers every candidate it tried (both sides).
+    int fates = 0;
+    for (const auto& [name, n] : p["candidate_fates"].items()) fates += n.get<int>();
+    EXPECT_EQ(fates, p["candidates"].get<int>());
+  }
+  EXPECT_GT(candidates, 0);
+  EXPECT_EQ(j["matcher"], "cpu-ngf2");
+  for (const char* file : {"match_eval.json", "match_eval.png", "match_priors.csv"})
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + file)) << file;
 }
 
 }  // namespace
