@@ -99,10 +99,10 @@ void ngf_planes(const cv::Mat& f, float ngf_eps, cv::Size pool, std::vector<cv::
 // q - h_k and q + h_k of the same image. An affine change of intensity, a negative gain (polarity
 // flip) included, leaves every channel unchanged; the variance floor makes featureless patches
 // correlate with nothing (0) instead of with their noise.
-constexpr int kDascPatchRadius = 3;
-constexpr int kDascMaxHalfOffset = 6;
+constexpr int kDascPatchRadius = 2;
+constexpr int kDascMaxHalfOffset = 4;
 void dasc_planes(const cv::Mat& f, std::vector<cv::Mat>* planes) {
-  static const cv::Point kHalfOffsets[] = {{3, 0}, {0, 3}, {2, 2}, {2, -2}, {6, 0}, {0, 6}, {4, 4}, {4, -4}};
+  static const cv::Point kHalfOffsets[] = {{2, 0}, {0, 2}, {2, 2}, {2, -2}, {4, 0}, {0, 4}, {3, 3}, {3, -3}};
   const cv::Size patch(2 * kDascPatchRadius + 1, 2 * kDascPatchRadius + 1);
   const float var_floor = 4.0f;  // grey levels^2: below it a patch counts as flat
   const int pad = kDascMaxHalfOffset;
