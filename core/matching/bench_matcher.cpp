@@ -33,7 +33,7 @@ using namespace vti::matching;
 namespace {
 
 std::vector<std::string> kinds_of(const std::string& d) {
-  if (d == "all") return {"goh", "ngf", "ngf2", "lss", "dasc"};
+  if (d == "all") return descriptor_kind_names();
   return {d};
 }
 

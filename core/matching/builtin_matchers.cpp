@@ -6,8 +6,8 @@ namespace vti::matching {
 
 MatcherRegistry builtin_matchers() {
   MatcherRegistry reg;
-  for (const char* kind : {"goh", "ngf", "lss", "dasc", "ngf2"}) {
-    reg.add(std::string("cpu-") + kind, [kind](const nlohmann::json& j) {
+  for (const std::string& kind : descriptor_kind_names()) {
+    reg.add("cpu-" + kind, [kind](const nlohmann::json& j) {
       CpuMatcherOptions o;
       o.descriptor = kind;
       if (!j.is_null() && !j.empty()) config::apply_json(o, j, "<matcher options>");

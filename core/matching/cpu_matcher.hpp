@@ -54,11 +54,7 @@ struct CpuMatcherOptions {
 
   template <class V>
   void visit(V& v) {
-    v.field("tir_candidates", tir_candidates,
-            "also pick candidates in the rectified TIR image (same grid and checks, roles swapped) and search the RGB row; "
-            "matches within 2 px of an RGB-side one are dropped");
-    v.field("tir_grid_cell_px", tir_grid_cell_px, "grid cell of the TIR-side candidates [px]; 0 = grid_cell_px", 0, 128);
-    v.choice("descriptor", descriptor, "modality-robust descriptor", {"goh", "ngf", "lss", "dasc", "ngf2"});
+    v.choice("descriptor", descriptor, "modality-robust descriptor", descriptor_kind_names());
     v.field("ngf_eps", ngf_eps,
             "NGF edge scale: gradients well above it count fully, weaker ones (texture, noise) less (0..255 scale)", 0.1, 255.0);
     v.field("ngf2_coarse_weight", ngf2_coarse_weight, "ngf2: weight of the coarse (twice-smoothed, 9-px cell) half", 0.0, 10.0);
@@ -124,6 +120,10 @@ struct CpuMatcherOptions {
             0.0, 100.0);
     v.field("min_depth_m", min_depth_m, "nearest searched depth [m]; 0 = the pipeline's depth range", 0.0, 1000.0);
     v.field("max_depth_m", max_depth_m, "farthest searched depth [m]; 0 = the pipeline's depth range", 0.0, 10000.0);
+    v.field("tir_candidates", tir_candidates,
+            "also pick candidates in the rectified TIR image (same grid and checks, roles swapped) and search the RGB row; "
+            "matches within 2 px of an RGB-side one are dropped");
+    v.field("tir_grid_cell_px", tir_grid_cell_px, "grid cell of the TIR-side candidates [px]; 0 = grid_cell_px", 0, 128);
   }
 };
 

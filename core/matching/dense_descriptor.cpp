@@ -7,13 +7,26 @@
 
 namespace vti::matching {
 
+namespace {
+constexpr DescriptorKind kAllKinds[] = {DescriptorKind::kGoh, DescriptorKind::kNgf, DescriptorKind::kNgf2, DescriptorKind::kLss,
+                                        DescriptorKind::kDasc};
+}  // namespace
+
+const std::vector<std::string>& descriptor_kind_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (DescriptorKind k : kAllKinds) v.push_back(descriptor_kind_name(k));
+    return v;
+  }();
+  return names;
+}
+
 DescriptorKind parse_descriptor_kind(const std::string& name) {
-  if (name == "goh") return DescriptorKind::kGoh;
-  if (name == "ngf") return DescriptorKind::kNgf;
-  if (name == "lss") return DescriptorKind::kLss;
-  if (name == "dasc") return DescriptorKind::kDasc;
-  if (name == "ngf2") return DescriptorKind::kNgf2;
-  throw Error("unknown descriptor '" + name + "' (known: goh, ngf, ngf2, lss, dasc)", {"", 0, "descriptor"});
+  for (DescriptorKind k : kAllKinds)
+    if (descriptor_kind_name(k) == name) return k;
+  std::string known;
+  for (const auto& n : descriptor_kind_names()) known += (known.empty() ? "" : ", ") + n;
+  throw Error("unknown descriptor '" + name + "' (known: " + known + ")", {"", 0, "descriptor"});
 }
 
 std::string descriptor_kind_name(DescriptorKind k) {

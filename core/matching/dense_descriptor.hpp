@@ -24,8 +24,11 @@
 namespace vti::matching {
 
 enum class DescriptorKind { kGoh, kNgf, kLss, kDasc, kNgf2 };
-DescriptorKind parse_descriptor_kind(const std::string& name);  // "goh" | "ngf" | "ngf2" | "lss" | "dasc"
+DescriptorKind parse_descriptor_kind(const std::string& name);  // one of descriptor_kind_names()
 std::string descriptor_kind_name(DescriptorKind k);
+/// Every kind's name ("goh", "ngf", "ngf2", "lss", "dasc"): the matchers' registry, the config's
+/// allowed values and the benchmarks' "all" come from this one list.
+const std::vector<std::string>& descriptor_kind_names();
 
 class DenseDescriptor {
  public:

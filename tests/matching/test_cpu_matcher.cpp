@@ -49,7 +49,7 @@ TEST(DenseDescriptor, InvariantToContrastPolarityFlip) {
   cv::Mat a, b;
   tex.convertTo(a, CV_8U);
   b = 255 - a;
-  for (const char* name : {"goh", "ngf", "ngf2", "lss", "dasc"}) {
+  for (const std::string& name : descriptor_kind_names()) {
     const DenseDescriptor da(a, parse_descriptor_kind(name)), db(b, parse_descriptor_kind(name));
     std::vector<float> va(da.size()), vb(db.size());
     double min_sim = 1.0;
@@ -73,7 +73,7 @@ TEST(DenseDescriptor, RowExtractionEqualsPixelExtractionBitForBit) {
   cv::Mat img;
   blob_texture(140, 64, 3).convertTo(img, CV_8U);
   img.colRange(40, 100).setTo(90);  // a flat band wider than any window: featureless descriptors (energy 0)
-  for (const char* name : {"goh", "ngf", "ngf2", "lss", "dasc"}) {
+  for (const std::string& name : descriptor_kind_names()) {
     const DenseDescriptor d(img, parse_descriptor_kind(name));
     const int n = d.size(), W = d.width();
     std::vector<float> row(static_cast<size_t>(n) * W), energy(W), one(n);
@@ -103,7 +103,7 @@ TEST(CpuMatcher, RecoversDisparityOnASyntheticCrossModalPair) {
   cv::Mat left;
   tex(cv::Rect(0, 0, W, H)).convertTo(left, CV_8U);  // left(x) = tex(x)
   const cv::Mat right = thermalise(tex(cv::Rect(d_true, 0, W, H)).clone(), 3);  // right(x - d) = left(x)
-  for (const char* name : {"goh", "ngf", "ngf2", "lss", "dasc"}) {
+  for (const std::string& name : descriptor_kind_names()) {
     CpuMatcherOptions o;
     o.descriptor = name;
     int candidates = 0;
