@@ -138,6 +138,13 @@ SearchResult best_of(const float* cost, int n, bool basin = false) {
   return r;
 }
 
+// The first match in [begin, end) on a row at or below y, for matches in row order (candidate
+// order: top to bottom).
+std::vector<RectifiedMatch>::const_iterator first_on_or_below_row(std::vector<RectifiedMatch>::const_iterator begin,
+                                                                  std::vector<RectifiedMatch>::const_iterator end, double y) {
+  return std::lower_bound(begin, end, y, [](const RectifiedMatch& m, double v) { return m.left.y() < v; });
+}
+
 // Parabolic sub-pixel offset of the minimum at index i (needs both neighbours).
 double subpixel(const float* cost, int n, int i) {
   if (i <= 0 || i >= n - 1) return 0.0;
@@ -561,15 +568,12 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
     // repeated-texture mismatch far off its neighbours' disparity stands alone.
     const double R2 = opt.support_radius_px * opt.support_radius_px;
     std::vector<RectifiedMatch> kept;
-    // `out` runs in candidate order (rows top to bottom): the neighbours of a match lie in a
-    // band of rows around it.
-    auto row_below = [&](double y) {
-      return static_cast<size_t>(std::lower_bound(out.begin(), out.end(), y, [](const RectifiedMatch& m, double v) { return m.left.y() < v; }) - out.begin());
-    };
+    // `out` runs in candidate order: the neighbours of a match lie in a band of rows around it.
+    auto row_index = [&](double y) { return static_cast<size_t>(first_on_or_below_row(out.cbegin(), out.cend(), y) - out.cbegin()); };
     for (size_t i = 0; i < out.size(); ++i) {
       int support = 0;
-      const size_t j_end = row_below(out[i].left.y() + opt.support_radius_px + 1);
-      for (size_t j = row_below(out[i].left.y() - opt.support_radius_px); j < j_end && support < opt.min_support; ++j) {
+      const size_t j_end = row_index(out[i].left.y() + opt.support_radius_px + 1);
+      for (size_t j = row_index(out[i].left.y() - opt.support_radius_px); j < j_end && support < opt.min_support; ++j) {
         if (j == i) continue;
         const double dist2 = (out[i].left - out[j].left).squaredNorm();
         if (dist2 > R2) continue;
@@ -622,12 +626,11 @@ std::vector<RectifiedMatch> match_rectified_both_sides(const cv::Mat& left, cons
   if (candidates) *candidates += tir_candidates;
   // The RGB-side matches run in row order: a duplicate lies within the rows y +- 2.
   const size_t n_rgb_side = out.size();
-  auto row_below = [&](double y) {
-    return std::lower_bound(out.begin(), out.begin() + n_rgb_side, y, [](const RectifiedMatch& a, double v) { return a.left.y() < v; });
-  };
   for (const auto& m : rev) {
+    const auto begin = out.cbegin(), rgb_end = begin + n_rgb_side;  // taken anew: push_back moves them
     bool duplicate = false;
-    for (auto it = row_below(m.left.y() - 2.0), end = row_below(m.left.y() + 2.0); it != end && !duplicate; ++it)
+    for (auto it = first_on_or_below_row(begin, rgb_end, m.left.y() - 2.0), end = first_on_or_below_row(begin, rgb_end, m.left.y() + 2.0);
+         it != end && !duplicate; ++it)
       duplicate = (it->left - m.left).squaredNorm() < 4.0;
     if (!duplicate) out.push_back(m);
   }
