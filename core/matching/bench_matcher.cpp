@@ -58,6 +58,14 @@ cv::Mat read_grey(const std::string& path) {
   return m;
 }
 
+/// The matcher's input for one generated pair: RGB grey and the Fieldscale 8-bit TIR.
+MatchRequest read_request(const GtPair& pair, thermal::Fieldscale& fs) {
+  MatchRequest req;
+  req.rgb_grey = read_grey(pair.rgb_path);
+  req.tir_8u = fs.process(io::read_image(pair.tir_path));
+  return req;
+}
+
 /// Ground truth for one rectified-left pixel: the cam0 pixel it comes from (uv_left) and where its
 /// GT depth puts it in the rectified right image (rect_right). False without depth or when the
 /// point leaves the right camera; `right_border` < 0 skips the right image-bounds check.
@@ -272,17 +280,13 @@ int run_reach(const std::string& seq, int pair) {
 int run_sequence_latency(const std::string& seq, int every, const MatchingOptions& mo) {
   const io::Dataset ds = io::Dataset::open(seq);
   const std::vector<GtPair> pairs = gt_pairs(ds);
-  PairGeometry g(ds.calibration().camera("cam0"), ds.calibration().camera("cam3"), mo.rectify);
-  g.min_depth_m = mo.triangulation.min_depth_m;
-  g.max_depth_m = mo.triangulation.max_depth_m;
+  const PairGeometry g = make_pair_geometry(ds.calibration(), mo);
   const std::unique_ptr<Matcher> matcher = make_matcher(builtin_matchers(), mo);
   thermal::Fieldscale fs(mo.fieldscale);
   LatencyRegistry reg;
   size_t priors = 0, n = 0;
   for (size_t k = 0; k < pairs.size(); k += std::max(1, every), ++n) {
-    MatchRequest req;
-    req.rgb_grey = read_grey(pairs[k].rgb_path);
-    req.tir_8u = fs.process(io::read_image(pairs[k].tir_path));
+    const MatchRequest req = read_request(pairs[k], fs);
     ScopedTimer t(reg, "pair");
     priors += run_match_pipeline(*matcher, g, mo.triangulation, req).priors.size();
   }
@@ -300,9 +304,7 @@ int run_sequence_latency(const std::string& seq, int every, const MatchingOption
 int run_gates(const std::string& seq, int every, const MatchingOptions& mo, const std::string& csv_path) {
   const io::Dataset ds = io::Dataset::open(seq);
   const std::vector<GtPair> ok = gt_pairs(ds);
-  PairGeometry g(ds.calibration().camera("cam0"), ds.calibration().camera("cam3"), mo.rectify);
-  g.min_depth_m = mo.triangulation.min_depth_m;
-  g.max_depth_m = mo.triangulation.max_depth_m;
+  const PairGeometry g = make_pair_geometry(ds.calibration(), mo);
   const StereoRectifier& R = g.rectifier;
   const SE3 T_r_l = R.T_l_r().inverse();
   CpuMatcherOptions co = mo.cpu;
@@ -317,9 +319,7 @@ int run_gates(const std::string& seq, int every, const MatchingOptions& mo, cons
   const double min_d = mo.triangulation.sigma_disparity_px / std::max(mo.triangulation.max_rel_sigma, 1e-9);
   for (size_t k = 0; k < ok.size(); k += std::max(1, every)) {
     const GtPair& rec = ok[k];
-    MatchRequest req;
-    req.rgb_grey = read_grey(rec.rgb_path);
-    req.tir_8u = fs.process(io::read_image(rec.tir_path));
+    const MatchRequest req = read_request(rec, fs);
     const cv::Mat z0 = io::read_exr_depth(rec.depth.path);
     std::vector<CandidateTrace> trace;
     matcher.match_traced(req, g, &trace);

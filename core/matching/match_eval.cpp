@@ -83,9 +83,7 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
   }
   require(!chosen.empty(), "no synchronised RGB/TIR pair with depth", {sequence_dir, 0, ""});
 
-  auto geometry = std::make_shared<PairGeometry>(calib.camera("cam0"), calib.camera("cam3"), options.rectify);
-  geometry->min_depth_m = options.triangulation.min_depth_m;
-  geometry->max_depth_m = options.triangulation.max_depth_m;
+  const auto geometry = std::make_shared<PairGeometry>(make_pair_geometry(calib, options));
   const MatcherRegistry registry = builtin_matchers();
   std::unique_ptr<Matcher> matcher = make_matcher(registry, options);
   thermal::Fieldscale fieldscale(options.fieldscale);

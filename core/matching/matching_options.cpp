@@ -13,4 +13,11 @@ std::unique_ptr<Matcher> make_matcher(const MatcherRegistry& registry, const Mat
   return registry.create(options.matcher);
 }
 
+PairGeometry make_pair_geometry(const Calibration& calib, const MatchingOptions& options) {
+  PairGeometry g(calib.camera("cam0"), calib.camera("cam3"), options.rectify);
+  g.min_depth_m = options.triangulation.min_depth_m;
+  g.max_depth_m = options.triangulation.max_depth_m;
+  return g;
+}
+
 }  // namespace vti::matching

@@ -3,6 +3,7 @@
 // triangulation gates and the asynchronous queue.
 #include <string>
 
+#include "core/geometry/calibration.hpp"
 #include "core/matching/async_matcher.hpp"
 #include "core/matching/cpu_matcher.hpp"
 #include "core/matching/triangulation.hpp"
@@ -32,5 +33,9 @@ struct MatchingOptions {
 /// Builds the configured matcher from `registry`. For cpu-* names the `cpu` section applies
 /// (its descriptor is taken from the name).
 std::unique_ptr<Matcher> make_matcher(const MatcherRegistry& registry, const MatchingOptions& options);
+
+/// The cam0 (RGB) / cam3 (TIR) pair of `calib`, rectified as configured, with the triangulation's
+/// depth range as the search range.
+PairGeometry make_pair_geometry(const Calibration& calib, const MatchingOptions& options);
 
 }  // namespace vti::matching
