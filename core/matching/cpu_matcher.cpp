@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/common/error.hpp"
+#include "core/common/simd_clones.hpp"
 #include "core/thermal/column_pattern.hpp"
 
 namespace vti::matching {
@@ -38,7 +39,7 @@ class DescriptorRow {
   DescriptorRow(const DenseDescriptor& d, const Layout& layout)
       : d_(d), lay_(layout), n_(d.size()), w_(d.width()), v_(static_cast<size_t>(n_) * w_), energy_(w_),
         norm2_(static_cast<size_t>(kParts) * w_) {}
-  void load(int y) {
+  VTI_INLINE_INTO_CLONES void load(int y) {
     if (y == row_) return;
     row_ = y;
     d_.extract_row(y, v_.data(), energy_.data());
@@ -49,17 +50,18 @@ class DescriptorRow {
   float energy(int x) const { return energy_[x]; }
   /// Squared norm of the half `part` (1..4) of the descriptor at x; computed for the whole row
   /// on first use (only candidates that reach the half-window check need it).
-  float norm2(int part, int x) {
+  const float* norm2_row(int part) {
     if (!have_norm2_) compute_norm2();
-    return norm2_[static_cast<size_t>(part) * w_ + x];
+    return norm2_.data() + static_cast<size_t>(part) * w_;
   }
+  const float* energy_row() const { return energy_.data(); }
   const float* element(int k) const { return v_.data() + static_cast<size_t>(k) * w_; }
   void copy(int x, float* out) const {
     for (int k = 0; k < n_; ++k) out[k] = element(k)[x];
   }
 
  private:
-  void compute_norm2() {
+  VTI_INLINE_INTO_CLONES void compute_norm2() {
     have_norm2_ = true;
     std::fill(norm2_.begin(), norm2_.end(), 0.f);
     for (int k = 0; k < n_; ++k) {
@@ -81,19 +83,25 @@ class DescriptorRow {
   bool have_norm2_ = false;
 };
 
-// dots[j] = a . (descriptor of `row` at x0 + j), j in [0, count).
-void dots_along_row(const float* a, const DescriptorRow& row, int n, int x0, int count, float* dots) {
+// dots[j] = a . (descriptor j of an element-major block: element k at b[k * stride + j]),
+// j in [0, count). Each sum runs over the elements in order: the plain dot product, bit for bit.
+VTI_INLINE_INTO_CLONES void dots_element_major(const float* a, int n, const float* b, size_t stride, int count, float* dots) {
   std::fill(dots, dots + count, 0.f);
   for (int k = 0; k < n; ++k) {
     const float ak = a[k];
-    const float* e = row.element(k) + x0;
+    const float* e = b + k * stride;
     for (int j = 0; j < count; ++j) dots[j] += ak * e[j];
   }
 }
 
+// dots[j] = a . (descriptor of `row` at x0 + j), j in [0, count).
+VTI_INLINE_INTO_CLONES void dots_along_row(const float* a, const DescriptorRow& row, int n, int x0, int count, float* dots) {
+  dots_element_major(a, n, row.element(0) + x0, row.element(1) - row.element(0), count, dots);
+}
+
 // The halves' dots (dots[part * count + j], part 1..4) of a against the descriptors of `row`
 // at x0 + j.
-void half_dots_along_row(const float* a, const DescriptorRow& row, const Layout& lay, int x0, int count, float* dots) {
+VTI_INLINE_INTO_CLONES void half_dots_along_row(const float* a, const DescriptorRow& row, const Layout& lay, int x0, int count, float* dots) {
   std::fill(dots, dots + static_cast<size_t>(kParts) * count, 0.f);
   for (int k = 0; k < lay.n; ++k) {
     const float ak = a[k];
@@ -106,13 +114,6 @@ void half_dots_along_row(const float* a, const DescriptorRow& row, const Layout&
       hy[j] += w;
     }
   }
-}
-
-// Cost 1 - cosine of two normalised descriptors of n elements.
-inline float cosine_cost(const float* a, const float* b, int n) {
-  float s = 0;
-  for (int i = 0; i < n; ++i) s += a[i] * b[i];
-  return 1.f - s;
 }
 
 struct SearchResult {
@@ -157,26 +158,33 @@ double subpixel(const float* cost, int n, int i) {
 
 double estimate_noise_sigma(const cv::Mat& img, const cv::Mat& valid) {
   require(img.type() == CV_8UC1, "estimate_noise_sigma expects CV_8UC1");
-  // Immerkaer (1996): this mask is the difference of two Laplacians, zero on constant and linear
-  // intensity; on i.i.d. noise of sigma its response has standard deviation 6 sigma.
-  const cv::Mat mask = (cv::Mat_<float>(3, 3) << 1, -2, 1, -2, 4, -2, 1, -2, 1);
-  cv::Mat f, resp;
-  img.convertTo(f, CV_32F);
-  cv::filter2D(f, resp, CV_32F, mask, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
+  // Immerkaer (1996): the mask (1 -2 1; -2 4 -2; 1 -2 1) is the difference of two Laplacians,
+  // zero on constant and linear intensity; on i.i.d. noise of sigma its response has standard
+  // deviation 6 sigma. On 8-bit pixels the response is an integer in [-4080, 4080], so a
+  // histogram of its magnitude gives the median exactly, without sorting the pixels.
   cv::Mat ok;
   if (!valid.empty()) cv::erode(valid, ok, cv::Mat(), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
-  std::vector<float> a;
-  a.reserve(static_cast<size_t>(img.total()));
+  std::vector<uint32_t> hist(16 * 255 + 1, 0);
+  size_t count = 0;
   for (int y = 1; y < img.rows - 1; ++y) {
-    const float* r = resp.ptr<float>(y);
+    const uint8_t* a = img.ptr<uint8_t>(y - 1);
+    const uint8_t* b = img.ptr<uint8_t>(y);
+    const uint8_t* c = img.ptr<uint8_t>(y + 1);
     const uint8_t* m = ok.empty() ? nullptr : ok.ptr<uint8_t>(y);
-    for (int x = 1; x < img.cols - 1; ++x)
-      if (!m || m[x]) a.push_back(std::abs(r[x]));
+    for (int x = 1; x < img.cols - 1; ++x) {
+      if (m && !m[x]) continue;
+      const int r = (a[x - 1] + a[x + 1] + c[x - 1] + c[x + 1]) - 2 * (a[x] + c[x] + b[x - 1] + b[x + 1]) + 4 * b[x];
+      ++hist[std::abs(r)];
+      ++count;
+    }
   }
-  if (a.empty()) return 0.0;
-  std::nth_element(a.begin(), a.begin() + a.size() / 2, a.end());
+  if (count == 0) return 0.0;
+  // The element of rank count/2 (0-based), as std::nth_element would place it.
+  size_t seen = 0;
+  int median = 0;
+  while (seen + hist[median] <= count / 2) seen += hist[median++];
   // Median of |N(0, s)| = 0.6745 s: robust to the minority of pixels that sit on edges.
-  return a[a.size() / 2] / (0.6745 * 6.0);
+  return median / (0.6745 * 6.0);
 }
 
 const char* candidate_fate_name(CandidateFate f) {
@@ -186,41 +194,85 @@ const char* candidate_fate_name(CandidateFate f) {
   return i >= 0 && i < static_cast<int>(CandidateFate::kCount) ? names[i] : "?";
 }
 
+PreparedImage prepare_image(const cv::Mat& image, const cv::Mat& valid, const CpuMatcherOptions& opt) {
+  require(image.type() == CV_8UC1, "match_rectified expects CV_8UC1 images");
+  PreparedImage p;
+  p.image = image;
+  p.valid = valid;
+  p.descriptor_kind = opt.descriptor;
+  p.ngf_eps = opt.ngf_eps;
+  p.ngf2_coarse_weight = opt.ngf2_coarse_weight;
+  p.descriptor = std::make_shared<const DenseDescriptor>(image, parse_descriptor_kind(opt.descriptor), static_cast<float>(opt.ngf_eps),
+                                                         static_cast<float>(opt.ngf2_coarse_weight));
+  // Pixels whose whole descriptor window (plus the gradient/blur support) has image content.
+  if (valid.empty()) {
+    p.inner = cv::Mat(image.size(), CV_8U, cv::Scalar(255));
+  } else {
+    require(valid.size() == image.size() && valid.type() == CV_8U, "validity mask must be CV_8U of the image size");
+    const int k = 2 * (p.descriptor->radius() + 3) + 1;
+    cv::erode(valid, p.inner, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k)), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT,
+              cv::Scalar(0));
+  }
+  cv::Mat f;
+  image.convertTo(f, CV_32F);
+  cv::GaussianBlur(f, f, cv::Size(0, 0), 1.0);
+  cv::Sobel(f, p.gx, CV_32F, 1, 0, 3, 1.0 / 8.0);
+  cv::Sobel(f, p.gy, CV_32F, 0, 1, 3, 1.0 / 8.0);
+  // The image's own pixel noise (grey levels), for the noise-relative floors and the trace.
+  p.noise_sigma = estimate_noise_sigma(image, p.inner);
+  return p;
+}
+
+PreparedImage PreparedImage::mirrored() const {
+  // A fresh object: a copy's cv::Mat headers would share (and cv::flip would overwrite) this one's pixels.
+  PreparedImage m;
+  m.noise_sigma = noise_sigma;
+  m.descriptor_kind = descriptor_kind;
+  m.ngf_eps = ngf_eps;
+  m.ngf2_coarse_weight = ngf2_coarse_weight;
+  cv::flip(image, m.image, 1);
+  if (!valid.empty()) cv::flip(valid, m.valid, 1);
+  cv::flip(inner, m.inner, 1);  // the erosion's square is symmetric: flipping commutes with it
+  cv::flip(gx, m.gx, 1);
+  m.gx = -m.gx;
+  cv::flip(gy, m.gy, 1);
+  // The noise estimate's mask and median are mirror-symmetric and exact on 8-bit pixels.
+  m.descriptor = std::make_shared<const DenseDescriptor>(descriptor->mirrored());
+  return m;
+}
+
 std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& right, double d_min, double d_max,
-                                            const CpuMatcherOptions& opt, int* candidates_out,
-                                            const cv::Mat& valid_left, const cv::Mat& valid_right,
-                                            std::vector<CandidateTrace>* trace) {
+                                            const CpuMatcherOptions& opt, int* candidates_out, const cv::Mat& valid_left,
+                                            const cv::Mat& valid_right, std::vector<CandidateTrace>* trace) {
   require(left.type() == CV_8UC1 && right.type() == CV_8UC1, "match_rectified expects two CV_8UC1 images");
   require(left.size() == right.size(), "match_rectified expects rectified images of one size");
+  return match_prepared(prepare_image(left, valid_left, opt), prepare_image(right, valid_right, opt), d_min, d_max, opt, candidates_out,
+                        trace);
+}
+
+VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& left_in, const PreparedImage& right_in, double d_min,
+                                                           double d_max, const CpuMatcherOptions& opt, int* candidates_out,
+                                                           std::vector<CandidateTrace>* trace) {
+  const cv::Mat &left = left_in.image, &right = right_in.image;
+  require(left.size() == right.size(), "match_rectified expects rectified images of one size");
   require(d_max >= d_min, "empty disparity range", {"", 0, "depth range"});
+  for (const PreparedImage* p : {&left_in, &right_in})
+    require(p->descriptor_kind == opt.descriptor && p->ngf_eps == opt.ngf_eps && p->ngf2_coarse_weight == opt.ngf2_coarse_weight,
+            "match_prepared: an image was prepared with other descriptor settings than the options'");
   const DescriptorKind kind = parse_descriptor_kind(opt.descriptor);
   const float eps = static_cast<float>(opt.ngf_eps);
   const float cw = static_cast<float>(opt.ngf2_coarse_weight);
-  const DenseDescriptor L(left, kind, eps, cw), R(right, kind, eps, cw);
+  const DenseDescriptor &L = *left_in.descriptor, &R = *right_in.descriptor;
   const Layout lay(L);
   const int n = L.size(), W = left.cols, H = left.rows;
-  // Pixels whose whole descriptor window (plus the gradient/blur support) has image content.
-  auto inner = [&](const cv::Mat& valid) {
-    if (valid.empty()) return cv::Mat(left.size(), CV_8U, cv::Scalar(255));
-    require(valid.size() == left.size() && valid.type() == CV_8U, "validity mask must be CV_8U of the image size");
-    cv::Mat m;
-    const int k = 2 * (L.radius() + 3) + 1;
-    cv::erode(valid, m, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k)), cv::Point(-1, -1), 1,
-              cv::BORDER_CONSTANT, cv::Scalar(0));
-    return m;
-  };
-  const cv::Mat ok_l = inner(valid_left), ok_r = inner(valid_right);
+  const cv::Mat &ok_l = left_in.inner, &ok_r = right_in.inner;
 
   // Candidates: strongest RGB gradient per grid cell (coverage over the whole image).
-  cv::Mat f, gx, gy, mag;
-  left.convertTo(f, CV_32F);
-  cv::GaussianBlur(f, f, cv::Size(0, 0), 1.0);
-  cv::Sobel(f, gx, CV_32F, 1, 0, 3, 1.0 / 8.0);
-  cv::Sobel(f, gy, CV_32F, 0, 1, 3, 1.0 / 8.0);
+  const cv::Mat &gx = left_in.gx, &gy = left_in.gy;
   // Only the gradient across the epipolar line (x) constrains a row search; an edge parallel to
   // the row slides along it (aperture problem), so candidates are ranked by |g_x| with a
   // penalty when the edge runs near-horizontally.
-  mag.create(f.size(), CV_32F);
+  cv::Mat mag(left.size(), CV_32F);
   for (int y = 0; y < H; ++y) {
     const float* px = gx.ptr<float>(y);
     const float* py = gy.ptr<float>(y);
@@ -229,18 +281,10 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
   }
   // The same gradient on the TIR side, for the centre check (edge seen in both modalities) and
   // the trace.
-  cv::Mat rgx, rgy;
-  if (opt.min_tir_gradient > 0 || trace) {
-    cv::Mat rf;
-    right.convertTo(rf, CV_32F);
-    cv::GaussianBlur(rf, rf, cv::Size(0, 0), 1.0);
-    cv::Sobel(rf, rgx, CV_32F, 1, 0, 3, 1.0 / 8.0);
-    cv::Sobel(rf, rgy, CV_32F, 0, 1, 3, 1.0 / 8.0);
-  }
+  const cv::Mat &rgx = right_in.gx, &rgy = right_in.gy;
   const double cos2_min = std::cos(2.0 * opt.max_orientation_diff_deg * M_PI / 180.0);
   // Each image's own pixel noise (grey levels), for the noise-relative floors and the trace.
-  const double noise_l = opt.noise_snr_rgb > 0 || trace ? estimate_noise_sigma(left, ok_l) : NAN;
-  const double noise_r = opt.noise_snr_tir > 0 || trace ? estimate_noise_sigma(right, ok_r) : NAN;
+  const double noise_l = left_in.noise_sigma, noise_r = right_in.noise_sigma;
   // An edge only a few noise sigmas strong is as likely the sensor's noise as the scene (dark
   // RGB): the candidate floor follows the image's own noise level.
   const float rgb_floor = static_cast<float>(opt.noise_snr_rgb > 0 ? std::max(opt.min_gradient, opt.noise_snr_rgb * noise_l) : opt.min_gradient);
@@ -282,7 +326,7 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
       return m;
     };
     const int glo = static_cast<int>(std::floor(d_min / gs)), ghi = static_cast<int>(std::ceil(d_max / gs));
-    if (ghi > glo + 2) guide = sgm_disparity(lg, rg, content(valid_left), content(valid_right), kind, glo, ghi, opt.guide, eps, cw);
+    if (ghi > glo + 2) guide = sgm_disparity(lg, rg, content(left_in.valid), content(right_in.valid), kind, glo, ghi, opt.guide, eps, cw);
   }
 
   // Clipped pixels: integral images of the clipped masks (>= clip_level; <= 5 for the trace only).
@@ -305,7 +349,9 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
 
   DescriptorRow left_row(L, lay), right_row(R, lay);
   const bool split = opt.split_tolerance_px > 0;
-  std::vector<float> cost[kParts], back, fine, tmp(n), dl(n), dr(n), dots;
+  std::vector<float> cost[kParts], back, fine, dl(n), dr(n), dots, fine_desc, fine_energy, fine_dots;
+  std::vector<double> fine_x;
+  std::vector<int> fine_at;
   std::vector<RectifiedMatch> out;
   std::vector<size_t> out_trace;  // trace index of each match in `out`
   if (trace) trace->clear();
@@ -330,10 +376,11 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
       cur.rgb_sat = box_fraction(sat_l, p.x, p.y, r);
       cur.rgb_dark = box_fraction(dark_l, p.x, p.y, r);
     }
-    left_row.load(p.y);
+    // The left row is loaded only for the left-right check (few candidates get there): until
+    // then the candidate's own descriptor is all the search needs (extract() equals extract_row()).
     right_row.load(p.y);
-    if (!L.valid(p.x, p.y) || !left_row.ok(p.x)) { fate(p, CandidateFate::kNoDescriptor, NAN); continue; }
-    left_row.copy(p.x, dl.data());
+    const float energy_left = L.valid(p.x, p.y) ? L.extract(p.x, p.y, dl.data()) : 0.f;
+    if (energy_left <= 0) { fate(p, CandidateFate::kNoDescriptor, NAN); continue; }
     // Right pixel x - d must have a full descriptor.
     int dlo = std::max(dlo_all, p.x - (W - 1 - r)), dhi = std::min(dhi_all, p.x - r);
     double g = NAN;
@@ -394,13 +441,23 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
       // integer samples of a broad pooled cost is biased towards the integers.
       const int steps = static_cast<int>(std::lround(1.0 / opt.subpixel_step));
       fine.assign(2 * steps + 1, 1.f);
+      // The usable positions' descriptors at once, element-major, and their costs in one pass.
+      fine_x.clear();
+      fine_at.clear();
       for (int i = -steps; i <= steps; ++i) {
         const double xr = p.x - (d1 + i * opt.subpixel_step);
         const int x0 = static_cast<int>(std::floor(xr));
         if (!R.valid(x0, p.y) || !R.valid(x0 + 1, p.y) || !okr[std::min(W - 1, x0 + 1)] || !okr[x0]) continue;
-        R.extract_subpixel(xr, p.y, tmp.data());
-        fine[i + steps] = cosine_cost(dl.data(), tmp.data(), n);
+        fine_x.push_back(xr);
+        fine_at.push_back(i + steps);
       }
+      const int m = static_cast<int>(fine_x.size());
+      fine_desc.resize(static_cast<size_t>(n) * m);
+      fine_energy.resize(m);
+      fine_dots.resize(m);
+      R.extract_subpixel_many(fine_x.data(), m, p.y, fine_desc.data(), fine_energy.data());
+      dots_element_major(dl.data(), n, fine_desc.data(), m, m, fine_dots.data());
+      for (int j = 0; j < m; ++j) fine[fine_at[j]] = 1.f - fine_dots[j];
       const int b = static_cast<int>(std::min_element(fine.begin(), fine.end()) - fine.begin());
       disparity = d1 + (b - steps + subpixel(fine.data(), static_cast<int>(fine.size()), b)) * opt.subpixel_step;
       cur.fine_cost = fine[b];
@@ -425,7 +482,7 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
     // The thermal side must carry structure of its own: Fieldscale + CLAHE turns flat TIR into
     // noise, which a normalised descriptor turns into full-strength random vectors.
     const int xr = p.x - d1;
-    if (!right_row.ok(xr) || right_row.energy(xr) < opt.min_energy || left_row.energy(p.x) < opt.min_energy) {
+    if (!right_row.ok(xr) || right_row.energy(xr) < opt.min_energy || energy_left < opt.min_energy) {
       fate(p, CandidateFate::kEnergy, disparity);
       continue;
     }
@@ -451,13 +508,27 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
       // The halves' costs over the whole range, only for the few candidates that get this far
       // (most fail the similarity or uniqueness check first).
       half_dots_along_row(dl.data(), right_row, lay, p.x - dhi, nd, dots.data());
+      float half_norm2_left[kParts] = {0, 0, 0, 0, 0};  // DescriptorRow::norm2's sums, in its order
+      for (int i = 0; i < n; ++i) {
+        const float q = dl[i] * dl[i];
+        half_norm2_left[lay.part_x[i]] += q;
+        half_norm2_left[lay.part_y[i]] += q;
+      }
+      // Right pixel x0 + j belongs to d = dhi - j. Branch-free (a select per disparity), so the
+      // loop vectorises; the costs are the same as with a branch, lane for lane.
+      const int x0 = p.x - dhi;
+      const float* energy_right = right_row.energy_row() + x0;
+      const uint8_t* ok_right = okr + x0;
       for (int k = 1; k < kParts; ++k) {
-        cost[k].assign(nd, 1.f);
-        const float nl = left_row.norm2(k, p.x);
-        for (int d = dlo; d <= dhi; ++d) {
-          if (!okr[p.x - d] || !right_row.ok(p.x - d)) continue;
-          const float nn = nl * right_row.norm2(k, p.x - d);
-          if (nn > 1e-12f) cost[k][d - dlo] = 1.f - dots[static_cast<size_t>(k) * nd + (dhi - d)] / std::sqrt(nn);
+        cost[k].resize(nd);
+        float* ck = cost[k].data();
+        const float nl = half_norm2_left[k];
+        const float* nr = right_row.norm2_row(k) + x0;
+        const float* dk = dots.data() + static_cast<size_t>(k) * nd;
+        for (int j = 0; j < nd; ++j) {
+          const float nn = nl * nr[j];
+          const bool usable = ok_right[j] != 0 && energy_right[j] > 0 && nn > 1e-12f;
+          ck[nd - 1 - j] = usable ? 1.f - dk[j] / std::sqrt(nn) : 1.f;
         }
       }
       // The disparity error a prior may carry grows with d (a 5% inverse-depth gate), so the
@@ -482,6 +553,7 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
     const int ne = ehi - elo + 1;
     back.assign(ne, 1.f);
     dots.resize(std::max(dots.size(), static_cast<size_t>(ne)));
+    left_row.load(p.y);
     dots_along_row(dr.data(), left_row, n, xr + elo, ne, dots.data());
     const uint8_t* okl = ok_l.ptr<uint8_t>(p.y);
     for (int d = elo; d <= ehi; ++d)
@@ -520,7 +592,7 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
       const double tol = opt.coarse_tolerance_px * sc / 2.0;       // 1x at level 1, 2x at level 2, ...
       const DenseDescriptor Lc(lc, kind, eps, cw), Rc(rc, kind, eps, cw);
       const Layout lay_c(Lc);
-      DescriptorRow left_c(Lc, lay_c), right_c(Rc, lay_c);
+      DescriptorRow right_c(Rc, lay_c);
       const int rr = Lc.radius(), Wc = lc.cols;
       std::vector<RectifiedMatch> kept;
       std::vector<size_t> kept_trace;
@@ -529,10 +601,8 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
         auto reject = [&] { if (trace) (*trace)[out_trace[mi]].fate = CandidateFate::kCoarse; };
         const int xc = static_cast<int>(std::lround(m.left.x() / sc)), yc = static_cast<int>(std::lround(m.left.y() / sc));
         if (!Lc.valid(xc, yc)) { reject(); continue; }
-        left_c.load(yc);
         right_c.load(yc);
-        if (!left_c.ok(xc)) { reject(); continue; }
-        left_c.copy(xc, a.data());
+        if (Lc.extract(xc, yc, a.data()) <= 0) { reject(); continue; }
         const int lo = std::max(static_cast<int>(std::floor(d_min / sc)), xc - (Wc - 1 - rr));
         const int hi = std::min(static_cast<int>(std::ceil(d_max / sc)), xc - rr);
         if (hi < lo) { reject(); continue; }
@@ -588,13 +658,14 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
   return out;
 }
 
-std::vector<RectifiedMatch> match_rectified_tir_side(const cv::Mat& left, const cv::Mat& right, double d_min, double d_max,
-                                                     const CpuMatcherOptions& opt, int* candidates, const cv::Mat& valid_left,
-                                                     const cv::Mat& valid_right, std::vector<CandidateTrace>* trace) {
-  // Mirroring both rectified images turns x_tir = x_rgb - d into x'_rgb = x'_tir - d, so the
-  // same search with the roles swapped picks its candidates on TIR edges: those are mostly
-  // shape and material boundaries, which the RGB image shares more often than its own texture.
-  auto mirror = [](const cv::Mat& m) { cv::Mat f; if (!m.empty()) cv::flip(m, f, 1); return f; };
+namespace {
+
+// The TIR-side search on prepared images: mirroring both rectified images turns
+// x_tir = x_rgb - d into x'_rgb = x'_tir - d, so the same search with the roles swapped picks its
+// candidates on TIR edges: those are mostly shape and material boundaries, which the RGB image
+// shares more often than its own texture.
+std::vector<RectifiedMatch> match_prepared_tir_side(const PreparedImage& left, const PreparedImage& right, double d_min, double d_max,
+                                                    const CpuMatcherOptions& opt, int* candidates, std::vector<CandidateTrace>* trace) {
   // The sensor checks follow the modality, not the side: the candidate floor is now the TIR's,
   // the centre-edge check at the match the RGB's (with the RGB noise floor: a dark frame's
   // noise must not pass as the RGB edge a thermal edge is matched to).
@@ -604,8 +675,8 @@ std::vector<RectifiedMatch> match_rectified_tir_side(const cv::Mat& left, const 
   o.min_tir_gradient = opt.min_gradient;
   o.noise_snr_tir = opt.noise_snr_rgb;
   if (opt.tir_grid_cell_px > 0) o.grid_cell_px = opt.tir_grid_cell_px;
-  auto rev = match_rectified(mirror(right), mirror(left), d_min, d_max, o, candidates, mirror(valid_right), mirror(valid_left), trace);
-  const double W1 = left.cols - 1;
+  auto rev = match_prepared(right.mirrored(), left.mirrored(), d_min, d_max, o, candidates, trace);
+  const double W1 = left.image.cols - 1;
   for (auto& m : rev) {
     m.right = Vec2(W1 - m.left.x(), m.left.y());
     m.left = Vec2(m.right.x() + m.disparity, m.right.y());
@@ -615,14 +686,27 @@ std::vector<RectifiedMatch> match_rectified_tir_side(const cv::Mat& left, const 
   return rev;
 }
 
-std::vector<RectifiedMatch> match_rectified_both_sides(const cv::Mat& left, const cv::Mat& right, double d_min, double d_max,
+}  // namespace
+
+std::vector<RectifiedMatch> match_rectified_tir_side(const cv::Mat& left, const cv::Mat& right, double d_min, double d_max,
+                                                     const CpuMatcherOptions& opt, int* candidates, const cv::Mat& valid_left,
+                                                     const cv::Mat& valid_right, std::vector<CandidateTrace>* trace) {
+  require(left.size() == right.size(), "match_rectified expects rectified images of one size");
+  return match_prepared_tir_side(prepare_image(left, valid_left, opt), prepare_image(right, valid_right, opt), d_min, d_max, opt,
+                                 candidates, trace);
+}
+
+std::vector<RectifiedMatch> match_rectified_both_sides(const cv::Mat& left_image, const cv::Mat& right_image, double d_min, double d_max,
                                                        const CpuMatcherOptions& opt, int* candidates, const cv::Mat& valid_left,
                                                        const cv::Mat& valid_right, std::vector<CandidateTrace>* trace,
                                                        std::vector<CandidateTrace>* tir_trace) {
-  auto out = match_rectified(left, right, d_min, d_max, opt, candidates, valid_left, valid_right, trace);
+  require(left_image.size() == right_image.size(), "match_rectified expects rectified images of one size");
+  // Each image is prepared once; the TIR side uses their mirrored views.
+  const PreparedImage left = prepare_image(left_image, valid_left, opt), right = prepare_image(right_image, valid_right, opt);
+  auto out = match_prepared(left, right, d_min, d_max, opt, candidates, trace);
   if (!opt.tir_candidates) return out;
   int tir_candidates = 0;
-  const auto rev = match_rectified_tir_side(left, right, d_min, d_max, opt, &tir_candidates, valid_left, valid_right, tir_trace);
+  const auto rev = match_prepared_tir_side(left, right, d_min, d_max, opt, &tir_candidates, tir_trace);
   if (candidates) *candidates += tir_candidates;
   // The RGB-side matches run in row order: a duplicate lies within the rows y +- 2.
   const size_t n_rgb_side = out.size();

@@ -4,6 +4,7 @@
 // TIR image over the disparity range implied by the depth range, with a modality-robust dense
 // descriptor (dense_descriptor.hpp), parabolic sub-pixel refinement, a uniqueness ratio and a
 // left-right consistency check.
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -166,6 +167,30 @@ struct CandidateTrace {
 /// absolute response instead of the mean, so edges do not count as noise. `valid` (optional,
 /// CV_8U) restricts it to image content.
 double estimate_noise_sigma(const cv::Mat& img, const cv::Mat& valid = cv::Mat());
+
+/// One rectified 8-bit image prepared for matching: what match_rectified needs of it that does not
+/// depend on the other image. The TIR-side search (tir_candidates) runs on the mirrored pair and
+/// takes mirrored() views of the two prepared images instead of preparing mirrored images anew.
+struct PreparedImage {
+  cv::Mat image;                 ///< CV_8UC1
+  cv::Mat valid;                 ///< CV_8U where the image has content (empty: everywhere)
+  cv::Mat inner;                 ///< CV_8U: the whole descriptor window (and gradient support) lies on content
+  cv::Mat gx, gy;                ///< CV_32F Sobel/8 of the sigma-1 image (candidate ranking, centre check)
+  double noise_sigma = NAN;      ///< estimate_noise_sigma over the content
+  std::shared_ptr<const DenseDescriptor> descriptor;
+  std::string descriptor_kind;   ///< what it was built with: match_rectified checks them against its options
+  double ngf_eps = 0, ngf2_coarse_weight = 0;
+
+  /// The same image mirrored (x -> cols - 1 - x): every field flipped, g_x negated.
+  PreparedImage mirrored() const;
+};
+/// `valid` (CV_8U, optional): where the image has content.
+PreparedImage prepare_image(const cv::Mat& image, const cv::Mat& valid, const CpuMatcherOptions& options);
+
+/// match_rectified on prepared images (their descriptors built with `options`' descriptor settings).
+std::vector<RectifiedMatch> match_prepared(const PreparedImage& left, const PreparedImage& right, double d_min, double d_max,
+                                           const CpuMatcherOptions& options, int* candidates = nullptr,
+                                           std::vector<CandidateTrace>* trace = nullptr);
 
 /// The matching core on an already rectified 8-bit pair, disparities in [d_min, d_max] (may be
 /// negative: used on the registered LLVIP pairs, where the truth is 0). `valid_left` /

@@ -4,6 +4,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/common/error.hpp"
+#include "core/common/simd_clones.hpp"
 
 namespace vti::matching {
 
@@ -67,12 +68,11 @@ void gradients(const cv::Mat& f, cv::Mat* gx, cv::Mat* gy) {
   cv::Sobel(f, *gy, CV_32F, 0, 1, 3, 1.0 / 8.0, 0, cv::BORDER_REPLICATE);
 }
 
-void stack_planes(const std::vector<cv::Mat>& planes, std::vector<float>* field) {
+cv::Mat stack_planes(const std::vector<cv::Mat>& planes) {
   const int H = planes[0].rows, W = planes[0].cols;
-  field->resize(static_cast<size_t>(H) * W * planes.size());
-  float* dst = field->data();
-  for (const cv::Mat& p : planes)
-    for (int y = 0; y < H; ++y, dst += W) std::copy(p.ptr<float>(y), p.ptr<float>(y) + W, dst);
+  cv::Mat field(H * static_cast<int>(planes.size()), W, CV_32F);
+  for (size_t c = 0; c < planes.size(); ++c) planes[c].copyTo(field.rowRange(static_cast<int>(c) * H, static_cast<int>(c + 1) * H));
+  return field;
 }
 
 // 4x4 cells of 4 px around the pixel (SIFT-like layout): cell centres at -6, -2, 2, 6.
@@ -81,6 +81,23 @@ std::vector<cv::Point> cell_grid_4x4() {
   for (int cy : {-6, -2, 2, 6})
     for (int cx : {-6, -2, 2, 6}) o.emplace_back(cx, cy);
   return o;
+}
+
+// NGF's channels under mirroring: the cosine of the doubled angle keeps its sign, the sine
+// (2 g_x g_y, with g_x negated) changes it. Appends one (cos, sin) pair.
+void ngf_mirror(std::vector<int>* channel, std::vector<float>* sign) {
+  sign->resize(channel->size(), 1.f);
+  const int c = static_cast<int>(channel->size());
+  channel->insert(channel->end(), {c, c + 1});
+  sign->insert(sign->end(), {1.f, -1.f});
+}
+
+// Index of `a` (or else `b`) in `offsets`.
+int index_of(const std::vector<cv::Point>& offsets, cv::Point a, cv::Point b) {
+  for (const cv::Point& q : {a, b})
+    for (size_t i = 0; i < offsets.size(); ++i)
+      if (offsets[i] == q) return static_cast<int>(i);
+  throw Error("descriptor: no mirror offset for (" + std::to_string(a.x) + ", " + std::to_string(a.y) + ")");
 }
 
 // NGF's two channels, the normalised gradient field in doubled-angle form, pooled in `pool` boxes.
@@ -114,8 +131,8 @@ void ngf_planes(const cv::Mat& f, float ngf_eps, cv::Size pool, std::vector<cv::
 // correlate with nothing (0) instead of with their noise.
 constexpr int kDascPatchRadius = 2;
 constexpr int kDascMaxHalfOffset = 4;
+const std::vector<cv::Point> kDascHalfOffsets = {{2, 0}, {0, 2}, {2, 2}, {2, -2}, {4, 0}, {0, 4}, {3, 3}, {3, -3}};
 void dasc_planes(const cv::Mat& f, std::vector<cv::Mat>* planes) {
-  static const cv::Point kHalfOffsets[] = {{2, 0}, {0, 2}, {2, 2}, {2, -2}, {4, 0}, {0, 4}, {3, 3}, {3, -3}};
   const cv::Size patch(2 * kDascPatchRadius + 1, 2 * kDascPatchRadius + 1);
   const float var_floor = 4.0f;  // grey levels^2: below it a patch counts as flat
   const int pad = kDascMaxHalfOffset;
@@ -128,7 +145,7 @@ void dasc_planes(const cv::Mat& f, std::vector<cv::Mat>* planes) {
   cv::copyMakeBorder(f, fp, pad, pad, pad, pad, cv::BORDER_REPLICATE);
   cv::copyMakeBorder(mean, mp, pad, pad, pad, pad, cv::BORDER_REPLICATE);
   cv::copyMakeBorder(var, vp, pad, pad, pad, pad, cv::BORDER_REPLICATE);
-  for (const cv::Point& h : kHalfOffsets) {
+  for (const cv::Point& h : kDascHalfOffsets) {
     const cv::Rect minus(pad - h.x, pad - h.y, f.cols, f.rows), plus(pad + h.x, pad + h.y, f.cols, f.rows);
     cv::Mat cross;
     cv::boxFilter(fp(minus).mul(fp(plus)), cross, CV_32F, patch, cv::Point(-1, -1), true, cv::BORDER_REPLICATE);
@@ -179,10 +196,13 @@ DenseDescriptor::DenseDescriptor(const cv::Mat& image, DescriptorKind kind, floa
     }
     cv::boxFilter(hist, hist, CV_32F, pool, cv::Point(-1, -1), true, cv::BORDER_REPLICATE);
     cv::split(hist, planes);
+    // Mirroring negates the doubled angle: bin b (centred at -pi + (b + 1/2) pi/4) becomes 7 - b.
+    for (int b = 0; b < bins; ++b) mirror_channel_.push_back(bins - 1 - b);
     offsets = cell_grid_4x4();
     radius_ = 6 + 2 + 2;
   } else if (kind == DescriptorKind::kNgf) {
     ngf_planes(to_float_smoothed(image, 1.0), ngf_eps, pool, &planes);
+    ngf_mirror(&mirror_channel_, &mirror_sign_);
     offsets = cell_grid_4x4();
     radius_ = 6 + 2 + 2;
   } else if (kind == DescriptorKind::kNgf2) {
@@ -195,12 +215,17 @@ DenseDescriptor::DenseDescriptor(const cv::Mat& image, DescriptorKind kind, floa
     ngf_planes(to_float_smoothed(image, 2.0), ngf_eps, cv::Size(9, 9), &planes);
     planes[2] *= coarse_weight;
     planes[3] *= coarse_weight;
+    ngf_mirror(&mirror_channel_, &mirror_sign_);
+    ngf_mirror(&mirror_channel_, &mirror_sign_);
     std::vector<cv::Point> coarse;
     for (const auto& o : cell_grid_4x4()) coarse.emplace_back(2 * o.x, 2 * o.y);
     groups = {{cell_grid_4x4(), 0, 2}, {coarse, 2, 4}};
     radius_ = 12 + 4 + 2;
   } else if (kind == DescriptorKind::kDasc) {
     dasc_planes(to_float_smoothed(image, 1.0), &planes);
+    // Channel h compares the patches at -h and +h: mirrored, h = (x, y) becomes (-x, y), the
+    // same pair as (x, -y).
+    for (const cv::Point& h : kDascHalfOffsets) mirror_channel_.push_back(index_of(kDascHalfOffsets, {h.x, -h.y}, {-h.x, h.y}));
     offsets = cell_grid_4x4();
     radius_ = 6 + kDascMaxHalfOffset + kDascPatchRadius + 1;
     zero_mean_ = true;
@@ -227,6 +252,8 @@ DenseDescriptor::DenseDescriptor(const cv::Mat& image, DescriptorKind kind, floa
     }
     // v(p): the mean self-dissimilarity, floored by a noise level, so the descriptor is
     // invariant to local contrast as well as to polarity.
+    // Channel o compares the pixel with its neighbour at o: mirrored, o = (x, y) becomes (-x, y).
+    for (const cv::Point& o : ss) mirror_channel_.push_back(index_of(ss, {-o.x, o.y}, {-o.x, o.y}));
     const float noise = 4.0f;
     cv::Mat v = sum / static_cast<double>(ss.size());
     cv::max(v, noise, v);
@@ -241,7 +268,9 @@ DenseDescriptor::DenseDescriptor(const cv::Mat& image, DescriptorKind kind, floa
     zero_mean_ = true;
   }
   channels_ = static_cast<int>(planes.size());
-  stack_planes(planes, &field_);
+  require(static_cast<int>(mirror_channel_.size()) == channels_, "descriptor: a mirror channel per channel");
+  mirror_sign_.resize(channels_, 1.f);  // the kinds that set no signs keep every channel's sign
+  field_ = stack_planes(planes);
   const int plane_size = width_ * height_;
   // Every channel at every offset, unless the kind sampled its channel groups on grids of their own.
   if (groups.empty()) groups.push_back({offsets, 0, channels_});
@@ -256,23 +285,105 @@ DenseDescriptor::DenseDescriptor(const cv::Mat& image, DescriptorKind kind, floa
   clip_ = kind == DescriptorKind::kGoh ? 0.2f : 0.0f;
 }
 
-float DenseDescriptor::extract(int x, int y, float* out) const {
-  const float* base = field_.data() + static_cast<size_t>(y) * width_ + x;
+DenseDescriptor DenseDescriptor::mirrored() const {
+  DenseDescriptor m;
+  m.width_ = width_;
+  m.height_ = height_;
+  m.channels_ = channels_;
+  m.radius_ = radius_;
+  m.zero_mean_ = zero_mean_;
+  m.clip_ = clip_;
+  m.elements_ = elements_;  // the same offsets: the mirrored image's descriptor samples them too
+  m.side_x_ = side_x_;
+  m.side_y_ = side_y_;
+  m.mirror_channel_ = mirror_channel_;
+  m.mirror_sign_ = mirror_sign_;
+  m.field_.create(field_.size(), CV_32F);
+  const size_t plane = static_cast<size_t>(width_) * height_;
+  for (int c = 0; c < channels_; ++c) {
+    const float* src = field_.ptr<float>() + static_cast<size_t>(mirror_channel_[c]) * plane;
+    float* dst = m.field_.ptr<float>() + static_cast<size_t>(c) * plane;
+    const float s = mirror_sign_[c];
+    for (int y = 0; y < height_; ++y, src += width_, dst += width_)
+      for (int x = 0; x < width_; ++x) dst[x] = s * src[width_ - 1 - x];
+  }
+  return m;
+}
+
+VTI_SIMD_CLONES float DenseDescriptor::extract(int x, int y, float* out) const {
+  const float* base = field_.ptr<float>() + static_cast<size_t>(y) * width_ + x;
   const int n = size();
   for (int k = 0; k < n; ++k) out[k] = base[elements_[k]];
   return normalise(out);
 }
 
-float DenseDescriptor::extract_subpixel(double x, int y, float* out) const {
+VTI_SIMD_CLONES float DenseDescriptor::extract_subpixel(double x, int y, float* out) const {
   const int x0 = static_cast<int>(std::floor(x));
   const float a = static_cast<float>(x - x0);
-  const float* base = field_.data() + static_cast<size_t>(y) * width_ + x0;
+  const float* base = field_.ptr<float>() + static_cast<size_t>(y) * width_ + x0;
   const int n = size();
   for (int k = 0; k < n; ++k) out[k] = (1 - a) * base[elements_[k]] + a * base[elements_[k] + 1];
   return normalise(out);
 }
 
-void DenseDescriptor::extract_row(int y, float* out, float* energy) const {
+namespace {
+
+// The descriptors of `count` pixels at once, element-major (element k of pixel j at
+// out[k * stride + j], pixels [j0, j1) written): value(k, j) gathers element k of pixel j. The
+// same arithmetic as DenseDescriptor::normalise(), pixel by pixel over the elements in order,
+// with the pixels as the inner loop, so every value equals extract()'s bit for bit; the gather
+// and the first sum share one pass.
+template <class Value>
+VTI_INLINE_INTO_CLONES void gather_normalised(int n, int stride, int j0, int j1, bool zero_mean, float clip, Value value, float* out, float* energy) {
+  auto element = [&](int k) { return out + static_cast<size_t>(k) * stride; };
+  std::fill(energy + j0, energy + j1, 0.f);
+  std::vector<float> acc(stride, 0.f);
+  for (int k = 0; k < n; ++k) {
+    float* e = element(k);
+    if (zero_mean) {
+      for (int j = j0; j < j1; ++j) acc[j] += (e[j] = value(k, j));
+    } else {
+      for (int j = j0; j < j1; ++j) {
+        const float v = value(k, j);
+        e[j] = v;
+        energy[j] += v * v;
+      }
+    }
+  }
+  if (zero_mean) {
+    for (int j = j0; j < j1; ++j) acc[j] /= n;
+    for (int k = 0; k < n; ++k) {
+      float* e = element(k);
+      for (int j = j0; j < j1; ++j) {
+        e[j] -= acc[j];
+        energy[j] += e[j] * e[j];
+      }
+    }
+  }
+  for (int j = j0; j < j1; ++j) acc[j] = energy[j] <= 1e-12f ? 0.f : 1.0f / std::sqrt(energy[j]);
+  for (int j = j0; j < j1; ++j)
+    if (energy[j] <= 1e-12f) energy[j] = 0;
+  if (clip > 0) {
+    std::vector<float> e2(stride, 0.f);
+    for (int k = 0; k < n; ++k) {
+      float* e = element(k);
+      for (int j = j0; j < j1; ++j) {
+        const float v = std::min(e[j] * acc[j], clip);
+        e[j] = v;
+        e2[j] += v * v;
+      }
+    }
+    for (int j = j0; j < j1; ++j) acc[j] = energy[j] > 0 ? 1.0f / std::sqrt(std::max(e2[j], 1e-12f)) : 0.f;
+  }
+  for (int k = 0; k < n; ++k) {
+    float* e = element(k);
+    for (int j = j0; j < j1; ++j) e[j] *= acc[j];
+  }
+}
+
+}  // namespace
+
+VTI_SIMD_CLONES void DenseDescriptor::extract_row(int y, float* out, float* energy) const {
   const int n = size(), W = width_;
   if (y < radius_ || y >= height_ - radius_) {
     std::fill(out, out + static_cast<size_t>(n) * W, 0.f);
@@ -280,59 +391,38 @@ void DenseDescriptor::extract_row(int y, float* out, float* energy) const {
     return;
   }
   const int x0 = radius_, x1 = width_ - radius_;
-  const float* base = field_.data() + static_cast<size_t>(y) * W;
-  auto element = [&](int k) { return out + static_cast<size_t>(k) * W; };
-  // The same arithmetic as normalise(), pixel by pixel over the elements in order, with the
-  // pixels as the inner loop; the gather and the first sum share one pass.
-  std::fill(energy, energy + W, 0.f);
-  std::vector<float> acc(W, 0.f);
+  const float* base = field_.ptr<float>() + static_cast<size_t>(y) * W;
   for (int k = 0; k < n; ++k) {
-    float* e = element(k);
+    float* e = out + static_cast<size_t>(k) * W;
     std::fill(e, e + x0, 0.f);
     std::fill(e + x1, e + W, 0.f);
-    const float* src = base + elements_[k];
-    if (zero_mean_) {
-      for (int x = x0; x < x1; ++x) acc[x] += (e[x] = src[x]);
-    } else {
-      for (int x = x0; x < x1; ++x) {
-        const float v = src[x];
-        e[x] = v;
-        energy[x] += v * v;
-      }
-    }
   }
-  if (zero_mean_) {
-    for (int x = x0; x < x1; ++x) acc[x] /= n;
-    for (int k = 0; k < n; ++k) {
-      float* e = element(k);
-      for (int x = x0; x < x1; ++x) {
-        e[x] -= acc[x];
-        energy[x] += e[x] * e[x];
-      }
-    }
-  }
-  for (int x = x0; x < x1; ++x) acc[x] = energy[x] <= 1e-12f ? 0.f : 1.0f / std::sqrt(energy[x]);
-  for (int x = x0; x < x1; ++x)
-    if (energy[x] <= 1e-12f) energy[x] = 0;
-  if (clip_ > 0) {
-    std::vector<float> e2(W, 0.f);
-    for (int k = 0; k < n; ++k) {
-      float* e = element(k);
-      for (int x = x0; x < x1; ++x) {
-        const float v = std::min(e[x] * acc[x], clip_);
-        e[x] = v;
-        e2[x] += v * v;
-      }
-    }
-    for (int x = x0; x < x1; ++x) acc[x] = energy[x] > 0 ? 1.0f / std::sqrt(std::max(e2[x], 1e-12f)) : 0.f;
-  }
-  for (int k = 0; k < n; ++k) {
-    float* e = element(k);
-    for (int x = x0; x < x1; ++x) e[x] *= acc[x];
-  }
+  std::fill(energy, energy + x0, 0.f);
+  std::fill(energy + x1, energy + W, 0.f);
+  const int* elements = elements_.data();
+  gather_normalised(n, W, x0, x1, zero_mean_, clip_, [&](int k, int x) { return base[elements[k] + x]; }, out, energy);
 }
 
-float DenseDescriptor::normalise(float* out) const {
+VTI_SIMD_CLONES void DenseDescriptor::extract_subpixel_many(const double* xs, int count, int y, float* out, float* energy) const {
+  const int n = size();
+  std::vector<int> x0(count);
+  std::vector<float> a(count);
+  for (int j = 0; j < count; ++j) {
+    x0[j] = static_cast<int>(std::floor(xs[j]));
+    a[j] = static_cast<float>(xs[j] - x0[j]);
+  }
+  const float* base = field_.ptr<float>() + static_cast<size_t>(y) * width_;
+  const int* elements = elements_.data();
+  gather_normalised(
+      n, count, 0, count, zero_mean_, clip_,
+      [&](int k, int j) {
+        const float* b = base + elements[k] + x0[j];
+        return (1 - a[j]) * b[0] + a[j] * b[1];
+      },
+      out, energy);
+}
+
+VTI_SIMD_CLONES float DenseDescriptor::normalise(float* out) const {
   const int n = size();
   if (zero_mean_) {
     float mean = 0;

@@ -55,19 +55,33 @@ class DenseDescriptor {
   /// The descriptor at a sub-pixel column x (linear interpolation of the field between the two
   /// neighbouring columns, then the same normalisation). valid() must hold for both columns.
   float extract_subpixel(double x, int y, float* out) const;
+  /// extract_subpixel() at `count` columns xs of row y at once, element-major like extract_row
+  /// (element k of position j at out[k * count + j], energies in energy[0..count)), bit for bit.
+  void extract_subpixel_many(const double* xs, int count, int y, float* out, float* energy) const;
   /// Which side of the pixel descriptor element i samples: -1 / 0 / +1 along x and along y
   /// (0 = the centre column or row). Lets a matcher compare half-windows (depth-edge check).
   int side_x(int i) const { return side_x_[i]; }
   int side_y(int i) const { return side_y_[i]; }
+  /// The descriptor of the horizontally mirrored image (x -> width() - 1 - x), from this one's
+  /// field: each channel's plane is flipped and mapped to its mirror channel (NGF's sine of the
+  /// doubled angle changes sign, GOH's orientation bins and the self-similarity offsets swap).
+  /// Equals DenseDescriptor(mirror(image), ...) up to float rounding, at the cost of a copy.
+  DenseDescriptor mirrored() const;
 
  private:
+  DenseDescriptor() = default;  // mirrored() fills one in
   int width_ = 0, height_ = 0, channels_ = 0, radius_ = 0;
   bool zero_mean_ = false;
   float clip_ = 0.f;
   float normalise(float* out) const;
-  std::vector<float> field_;  // channels planes of height x width
+  // The channels' planes of height x width, stacked (one CV_32F block of channels * height rows):
+  // a cv::Mat rather than a vector so that it is not zero-filled before being written.
+  cv::Mat field_;
   std::vector<int> elements_;  // per descriptor element: its linear offset into field_ from the pixel
   std::vector<int> side_x_, side_y_;  // per descriptor element
+  // Per channel: the channel that holds its mirror image, and the sign it takes (mirrored()).
+  std::vector<int> mirror_channel_;
+  std::vector<float> mirror_sign_;
 };
 
 }  // namespace vti::matching

@@ -67,8 +67,8 @@ TEST(DenseDescriptor, InvariantToContrastPolarityFlip) {
 }
 
 TEST(DenseDescriptor, RowExtractionEqualsPixelExtractionBitForBit) {
-  // The matcher reads whole rows (extract_row); the sub-pixel search and the registered-pair
-  // evaluation read single pixels (extract). Both must give the same descriptor, bit for bit,
+  // The matcher reads whole rows (extract_row) and its candidates' own descriptors as single
+  // pixels (extract). Both must give the same descriptor, bit for bit,
   // for every kind (GOH's clipping and the zero-mean kinds included), and zeros off the border.
   cv::Mat img;
   blob_texture(140, 64, 3).convertTo(img, CV_8U);
@@ -94,6 +94,51 @@ TEST(DenseDescriptor, RowExtractionEqualsPixelExtractionBitForBit) {
     }
     EXPECT_GT(compared, 100) << name;
     EXPECT_GT(featureless, 0) << name << ": the flat band must be covered";
+    // The fine search reads sub-pixel columns in batches (extract_subpixel_many): the same bits
+    // as one extract_subpixel per column.
+    std::vector<double> xs;
+    for (double x = d.radius(); x + 1 < W - d.radius(); x += 0.37) xs.push_back(x);
+    const int m = static_cast<int>(xs.size());
+    std::vector<float> batch(static_cast<size_t>(n) * m), batch_energy(m);
+    const int y = d.height() / 2;
+    d.extract_subpixel_many(xs.data(), m, y, batch.data(), batch_energy.data());
+    for (int j = 0; j < m; ++j) {
+      ASSERT_EQ(d.extract_subpixel(xs[j], y, one.data()), batch_energy[j]) << name << " at " << xs[j];
+      for (int k = 0; k < n; ++k) ASSERT_EQ(one[k], batch[static_cast<size_t>(k) * m + j]) << name << " element " << k;
+    }
+  }
+}
+
+TEST(DenseDescriptor, MirroredEqualsTheDescriptorOfTheMirroredImage) {
+  // The TIR-side search works on the mirrored pair and takes its descriptors from mirrored()
+  // instead of recomputing them: for every kind, each pixel's descriptor must equal (up to float
+  // rounding) the one computed on the mirrored image. A wrong channel map (GOH's bins, the
+  // self-similarity offsets) or NGF's sine sign gives whole elements of the wrong value.
+  // Smooth random texture: no flat patches, where DASC's variance (a difference of box means in
+  // float) is rounding noise in either image, mirrored or not.
+  cv::Mat img(70, 150, CV_8U), flipped;
+  cv::RNG(5).fill(img, cv::RNG::UNIFORM, 0, 255);
+  cv::GaussianBlur(img, img, cv::Size(0, 0), 2.0);
+  cv::flip(img, flipped, 1);
+  for (const std::string& name : descriptor_kind_names()) {
+    const DenseDescriptor direct(flipped, parse_descriptor_kind(name), 4.f, 0.8f);
+    const DenseDescriptor mirrored = DenseDescriptor(img, parse_descriptor_kind(name), 4.f, 0.8f).mirrored();
+    ASSERT_EQ(mirrored.size(), direct.size());
+    ASSERT_EQ(mirrored.radius(), direct.radius());
+    const int n = direct.size();
+    std::vector<float> a(n), b(n);
+    double worst = 0;
+    int compared = 0;
+    for (int y = direct.radius(); y < direct.height() - direct.radius(); y += 3)
+      for (int x = direct.radius(); x < direct.width() - direct.radius(); x += 2) {
+        const float ea = direct.extract(x, y, a.data()), eb = mirrored.extract(x, y, b.data());
+        ASSERT_NEAR(ea, eb, 1e-3 * std::max(1.f, ea)) << name << " at " << x << "," << y;
+        if (ea <= 0) continue;
+        for (int k = 0; k < n; ++k) worst = std::max(worst, static_cast<double>(std::abs(a[k] - b[k])));
+        ++compared;
+      }
+    EXPECT_GT(compared, 200) << name;
+    EXPECT_LT(worst, 1e-3) << name;
   }
 }
 

@@ -30,11 +30,12 @@ cv::Mat blobs(int w, int h, uint32_t seed) {
 
 // Inverted polarity plus noise: a cross-modal copy.
 cv::Mat invert_noisy(const cv::Mat& f, uint32_t seed) {
+  // A generator of its own: OpenCV's global one would make the noise depend on the tests run before.
   cv::Mat n(f.size(), CV_32F), out;
-  cv::randn(n, 0, 3);
+  cv::RNG rng(seed);
+  rng.fill(n, cv::RNG::NORMAL, 0, 3);
   cv::Mat g = 255.0 - f + n;
   g.convertTo(out, CV_8U);
-  (void)seed;
   return out;
 }
 
@@ -213,22 +214,26 @@ namespace {
 TEST(DenseDescriptor, LargerNgfEdgeScaleDiscountsWeakTexture) {
   // One strong vertical edge; the second image adds weak texture around it.
   // With a larger NGF edge scale the texture weighs less, so the two descriptors agree more.
-  cv::Mat a(64, 64, CV_32F, cv::Scalar(60)), noise(64, 64, CV_32F);
+  // Over several texture draws: the dissimilarity 1 - cos must at least halve.
+  cv::Mat a(64, 64, CV_32F, cv::Scalar(60));
   a.colRange(32, 64).setTo(200);
-  cv::randn(noise, 0, 30);
-  cv::GaussianBlur(noise, noise, cv::Size(0, 0), 1.0);  // texture gradients of a few grey levels
-  cv::Mat b = a + noise;
-  auto similarity = [&](float eps) {
-    const DenseDescriptor da(a, DescriptorKind::kNgf, eps), db(b, DescriptorKind::kNgf, eps);
-    std::vector<float> va(da.size()), vb(db.size());
-    EXPECT_GT(da.extract(32, 32, va.data()), 0);
-    EXPECT_GT(db.extract(32, 32, vb.data()), 0);
-    double s = 0;
-    for (int i = 0; i < da.size(); ++i) s += va[i] * vb[i];
-    return s;
-  };
-  const double s4 = similarity(4.f), s16 = similarity(16.f);
-  EXPECT_GT(s16, s4 + 0.05) << s4 << " -> " << s16;
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    cv::Mat noise(64, 64, CV_32F);
+    cv::RNG(seed).fill(noise, cv::RNG::NORMAL, 0, 30);
+    cv::GaussianBlur(noise, noise, cv::Size(0, 0), 1.0);  // texture gradients of a few grey levels
+    const cv::Mat b = a + noise;
+    auto similarity = [&](float eps) {
+      const DenseDescriptor da(a, DescriptorKind::kNgf, eps), db(b, DescriptorKind::kNgf, eps);
+      std::vector<float> va(da.size()), vb(db.size());
+      EXPECT_GT(da.extract(32, 32, va.data()), 0);
+      EXPECT_GT(db.extract(32, 32, vb.data()), 0);
+      double s = 0;
+      for (int i = 0; i < da.size(); ++i) s += va[i] * vb[i];
+      return s;
+    };
+    const double s4 = similarity(4.f), s16 = similarity(16.f);
+    EXPECT_LT(1.0 - s16, 0.5 * (1.0 - s4)) << "seed " << seed << ": " << s4 << " -> " << s16;
+  }
   // Still polarity-free at any scale.
   const DenseDescriptor p(a, DescriptorKind::kNgf, 16.f), q(255.0 - a, DescriptorKind::kNgf, 16.f);
   std::vector<float> vp(p.size()), vq(q.size());

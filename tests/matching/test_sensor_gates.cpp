@@ -167,6 +167,33 @@ TEST(CpuMatcher, TirSideCandidatesAddMatchesAtTheTrueDisparityAndNoDuplicates) {
   }
 }
 
+TEST(CpuMatcher, MirroredPreparedImageEqualsThePreparedMirroredImage) {
+  // The TIR-side search takes mirrored() views of the prepared pair: masks and the noise
+  // estimate exactly as if the mirrored image had been prepared, the gradients up to rounding
+  // (g_x negated), and the source left untouched (a shallow copy would be flipped in place).
+  const cv::Mat img = add_noise(blobs(200, 120, 31, 0, 255), 3.0, 32);
+  cv::Mat valid(img.size(), CV_8U, cv::Scalar(0)), flipped, flipped_valid;
+  valid(cv::Rect(10, 5, 150, 100)).setTo(255);  // off-centre: a wrong flip shows
+  cv::flip(img, flipped, 1);
+  cv::flip(valid, flipped_valid, 1);
+  const CpuMatcherOptions o;
+  const PreparedImage source = prepare_image(img, valid, o);
+  const cv::Mat before = source.image.clone(), gx_before = source.gx.clone();
+  const PreparedImage m = source.mirrored(), direct = prepare_image(flipped, flipped_valid, o);
+  EXPECT_EQ(cv::norm(source.image, before, cv::NORM_INF), 0) << "mirrored() changed its source";
+  EXPECT_EQ(cv::norm(source.gx, gx_before, cv::NORM_INF), 0) << "mirrored() changed its source";
+  EXPECT_EQ(cv::norm(m.image, direct.image, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(m.valid, direct.valid, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(m.inner, direct.inner, cv::NORM_INF), 0);
+  EXPECT_GT(cv::countNonZero(m.inner), 1000);
+  EXPECT_EQ(m.noise_sigma, direct.noise_sigma);
+  EXPECT_GT(m.noise_sigma, 1.0);
+  EXPECT_LT(cv::norm(m.gx, direct.gx, cv::NORM_INF), 1e-3);
+  EXPECT_LT(cv::norm(m.gy, direct.gy, cv::NORM_INF), 1e-3);
+  EXPECT_GT(cv::norm(direct.gx, cv::NORM_INF), 10.0);
+  ASSERT_EQ(m.descriptor->size(), direct.descriptor->size());
+}
+
 TEST(CpuMatcher, TirSideCandidatesKeepTheRgbNoiseFloor) {
   // Strong blobs left of x = 160, weak ones right of it; the RGB is noisy (sigma 4, a dark
   // frame), the TIR clean. TIR-side candidates find the weak half's thermal edges; the RGB
