@@ -678,6 +678,7 @@ std::vector<RectifiedMatch> match_prepared_tir_side(const PreparedImage& left, c
   auto rev = match_prepared(right.mirrored(), left.mirrored(), d_min, d_max, o, candidates, trace);
   const double W1 = left.image.cols - 1;
   for (auto& m : rev) {
+    m.tir_side = true;
     m.right = Vec2(W1 - m.left.x(), m.left.y());
     m.left = Vec2(m.right.x() + m.disparity, m.right.y());
   }
@@ -763,6 +764,7 @@ MatchSet CpuMatcher::match_traced(const MatchRequest& req, const PairGeometry& g
     if (!rect.left().model.in_image(c.uv_rgb) || !rect.right().model.in_image(c.uv_tir)) continue;
     c.score = m.score;
     c.uniqueness = m.uniqueness;
+    c.tir_side = m.tir_side;
     set.matches.push_back(c);
   }
   return set;

@@ -135,6 +135,7 @@ struct RectifiedMatch {
   double disparity = 0;
   double score = 0;
   double uniqueness = 0;
+  bool tir_side = false;  // found by the TIR-side search (candidate picked in the TIR image)
 };
 
 /// Why a candidate did not become a match (or that it did), in the order the checks run.

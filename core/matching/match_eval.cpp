@@ -108,11 +108,13 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
   std::vector<double> seed_rel, signed_rel, disp_abs;
   size_t edge_total = 0, off_edge_with_gt = 0, off_edge_inliers = 0;
   size_t all_inliers = 0, all_with_gt = 0;
-  std::map<std::string, size_t> reasons_total, fates_total;
+  std::map<std::string, size_t> reasons_total, fates_total, tir_fates_total;
+  // The priors whose candidate was picked in the TIR image (tir_candidates), and how many are right.
+  size_t tir_side_priors = 0, tir_side_with_gt = 0, tir_side_inliers = 0;
   ProgressBar bar("match-eval", chosen.size(), eval.quiet);
   // Every prior with its GT, for offline analysis of the error structure.
   std::ofstream csv(out_dir + "/match_priors.csv");
-  csv << "pair,u_rgb,v_rgb,u_tir,v_tir,disparity_px,rho_hat,rho_gt,rel_error,score,on_depth_edge\n";
+  csv << "pair,u_rgb,v_rgb,u_tir,v_tir,disparity_px,rho_hat,rho_gt,rel_error,score,on_depth_edge,tir_side\n";
   // The PNG shows the pair with the most priors (a pair without any shows nothing).
   cv::Mat best_png;
   size_t best_priors = 0;
@@ -147,12 +149,22 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
     edge_total += sc.on_depth_edge;
     off_edge_with_gt += sc.with_gt_off_edge;
     off_edge_inliers += sc.inliers_off_edge;
+    size_t n_priors_tir_side_pair = 0;
     for (size_t i = 0; i < out.priors.size(); ++i) {
       const MatchPoint& p = out.priors[i];
       csv << k << ',' << p.uv_rgb.x() << ',' << p.uv_rgb.y() << ',' << p.uv_tir.x() << ',' << p.uv_tir.y() << ','
           << p.disparity_px << ',' << p.rho_hat << ',' << sc.per_prior_rho_gt[i] << ',' << sc.per_prior_rel[i] << ','
-          << p.score << ',' << int(sc.per_prior_edge[i]) << '\n';
+          << p.score << ',' << int(sc.per_prior_edge[i]) << ',' << int(p.tir_side) << '\n';
+      if (p.tir_side) {
+        ++tir_side_priors;
+        ++n_priors_tir_side_pair;
+        if (std::isfinite(sc.per_prior_rel[i])) {
+          ++tir_side_with_gt;
+          tir_side_inliers += sc.per_prior_rel[i] < eval.inlier_rel;
+        }
+      }
     }
+    for (const auto& [name, n] : out.tir_side_fates) tir_fates_total[name] += n;
     for (const auto& [name, n] : out.candidate_fates) fates_total[name] += n;
     std::map<std::string, int> reasons;
     for (const auto& s : out.seeds) {
@@ -169,6 +181,8 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
     jpairs.push_back({{"t_ns", t},
                       {"candidates", out.candidates},
                       {"candidate_fates", out.candidate_fates},
+                      {"tir_side_candidate_fates", out.tir_side_fates},
+                      {"n_priors_tir_side", n_priors_tir_side_pair},
                       {"n_priors", out.priors.size()},
                       {"n_seeds", out.seeds.size()},
                       {"seed_reasons", reasons},
@@ -238,6 +252,9 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
       {"seed_reasons", reasons_total},
       // The matcher's own rejection histogram: which check ended each candidate (first failing).
       {"candidate_fates", fates_total},
+      {"tir_side_candidate_fates", tir_fates_total},
+      {"tir_side_priors", tir_side_priors},
+      {"tir_side_prior_inlier_rate", tir_side_with_gt ? nlohmann::json(tir_side_inliers / double(tir_side_with_gt)) : nlohmann::json(nullptr)},
       {"latency_ms_median", num_or_null(median(latencies))},
       {"latency", summarize_latency(latencies).to_json()},
       {"fieldscale_ms_median", num_or_null(median(fs_ms))},

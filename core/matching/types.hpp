@@ -28,6 +28,7 @@ struct Correspondence {
   Vec2 uv_tir = Vec2::Zero();  ///< pixel in cam3 (TIR)
   double score = 0;            ///< similarity in [0, 1] (higher is better)
   double uniqueness = 0;       ///< best / second-best cost ratio; > 1, higher is more distinctive
+  bool tir_side = false;       ///< picked in the TIR image and searched along the RGB row (else the reverse)
 };
 
 struct MatchSet {
@@ -63,6 +64,7 @@ struct MatchPoint {
   double disparity_px = 0;      ///< rectified disparity
   double reprojection_error_px = 0;
   RejectReason reason = RejectReason::kNone;
+  bool tir_side = false;        ///< the correspondence's candidate was picked in the TIR image
   bool is_prior() const { return reason == RejectReason::kNone; }
 };
 
@@ -74,6 +76,7 @@ struct MatchOutput {
   std::vector<MatchPoint> seeds;   ///< failed a filter; `reason` says which
   int candidates = 0;
   std::map<std::string, int> candidate_fates;  ///< from MatchSet
+  std::map<std::string, int> tir_side_fates;   ///< from MatchSet
   double latency_ms = 0;   ///< submit -> result ready (queueing included)
   double compute_ms = 0;   ///< matcher + triangulation only
   std::string error;       ///< non-empty when the matcher threw; priors/seeds are then empty

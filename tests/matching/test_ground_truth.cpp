@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <random>
 
 #include "core/common/log.hpp"
@@ -177,16 +178,39 @@ TEST(MatchEval, WritesTheIssuesKeysAPerPairRecordAndTheFigure) {
   ASSERT_GT(j["pairs"].size(), 0u);
   EXPECT_EQ(j["pairs"].size(), j["pairs_evaluated"].get<size_t>());
   int candidates = 0;
+  size_t tir_side_priors = 0;
   for (const auto& p : j["pairs"]) {
     candidates += p["candidates"].get<int>();
     for (const char* key : {"n_priors", "n_seeds", "inlier_rate", "median_rel_depth_error", "latency_ms"})
       EXPECT_TRUE(p.contains(key)) << key;
     EXPECT_GT(p["latency_ms"].get<double>(), 0.0);
     // The matcher's rejection histogram covers every candidate it tried (both sides).
-    int fates = 0;
+    int fates = 0, tir_fates = 0;
     for (const auto& [name, n] : p["candidate_fates"].items()) fates += n.get<int>();
     EXPECT_EQ(fates, p["candidates"].get<int>());
+    // The TIR side's share: part of every fate count, its priors part of the pair's.
+    for (const auto& [name, n] : p["tir_side_candidate_fates"].items()) {
+      tir_fates += n.get<int>();
+      EXPECT_LE(n.get<int>(), p["candidate_fates"][name].get<int>()) << name;
+    }
+    EXPECT_GT(tir_fates, 0) << "the defaults search TIR-side candidates";
+    EXPECT_LT(tir_fates, fates);
+    EXPECT_LE(p["n_priors_tir_side"].get<size_t>(), p["n_priors"].get<size_t>());
+    tir_side_priors += p["n_priors_tir_side"].get<size_t>();
   }
+  EXPECT_EQ(j["tir_side_priors"].get<size_t>(), tir_side_priors);
+  // The per-prior CSV marks the same priors.
+  std::ifstream csv(out + "/match_priors.csv");
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line.substr(line.rfind(',') + 1), "tir_side");
+  size_t rows = 0, tir_rows = 0;
+  while (std::getline(csv, line)) {
+    ++rows;
+    tir_rows += line.substr(line.rfind(',') + 1) == "1";
+  }
+  EXPECT_EQ(tir_rows, tir_side_priors);
+  EXPECT_GE(rows, tir_rows);
   EXPECT_GT(candidates, 0);
   EXPECT_EQ(j["matcher"], "cpu-ngf2");
   for (const char* file : {"match_eval.json", "match_eval.png", "match_priors.csv"})
