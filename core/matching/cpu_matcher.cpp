@@ -224,19 +224,17 @@ PreparedImage prepare_image(const cv::Mat& image, const cv::Mat& valid, const Cp
 }
 
 PreparedImage PreparedImage::mirrored() const {
-  // A fresh object: a copy's cv::Mat headers would share (and cv::flip would overwrite) this one's pixels.
-  PreparedImage m;
-  m.noise_sigma = noise_sigma;
-  m.descriptor_kind = descriptor_kind;
-  m.ngf_eps = ngf_eps;
-  m.ngf2_coarse_weight = ngf2_coarse_weight;
+  // The noise estimate's mask and median are mirror-symmetric and exact on 8-bit pixels: it
+  // carries over. Every image gets a new buffer (a copied cv::Mat header shares this one's
+  // pixels, which cv::flip would overwrite).
+  PreparedImage m = *this;
+  for (cv::Mat* a : {&m.image, &m.valid, &m.inner, &m.gx, &m.gy}) a->release();
   cv::flip(image, m.image, 1);
   if (!valid.empty()) cv::flip(valid, m.valid, 1);
   cv::flip(inner, m.inner, 1);  // the erosion's square is symmetric: flipping commutes with it
   cv::flip(gx, m.gx, 1);
   m.gx = -m.gx;
   cv::flip(gy, m.gy, 1);
-  // The noise estimate's mask and median are mirror-symmetric and exact on 8-bit pixels.
   m.descriptor = std::make_shared<const DenseDescriptor>(descriptor->mirrored());
   return m;
 }

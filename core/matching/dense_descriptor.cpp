@@ -286,19 +286,10 @@ DenseDescriptor::DenseDescriptor(const cv::Mat& image, DescriptorKind kind, floa
 }
 
 DenseDescriptor DenseDescriptor::mirrored() const {
-  DenseDescriptor m;
-  m.width_ = width_;
-  m.height_ = height_;
-  m.channels_ = channels_;
-  m.radius_ = radius_;
-  m.zero_mean_ = zero_mean_;
-  m.clip_ = clip_;
-  m.elements_ = elements_;  // the same offsets: the mirrored image's descriptor samples them too
-  m.side_x_ = side_x_;
-  m.side_y_ = side_y_;
-  m.mirror_channel_ = mirror_channel_;
-  m.mirror_sign_ = mirror_sign_;
-  m.field_.create(field_.size(), CV_32F);
+  // The same offsets (the mirrored image's descriptor samples them too) over a new field: the
+  // copy's cv::Mat would share this one's.
+  DenseDescriptor m = *this;
+  m.field_ = cv::Mat(field_.size(), CV_32F);
   const size_t plane = static_cast<size_t>(width_) * height_;
   for (int c = 0; c < channels_; ++c) {
     const float* src = field_.ptr<float>() + static_cast<size_t>(mirror_channel_[c]) * plane;

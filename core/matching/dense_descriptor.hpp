@@ -69,7 +69,6 @@ class DenseDescriptor {
   DenseDescriptor mirrored() const;
 
  private:
-  DenseDescriptor() = default;  // mirrored() fills one in
   int width_ = 0, height_ = 0, channels_ = 0, radius_ = 0;
   bool zero_mean_ = false;
   float clip_ = 0.f;
