@@ -250,10 +250,10 @@ DenseDescriptor::DenseDescriptor(const cv::Mat& image, DescriptorKind kind, floa
       planes.push_back(d2);
       sum += d2;
     }
-    // v(p): the mean self-dissimilarity, floored by a noise level, so the descriptor is
-    // invariant to local contrast as well as to polarity.
     // Channel o compares the pixel with its neighbour at o: mirrored, o = (x, y) becomes (-x, y).
     for (const cv::Point& o : ss) mirror_channel_.push_back(index_of(ss, {-o.x, o.y}, {-o.x, o.y}));
+    // v(p): the mean self-dissimilarity, floored by a noise level, so the descriptor is
+    // invariant to local contrast as well as to polarity.
     const float noise = 4.0f;
     cv::Mat v = sum / static_cast<double>(ss.size());
     cv::max(v, noise, v);
