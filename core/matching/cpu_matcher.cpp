@@ -202,8 +202,13 @@ PreparedImage prepare_image(const cv::Mat& image, const cv::Mat& valid, const Cp
   p.descriptor_kind = opt.descriptor;
   p.ngf_eps = opt.ngf_eps;
   p.ngf2_coarse_weight = opt.ngf2_coarse_weight;
+  // The sigma-1 gradients rank the candidates and check the centre edge; GOH and NGF are built
+  // from the same ones. (A replicated border, where the matcher's own used to be reflected: they
+  // differ only within 5 px of the image edge, inside every descriptor's radius, where no
+  // candidate or match lies.)
+  DenseDescriptor::smoothed_gradients(image, &p.gx, &p.gy);
   p.descriptor = std::make_shared<const DenseDescriptor>(image, parse_descriptor_kind(opt.descriptor), static_cast<float>(opt.ngf_eps),
-                                                         static_cast<float>(opt.ngf2_coarse_weight));
+                                                         static_cast<float>(opt.ngf2_coarse_weight), p.gx, p.gy);
   // Pixels whose whole descriptor window (plus the gradient/blur support) has image content.
   if (valid.empty()) {
     p.inner = cv::Mat(image.size(), CV_8U, cv::Scalar(255));
@@ -213,11 +218,6 @@ PreparedImage prepare_image(const cv::Mat& image, const cv::Mat& valid, const Cp
     cv::erode(valid, p.inner, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k)), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT,
               cv::Scalar(0));
   }
-  cv::Mat f;
-  image.convertTo(f, CV_32F);
-  cv::GaussianBlur(f, f, cv::Size(0, 0), 1.0);
-  cv::Sobel(f, p.gx, CV_32F, 1, 0, 3, 1.0 / 8.0);
-  cv::Sobel(f, p.gy, CV_32F, 0, 1, 3, 1.0 / 8.0);
   // The image's own pixel noise (grey levels), for the noise-relative floors and the trace.
   p.noise_sigma = estimate_noise_sigma(image, p.inner);
   return p;

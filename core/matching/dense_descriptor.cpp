@@ -101,17 +101,15 @@ int index_of(const std::vector<cv::Point>& offsets, cv::Point a, cv::Point b) {
 }
 
 // NGF's two channels, the normalised gradient field in doubled-angle form, pooled in `pool` boxes.
-void ngf_planes(const cv::Mat& f, float ngf_eps, cv::Size pool, std::vector<cv::Mat>* planes) {
-  cv::Mat gx, gy;
-  gradients(f, &gx, &gy);
+void ngf_planes_of_gradients(const cv::Mat& gx, const cv::Mat& gy, float ngf_eps, cv::Size pool, std::vector<cv::Mat>* planes) {
   const float eps2 = ngf_eps * ngf_eps;  // edge scale on the 0..255 gradient scale
-  cv::Mat c2(f.size(), CV_32F), s2(f.size(), CV_32F);
-  for (int y = 0; y < f.rows; ++y) {
+  cv::Mat c2(gx.size(), CV_32F), s2(gx.size(), CV_32F);
+  for (int y = 0; y < gx.rows; ++y) {
     const float* px = gx.ptr<float>(y);
     const float* py = gy.ptr<float>(y);
     float* pc = c2.ptr<float>(y);
     float* ps = s2.ptr<float>(y);
-    for (int x = 0; x < f.cols; ++x) {
+    for (int x = 0; x < gx.cols; ++x) {
       const float g2 = px[x] * px[x] + py[x] * py[x];
       const float inv = 1.0f / (g2 + eps2);
       pc[x] = (px[x] * px[x] - py[x] * py[x]) * inv;  // doubled angle: invariant to g -> -g
@@ -122,6 +120,12 @@ void ngf_planes(const cv::Mat& f, float ngf_eps, cv::Size pool, std::vector<cv::
     cv::boxFilter(*p, *p, CV_32F, pool, cv::Point(-1, -1), true, cv::BORDER_REPLICATE);
     planes->push_back(*p);
   }
+}
+
+void ngf_planes(const cv::Mat& f, float ngf_eps, cv::Size pool, std::vector<cv::Mat>* planes) {
+  cv::Mat gx, gy;
+  gradients(f, &gx, &gy);
+  ngf_planes_of_gradients(gx, gy, ngf_eps, pool, planes);
 }
 
 // DASC's self-correlation channels (Kim et al. 2015), with box instead of edge-aware patch
@@ -159,7 +163,25 @@ void dasc_planes(const cv::Mat& f, std::vector<cv::Mat>* planes) {
 
 }  // namespace
 
-DenseDescriptor::DenseDescriptor(const cv::Mat& image, DescriptorKind kind, float ngf_eps, float coarse_weight) {
+void DenseDescriptor::smoothed_gradients(const cv::Mat& image, cv::Mat* gx, cv::Mat* gy) {
+  gradients(to_float_smoothed(image, 1.0), gx, gy);
+}
+
+DenseDescriptor::DenseDescriptor(const cv::Mat& image, DescriptorKind kind, float ngf_eps, float coarse_weight)
+    : DenseDescriptor(image, kind, ngf_eps, coarse_weight, cv::Mat(), cv::Mat()) {}
+
+DenseDescriptor::DenseDescriptor(const cv::Mat& image, DescriptorKind kind, float ngf_eps, float coarse_weight, const cv::Mat& gx_sigma1,
+                                 const cv::Mat& gy_sigma1) {
+  require(image.channels() == 1, "descriptor input must be single-channel");
+  const bool given = !gx_sigma1.empty();
+  require(given == !gy_sigma1.empty() && (!given || (gx_sigma1.size() == image.size() && gy_sigma1.size() == image.size() &&
+                                                     gx_sigma1.type() == CV_32F && gy_sigma1.type() == CV_32F)),
+          "descriptor: precomputed gradients must be two CV_32F images of the image's size");
+  // The sigma-1 gradients: given, or computed here when the kind needs them.
+  cv::Mat gx1 = gx_sigma1, gy1 = gy_sigma1;
+  auto sigma1_gradients = [&] {
+    if (gx1.empty()) smoothed_gradients(image, &gx1, &gy1);
+  };
   width_ = image.cols;
   height_ = image.rows;
   std::vector<cv::Point> offsets;
@@ -173,15 +195,15 @@ DenseDescriptor::DenseDescriptor(const cv::Mat& image, DescriptorKind kind, floa
 
   if (kind == DescriptorKind::kGoh) {
     const int bins = 8;
-    cv::Mat f = to_float_smoothed(image, 1.0), gx, gy;
-    gradients(f, &gx, &gy);
+    sigma1_gradients();
+    const cv::Mat &gx = gx1, &gy = gy1;
     // One interleaved 8-channel image, pooled by a single multi-channel box filter.
-    cv::Mat hist = cv::Mat::zeros(f.size(), CV_32FC(bins));
-    for (int y = 0; y < f.rows; ++y) {
+    cv::Mat hist = cv::Mat::zeros(image.size(), CV_32FC(bins));
+    for (int y = 0; y < image.rows; ++y) {
       const float* px = gx.ptr<float>(y);
       const float* py = gy.ptr<float>(y);
       float* h = hist.ptr<float>(y);
-      for (int x = 0; x < f.cols; ++x) {
+      for (int x = 0; x < image.cols; ++x) {
         const float m = std::sqrt(px[x] * px[x] + py[x] * py[x]);
         if (m < 1e-3f) continue;
         // Orientation modulo pi = half the angle of the doubled vector; a polarity flip
@@ -201,7 +223,8 @@ DenseDescriptor::DenseDescriptor(const cv::Mat& image, DescriptorKind kind, floa
     offsets = cell_grid_4x4();
     radius_ = 6 + 2 + 2;
   } else if (kind == DescriptorKind::kNgf) {
-    ngf_planes(to_float_smoothed(image, 1.0), ngf_eps, pool, &planes);
+    sigma1_gradients();
+    ngf_planes_of_gradients(gx1, gy1, ngf_eps, pool, &planes);
     ngf_mirror(&mirror_channel_, &mirror_sign_);
     offsets = cell_grid_4x4();
     radius_ = 6 + 2 + 2;
@@ -211,7 +234,8 @@ DenseDescriptor::DenseDescriptor(const cv::Mat& image, DescriptorKind kind, floa
     // around a fine edge that may be one modality's texture. `coarse_weight` scales it against
     // the fine half (README: 0.7 keeps matches on the real LLVIP pairs, but more wrong ones on
     // the generated sequences than 1).
-    ngf_planes(to_float_smoothed(image, 1.0), ngf_eps, pool, &planes);
+    sigma1_gradients();
+    ngf_planes_of_gradients(gx1, gy1, ngf_eps, pool, &planes);
     ngf_planes(to_float_smoothed(image, 2.0), ngf_eps, cv::Size(9, 9), &planes);
     planes[2] *= coarse_weight;
     planes[3] *= coarse_weight;

@@ -36,6 +36,12 @@ class DenseDescriptor {
   /// gradient units): gradients well above it count fully, weaker ones (texture) less.
   /// `coarse_weight`: kNgf2's coarse half relative to its fine half.
   DenseDescriptor(const cv::Mat& image, DescriptorKind kind, float ngf_eps = 4.f, float coarse_weight = 1.0f);
+  /// The same, with the image's smoothed_gradients() already computed (GOH, NGF and NGF2 are
+  /// built from them; the matcher needs them too and computes them once).
+  DenseDescriptor(const cv::Mat& image, DescriptorKind kind, float ngf_eps, float coarse_weight, const cv::Mat& gx_sigma1,
+                  const cv::Mat& gy_sigma1);
+  /// Sobel/8 gradients of the sigma-1 Gaussian-smoothed image (CV_32F, borders replicated).
+  static void smoothed_gradients(const cv::Mat& image, cv::Mat* gx, cv::Mat* gy);
 
   int width() const { return width_; }
   int height() const { return height_; }
