@@ -25,6 +25,16 @@ struct Layout {
       part_y[i] = d.side_y(i) < 0 ? 3 : (d.side_y(i) > 0 ? 4 : 0);
     }
   }
+  /// Squared norm of each half (out[1..4]) of one descriptor v; the sums run over the elements
+  /// in order, as DescriptorRow's row-wise ones do.
+  void half_norm2(const float* v, float out[kParts]) const {
+    std::fill(out, out + kParts, 0.f);
+    for (int i = 0; i < n; ++i) {
+      const float q = v[i] * v[i];
+      out[part_x[i]] += q;
+      out[part_y[i]] += q;
+    }
+  }
   int n;
   std::vector<int> part_x, part_y;  // 1 / 2 (x < 0 / > 0), 3 / 4 (y < 0 / > 0), 0 = neither half
 };
@@ -203,9 +213,7 @@ PreparedImage prepare_image(const cv::Mat& image, const cv::Mat& valid, const Cp
   p.ngf_eps = opt.ngf_eps;
   p.ngf2_coarse_weight = opt.ngf2_coarse_weight;
   // The sigma-1 gradients rank the candidates and check the centre edge; GOH and NGF are built
-  // from the same ones. (A replicated border, where the matcher's own used to be reflected: they
-  // differ only within 5 px of the image edge, inside every descriptor's radius, where no
-  // candidate or match lies.)
+  // from the same ones.
   DenseDescriptor::smoothed_gradients(image, &p.gx, &p.gy);
   p.descriptor = std::make_shared<const DenseDescriptor>(image, parse_descriptor_kind(opt.descriptor), static_cast<float>(opt.ngf_eps),
                                                          static_cast<float>(opt.ngf2_coarse_weight), p.gx, p.gy);
@@ -242,8 +250,7 @@ PreparedImage PreparedImage::mirrored() const {
 std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& right, double d_min, double d_max,
                                             const CpuMatcherOptions& opt, int* candidates_out, const cv::Mat& valid_left,
                                             const cv::Mat& valid_right, std::vector<CandidateTrace>* trace) {
-  require(left.type() == CV_8UC1 && right.type() == CV_8UC1, "match_rectified expects two CV_8UC1 images");
-  require(left.size() == right.size(), "match_rectified expects rectified images of one size");
+  // prepare_image checks each image's type, match_prepared their sizes.
   return match_prepared(prepare_image(left, valid_left, opt), prepare_image(right, valid_right, opt), d_min, d_max, opt, candidates_out,
                         trace);
 }
@@ -506,12 +513,8 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
       // The halves' costs over the whole range, only for the few candidates that get this far
       // (most fail the similarity or uniqueness check first).
       half_dots_along_row(dl.data(), right_row, lay, p.x - dhi, nd, dots.data());
-      float half_norm2_left[kParts] = {0, 0, 0, 0, 0};  // DescriptorRow::norm2's sums, in its order
-      for (int i = 0; i < n; ++i) {
-        const float q = dl[i] * dl[i];
-        half_norm2_left[lay.part_x[i]] += q;
-        half_norm2_left[lay.part_y[i]] += q;
-      }
+      float half_norm2_left[kParts];
+      lay.half_norm2(dl.data(), half_norm2_left);
       // Right pixel x0 + j belongs to d = dhi - j. Branch-free (a select per disparity), so the
       // loop vectorises; the costs are the same as with a branch, lane for lane.
       const int x0 = p.x - dhi;
@@ -687,19 +690,10 @@ std::vector<RectifiedMatch> match_prepared_tir_side(const PreparedImage& left, c
 
 }  // namespace
 
-std::vector<RectifiedMatch> match_rectified_tir_side(const cv::Mat& left, const cv::Mat& right, double d_min, double d_max,
-                                                     const CpuMatcherOptions& opt, int* candidates, const cv::Mat& valid_left,
-                                                     const cv::Mat& valid_right, std::vector<CandidateTrace>* trace) {
-  require(left.size() == right.size(), "match_rectified expects rectified images of one size");
-  return match_prepared_tir_side(prepare_image(left, valid_left, opt), prepare_image(right, valid_right, opt), d_min, d_max, opt,
-                                 candidates, trace);
-}
-
 std::vector<RectifiedMatch> match_rectified_both_sides(const cv::Mat& left_image, const cv::Mat& right_image, double d_min, double d_max,
                                                        const CpuMatcherOptions& opt, int* candidates, const cv::Mat& valid_left,
                                                        const cv::Mat& valid_right, std::vector<CandidateTrace>* trace,
                                                        std::vector<CandidateTrace>* tir_trace) {
-  require(left_image.size() == right_image.size(), "match_rectified expects rectified images of one size");
   // Each image is prepared once; the TIR side uses their mirrored views.
   const PreparedImage left = prepare_image(left_image, valid_left, opt), right = prepare_image(right_image, valid_right, opt);
   auto out = match_prepared(left, right, d_min, d_max, opt, candidates, trace);

@@ -203,17 +203,11 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
                                             const cv::Mat& valid_right = cv::Mat(),
                                             std::vector<CandidateTrace>* trace = nullptr);
 
-/// The TIR-side search (options.tir_candidates): candidates picked in the rectified TIR image
-/// (`right`) and searched along the RGB row, with the sensor checks following the modality.
-/// Matches and trace are in the same frame as match_rectified's (left = RGB), except that a
-/// trace entry's `left` is the TIR candidate pixel.
-std::vector<RectifiedMatch> match_rectified_tir_side(const cv::Mat& left, const cv::Mat& right, double d_min, double d_max,
-                                                     const CpuMatcherOptions& options, int* candidates = nullptr,
-                                                     const cv::Mat& valid_left = cv::Mat(), const cv::Mat& valid_right = cv::Mat(),
-                                                     std::vector<CandidateTrace>* trace = nullptr);
-
 /// match_rectified, then (options.tir_candidates) the TIR-side matches not within 2 px of an
-/// RGB-side one appended. `candidates` counts both sides; `tir_trace` gets the TIR side's fates.
+/// RGB-side one appended: candidates picked in the rectified TIR image (`right`) and searched
+/// along the RGB row, with the sensor checks following the modality. `candidates` counts both
+/// sides; `tir_trace` gets the TIR side's fates (a trace entry's `left` is the TIR candidate
+/// pixel).
 std::vector<RectifiedMatch> match_rectified_both_sides(const cv::Mat& left, const cv::Mat& right, double d_min, double d_max,
                                                        const CpuMatcherOptions& options, int* candidates = nullptr,
                                                        const cv::Mat& valid_left = cv::Mat(),
