@@ -149,21 +149,15 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
     edge_total += sc.on_depth_edge;
     off_edge_with_gt += sc.with_gt_off_edge;
     off_edge_inliers += sc.inliers_off_edge;
-    size_t n_priors_tir_side_pair = 0;
     for (size_t i = 0; i < out.priors.size(); ++i) {
       const MatchPoint& p = out.priors[i];
       csv << k << ',' << p.uv_rgb.x() << ',' << p.uv_rgb.y() << ',' << p.uv_tir.x() << ',' << p.uv_tir.y() << ','
           << p.disparity_px << ',' << p.rho_hat << ',' << sc.per_prior_rho_gt[i] << ',' << sc.per_prior_rel[i] << ','
           << p.score << ',' << int(sc.per_prior_edge[i]) << ',' << int(p.tir_side) << '\n';
-      if (p.tir_side) {
-        ++tir_side_priors;
-        ++n_priors_tir_side_pair;
-        if (std::isfinite(sc.per_prior_rel[i])) {
-          ++tir_side_with_gt;
-          tir_side_inliers += sc.per_prior_rel[i] < eval.inlier_rel;
-        }
-      }
     }
+    tir_side_priors += sc.tir_side;
+    tir_side_with_gt += sc.tir_side_with_gt;
+    tir_side_inliers += sc.tir_side_inliers;
     for (const auto& [name, n] : out.tir_side_fates) tir_fates_total[name] += n;
     for (const auto& [name, n] : out.candidate_fates) fates_total[name] += n;
     std::map<std::string, int> reasons;
@@ -182,7 +176,7 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
                       {"candidates", out.candidates},
                       {"candidate_fates", out.candidate_fates},
                       {"tir_side_candidate_fates", out.tir_side_fates},
-                      {"n_priors_tir_side", n_priors_tir_side_pair},
+                      {"n_priors_tir_side", sc.tir_side},
                       {"n_priors", out.priors.size()},
                       {"n_seeds", out.seeds.size()},
                       {"seed_reasons", reasons},

@@ -64,6 +64,7 @@ PriorScore score_priors(const std::vector<MatchPoint>& priors, const cv::Mat& de
   s.per_prior_edge.assign(priors.size(), 0);
   for (size_t i = 0; i < priors.size(); ++i) {
     const MatchPoint& p = priors[i];
+    s.tir_side += p.tir_side;
     ++cells[spread_cell(p.uv_rgb, opt.spread_region, cam0.width, cam0.height, g)];
     ++cells_image[spread_cell(p.uv_rgb, cv::Rect2d(), cam0.width, cam0.height, g)];
     const double z = gt_depth_at(depth_gt, p.uv_rgb);
@@ -79,6 +80,10 @@ PriorScore score_priors(const std::vector<MatchPoint>& priors, const cv::Mat& de
     s.disparity_error_px.push_back(p.disparity_px * (1.0 - rho_gt / p.rho_hat));
     ++s.with_gt;
     if (inlier) ++s.inliers;
+    if (p.tir_side) {
+      ++s.tir_side_with_gt;
+      if (inlier) ++s.tir_side_inliers;
+    }
     if (on_depth_edge(depth_gt, p.uv_rgb, opt.edge_rel)) {
       ++s.on_depth_edge;
       s.per_prior_edge[i] = 1;

@@ -162,6 +162,19 @@ TEST(MatchGroundTruth, ExactCorrespondencesBecomeInlierPriors) {
   const PriorScore b = score_priors(biased, z0, cam0, PriorScoringOptions{});
   EXPECT_EQ(b.inliers, 0u);
   for (double e : b.disparity_error_px) EXPECT_GT(e, 0.0);
+
+  // The TIR side's share is counted with the same inlier rule: exact priors marked as found by
+  // the TIR-side search are inliers, biased ones are not.
+  std::vector<MatchPoint> mixed = priors;
+  size_t marked = 0;
+  for (size_t i = 0; i < mixed.size(); i += 2, ++marked) {
+    if (i % 4 == 0) mixed[i] = biased[i];  // every other marked prior is wrong
+    mixed[i].tir_side = true;
+  }
+  const PriorScore m = score_priors(mixed, z0, cam0, PriorScoringOptions{});
+  EXPECT_EQ(m.tir_side, marked);
+  EXPECT_EQ(m.tir_side_with_gt, marked);
+  EXPECT_EQ(m.tir_side_inliers, marked / 2);
 }
 
 TEST(MatchEval, WritesTheIssuesKeysAPerPairRecordAndTheFigure) {
