@@ -2,7 +2,7 @@
 //   bench_matcher llvip   [--data DIR] [--descriptor goh|ngf|lss|all] [--scale S] [--search PX]
 //   bench_matcher latency [--descriptor ...] [--runs N]   (one 640x512 pair, one core)
 //   bench_matcher latency --sequence DIR [--config F] [--every N]   (its keyframe pairs, one core)
-//   bench_matcher gates   --sequence DIR [--every N] [--config F] [--csv F]  (each RGB-side candidate's fate vs GT)
+//   bench_matcher gates   --sequence DIR [--every N] [--config F] [--csv F]  (each candidate's fate vs GT, both sides)
 //   bench_matcher reach   --sequence DIR [--pair K]   (GT disparity histogram of the shared pixels)
 //   bench_matcher align   --sequence DIR [--pair K]   (GT-warped TIR against RGB: residual shifts)
 // Prints one line per pair / descriptor; nothing here is a test assertion.
@@ -25,6 +25,7 @@
 #include "core/config/config.hpp"
 #include "core/matching/matching_options.hpp"
 #include "core/matching/prior_scoring.hpp"
+#include "core/matching/rectified_gt.hpp"
 #include "core/thermal/fieldscale.hpp"
 
 using namespace vti;
@@ -64,21 +65,6 @@ MatchRequest read_request(const GtPair& pair, thermal::Fieldscale& fs) {
   req.rgb_grey = read_grey(pair.rgb_path);
   req.tir_8u = fs.process(io::read_image(pair.tir_path));
   return req;
-}
-
-/// Ground truth for one rectified-left pixel: the cam0 pixel it comes from (uv_left) and where its
-/// GT depth puts it in the rectified right image (rect_right). False without depth or when the
-/// point leaves the right camera; `right_border` < 0 skips the right image-bounds check.
-bool gt_rectified_match(const StereoRectifier& R, const SE3& T_r_l, const cv::Mat& depth, const Vec2& rect_left,
-                        double right_border, Vec2* uv_left, Vec2* rect_right) {
-  if (!R.rect_to_left(rect_left, uv_left) || !R.left().model.in_image(*uv_left)) return false;
-  const double z = gt_depth_at(depth, *uv_left);
-  Vec3 ray;
-  Vec2 uv3;
-  if (z <= 0 || !R.left().model.unproject(*uv_left, &ray)) return false;
-  if (!R.right().model.project(T_r_l * (ray * (z / ray.z())), &uv3)) return false;
-  if (right_border >= 0 && !R.right().model.in_image(uv3, right_border)) return false;
-  return R.right_to_rect(uv3, rect_right);
 }
 
 int run_llvip(const std::string& dir, const std::string& desc, double scale, int search, const CpuMatcherOptions& base) {
@@ -301,6 +287,24 @@ int run_sequence_latency(const std::string& seq, int every, const MatchingOption
 // on generated pairs, with its best disparity compared with the GT disparity of its rectified
 // pixel. "right" = within 5% of the GT disparity (the prior inlier gate), "far" = GT d below the
 // precision gate's 10 px. A check that rejects mostly right candidates is too strict.
+/// One side's candidates against the GT, per fate: the `gates` table.
+struct GateCounts {
+  explicit GateCounts(int nf) : total(nf), nogt(nf), right(nf), near(nf), near_right(nf), gt_similar(nf) {}
+  std::vector<long> total, nogt, right, near, near_right, gt_similar;
+  long prior_band[4][3] = {};  // GT d band x (inlier, wrong by < 2 px, gross)
+  void print(const char* side, double min_d, double min_score) const {
+    std::printf("  %s side: fate, candidates, no GT, right (<5%% of d_gt), GT d >= %.1f px, of those right, "
+                "similarity at the GT >= %.2f\n", side, min_d, min_score);
+    for (size_t f = 0; f < total.size(); ++f)
+      std::printf("  %-14s %7ld %7ld %7ld %7ld %7ld %7ld\n", candidate_fate_name(static_cast<CandidateFate>(f)), total[f],
+                  nogt[f], right[f], near[f], near_right[f], gt_similar[f]);
+    const char* bands[] = {"[10,15)", "[15,20)", "[20,30)", ">=30"};
+    for (int b = 0; b < 4; ++b)
+      std::printf("  priors GT d %-8s inlier %6ld  wrong<2px %6ld  gross %6ld\n", bands[b], prior_band[b][0], prior_band[b][1],
+                  prior_band[b][2]);
+  }
+};
+
 int run_gates(const std::string& seq, int every, const MatchingOptions& mo, const std::string& csv_path) {
   const io::Dataset ds = io::Dataset::open(seq);
   const std::vector<GtPair> ok = gt_pairs(ds);
@@ -312,54 +316,67 @@ int run_gates(const std::string& seq, int every, const MatchingOptions& mo, cons
   CpuMatcher matcher(co);
   thermal::Fieldscale fs(mo.fieldscale);
   const int nf = static_cast<int>(CandidateFate::kCount);
-  std::vector<long> total(nf), right(nf), nogt(nf), near(nf), near_right(nf);
-  long prior_band[4][3] = {};  // GT d band x (inlier, wrong by < 2 px, gross)
+  GateCounts rgb_side(nf), tir_side(nf);
   FILE* csv = csv_path.empty() ? nullptr : std::fopen(csv_path.c_str(), "w");
-  if (csv) std::fprintf(csv, "pair,x,y,fate,d,d_gt,score,uniqueness,split_dev,lr_diff,coarse_diff,gradient,support,guide,tir_grad,rgb_grad,curv,fine_cost,noise_l,noise_r,rgb_sat,tir_sat,rgb_dark,tir_dark\n");
+  if (csv) std::fprintf(csv, "pair,x,y,fate,d,d_gt,score,uniqueness,split_dev,lr_diff,coarse_diff,gradient,support,guide,tir_grad,rgb_grad,curv,fine_cost,noise_l,noise_r,rgb_sat,tir_sat,rgb_dark,tir_dark,side,score_gt,m1,s1,m2,s2,m3,s3,m4,s4\n");
   const double min_d = mo.triangulation.sigma_disparity_px / std::max(mo.triangulation.max_rel_sigma, 1e-9);
   for (size_t k = 0; k < ok.size(); k += std::max(1, every)) {
     const GtPair& rec = ok[k];
     const MatchRequest req = read_request(rec, fs);
     const cv::Mat z0 = io::read_exr_depth(rec.depth.path);
-    std::vector<CandidateTrace> trace;
-    matcher.match_traced(req, g, &trace);
-    for (const auto& t : trace) {
-      const int f = static_cast<int>(t.fate);
-      ++total[f];
-      Vec2 uv, rr;
-      if (!gt_rectified_match(R, T_r_l, z0, t.left, -1.0, &uv, &rr)) {
-        ++nogt[f];
-        continue;
-      }
-      const double dgt = t.left.x() - rr.x();
-      const bool is_right = std::isfinite(t.disparity) && std::abs(t.disparity - dgt) < 0.05 * dgt;
-      right[f] += is_right;
-      if (dgt >= min_d) {
-        ++near[f];
-        near_right[f] += is_right;
-      }
-      if (csv && std::isfinite(t.score))
-        std::fprintf(csv, "%zu,%.1f,%.1f,%d,%.3f,%.3f,%.4f,%.3f,%.3f,%.3f,%.3f,%.2f,%d,%.3f,%.2f,%.2f,%.4f,%.4f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n", k,
-                     t.left.x(), t.left.y(), f, t.disparity, dgt, t.score, t.uniqueness, t.split_dev, t.lr_diff, t.coarse_diff,
-                     t.gradient, t.support, t.guide, t.tir_gradient, t.rgb_gradient, t.curvature, t.fine_cost, t.noise_left,
-                     t.noise_right, t.rgb_sat, t.tir_sat, t.rgb_dark, t.tir_dark);
-      if (t.fate == CandidateFate::kAccepted && t.disparity >= min_d) {
-        // Accepted and past the precision gate: a prior. Its error by GT disparity band.
-        const int band = dgt < 15 ? 0 : dgt < 20 ? 1 : dgt < 30 ? 2 : 3;
-        const double e = std::abs(t.disparity - dgt);
-        ++prior_band[band][e < 0.05 * dgt ? 0 : e < 2.0 ? 1 : 2];
+    std::vector<CandidateTrace> trace, tir_trace;
+    matcher.match_traced(req, g, &trace, &tir_trace);
+    const RectifiedPair rp = matcher.rectify(req, g);
+    const PreparedImage L = prepare_image(rp.left, R.valid_left(), co), Rt = prepare_image(rp.right, R.valid_right(), co);
+    const cv::Mat dmap = tir_trace.empty() ? cv::Mat() : gt_disparity_map(R, T_r_l, z0, rp.left.size());
+    for (int side = 0; side < 2; ++side) {
+      GateCounts& c = side == 0 ? rgb_side : tir_side;
+      for (const auto& t : side == 0 ? trace : tir_trace) {
+        const int f = static_cast<int>(t.fate);
+        ++c.total[f];
+        // The candidate's GT disparity; side 0: t.left is the RGB pixel, side 1: the TIR pixel.
+        double dgt = NAN;
+        if (side == 0) {
+          Vec2 uv, rr;
+          if (gt_rectified_match(R, T_r_l, z0, t.left, -1.0, &uv, &rr)) dgt = t.left.x() - rr.x();
+        } else {
+          dgt = gt_disparity_of_right_pixel(dmap, t.left.x(), static_cast<int>(t.left.y()), rp.d_min, rp.d_max);
+        }
+        if (!std::isfinite(dgt)) {
+          ++c.nogt[f];
+          continue;
+        }
+        const int y = static_cast<int>(t.left.y());
+        const double x_l = side == 0 ? t.left.x() : t.left.x() + dgt, x_r = x_l - dgt;
+        const double score_gt = similarity_at(L, Rt, x_l, x_r, y);
+        c.gt_similar[f] += score_gt >= co.min_score;
+        const bool is_right = std::isfinite(t.disparity) && std::abs(t.disparity - dgt) < 0.05 * dgt;
+        c.right[f] += is_right;
+        if (dgt >= min_d) {
+          ++c.near[f];
+          c.near_right[f] += is_right;
+        }
+        if (csv && std::isfinite(t.score))
+          std::fprintf(csv, "%zu,%.1f,%.1f,%d,%.3f,%.3f,%.4f,%.3f,%.3f,%.3f,%.3f,%.2f,%d,%.3f,%.2f,%.2f,%.4f,%.4f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%d,%.4f",
+                       k, t.left.x(), t.left.y(), f, t.disparity, dgt, t.score, t.uniqueness, t.split_dev, t.lr_diff,
+                       t.coarse_diff, t.gradient, t.support, t.guide, t.tir_gradient, t.rgb_gradient, t.curvature, t.fine_cost,
+                       t.noise_left, t.noise_right, t.rgb_sat, t.tir_sat, t.rgb_dark, t.tir_dark, side, score_gt);
+        if (csv && std::isfinite(t.score)) {
+          for (int m = 0; m < CandidateTrace::kTraceMinima; ++m) std::fprintf(csv, ",%.0f,%.4f", t.minima_d[m], t.minima_score[m]);
+          std::fprintf(csv, "\n");
+        }
+        if (t.fate == CandidateFate::kAccepted && t.disparity >= min_d) {
+          // Accepted and past the precision gate: a prior. Its error by GT disparity band.
+          const int band = dgt < 15 ? 0 : dgt < 20 ? 1 : dgt < 30 ? 2 : 3;
+          const double e = std::abs(t.disparity - dgt);
+          ++c.prior_band[band][e < 0.05 * dgt ? 0 : e < 2.0 ? 1 : 2];
+        }
       }
     }
   }
-  std::printf("gates %s every %d: fate, candidates, no GT, right (<5%% of d_gt), GT d >= %.1f px, of those right\n",
-              seq.c_str(), every, min_d);
-  for (int f = 0; f < nf; ++f)
-    std::printf("  %-14s %7ld %7ld %7ld %7ld %7ld\n", candidate_fate_name(static_cast<CandidateFate>(f)), total[f], nogt[f],
-                right[f], near[f], near_right[f]);
-  const char* bands[] = {"[10,15)", "[15,20)", "[20,30)", ">=30"};
-  for (int b = 0; b < 4; ++b)
-    std::printf("  priors GT d %-8s inlier %6ld  wrong<2px %6ld  gross %6ld\n", bands[b], prior_band[b][0], prior_band[b][1],
-                prior_band[b][2]);
+  std::printf("gates %s every %d\n", seq.c_str(), every);
+  rgb_side.print("RGB", min_d, co.min_score);
+  if (co.tir_candidates) tir_side.print("TIR", min_d, co.min_score);
   if (csv) std::fclose(csv);
   return 0;
 }

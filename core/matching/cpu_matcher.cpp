@@ -149,6 +149,19 @@ SearchResult best_of(const float* cost, int n, bool basin = false) {
   return r;
 }
 
+// The trace's strongest local minima of a cost curve (strict on the left, so a flat bottom counts
+// once), best first.
+void record_minima(const float* cost, int n, int d0, CandidateTrace* t) {
+  std::vector<std::pair<float, int>> m;
+  for (int i = 1; i + 1 < n; ++i)
+    if (cost[i] < cost[i - 1] && cost[i] <= cost[i + 1]) m.emplace_back(cost[i], i);
+  std::sort(m.begin(), m.end());
+  for (int k = 0; k < CandidateTrace::kTraceMinima && k < static_cast<int>(m.size()); ++k) {
+    t->minima_d[k] = d0 + m[k].second;
+    t->minima_score[k] = 1.0 - m[k].first;
+  }
+}
+
 // The first match in [begin, end) on a row at or below y, for matches in row order (candidate
 // order: top to bottom).
 std::vector<RectifiedMatch>::const_iterator first_on_or_below_row(std::vector<RectifiedMatch>::const_iterator begin,
@@ -422,6 +435,7 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
     for (int d = dlo; d <= dhi; ++d)
       if (okr[p.x - d] && right_row.ok(p.x - d)) cost[0][d - dlo] = 1.f - dots[dhi - d];
     const SearchResult s = best_of(cost[0].data(), nd, opt.uniqueness_basin);
+    if (trace) record_minima(cost[0].data(), nd, dlo, &cur);
     const double score = 1.0 - s.cost;
     if (score < opt.min_score) { fate(p, CandidateFate::kScore, dlo + s.best); continue; }
     if (s.best == 0 || s.best == nd - 1) { fate(p, CandidateFate::kRangeEdge, dlo + s.best); continue; }
@@ -714,10 +728,11 @@ std::vector<RectifiedMatch> match_rectified_both_sides(const cv::Mat& left_image
   return out;
 }
 
-MatchSet CpuMatcher::match_traced(const MatchRequest& req, const PairGeometry& g, std::vector<CandidateTrace>* trace) {
+RectifiedPair CpuMatcher::rectify(const MatchRequest& req, const PairGeometry& g) const {
   const StereoRectifier& rect = g.rectifier;
   require(!req.rgb_grey.empty() && !req.tir_8u.empty(), "match request " + std::to_string(req.keyframe_id) + " has an empty image");
-  const cv::Mat left = rect.rectify_left(req.rgb_grey);
+  RectifiedPair p;
+  p.left = rect.rectify_left(req.rgb_grey);
   cv::Mat tir = req.tir_8u;
   if (options_.destripe_px > 0) {
     // Column fixed-pattern noise survives Fieldscale and is a periodic texture that matches
@@ -726,12 +741,20 @@ MatchSet CpuMatcher::match_traced(const MatchRequest& req, const PairGeometry& g
     thermal::remove_column_pattern(tir, options_.destripe_px).convertTo(destriped, CV_8U);
     tir = destriped;
   }
-  const cv::Mat right = rect.rectify_right(tir);
+  p.right = rect.rectify_right(tir);
   const double zmin = options_.min_depth_m > 0 ? options_.min_depth_m : g.min_depth_m;
   const double zmax = options_.max_depth_m > 0 ? options_.max_depth_m : g.max_depth_m;
   require(zmin > 0 && zmax > zmin, "invalid matcher depth range", {"", 0, "min_depth_m/max_depth_m"});
   // d = f B / z; one pixel of slack on each side so the sub-pixel fit has both neighbours.
-  const double d_min = std::max(0.0, rect.fb() / zmax - 1.0), d_max = rect.fb() / zmin + 1.0;
+  p.d_min = std::max(0.0, rect.fb() / zmax - 1.0);
+  p.d_max = rect.fb() / zmin + 1.0;
+  return p;
+}
+
+MatchSet CpuMatcher::match_traced(const MatchRequest& req, const PairGeometry& g, std::vector<CandidateTrace>* trace,
+                                  std::vector<CandidateTrace>* tir_trace_out) {
+  const StereoRectifier& rect = g.rectifier;
+  const RectifiedPair pair = rectify(req, g);
 
   MatchSet set;
   set.keyframe_id = req.keyframe_id;
@@ -740,9 +763,10 @@ MatchSet CpuMatcher::match_traced(const MatchRequest& req, const PairGeometry& g
   // rejection histogram (MatchSet::candidate_fates), a few kB per pair.
   std::vector<CandidateTrace> local;
   std::vector<CandidateTrace>* tr = trace ? trace : &local;
-  std::vector<CandidateTrace> tir_trace;
-  const auto rm = match_rectified_both_sides(left, right, d_min, d_max, options_, &set.candidates, rect.valid_left(),
-                                             rect.valid_right(), tr, &tir_trace);
+  std::vector<CandidateTrace> tir_local;
+  std::vector<CandidateTrace>& tir_trace = tir_trace_out ? *tir_trace_out : tir_local;
+  const auto rm = match_rectified_both_sides(pair.left, pair.right, pair.d_min, pair.d_max, options_, &set.candidates,
+                                             rect.valid_left(), rect.valid_right(), tr, &tir_trace);
   for (const auto& t : *tr) ++set.candidate_fates[candidate_fate_name(t.fate)];
   for (const auto& t : tir_trace) {
     ++set.tir_side_fates[candidate_fate_name(t.fate)];

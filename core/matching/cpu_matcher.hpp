@@ -161,6 +161,10 @@ struct CandidateTrace {
   double rgb_sat = NAN, tir_sat = NAN;    // fraction of the descriptor window at >= 250 (clipped)
   double rgb_dark = NAN, tir_dark = NAN;  // ... at <= 5
   int support = -1;
+  /// The search's strongest local minima (integer disparity, similarity), best first, up to
+  /// kTraceMinima of them: what a joint (neighbour-consistent) choice could pick from.
+  static constexpr int kTraceMinima = 4;
+  double minima_d[kTraceMinima] = {NAN, NAN, NAN, NAN}, minima_score[kTraceMinima] = {NAN, NAN, NAN, NAN};
 };
 
 /// Robust pixel-noise standard deviation of an 8-bit image (grey levels), from the image itself:
@@ -215,6 +219,13 @@ std::vector<RectifiedMatch> match_rectified_both_sides(const cv::Mat& left, cons
                                                        std::vector<CandidateTrace>* trace = nullptr,
                                                        std::vector<CandidateTrace>* tir_trace = nullptr);
 
+/// What the CPU matcher searches: the rectified RGB (left) and TIR (right, destriped first when
+/// configured) images and the disparity range of the configured depths.
+struct RectifiedPair {
+  cv::Mat left, right;
+  double d_min = 0, d_max = 0;
+};
+
 class CpuMatcher : public Matcher {
  public:
   explicit CpuMatcher(CpuMatcherOptions options = {}) : options_(std::move(options)) {}
@@ -222,8 +233,12 @@ class CpuMatcher : public Matcher {
   MatchSet match(const MatchRequest& request, const PairGeometry& geometry) override {
     return match_traced(request, geometry, nullptr);
   }
-  /// match() with every candidate's fate in rectified coordinates (diagnostics, bench_matcher gates).
-  MatchSet match_traced(const MatchRequest& request, const PairGeometry& geometry, std::vector<CandidateTrace>* trace);
+  /// match() with every candidate's fate in rectified coordinates (diagnostics, bench_matcher
+  /// gates); `tir_trace` (optional) gets the TIR-side candidates' (`left` = the TIR pixel).
+  MatchSet match_traced(const MatchRequest& request, const PairGeometry& geometry, std::vector<CandidateTrace>* trace,
+                        std::vector<CandidateTrace>* tir_trace = nullptr);
+  /// The pair as match() sees it (bench_matcher gates scores the GT disparity on it).
+  RectifiedPair rectify(const MatchRequest& request, const PairGeometry& geometry) const;
 
   const CpuMatcherOptions& options() const { return options_; }
 

@@ -9,6 +9,7 @@
 #include "core/matching/async_matcher.hpp"
 #include "core/matching/cpu_matcher.hpp"
 #include "core/matching/prior_scoring.hpp"
+#include "core/matching/rectified_gt.hpp"
 #include "core/matching/sgm_guide.hpp"
 #include "core/matching/shared_region.hpp"
 #include "synthetic_rig.hpp"
@@ -122,6 +123,103 @@ TEST(CandidateTrace, EveryCandidateHasOneFateAndAcceptedOnesAreTheMatches) {
   // The same matches with and without a trace.
   EXPECT_EQ(match_rectified(p.left, p.right, 2, 60, o).size(), m.size());
   EXPECT_STREQ(candidate_fate_name(CandidateFate::kSplit), "split");
+}
+
+TEST(CandidateTrace, RecordsTheSearchsStrongestMinimaBestFirst) {
+  // A texture repeating every 24 px: most candidates stop at the uniqueness check, each with
+  // rival minima 24 px from its best.
+  const int d_true = 15;
+  cv::Mat tex, left, right;
+  cv::repeat(blobs(24, 240, 11), 1, 15, tex);
+  tex(cv::Rect(0, 0, 320, 240)).convertTo(left, CV_8U);
+  right = invert_noisy(tex(cv::Rect(d_true, 0, 320, 240)).clone(), 12);
+  std::vector<CandidateTrace> trace;
+  match_rectified(left, right, 2, 60, CpuMatcherOptions{}, nullptr, cv::Mat(), cv::Mat(), &trace);
+  int checked = 0, with_rivals = 0, at_uniqueness = 0, period_rivals = 0;
+  for (const auto& t : trace) {
+    if (!std::isfinite(t.score)) continue;  // stopped before the uniqueness check
+    // The search's best (integer until refined) is the first minimum, at the reported similarity.
+    EXPECT_NEAR(t.minima_d[0], t.fate == CandidateFate::kUniqueness ? t.disparity : std::round(t.disparity), 1.0);
+    if (t.fate == CandidateFate::kUniqueness) {
+      ++at_uniqueness;
+      EXPECT_EQ(t.minima_d[0], t.disparity);
+      for (int k = 1; k < CandidateTrace::kTraceMinima; ++k)
+        if (std::abs(std::abs(t.minima_d[k] - t.minima_d[0]) - 24) <= 1) {
+          ++period_rivals;
+          break;
+        }
+      EXPECT_FLOAT_EQ(static_cast<float>(t.minima_score[0]), static_cast<float>(t.score));
+    }
+    for (int k = 1; k < CandidateTrace::kTraceMinima && std::isfinite(t.minima_d[k]); ++k) {
+      EXPECT_LE(t.minima_score[k], t.minima_score[k - 1]);
+      EXPECT_NE(t.minima_d[k], t.minima_d[0]);
+      with_rivals += k == 1;
+    }
+    ++checked;
+  }
+  EXPECT_GT(checked, 30);
+  EXPECT_GT(at_uniqueness, 10);
+  EXPECT_GE(period_rivals, at_uniqueness / 2);
+  EXPECT_GT(with_rivals, 0);
+}
+
+TEST(RectifiedGt, TheRightPixelSeesTheNearestSurface) {
+  // Background at d = 10 and a foreground strip at d = 20 over left columns [100, 120).
+  cv::Mat dmap(3, 200, CV_32F, cv::Scalar(10.0f));
+  dmap(cv::Rect(100, 0, 20, 3)).setTo(20.0f);
+  dmap.at<float>(2, 60) = NAN;
+  dmap.at<float>(2, 61) = NAN;
+  EXPECT_NEAR(gt_disparity_of_right_pixel(dmap, 75.0, 1, 0, 40), 10.0, 1e-9);  // left 85: background only
+  EXPECT_NEAR(gt_disparity_of_right_pixel(dmap, 85.5, 1, 0, 40), 20.0, 1e-9);  // left 95.5 (bg) and 105.5 (fg)
+  EXPECT_NEAR(gt_disparity_of_right_pixel(dmap, 95.0, 1, 0, 40), 20.0, 1e-9);  // left 105 is fg; bg would need 105 too
+  EXPECT_NEAR(gt_disparity_of_right_pixel(dmap, 85.5, 1, 0, 15), 10.0, 1e-9);  // fg outside the range
+  EXPECT_TRUE(std::isnan(gt_disparity_of_right_pixel(dmap, 50.5, 2, 0, 40)));  // left 60.5: no GT there
+  EXPECT_TRUE(std::isnan(gt_disparity_of_right_pixel(dmap, 50.0, 5, 0, 40)));  // no such row
+  // A slanted surface: d = 10 + 0.1 (x - 100); left x lands on x_r where 0.9 x = x_r + 0.
+  for (int x = 0; x < 200; ++x) dmap.at<float>(0, x) = static_cast<float>(10 + 0.1 * (x - 100));
+  const double x_r = 120.0, x_l = x_r / 0.9;
+  EXPECT_NEAR(gt_disparity_of_right_pixel(dmap, x_r, 0, 0, 40), x_l - x_r, 1e-4);
+}
+
+TEST(RectifiedGt, DisparityMapOfAFrontoParallelWallIsFbOverZ) {
+  const PairGeometry g(test::make_pinhole("cam0", 320, 240, 300, 0.0), test::make_pinhole("cam3", 320, 240, 300, 0.3));
+  const StereoRectifier& R = g.rectifier;
+  const cv::Mat depth(240, 320, CV_32F, cv::Scalar(6.0f));
+  const cv::Mat d = gt_disparity_map(R, R.T_l_r().inverse(), depth, R.valid_left().size());
+  int n = 0;
+  for (int y = 20; y < d.rows - 20; y += 7)
+    for (int x = 40; x < d.cols - 40; x += 9) {
+      const float v = d.at<float>(y, x);
+      if (!std::isfinite(v)) continue;
+      EXPECT_NEAR(v, R.fb() / 6.0, 1e-3) << x << "," << y;
+      // The right pixel this left one lands on has the same disparity.
+      EXPECT_NEAR(gt_disparity_of_right_pixel(d, x - v, y, 0, 40), v, 1e-3);
+      ++n;
+    }
+  EXPECT_GT(n, 300);
+}
+
+TEST(RectifiedGt, SimilarityAtTheTrueShiftIsTheSearchsBest) {
+  const int d_true = 9;
+  const Pair p = shifted_pair(d_true, 31);
+  const CpuMatcherOptions o;
+  const PreparedImage L = prepare_image(p.left, cv::Mat(), o), Rt = prepare_image(p.right, cv::Mat(), o);
+  int n = 0, best_at_truth = 0;
+  for (int y = 40; y < 200; y += 20)
+    for (int x = 60; x < 260; x += 20) {
+      const double at_truth = similarity_at(L, Rt, x, x - d_true, y);
+      if (!std::isfinite(at_truth)) continue;
+      double best_other = -2;
+      for (int d = 0; d <= 30; ++d)
+        if (std::abs(d - d_true) >= 3) best_other = std::max(best_other, similarity_at(L, Rt, x, x - d, y));
+      best_at_truth += at_truth > best_other;
+      EXPECT_GT(at_truth, 0.5);
+      ++n;
+    }
+  EXPECT_GT(n, 40);
+  EXPECT_GE(best_at_truth, n * 9 / 10);
+  // Off the descriptor's support: no value.
+  EXPECT_TRUE(std::isnan(similarity_at(L, Rt, 2.0, 1.0, 100)));
 }
 
 TEST(CpuMatcherGates, RelativeSplitToleranceOnlyAddsMatchesAndCoarseLevelsOnlyRemove) {
@@ -269,6 +367,14 @@ TEST(CandidateTrace, PipelineReportsTheMatchersRejectionHistogram) {
   // Every prior and seed is an accepted match (some accepted ones may fall off a raw image).
   EXPECT_GE(out.candidate_fates.at("accepted"), static_cast<int>(out.priors.size() + out.seeds.size()));
   EXPECT_GT(out.priors.size(), 20u);
+  // match_traced hands out both sides' traces: they are the candidates and the fate counts.
+  std::vector<CandidateTrace> rgb_trace, tir_trace;
+  const MatchSet set = matcher.match_traced(req, *geometry, &rgb_trace, &tir_trace);
+  ASSERT_FALSE(tir_trace.empty());
+  EXPECT_EQ(static_cast<int>(rgb_trace.size() + tir_trace.size()), set.candidates);
+  std::map<std::string, int> tir_fates;
+  for (const auto& t : tir_trace) ++tir_fates[candidate_fate_name(t.fate)];
+  EXPECT_EQ(tir_fates, set.tir_side_fates);
 }
 
 }  // namespace
