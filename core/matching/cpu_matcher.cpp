@@ -150,15 +150,25 @@ SearchResult best_of(const float* cost, int n, bool basin = false) {
 }
 
 // The trace's strongest local minima of a cost curve (strict on the left, so a flat bottom counts
-// once), best first.
+// once), best first; ties keep the lower disparity first, as the search's own best does.
 void record_minima(const float* cost, int n, int d0, CandidateTrace* t) {
-  std::vector<std::pair<float, int>> m;
-  for (int i = 1; i + 1 < n; ++i)
-    if (cost[i] < cost[i - 1] && cost[i] <= cost[i + 1]) m.emplace_back(cost[i], i);
-  std::sort(m.begin(), m.end());
-  for (int k = 0; k < CandidateTrace::kTraceMinima && k < static_cast<int>(m.size()); ++k) {
-    t->minima_d[k] = d0 + m[k].second;
-    t->minima_score[k] = 1.0 - m[k].first;
+  constexpr int K = CandidateTrace::kTraceMinima;
+  float c[K];
+  int at[K], m = 0;
+  for (int i = 1; i + 1 < n; ++i) {
+    if (!(cost[i] < cost[i - 1] && cost[i] <= cost[i + 1])) continue;
+    if (m == K && cost[i] >= c[K - 1]) continue;
+    int j = m < K ? m++ : K - 1;
+    for (; j > 0 && c[j - 1] > cost[i]; --j) {
+      c[j] = c[j - 1];
+      at[j] = at[j - 1];
+    }
+    c[j] = cost[i];
+    at[j] = i;
+  }
+  for (int k = 0; k < m; ++k) {
+    t->minima_d[k] = d0 + at[k];
+    t->minima_score[k] = 1.0 - c[k];
   }
 }
 
@@ -435,9 +445,9 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
     for (int d = dlo; d <= dhi; ++d)
       if (okr[p.x - d] && right_row.ok(p.x - d)) cost[0][d - dlo] = 1.f - dots[dhi - d];
     const SearchResult s = best_of(cost[0].data(), nd, opt.uniqueness_basin);
-    if (trace) record_minima(cost[0].data(), nd, dlo, &cur);
     const double score = 1.0 - s.cost;
     if (score < opt.min_score) { fate(p, CandidateFate::kScore, dlo + s.best); continue; }
+    if (trace) record_minima(cost[0].data(), nd, dlo, &cur);
     if (s.best == 0 || s.best == nd - 1) { fate(p, CandidateFate::kRangeEdge, dlo + s.best); continue; }
     const double uniq = s.second / std::max(s.cost, 1e-6);
     cur.score = score;

@@ -162,7 +162,8 @@ struct CandidateTrace {
   double rgb_dark = NAN, tir_dark = NAN;  // ... at <= 5
   int support = -1;
   /// The search's strongest local minima (integer disparity, similarity), best first, up to
-  /// kTraceMinima of them: what a joint (neighbour-consistent) choice could pick from.
+  /// kTraceMinima of them, for candidates past the similarity check: what a joint
+  /// (neighbour-consistent) choice could pick from.
   static constexpr int kTraceMinima = 4;
   double minima_d[kTraceMinima] = {NAN, NAN, NAN, NAN}, minima_score[kTraceMinima] = {NAN, NAN, NAN, NAN};
 };
