@@ -77,6 +77,7 @@ int run_llvip(const std::string& dir, const std::string& desc, double scale, int
     o.descriptor = kind;
     int total = 0;
     double w1 = 0, w2 = 0, ms = 0;
+    std::map<std::string, int> fates;
     for (const auto& n : names) {
       const cv::Mat vi = cv::imread(dir + "/vi/" + n, cv::IMREAD_GRAYSCALE);
       const cv::Mat ir = cv::imread(dir + "/ir/" + n, cv::IMREAD_GRAYSCALE);
@@ -84,6 +85,7 @@ int run_llvip(const std::string& dir, const std::string& desc, double scale, int
       std::printf("llvip %-4s %s scale=%.2f search=+-%d: candidates=%d matches=%d within1=%.3f within2=%.3f median=%.2fpx signed_median=%+.2fpx %.1fms\n",
                   kind.c_str(), n.c_str(), scale, search, s.candidates, s.matches, s.within_1px, s.within_2px,
                   s.median_error_px, s.median_signed_px, s.ms);
+      for (const auto& [name, n] : s.candidate_fates) fates[name] += n;
       total += s.matches;
       w1 += s.within_1px * s.matches;
       w2 += s.within_2px * s.matches;
@@ -91,6 +93,9 @@ int run_llvip(const std::string& dir, const std::string& desc, double scale, int
     }
     std::printf("llvip %-4s ALL: matches=%d within1=%.3f within2=%.3f mean_ms=%.1f\n", kind.c_str(), total,
                 total ? w1 / total : 0.0, total ? w2 / total : 0.0, ms / names.size());
+    std::printf("llvip %-4s fates:", kind.c_str());
+    for (const auto& [name, n] : fates) std::printf(" %s=%d", name.c_str(), n);
+    std::printf("\n");
   }
   return 0;
 }

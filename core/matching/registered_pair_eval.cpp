@@ -19,8 +19,12 @@ RegisteredPairStats evaluate_registered_pair(const cv::Mat& visible, const cv::M
   }
   RegisteredPairStats s;
   const double t0 = now_ms();
-  const auto m = match_rectified_both_sides(l, r, -search_px, search_px, options, &s.candidates);
+  std::vector<CandidateTrace> trace, tir_trace;
+  const auto m = match_rectified_both_sides(l, r, -search_px, search_px, options, &s.candidates, cv::Mat(), cv::Mat(),
+                                            &trace, &tir_trace);
   s.ms = now_ms() - t0;
+  for (const auto* tr : {&trace, &tir_trace})
+    for (const auto& t : *tr) ++s.candidate_fates[candidate_fate_name(t.fate)];
   s.matches = static_cast<int>(m.size());
   if (m.empty()) return s;
   std::vector<double> err, sgn;

@@ -3,7 +3,9 @@
 // pair is already rectified and every correct match has disparity 0. The matcher searches
 // [-search_px, +search_px] along the row; the error of a match is |disparity| (the search is 1-D,
 // so the vertical error is 0 by construction).
+#include <map>
 #include <opencv2/core.hpp>
+#include <string>
 
 #include "core/matching/cpu_matcher.hpp"
 
@@ -17,6 +19,7 @@ struct RegisteredPairStats {
   double median_error_px = 0;
   double median_signed_px = 0;  ///< median disparity: a registration offset of the pair shows here
   double ms = 0;          ///< matching time (descriptors + search), one thread
+  std::map<std::string, int> candidate_fates;  ///< both sides' candidates by fate (candidate_fate_name)
 };
 
 /// `visible`, `thermal`: 8-bit grey of the same size. `scale` resamples both first (0.5 turns

@@ -261,6 +261,11 @@ TEST(CpuMatcher, RegisteredLlvipPairsAreMatchedNearTheIdentity) {
       const cv::Mat ir = cv::imread(dir + "/ir/" + name, cv::IMREAD_GRAYSCALE);
       EXPECT_FALSE(vi.empty() || ir.empty()) << name;
       const RegisteredPairStats s = evaluate_registered_pair(vi, ir, 0.5, 16, o);
+      int fated = 0;
+      for (const auto& [name, n] : s.candidate_fates) fated += n;
+      EXPECT_EQ(fated, s.candidates) << name;
+      // Accepted on either side; a TIR-side one within 2 px of an RGB-side match is dropped.
+      EXPECT_GE(s.candidate_fates.count("accepted") ? s.candidate_fates.at("accepted") : 0, s.matches) << name;
       matches += s.matches;
       right += s.within_2px * s.matches;
     }
