@@ -3,6 +3,7 @@
 //   bench_matcher latency [--descriptor ...] [--runs N]   (one 640x512 pair, one core)
 //   bench_matcher latency --sequence DIR [--config F] [--every N]   (its keyframe pairs, one core)
 //   bench_matcher gates   --sequence DIR [--every N] [--config F] [--csv F]  (each candidate's fate vs GT, both sides)
+//   bench_matcher costs   --sequence DIR [--every N] [--mi-radius R] [--mi-bins B]  (windowed MI against the descriptor, same candidates)
 //   bench_matcher reach   --sequence DIR [--pair K]   (GT disparity histogram of the shared pixels)
 //   bench_matcher align   --sequence DIR [--pair K]   (GT-warped TIR against RGB: residual shifts)
 // Prints one line per pair / descriptor; nothing here is a test assertion.
@@ -24,6 +25,7 @@
 #include "core/io/image_io.hpp"
 #include "core/config/config.hpp"
 #include "core/matching/matching_options.hpp"
+#include "core/matching/mutual_information.hpp"
 #include "core/matching/prior_scoring.hpp"
 #include "core/matching/rectified_gt.hpp"
 #include "core/thermal/fieldscale.hpp"
@@ -386,6 +388,118 @@ int run_gates(const std::string& seq, int every, const MatchingOptions& mo, cons
   return 0;
 }
 
+/// The search's best over [dlo, dhi] of a similarity curve, and the uniqueness ratio of its cost
+/// 1 - s against the runner-up at least 2 px away (the matcher's rule).
+struct CurveBest {
+  int d = -1;
+  double score = NAN, uniqueness = NAN;
+};
+CurveBest best_of_curve(const std::vector<double>& sim, int dlo) {
+  CurveBest b;
+  int ib = -1;
+  for (size_t i = 0; i < sim.size(); ++i)
+    if (std::isfinite(sim[i]) && (ib < 0 || sim[i] > sim[ib])) ib = static_cast<int>(i);
+  if (ib < 0) return b;
+  double second = -1;
+  for (size_t i = 0; i < sim.size(); ++i)
+    if (std::isfinite(sim[i]) && std::abs(static_cast<int>(i) - ib) >= 2) second = std::max(second, sim[i]);
+  b.d = dlo + ib;
+  b.score = sim[ib];
+  b.uniqueness = (1.0 - second) / std::max(1.0 - sim[ib], 1e-6);
+  return b;
+}
+
+// Windowed mutual information (the fourth candidate cost) against the configured
+// descriptor on the same RGB-side candidates of the same pairs: how often each cost's best
+// disparity over the whole range is right, and how the uniqueness ratio sorts them.
+int run_costs(const std::string& seq, int every, const MatchingOptions& mo, const MutualInformationOptions& mio) {
+  const io::Dataset ds = io::Dataset::open(seq);
+  const std::vector<GtPair> ok = gt_pairs(ds);
+  const PairGeometry g = make_pair_geometry(ds.calibration(), mo);
+  const StereoRectifier& R = g.rectifier;
+  const SE3 T_r_l = R.T_l_r().inverse();
+  CpuMatcherOptions co = mo.cpu;
+  co.descriptor = mo.matcher.substr(4);
+  co.tir_candidates = false;
+  CpuMatcher matcher(co);
+  thermal::Fieldscale fs(mo.fieldscale);
+  const double min_d = mo.triangulation.sigma_disparity_px / std::max(mo.triangulation.max_rel_sigma, 1e-9);
+  long n = 0, right_desc = 0, right_mi = 0;
+  long accepted = 0, accepted_right = 0, accepted_agree = 0, accepted_agree_right = 0;
+  // Per cost: (uniqueness ratio, right) of every candidate, to compare the two rankings at equal counts.
+  std::vector<std::pair<double, bool>> ranked[2];
+  // The descriptor's ranking over the candidates where the two costs' bests agree (within 1 px).
+  std::vector<std::pair<double, bool>> agreeing;
+  size_t pairs = 0;
+  const double t0 = now_ms();
+  for (size_t k = 0; k < ok.size(); k += std::max(1, every), ++pairs) {
+    const GtPair& rec = ok[k];
+    const MatchRequest req = read_request(rec, fs);
+    const cv::Mat z0 = io::read_exr_depth(rec.depth.path);
+    std::vector<CandidateTrace> trace;
+    matcher.match_traced(req, g, &trace);
+    const RectifiedPair rp = matcher.rectify(req, g);
+    const PreparedImage L = prepare_image(rp.left, R.valid_left(), co), Rt = prepare_image(rp.right, R.valid_right(), co);
+    const WindowMutualInformation mi(rp.left, rp.right, mio);
+    const int dlo = static_cast<int>(std::ceil(rp.d_min)), dhi = static_cast<int>(std::floor(rp.d_max));
+    for (const auto& t : trace) {
+      if (t.fate == CandidateFate::kNoDescriptor || !std::isfinite(t.disparity)) continue;
+      Vec2 uv, rr;
+      if (!gt_rectified_match(R, T_r_l, z0, t.left, -1.0, &uv, &rr)) continue;
+      const double dgt = t.left.x() - rr.x();
+      if (dgt < min_d) continue;  // what the precision gate would drop anyway
+      const int x = static_cast<int>(t.left.x()), y = static_cast<int>(t.left.y());
+      std::vector<double> sim(dhi - dlo + 1, NAN);
+      for (int d = dlo; d <= dhi; ++d) {
+        const int xr = x - d;
+        if (xr < 0 || xr >= Rt.inner.cols || (!Rt.inner.empty() && !Rt.inner.at<uint8_t>(y, xr))) continue;
+        sim[d - dlo] = mi.similarity(x, xr, y);
+      }
+      const CurveBest b = best_of_curve(sim, dlo);
+      auto is_right = [dgt](double d) { return std::isfinite(d) && std::abs(d - dgt) <= std::max(1.0, 0.05 * dgt); };
+      const bool rd = is_right(t.disparity), rm = b.d >= 0 && is_right(b.d);
+      ++n;
+      right_desc += rd;
+      right_mi += rm;
+      // The descriptor's ratio is traced for candidates past its similarity floor only; the others
+      // rank last.
+      ranked[0].emplace_back(std::isfinite(t.uniqueness) ? t.uniqueness : 0.0, rd);
+      ranked[1].emplace_back(std::isfinite(b.uniqueness) ? b.uniqueness : 0.0, rm);
+      const bool agree = b.d >= 0 && std::abs(b.d - t.disparity) <= 1.0;
+      if (agree) agreeing.emplace_back(ranked[0].back());
+      if (t.fate == CandidateFate::kAccepted) {
+        ++accepted;
+        accepted_right += rd;
+        accepted_agree += agree;
+        accepted_agree_right += agree && rd;
+      }
+    }
+    std::fprintf(stderr, "\rcosts: pair %zu/%zu, %.0f s", k + 1, ok.size(), (now_ms() - t0) / 1000.0);
+  }
+  std::fprintf(stderr, "\n");
+  std::printf("costs %s every %d (%zu pairs): RGB-side candidates with GT d >= %.1f px: %ld\n", seq.c_str(), every, pairs,
+              min_d, n);
+  std::printf("  best over the range right (within max(1 px, 5%%) of GT): %s %.3f, MI (r %d, %d bins) %.3f\n",
+              co.descriptor.c_str(), n ? double(right_desc) / n : 0.0, mio.radius, mio.bins, n ? double(right_mi) / n : 0.0);
+  std::printf("  the matcher's accepted ones: %ld, right %.3f; of those where MI's best agrees within 1 px: %ld, right %.3f\n",
+              accepted, accepted ? double(accepted_right) / accepted : 0.0, accepted_agree,
+              accepted_agree ? double(accepted_agree_right) / accepted_agree : 0.0);
+  std::printf("  the N most unique (each cost's own uniqueness ratio): right rate %s | MI | %s where MI agrees (%zu)\n",
+              co.descriptor.c_str(), co.descriptor.c_str(), agreeing.size());
+  auto by_ratio = [](const auto& a, const auto& b) { return a.first > b.first; };
+  for (auto& r : ranked) std::stable_sort(r.begin(), r.end(), by_ratio);
+  std::stable_sort(agreeing.begin(), agreeing.end(), by_ratio);
+  auto rate = [](const std::vector<std::pair<double, bool>>& r, size_t top) -> double {
+    if (top > r.size()) return NAN;
+    return std::count_if(r.begin(), r.begin() + top, [](const auto& e) { return e.second; }) / double(top);
+  };
+  for (size_t top : {50, 100, 200, 500, 1000, 2000, 5000, 10000}) {
+    if (top > ranked[0].size()) break;
+    std::printf("    N %6zu: %.3f | %.3f | %.3f\n", top, rate(ranked[0], top), rate(ranked[1], top), rate(agreeing, top));
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -441,12 +555,24 @@ int main(int argc, char** argv) {
   std::string csv_path;
   gates->add_option("--csv", csv_path, "write every candidate that reached the similarity check, with its check values and GT disparity, here");
   gates->add_option("--config", config, "matching config (JSON); default: in-code defaults");
+  auto* costs = app.add_subcommand("costs", "windowed mutual information against the descriptor, same candidates (generated sequence)");
+  MutualInformationOptions mio;
+  costs->add_option("--sequence", seq, "generated sequence folder")->required();
+  costs->add_option("--every", every, "every Nth pair with depth and TIR");
+  costs->add_option("--config", config, "matching config (JSON); default: in-code defaults");
+  costs->add_option("--mi-radius", mio.radius, "MI window radius [px]");
+  costs->add_option("--mi-bins", mio.bins, "MI intensity levels");
   CLI11_PARSE(app, argc, argv);
   if (gates->parsed()) {
     cv::setNumThreads(1);
     MatchingOptions mo;
     if (!config.empty()) mo = config::load_file<MatchingOptions>(config);
     return run_gates(seq, every, mo, csv_path);
+  }
+  if (costs->parsed()) {
+    cv::setNumThreads(1);
+    const MatchingOptions mo = config.empty() ? MatchingOptions{} : config::load_file<MatchingOptions>(config);
+    return run_costs(seq, every, mo, mio);
   }
   if (align->parsed()) return run_align(seq, pair);
   if (reach->parsed()) return run_reach(seq, pair);

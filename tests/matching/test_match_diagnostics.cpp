@@ -8,6 +8,7 @@
 
 #include "core/matching/async_matcher.hpp"
 #include "core/matching/cpu_matcher.hpp"
+#include "core/matching/mutual_information.hpp"
 #include "core/matching/prior_scoring.hpp"
 #include "core/matching/rectified_gt.hpp"
 #include "core/matching/sgm_guide.hpp"
@@ -220,6 +221,37 @@ TEST(RectifiedGt, SimilarityAtTheTrueShiftIsTheSearchsBest) {
   EXPECT_GE(best_at_truth, n * 9 / 10);
   // Off the descriptor's support: no value.
   EXPECT_TRUE(std::isnan(similarity_at(L, Rt, 2.0, 1.0, 100)));
+}
+
+TEST(MutualInformation, APolarityFlipIsStillOneToOneAndTheTrueShiftWins) {
+  const int d_true = 11;
+  const Pair p = shifted_pair(d_true, 41);  // right: inverted, noisy, shifted by d_true
+  cv::Mat left_inverted;
+  cv::bitwise_not(p.left, left_inverted);
+  EXPECT_NEAR(WindowMutualInformation(p.left, p.left).similarity(100, 100, 100), 1.0, 1e-12);
+  // Inverted, one image still determines the other up to where the equalised levels' bin edges
+  // fall (not exactly mirrored: equalisation is a CDF, and ties sit on one side).
+  const WindowMutualInformation self(p.left, left_inverted);
+  EXPECT_GT(self.similarity(100, 100, 100), 0.8);
+  EXPECT_LT(self.similarity(100, 140, 100), 0.6);  // another place: mostly independent
+  const WindowMutualInformation mi(p.left, p.right);
+  int n = 0, best_at_truth = 0;
+  for (int y = 40; y < 200; y += 20)
+    for (int x = 60; x < 260; x += 20) {
+      int best = -1;
+      double best_s = -1;
+      for (int d = 0; d <= 30; ++d) {
+        const double s = mi.similarity(x, x - d, y);
+        if (s > best_s) best_s = s, best = d;
+      }
+      best_at_truth += best == d_true;
+      ++n;
+    }
+  EXPECT_GE(best_at_truth, n * 8 / 10);
+  // No value off the image or on a flat window.
+  EXPECT_TRUE(std::isnan(mi.similarity(5, 5, 100)));
+  const cv::Mat flat(240, 320, CV_8U, cv::Scalar(90));
+  EXPECT_TRUE(std::isnan(WindowMutualInformation(flat, p.right).similarity(100, 100, 100)));
 }
 
 TEST(CpuMatcherGates, RelativeSplitToleranceOnlyAddsMatchesAndCoarseLevelsOnlyRemove) {
