@@ -437,13 +437,18 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
     }
     if (dhi - dlo < 2) { fate(p, CandidateFate::kRangeEdge, NAN); continue; }
     const int nd = dhi - dlo + 1;
-    cost[0].assign(nd, 1.f);
+    cost[0].resize(nd);
     const uint8_t* okr = ok_r.ptr<uint8_t>(p.y);
     // Right pixels p.x - dhi .. p.x - dlo: dots[j] belongs to d = dhi - j.
     dots.resize(static_cast<size_t>(kParts) * nd);
     dots_along_row(dl.data(), right_row, n, p.x - dhi, nd, dots.data());
-    for (int d = dlo; d <= dhi; ++d)
-      if (okr[p.x - d] && right_row.ok(p.x - d)) cost[0][d - dlo] = 1.f - dots[dhi - d];
+    {
+      // Branch-free (vectorised): cost 1 where the right pixel has no descriptor on content.
+      const uint8_t* ok = okr + (p.x - dhi);
+      const float* en = right_row.energy_row() + (p.x - dhi);
+      float* cst = cost[0].data();
+      for (int j = 0; j < nd; ++j) cst[nd - 1 - j] = (ok[j] != 0) & (en[j] > 0.f) ? 1.f - dots[j] : 1.f;
+    }
     const SearchResult s = best_of(cost[0].data(), nd, opt.uniqueness_basin);
     const double score = 1.0 - s.cost;
     if (score < opt.min_score) { fate(p, CandidateFate::kScore, dlo + s.best); continue; }
