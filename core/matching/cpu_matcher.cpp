@@ -280,7 +280,8 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
 
 VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& left_in, const PreparedImage& right_in, double d_min,
                                                            double d_max, const CpuMatcherOptions& opt, int* candidates_out,
-                                                           std::vector<CandidateTrace>* trace) {
+                                                           std::vector<CandidateTrace>* trace, TraceDetail detail) {
+  const bool details = trace && detail == TraceDetail::kFull;
   const cv::Mat &left = left_in.image, &right = right_in.image;
   require(left.size() == right.size(), "match_rectified expects rectified images of one size");
   require(d_max >= d_min, "empty disparity range", {"", 0, "depth range"});
@@ -361,11 +362,11 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
   auto integral_of = [](const cv::Mat& m) { cv::Mat i; cv::integral(m / 255, i, CV_32S); return i; };
   const bool clip_check = opt.max_clipped_fraction < 1.0;
   cv::Mat sat_l, sat_r, dark_l, dark_r;
-  if (trace || clip_check) {
+  if (details || clip_check) {
     sat_l = integral_of(left >= opt.clip_level);
     sat_r = integral_of(right >= opt.clip_level);
   }
-  if (trace) {
+  if (details) {
     dark_l = integral_of(left <= 5);
     dark_r = integral_of(right <= 5);
   }
@@ -400,7 +401,7 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
     cur.noise_left = noise_l;
     cur.noise_right = noise_r;
     cur.rgb_gradient = std::hypot(gx.at<float>(p.y, p.x), gy.at<float>(p.y, p.x));
-    if (trace) {
+    if (details) {
       cur.rgb_sat = box_fraction(sat_l, p.x, p.y, r);
       cur.rgb_dark = box_fraction(dark_l, p.x, p.y, r);
     }
@@ -452,7 +453,7 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
     const SearchResult s = best_of(cost[0].data(), nd, opt.uniqueness_basin);
     const double score = 1.0 - s.cost;
     if (score < opt.min_score) { fate(p, CandidateFate::kScore, dlo + s.best); continue; }
-    if (trace) record_minima(cost[0].data(), nd, dlo, &cur);
+    if (details) record_minima(cost[0].data(), nd, dlo, &cur);
     if (s.best == 0 || s.best == nd - 1) { fate(p, CandidateFate::kRangeEdge, dlo + s.best); continue; }
     const double uniq = s.second / std::max(s.cost, 1e-6);
     cur.score = score;
@@ -506,7 +507,7 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
       fate(p, CandidateFate::kCurvature, disparity);
       continue;
     }
-    if (trace) {
+    if (details) {
       const int xi = std::clamp(static_cast<int>(std::lround(p.x - disparity)), 0, W - 1);
       cur.tir_gradient = std::hypot(rgx.at<float>(p.y, xi), rgy.at<float>(p.y, xi));
       cur.tir_sat = box_fraction(sat_r, xi, p.y, r);
@@ -695,7 +696,8 @@ namespace {
 // candidates on TIR edges: those are mostly shape and material boundaries, which the RGB image
 // shares more often than its own texture.
 std::vector<RectifiedMatch> match_prepared_tir_side(const PreparedImage& left, const PreparedImage& right, double d_min, double d_max,
-                                                    const CpuMatcherOptions& opt, int* candidates, std::vector<CandidateTrace>* trace) {
+                                                    const CpuMatcherOptions& opt, int* candidates, std::vector<CandidateTrace>* trace,
+                                                    TraceDetail detail) {
   // The sensor checks follow the modality, not the side: the candidate floor is now the TIR's,
   // the centre-edge check at the match the RGB's (with the RGB noise floor: a dark frame's
   // noise must not pass as the RGB edge a thermal edge is matched to).
@@ -705,7 +707,7 @@ std::vector<RectifiedMatch> match_prepared_tir_side(const PreparedImage& left, c
   o.min_tir_gradient = opt.min_gradient;
   o.noise_snr_tir = opt.noise_snr_rgb;
   if (opt.tir_grid_cell_px > 0) o.grid_cell_px = opt.tir_grid_cell_px;
-  auto rev = match_prepared(right.mirrored(), left.mirrored(), d_min, d_max, o, candidates, trace);
+  auto rev = match_prepared(right.mirrored(), left.mirrored(), d_min, d_max, o, candidates, trace, detail);
   const double W1 = left.image.cols - 1;
   for (auto& m : rev) {
     m.tir_side = true;
@@ -722,13 +724,13 @@ std::vector<RectifiedMatch> match_prepared_tir_side(const PreparedImage& left, c
 std::vector<RectifiedMatch> match_rectified_both_sides(const cv::Mat& left_image, const cv::Mat& right_image, double d_min, double d_max,
                                                        const CpuMatcherOptions& opt, int* candidates, const cv::Mat& valid_left,
                                                        const cv::Mat& valid_right, std::vector<CandidateTrace>* trace,
-                                                       std::vector<CandidateTrace>* tir_trace) {
+                                                       std::vector<CandidateTrace>* tir_trace, TraceDetail detail) {
   // Each image is prepared once; the TIR side uses their mirrored views.
   const PreparedImage left = prepare_image(left_image, valid_left, opt), right = prepare_image(right_image, valid_right, opt);
-  auto out = match_prepared(left, right, d_min, d_max, opt, candidates, trace);
+  auto out = match_prepared(left, right, d_min, d_max, opt, candidates, trace, detail);
   if (!opt.tir_candidates) return out;
   int tir_candidates = 0;
-  const auto rev = match_prepared_tir_side(left, right, d_min, d_max, opt, &tir_candidates, tir_trace);
+  const auto rev = match_prepared_tir_side(left, right, d_min, d_max, opt, &tir_candidates, tir_trace, detail);
   if (candidates) *candidates += tir_candidates;
   // The RGB-side matches run in row order: a duplicate lies within the rows y +- 2.
   const size_t n_rgb_side = out.size();
@@ -780,8 +782,9 @@ MatchSet CpuMatcher::match_traced(const MatchRequest& req, const PairGeometry& g
   std::vector<CandidateTrace>* tr = trace ? trace : &local;
   std::vector<CandidateTrace> tir_local;
   std::vector<CandidateTrace>& tir_trace = tir_trace_out ? *tir_trace_out : tir_local;
+  const TraceDetail detail = trace || tir_trace_out ? TraceDetail::kFull : TraceDetail::kFates;
   const auto rm = match_rectified_both_sides(pair.left, pair.right, pair.d_min, pair.d_max, options_, &set.candidates,
-                                             rect.valid_left(), rect.valid_right(), tr, &tir_trace);
+                                             rect.valid_left(), rect.valid_right(), tr, &tir_trace, detail);
   for (const auto& t : *tr) ++set.candidate_fates[candidate_fate_name(t.fate)];
   for (const auto& t : tir_trace) {
     ++set.tir_side_fates[candidate_fate_name(t.fate)];

@@ -168,6 +168,11 @@ struct CandidateTrace {
   double minima_d[kTraceMinima] = {NAN, NAN, NAN, NAN}, minima_score[kTraceMinima] = {NAN, NAN, NAN, NAN};
 };
 
+/// How much a trace records: the fates alone (and the check values that decide them), what the
+/// matcher's own rejection histogram needs, or also the diagnostics beside them (window
+/// saturation and darkness, the TIR gradient at the match, the cost minima) that cost time.
+enum class TraceDetail { kFates, kFull };
+
 /// Robust pixel-noise standard deviation of an 8-bit image (grey levels), from the image itself:
 /// Immerkaer's Laplacian-difference mask (blind to linear intensity ramps) with a median of its
 /// absolute response instead of the mean, so edges do not count as noise. `valid` (optional,
@@ -196,7 +201,8 @@ PreparedImage prepare_image(const cv::Mat& image, const cv::Mat& valid, const Cp
 /// match_rectified on prepared images (their descriptors built with `options`' descriptor settings).
 std::vector<RectifiedMatch> match_prepared(const PreparedImage& left, const PreparedImage& right, double d_min, double d_max,
                                            const CpuMatcherOptions& options, int* candidates = nullptr,
-                                           std::vector<CandidateTrace>* trace = nullptr);
+                                           std::vector<CandidateTrace>* trace = nullptr,
+                                           TraceDetail detail = TraceDetail::kFull);
 
 /// The matching core on an already rectified 8-bit pair, disparities in [d_min, d_max] (may be
 /// negative: used on the registered LLVIP pairs, where the truth is 0). `valid_left` /
@@ -218,7 +224,8 @@ std::vector<RectifiedMatch> match_rectified_both_sides(const cv::Mat& left, cons
                                                        const cv::Mat& valid_left = cv::Mat(),
                                                        const cv::Mat& valid_right = cv::Mat(),
                                                        std::vector<CandidateTrace>* trace = nullptr,
-                                                       std::vector<CandidateTrace>* tir_trace = nullptr);
+                                                       std::vector<CandidateTrace>* tir_trace = nullptr,
+                                                       TraceDetail detail = TraceDetail::kFull);
 
 /// What the CPU matcher searches: the rectified RGB (left) and TIR (right, destriped first when
 /// configured) images and the disparity range of the configured depths.
@@ -235,7 +242,8 @@ class CpuMatcher : public Matcher {
     return match_traced(request, geometry, nullptr);
   }
   /// match() with every candidate's fate in rectified coordinates (diagnostics, bench_matcher
-  /// gates); `tir_trace` (optional) gets the TIR-side candidates' (`left` = the TIR pixel).
+  /// gates); `tir_trace` (optional) gets the TIR-side candidates' (`left` = the TIR pixel). The
+  /// traces are TraceDetail::kFull when the caller asks for either, else fates only.
   MatchSet match_traced(const MatchRequest& request, const PairGeometry& geometry, std::vector<CandidateTrace>* trace,
                         std::vector<CandidateTrace>* tir_trace = nullptr);
   /// The pair as match() sees it (bench_matcher gates scores the GT disparity on it).

@@ -164,6 +164,27 @@ TEST(CandidateTrace, RecordsTheSearchsStrongestMinimaBestFirst) {
   EXPECT_GT(with_rivals, 0);
 }
 
+TEST(CandidateTrace, FatesOnlyTraceHasTheSameMatchesAndFatesWithoutTheDiagnostics) {
+  const Pair p = shifted_pair(15, 13);
+  const CpuMatcherOptions o;
+  const PreparedImage L = prepare_image(p.left, cv::Mat(), o), R = prepare_image(p.right, cv::Mat(), o);
+  std::vector<CandidateTrace> full, fates;
+  const auto m_full = match_prepared(L, R, 2, 60, o, nullptr, &full, TraceDetail::kFull);
+  const auto m_fates = match_prepared(L, R, 2, 60, o, nullptr, &fates, TraceDetail::kFates);
+  ASSERT_EQ(m_full.size(), m_fates.size());
+  ASSERT_GT(m_full.size(), 30u);
+  for (size_t i = 0; i < m_full.size(); ++i) EXPECT_EQ(m_full[i].disparity, m_fates[i].disparity);
+  ASSERT_EQ(full.size(), fates.size());
+  int with_minima = 0;
+  for (size_t i = 0; i < full.size(); ++i) {
+    EXPECT_EQ(full[i].fate, fates[i].fate);
+    EXPECT_EQ(full[i].left, fates[i].left);
+    EXPECT_TRUE(std::isnan(fates[i].rgb_dark) && std::isnan(fates[i].minima_d[0]));
+    with_minima += std::isfinite(full[i].minima_d[0]);
+  }
+  EXPECT_GT(with_minima, 30);
+}
+
 TEST(RectifiedGt, TheRightPixelSeesTheNearestSurface) {
   // Background at d = 10 and a foreground strip at d = 20 over left columns [100, 120).
   cv::Mat dmap(3, 200, CV_32F, cv::Scalar(10.0f));
