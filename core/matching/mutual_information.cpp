@@ -10,10 +10,10 @@ namespace vti::matching {
 namespace {
 cv::Mat quantise(const cv::Mat& img, int bins) {
   require(img.type() == CV_8UC1, "mutual information needs 8-bit grey images");
-  cv::Mat eq, q;
+  cv::Mat eq, q, lut(1, 256, CV_8U);
   cv::equalizeHist(img, eq);
-  eq.convertTo(q, CV_8U, bins / 256.0, 0.0);  // rounds: level 255 * bins/256 < bins
-  cv::min(q, bins - 1, q);
+  for (int i = 0; i < 256; ++i) lut.at<uint8_t>(i) = static_cast<uint8_t>(i * bins / 256);  // equal-width levels
+  cv::LUT(eq, lut, q);
   return q;
 }
 }  // namespace

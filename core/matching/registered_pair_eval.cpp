@@ -21,7 +21,7 @@ RegisteredPairStats evaluate_registered_pair(const cv::Mat& visible, const cv::M
   const double t0 = now_ms();
   std::vector<CandidateTrace> trace, tir_trace;
   const auto m = match_rectified_both_sides(l, r, -search_px, search_px, options, &s.candidates, cv::Mat(), cv::Mat(),
-                                            &trace, &tir_trace);
+                                            &trace, &tir_trace, TraceDetail::kFates);
   s.ms = now_ms() - t0;
   for (const auto* tr : {&trace, &tir_trace})
     for (const auto& t : *tr) ++s.candidate_fates[candidate_fate_name(t.fate)];
