@@ -8,6 +8,6 @@ vti_add_library(vti_matching
   DEPS vti_common vti_config vti_geometry vti_io vti_thermal ${OpenCV_LIBS} Threads::Threads)
 target_include_directories(vti_matching PUBLIC ${OpenCV_INCLUDE_DIRS})
 
-# Figures for README.md (LLVIP accuracy, one-core latency); built into build/bin.
-add_executable(bench_matcher bench_matcher.cpp)
+# Figures for README.md (LLVIP accuracy, one-core latency, candidates against the GT); built into build/bin.
+add_executable(bench_matcher bench_matcher.cpp bench_support.cpp bench_gates.cpp)
 target_link_libraries(bench_matcher PRIVATE vti_matching CLI11::CLI11)
