@@ -13,6 +13,64 @@ namespace vti::matching::bench {
 
 namespace {
 
+/// A generated sequence's pairs with GT, walked with the configured matcher: what gates and costs
+/// both set up.
+class GtWalk {
+ public:
+  GtWalk(const std::string& seq, const MatchingOptions& mo, bool tir_candidates)
+      : ds_(io::Dataset::open(seq)), pairs_(gt_pairs(ds_)), g_(make_pair_geometry(ds_.calibration(), mo)),
+        T_r_l_(g_.rectifier.T_l_r().inverse()), co_(matcher_options(mo, tir_candidates)), matcher_(co_), fs_(mo.fieldscale),
+        min_d_(mo.triangulation.sigma_disparity_px / std::max(mo.triangulation.max_rel_sigma, 1e-9)) {}
+
+  /// One pair as the matcher saw it, with its GT depth and the prepared rectified images.
+  struct Pair {
+    cv::Mat depth;
+    RectifiedPair rectified;
+    PreparedImage left, right;
+    std::vector<CandidateTrace> trace, tir_trace;  // full detail
+  };
+  Pair load(size_t k) {
+    Pair p;
+    const MatchRequest req = read_request(pairs_[k], fs_);
+    p.depth = io::read_exr_depth(pairs_[k].depth.path);
+    matcher_.match_traced(req, g_, &p.trace, co_.tir_candidates ? &p.tir_trace : nullptr);
+    p.rectified = matcher_.rectify(req, g_);
+    p.left = prepare_image(p.rectified.left, rectifier().valid_left(), co_);
+    p.right = prepare_image(p.rectified.right, rectifier().valid_right(), co_);
+    return p;
+  }
+  /// The GT disparity of a rectified-left pixel; NaN without GT.
+  double gt_disparity(const Pair& p, const Vec2& rect_left) const {
+    Vec2 uv, rr;
+    return gt_rectified_match(rectifier(), T_r_l_, p.depth, rect_left, -1.0, &uv, &rr) ? rect_left.x() - rr.x() : NAN;
+  }
+  cv::Mat gt_disparity_map(const Pair& p) const {
+    return matching::gt_disparity_map(rectifier(), T_r_l_, p.depth, p.rectified.left.size());
+  }
+
+  size_t size() const { return pairs_.size(); }
+  const StereoRectifier& rectifier() const { return g_.rectifier; }
+  const CpuMatcherOptions& options() const { return co_; }
+  /// The precision gate's disparity floor: sigma_disparity / max_rel_sigma.
+  double min_disparity() const { return min_d_; }
+
+ private:
+  static CpuMatcherOptions matcher_options(const MatchingOptions& mo, bool tir_candidates) {
+    CpuMatcherOptions co = mo.cpu;
+    co.descriptor = mo.matcher.substr(4);
+    co.tir_candidates = co.tir_candidates && tir_candidates;
+    return co;
+  }
+  io::Dataset ds_;
+  std::vector<GtPair> pairs_;
+  PairGeometry g_;
+  SE3 T_r_l_;
+  CpuMatcherOptions co_;
+  CpuMatcher matcher_;
+  thermal::Fieldscale fs_;
+  double min_d_;
+};
+
 /// One side's candidates against the GT, per fate: the `gates` table.
 struct GateCounts {
   explicit GateCounts(int nf) : total(nf), nogt(nf), right(nf), near(nf), near_right(nf), gt_similar(nf) {}
@@ -34,49 +92,32 @@ struct GateCounts {
 }  // namespace
 
 int run_gates(const std::string& seq, int every, const MatchingOptions& mo, const std::string& csv_path) {
-  const io::Dataset ds = io::Dataset::open(seq);
-  const std::vector<GtPair> ok = gt_pairs(ds);
-  const PairGeometry g = make_pair_geometry(ds.calibration(), mo);
-  const StereoRectifier& R = g.rectifier;
-  const SE3 T_r_l = R.T_l_r().inverse();
-  CpuMatcherOptions co = mo.cpu;
-  co.descriptor = mo.matcher.substr(4);
-  CpuMatcher matcher(co);
-  thermal::Fieldscale fs(mo.fieldscale);
+  GtWalk walk(seq, mo, true);
+  const CpuMatcherOptions& co = walk.options();
   const int nf = static_cast<int>(CandidateFate::kCount);
   GateCounts rgb_side(nf), tir_side(nf);
   FILE* csv = csv_path.empty() ? nullptr : std::fopen(csv_path.c_str(), "w");
   if (csv) std::fprintf(csv, "pair,x,y,fate,d,d_gt,score,uniqueness,split_dev,lr_diff,coarse_diff,gradient,support,guide,tir_grad,rgb_grad,curv,fine_cost,noise_l,noise_r,rgb_sat,tir_sat,rgb_dark,tir_dark,side,score_gt,m1,s1,m2,s2,m3,s3,m4,s4\n");
-  const double min_d = mo.triangulation.sigma_disparity_px / std::max(mo.triangulation.max_rel_sigma, 1e-9);
-  for (size_t k = 0; k < ok.size(); k += std::max(1, every)) {
-    const GtPair& rec = ok[k];
-    const MatchRequest req = read_request(rec, fs);
-    const cv::Mat z0 = io::read_exr_depth(rec.depth.path);
-    std::vector<CandidateTrace> trace, tir_trace;
-    matcher.match_traced(req, g, &trace, &tir_trace);
-    const RectifiedPair rp = matcher.rectify(req, g);
-    const PreparedImage L = prepare_image(rp.left, R.valid_left(), co), Rt = prepare_image(rp.right, R.valid_right(), co);
-    const cv::Mat dmap = tir_trace.empty() ? cv::Mat() : gt_disparity_map(R, T_r_l, z0, rp.left.size());
+  const double min_d = walk.min_disparity();
+  for (size_t k = 0; k < walk.size(); k += std::max(1, every)) {
+    const GtWalk::Pair pair = walk.load(k);
+    const RectifiedPair& rp = pair.rectified;
+    const cv::Mat dmap = pair.tir_trace.empty() ? cv::Mat() : walk.gt_disparity_map(pair);
     for (int side = 0; side < 2; ++side) {
       GateCounts& c = side == 0 ? rgb_side : tir_side;
-      for (const auto& t : side == 0 ? trace : tir_trace) {
+      for (const auto& t : side == 0 ? pair.trace : pair.tir_trace) {
         const int f = static_cast<int>(t.fate);
         ++c.total[f];
         // The candidate's GT disparity; side 0: t.left is the RGB pixel, side 1: the TIR pixel.
-        double dgt = NAN;
-        if (side == 0) {
-          Vec2 uv, rr;
-          if (gt_rectified_match(R, T_r_l, z0, t.left, -1.0, &uv, &rr)) dgt = t.left.x() - rr.x();
-        } else {
-          dgt = gt_disparity_of_right_pixel(dmap, t.left.x(), static_cast<int>(t.left.y()), rp.d_min, rp.d_max);
-        }
+        const double dgt = side == 0 ? walk.gt_disparity(pair, t.left)
+                                     : gt_disparity_of_right_pixel(dmap, t.left.x(), static_cast<int>(t.left.y()), rp.d_min, rp.d_max);
         if (!std::isfinite(dgt)) {
           ++c.nogt[f];
           continue;
         }
         const int y = static_cast<int>(t.left.y());
         const double x_l = side == 0 ? t.left.x() : t.left.x() + dgt, x_r = x_l - dgt;
-        const double score_gt = similarity_at(L, Rt, x_l, x_r, y);
+        const double score_gt = similarity_at(pair.left, pair.right, x_l, x_r, y);
         c.gt_similar[f] += score_gt >= co.min_score;
         const bool is_right = std::isfinite(t.disparity) && std::abs(t.disparity - dgt) < 0.05 * dgt;
         c.right[f] += is_right;
@@ -138,17 +179,9 @@ CurveBest best_of_curve(const std::vector<double>& sim, int dlo) {
 // descriptor on the same RGB-side candidates of the same pairs: how often each cost's best
 // disparity over the whole range is right, and how the uniqueness ratio sorts them.
 int run_costs(const std::string& seq, int every, const MatchingOptions& mo, const MutualInformationOptions& mio) {
-  const io::Dataset ds = io::Dataset::open(seq);
-  const std::vector<GtPair> ok = gt_pairs(ds);
-  const PairGeometry g = make_pair_geometry(ds.calibration(), mo);
-  const StereoRectifier& R = g.rectifier;
-  const SE3 T_r_l = R.T_l_r().inverse();
-  CpuMatcherOptions co = mo.cpu;
-  co.descriptor = mo.matcher.substr(4);
-  co.tir_candidates = false;
-  CpuMatcher matcher(co);
-  thermal::Fieldscale fs(mo.fieldscale);
-  const double min_d = mo.triangulation.sigma_disparity_px / std::max(mo.triangulation.max_rel_sigma, 1e-9);
+  GtWalk walk(seq, mo, false);
+  const CpuMatcherOptions& co = walk.options();
+  const double min_d = walk.min_disparity();
   long n = 0, right_desc = 0, right_mi = 0;
   long accepted = 0, accepted_right = 0, accepted_agree = 0, accepted_agree_right = 0;
   // Per cost: (uniqueness ratio, right) of every candidate, to compare the two rankings at equal counts.
@@ -157,22 +190,16 @@ int run_costs(const std::string& seq, int every, const MatchingOptions& mo, cons
   std::vector<std::pair<double, bool>> agreeing;
   size_t pairs = 0;
   const double t0 = now_ms();
-  for (size_t k = 0; k < ok.size(); k += std::max(1, every), ++pairs) {
-    const GtPair& rec = ok[k];
-    const MatchRequest req = read_request(rec, fs);
-    const cv::Mat z0 = io::read_exr_depth(rec.depth.path);
-    std::vector<CandidateTrace> trace;
-    matcher.match_traced(req, g, &trace);
-    const RectifiedPair rp = matcher.rectify(req, g);
-    const PreparedImage L = prepare_image(rp.left, R.valid_left(), co), Rt = prepare_image(rp.right, R.valid_right(), co);
+  for (size_t k = 0; k < walk.size(); k += std::max(1, every), ++pairs) {
+    const GtWalk::Pair pair = walk.load(k);
+    const RectifiedPair& rp = pair.rectified;
+    const PreparedImage& Rt = pair.right;
     const WindowMutualInformation mi(rp.left, rp.right, mio);
     const int dlo = static_cast<int>(std::ceil(rp.d_min)), dhi = static_cast<int>(std::floor(rp.d_max));
-    for (const auto& t : trace) {
+    for (const auto& t : pair.trace) {
       if (t.fate == CandidateFate::kNoDescriptor || !std::isfinite(t.disparity)) continue;
-      Vec2 uv, rr;
-      if (!gt_rectified_match(R, T_r_l, z0, t.left, -1.0, &uv, &rr)) continue;
-      const double dgt = t.left.x() - rr.x();
-      if (dgt < min_d) continue;  // what the precision gate would drop anyway
+      const double dgt = walk.gt_disparity(pair, t.left);
+      if (!(dgt >= min_d)) continue;  // no GT, or what the precision gate would drop anyway
       const int x = static_cast<int>(t.left.x()), y = static_cast<int>(t.left.y());
       std::vector<double> sim(dhi - dlo + 1, NAN);
       for (int d = dlo; d <= dhi; ++d) {
@@ -199,7 +226,7 @@ int run_costs(const std::string& seq, int every, const MatchingOptions& mo, cons
         accepted_agree_right += agree && rd;
       }
     }
-    std::fprintf(stderr, "\rcosts: pair %zu/%zu, %.0f s", k + 1, ok.size(), (now_ms() - t0) / 1000.0);
+    std::fprintf(stderr, "\rcosts: pair %zu/%zu, %.0f s", k + 1, walk.size(), (now_ms() - t0) / 1000.0);
   }
   std::fprintf(stderr, "\n");
   std::printf("costs %s every %d (%zu pairs): RGB-side candidates with GT d >= %.1f px: %ld\n", seq.c_str(), every, pairs,
