@@ -99,10 +99,15 @@ int run_gates(const std::string& seq, int every, const MatchingOptions& mo, cons
   FILE* csv = csv_path.empty() ? nullptr : std::fopen(csv_path.c_str(), "w");
   if (csv) std::fprintf(csv, "pair,x,y,fate,d,d_gt,score,uniqueness,split_dev,lr_diff,coarse_diff,gradient,support,guide,tir_grad,rgb_grad,curv,fine_cost,noise_l,noise_r,rgb_sat,tir_sat,rgb_dark,tir_dark,side,score_gt,m1,s1,m2,s2,m3,s3,m4,s4\n");
   const double min_d = walk.min_disparity();
+  // Per pair, both sides: candidates whose best is right at a disparity the precision gate keeps
+  // (what a perfect filter could keep), and the accepted ones there.
+  std::vector<double> right_per_pair, accepted_per_pair;
   for (size_t k = 0; k < walk.size(); k += std::max(1, every)) {
     const GtWalk::Pair pair = walk.load(k);
     const RectifiedPair& rp = pair.rectified;
     const cv::Mat dmap = pair.tir_trace.empty() ? cv::Mat() : walk.gt_disparity_map(pair);
+    right_per_pair.push_back(0);
+    accepted_per_pair.push_back(0);
     for (int side = 0; side < 2; ++side) {
       GateCounts& c = side == 0 ? rgb_side : tir_side;
       for (const auto& t : side == 0 ? pair.trace : pair.tir_trace) {
@@ -124,13 +129,14 @@ int run_gates(const std::string& seq, int every, const MatchingOptions& mo, cons
         if (dgt >= min_d) {
           ++c.near[f];
           c.near_right[f] += is_right;
+          right_per_pair.back() += is_right;
+          accepted_per_pair.back() += t.fate == CandidateFate::kAccepted;
         }
-        if (csv && std::isfinite(t.score))
+        if (csv && std::isfinite(t.score)) {
           std::fprintf(csv, "%zu,%.1f,%.1f,%d,%.3f,%.3f,%.4f,%.3f,%.3f,%.3f,%.3f,%.2f,%d,%.3f,%.2f,%.2f,%.4f,%.4f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%d,%.4f",
                        k, t.left.x(), t.left.y(), f, t.disparity, dgt, t.score, t.uniqueness, t.split_dev, t.lr_diff,
                        t.coarse_diff, t.gradient, t.support, t.guide, t.tir_gradient, t.rgb_gradient, t.curvature, t.fine_cost,
                        t.noise_left, t.noise_right, t.rgb_sat, t.tir_sat, t.rgb_dark, t.tir_dark, side, score_gt);
-        if (csv && std::isfinite(t.score)) {
           for (int m = 0; m < CandidateTrace::kTraceMinima; ++m) std::fprintf(csv, ",%.0f,%.4f", t.minima_d[m], t.minima_score[m]);
           std::fprintf(csv, "\n");
         }
@@ -143,9 +149,18 @@ int run_gates(const std::string& seq, int every, const MatchingOptions& mo, cons
       }
     }
   }
-  std::printf("gates %s every %d\n", seq.c_str(), every);
+  std::printf("gates %s every %d (%zu pairs)\n", seq.c_str(), every, right_per_pair.size());
   rgb_side.print("RGB", min_d, co.min_score);
   if (co.tir_candidates) tir_side.print("TIR", min_d, co.min_score);
+  if (!right_per_pair.empty()) {
+    auto median = [](std::vector<double> v) {
+      std::sort(v.begin(), v.end());
+      return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+    };
+    std::printf("  per pair, both sides, GT d >= %.1f px: search's best right median %.1f (min %.0f, max %.0f); accepted median %.1f\n",
+                min_d, median(right_per_pair), *std::min_element(right_per_pair.begin(), right_per_pair.end()),
+                *std::max_element(right_per_pair.begin(), right_per_pair.end()), median(accepted_per_pair));
+  }
   if (csv) std::fclose(csv);
   return 0;
 }
