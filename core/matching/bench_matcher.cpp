@@ -50,7 +50,8 @@ int run_llvip(const std::string& dir, const std::string& desc, double scale, int
     o.descriptor = kind;
     int total = 0;
     double w1 = 0, w2 = 0, ms = 0;
-    std::map<std::string, int> fates;
+    std::map<std::string, int> fates, fates_right;
+    int searched = 0, best_right = 0;
     for (const auto& n : names) {
       const cv::Mat vi = cv::imread(dir + "/vi/" + n, cv::IMREAD_GRAYSCALE);
       const cv::Mat ir = cv::imread(dir + "/ir/" + n, cv::IMREAD_GRAYSCALE);
@@ -59,6 +60,9 @@ int run_llvip(const std::string& dir, const std::string& desc, double scale, int
                   kind.c_str(), n.c_str(), scale, search, s.candidates, s.matches, s.within_1px, s.within_2px,
                   s.median_error_px, s.median_signed_px, s.ms);
       for (const auto& [name, n] : s.candidate_fates) fates[name] += n;
+      for (const auto& [name, n] : s.fates_best_within_2px) fates_right[name] += n;
+      searched += s.searched;
+      best_right += s.best_within_2px;
       total += s.matches;
       w1 += s.within_1px * s.matches;
       w2 += s.within_2px * s.matches;
@@ -66,8 +70,12 @@ int run_llvip(const std::string& dir, const std::string& desc, double scale, int
     }
     std::printf("llvip %-4s ALL: matches=%d within1=%.3f within2=%.3f mean_ms=%.1f\n", kind.c_str(), total,
                 total ? w1 / total : 0.0, total ? w2 / total : 0.0, ms / names.size());
+    std::printf("llvip %-4s searched candidates %d, their best within 2 px %d (%.3f)\n", kind.c_str(), searched, best_right,
+                searched ? double(best_right) / searched : 0.0);
     std::printf("llvip %-4s fates:", kind.c_str());
     for (const auto& [name, n] : fates) std::printf(" %s=%d", name.c_str(), n);
+    std::printf("\nllvip %-4s fates of those whose best is within 2 px:", kind.c_str());
+    for (const auto& [name, n] : fates_right) std::printf(" %s=%d", name.c_str(), n);
     std::printf("\n");
   }
   return 0;

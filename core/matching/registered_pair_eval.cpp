@@ -24,7 +24,14 @@ RegisteredPairStats evaluate_registered_pair(const cv::Mat& visible, const cv::M
                                             &trace, &tir_trace, TraceDetail::kFates);
   s.ms = now_ms() - t0;
   for (const auto* tr : {&trace, &tir_trace})
-    for (const auto& t : *tr) ++s.candidate_fates[candidate_fate_name(t.fate)];
+    for (const auto& t : *tr) {
+      ++s.candidate_fates[candidate_fate_name(t.fate)];
+      if (!std::isfinite(t.disparity)) continue;
+      ++s.searched;
+      if (std::abs(t.disparity) > 2.0) continue;
+      ++s.best_within_2px;
+      ++s.fates_best_within_2px[candidate_fate_name(t.fate)];
+    }
   s.matches = static_cast<int>(m.size());
   if (m.empty()) return s;
   std::vector<double> err, sgn;
