@@ -264,6 +264,13 @@ TEST(CpuMatcher, RegisteredLlvipPairsAreMatchedNearTheIdentity) {
       int fated = 0;
       for (const auto& [name, n] : s.candidate_fates) fated += n;
       EXPECT_EQ(fated, s.candidates) << name;
+      // The ceiling: candidates whose search's best is right, by fate.
+      int right_fated = 0;
+      for (const auto& [fate, n] : s.fates_best_within_2px) right_fated += n;
+      EXPECT_EQ(right_fated, s.best_within_2px) << name;
+      EXPECT_LE(s.best_within_2px, s.searched) << name;
+      EXPECT_LE(s.searched, s.candidates) << name;
+      EXPECT_GT(s.best_within_2px, s.searched / 5) << name;  // far above a uniform guess over +-16 px (15%)
       // Accepted on either side; a TIR-side one within 2 px of an RGB-side match is dropped.
       EXPECT_GE(s.candidate_fates.count("accepted") ? s.candidate_fates.at("accepted") : 0, s.matches) << name;
       matches += s.matches;
