@@ -306,6 +306,7 @@ int main(int argc, char** argv) {
     s->add_option("--min-score", opt.min_score, "minimum similarity");
     s->add_option("--split", opt.split_tolerance_px, "half-window agreement tolerance [px] (0 = off)");
     s->add_option("--tir-gradient", opt.min_tir_gradient, "TIR centre gradient floor (0 = off)");
+    s->add_option("--tir-candidate-gradient", opt.tir_candidate_gradient, "TIR-side candidates' gradient floor");
     s->add_option("--lr", opt.lr_tolerance_px, "left-right tolerance [px]");
     s->add_option("--subpixel-step", opt.subpixel_step, "fine sub-pixel search step (0 = parabola)");
     s->add_option("--coarse", opt.coarse_tolerance_px, "half-resolution agreement tolerance [px] (0 = off)");

@@ -702,7 +702,7 @@ std::vector<RectifiedMatch> match_prepared_tir_side(const PreparedImage& left, c
   // the centre-edge check at the match the RGB's (with the RGB noise floor: a dark frame's
   // noise must not pass as the RGB edge a thermal edge is matched to).
   CpuMatcherOptions o = opt;
-  o.min_gradient = opt.min_tir_gradient;
+  o.min_gradient = opt.tir_candidate_gradient;
   o.noise_snr_rgb = opt.noise_snr_tir;
   o.min_tir_gradient = opt.min_gradient;
   o.noise_snr_tir = opt.noise_snr_rgb;

@@ -33,7 +33,8 @@ struct CpuMatcherOptions {
   int min_support = 4;              // neighbouring matches at a compatible disparity required; 0 = off
   double support_radius_px = 40.0;  // neighbourhood of the support check (rectified RGB) [px]
   double support_slope = 0.15;      // allowed disparity change per pixel of distance (slanted surfaces)
-  double min_tir_gradient = 8.0;    // TIR gradient floor at the matched centre (0..255 scale); 0 = off
+  double min_tir_gradient = 4.0;    // TIR gradient floor at the matched centre (0..255 scale); 0 = off
+  double tir_candidate_gradient = 8.0;  // TIR-side candidates: the TIR gradient a candidate needs (0..255 scale)
   double max_orientation_diff_deg = 25.0;  // RGB/TIR edge orientation agreement at the centre
   double subpixel_step = 0.125;       // fine search step on interpolated descriptors [px]; 0 = parabola only
   int guide_level = 0;              // SGM disparity guide on this pyramid level (2 = quarter size); 0 = off
@@ -77,6 +78,9 @@ struct CpuMatcherOptions {
             0.0, 0.5);
     v.field("min_tir_gradient", min_tir_gradient,
             "the TIR gradient at the matched pixel must reach this (0..255 scale, like min_gradient); 0 = off", 0.0, 255.0);
+    v.field("tir_candidate_gradient", tir_candidate_gradient,
+            "TIR-side candidates (tir_candidates): the TIR gradient floor of a candidate (0..255 scale, like min_gradient)",
+            0.0, 255.0);
     v.field("max_orientation_diff_deg", max_orientation_diff_deg,
             "RGB and TIR edge orientations (mod 180) at the match must agree within this [deg] (with min_tir_gradient)",
             0.0, 90.0);

@@ -280,11 +280,11 @@ TEST(CpuMatcher, RegisteredLlvipPairsAreMatchedNearTheIdentity) {
     return matches;
   };
   double w = 0;
-  // The defaults keep nothing here (README: ngf2's broad cost minima on these smooth real pairs
-  // fail the uniqueness ratio); whatever they keep must be right.
-  if (pooled(CpuMatcherOptions{}, &w) > 0) {
-    EXPECT_GE(w, 0.8);
-  }
+  // The defaults (measured: 5 matches, all within 2 px; most candidates end at the uniqueness
+  // ratio, README: ngf2's broad cost minima on these smooth real pairs). With the TIR centre
+  // floor at 8, as before the twelfth session, they kept none.
+  ASSERT_GE(pooled(CpuMatcherOptions{}, &w), 5);
+  EXPECT_GE(w, 0.8);
   // ngf2 with its coarse half at 0.7 (measured: 7 matches, all within 1 px).
   CpuMatcherOptions light = CpuMatcherOptions{};
   light.ngf2_coarse_weight = 0.7;

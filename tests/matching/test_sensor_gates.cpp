@@ -206,6 +206,7 @@ TEST(CpuMatcher, TirSideCandidatesKeepTheRgbNoiseFloor) {
   const MatchRequest req = pp.request(scene, 4.0, 0.0);
   CpuMatcherOptions floor_on = without_sensor_checks();
   floor_on.min_tir_gradient = 4;
+  floor_on.tir_candidate_gradient = 4;  // the weak half's thermal edges become TIR-side candidates
   floor_on.noise_snr_rgb = 6.0;
   floor_on.tir_candidates = true;
   CpuMatcherOptions floor_off = floor_on;
