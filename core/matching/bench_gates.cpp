@@ -33,10 +33,12 @@ class GtWalk {
     Pair p;
     const MatchRequest req = read_request(pairs_[k], fs_);
     p.depth = io::read_exr_depth(pairs_[k].depth.path);
-    matcher_.match_traced(req, g_, &p.trace, co_.tir_candidates ? &p.tir_trace : nullptr);
+    // What match_traced runs, on images prepared once here and kept for the GT similarity.
     p.rectified = matcher_.rectify(req, g_);
     p.left = prepare_image(p.rectified.left, rectifier().valid_left(), co_);
     p.right = prepare_image(p.rectified.right, rectifier().valid_right(), co_);
+    match_prepared_both_sides(p.left, p.right, p.rectified.d_min, p.rectified.d_max, co_, nullptr, &p.trace,
+                              co_.tir_candidates ? &p.tir_trace : nullptr);
     return p;
   }
   /// The GT disparity of a rectified-left pixel; NaN without GT.

@@ -481,8 +481,7 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
       fine_at.clear();
       for (int i = -steps; i <= steps; ++i) {
         const double xr = p.x - (d1 + i * opt.subpixel_step);
-        const int x0 = static_cast<int>(std::floor(xr));
-        if (!R.valid(x0, p.y) || !R.valid(x0 + 1, p.y) || !okr[std::min(W - 1, x0 + 1)] || !okr[x0]) continue;
+        if (!right_in.subpixel_window_on_content(xr, p.y)) continue;
         fine_x.push_back(xr);
         fine_at.push_back(i + steps);
       }
@@ -726,7 +725,13 @@ std::vector<RectifiedMatch> match_rectified_both_sides(const cv::Mat& left_image
                                                        const cv::Mat& valid_right, std::vector<CandidateTrace>* trace,
                                                        std::vector<CandidateTrace>* tir_trace, TraceDetail detail) {
   // Each image is prepared once; the TIR side uses their mirrored views.
-  const PreparedImage left = prepare_image(left_image, valid_left, opt), right = prepare_image(right_image, valid_right, opt);
+  return match_prepared_both_sides(prepare_image(left_image, valid_left, opt), prepare_image(right_image, valid_right, opt), d_min,
+                                   d_max, opt, candidates, trace, tir_trace, detail);
+}
+
+std::vector<RectifiedMatch> match_prepared_both_sides(const PreparedImage& left, const PreparedImage& right, double d_min, double d_max,
+                                                      const CpuMatcherOptions& opt, int* candidates, std::vector<CandidateTrace>* trace,
+                                                      std::vector<CandidateTrace>* tir_trace, TraceDetail detail) {
   auto out = match_prepared(left, right, d_min, d_max, opt, candidates, trace, detail);
   if (!opt.tir_candidates) return out;
   int tir_candidates = 0;

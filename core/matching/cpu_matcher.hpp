@@ -4,6 +4,7 @@
 // TIR image over the disparity range implied by the depth range, with a modality-robust dense
 // descriptor (dense_descriptor.hpp), parabolic sub-pixel refinement, a uniqueness ratio and a
 // left-right consistency check.
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -198,6 +199,12 @@ struct PreparedImage {
 
   /// The same image mirrored (x -> cols - 1 - x): every field flipped, g_x negated.
   PreparedImage mirrored() const;
+  /// A descriptor at the sub-pixel column x of row y (interpolated between floor(x) and the next
+  /// column) has both columns' full windows on image content.
+  bool subpixel_window_on_content(double x, int y) const {
+    const int x0 = static_cast<int>(std::floor(x));
+    return descriptor->valid(x0, y) && descriptor->valid(x0 + 1, y) && inner.at<uint8_t>(y, x0) && inner.at<uint8_t>(y, x0 + 1);
+  }
 };
 /// `valid` (CV_8U, optional): where the image has content.
 PreparedImage prepare_image(const cv::Mat& image, const cv::Mat& valid, const CpuMatcherOptions& options);
@@ -230,6 +237,14 @@ std::vector<RectifiedMatch> match_rectified_both_sides(const cv::Mat& left, cons
                                                        std::vector<CandidateTrace>* trace = nullptr,
                                                        std::vector<CandidateTrace>* tir_trace = nullptr,
                                                        TraceDetail detail = TraceDetail::kFull);
+
+/// match_rectified_both_sides on images prepared with `options` (prepare_image); the TIR side
+/// takes their mirrored() views.
+std::vector<RectifiedMatch> match_prepared_both_sides(const PreparedImage& left, const PreparedImage& right, double d_min,
+                                                      double d_max, const CpuMatcherOptions& options, int* candidates = nullptr,
+                                                      std::vector<CandidateTrace>* trace = nullptr,
+                                                      std::vector<CandidateTrace>* tir_trace = nullptr,
+                                                      TraceDetail detail = TraceDetail::kFull);
 
 /// What the CPU matcher searches: the rectified RGB (left) and TIR (right, destriped first when
 /// configured) images and the disparity range of the configured depths.

@@ -49,12 +49,7 @@ double gt_disparity_of_right_pixel(const cv::Mat& dmap, double x_r, int y, doubl
 }
 
 double similarity_at(const PreparedImage& left, const PreparedImage& right, double x_l, double x_r, int y) {
-  auto on_content = [y](const PreparedImage& p, double x) {
-    const int x0 = static_cast<int>(std::floor(x));
-    if (!p.descriptor->valid(x0, y) || !p.descriptor->valid(x0 + 1, y)) return false;
-    return p.inner.empty() || (p.inner.at<uint8_t>(y, x0) && p.inner.at<uint8_t>(y, x0 + 1));
-  };
-  if (!on_content(left, x_l) || !on_content(right, x_r)) return NAN;
+  if (!left.subpixel_window_on_content(x_l, y) || !right.subpixel_window_on_content(x_r, y)) return NAN;
   const DenseDescriptor &l = *left.descriptor, &r = *right.descriptor;
   std::vector<float> a(l.size()), b(r.size());
   if (l.extract_subpixel(x_l, y, a.data()) <= 0 || r.extract_subpixel(x_r, y, b.data()) <= 0) return NAN;
