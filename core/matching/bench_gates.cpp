@@ -221,7 +221,7 @@ int run_costs(const std::string& seq, int every, const MatchingOptions& mo, cons
       std::vector<double> sim(dhi - dlo + 1, NAN);
       for (int d = dlo; d <= dhi; ++d) {
         const int xr = x - d;
-        if (xr < 0 || xr >= Rt.inner.cols || (!Rt.inner.empty() && !Rt.inner.at<uint8_t>(y, xr))) continue;
+        if (xr < 0 || xr >= Rt.inner.cols || !Rt.inner.at<uint8_t>(y, xr)) continue;  // prepare_image always fills inner
         sim[d - dlo] = mi.similarity(x, xr, y);
       }
       const CurveBest b = best_of_curve(sim, dlo);
