@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
+#include <unordered_map>
 
 #include "core/common/error.hpp"
 #include "core/common/simd_clones.hpp"
@@ -227,6 +228,24 @@ const char* candidate_fate_name(CandidateFate f) {
   return i >= 0 && i < static_cast<int>(CandidateFate::kCount) ? names[i] : "?";
 }
 
+namespace {
+
+// The descriptors of levels 1..levels of the image's pyramid, with `p`'s descriptor settings.
+std::vector<std::shared_ptr<const DenseDescriptor>> coarse_descriptors(const cv::Mat& image, const PreparedImage& p, int levels) {
+  std::vector<std::shared_ptr<const DenseDescriptor>> out;
+  cv::Mat level = image;
+  for (int l = 1; l <= levels; ++l) {
+    cv::Mat down;
+    cv::pyrDown(level, down);
+    level = down;
+    out.push_back(std::make_shared<const DenseDescriptor>(level, parse_descriptor_kind(p.descriptor_kind), static_cast<float>(p.ngf_eps),
+                                                          static_cast<float>(p.ngf2_coarse_weight)));
+  }
+  return out;
+}
+
+}  // namespace
+
 PreparedImage prepare_image(const cv::Mat& image, const cv::Mat& valid, const CpuMatcherOptions& opt) {
   require(image.type() == CV_8UC1, "match_rectified expects CV_8UC1 images");
   PreparedImage p;
@@ -251,6 +270,7 @@ PreparedImage prepare_image(const cv::Mat& image, const cv::Mat& valid, const Cp
   }
   // The image's own pixel noise (grey levels), for the noise-relative floors and the trace.
   p.noise_sigma = estimate_noise_sigma(image, p.inner);
+  if (opt.coarse_tolerance_px > 0) p.coarse = coarse_descriptors(image, p, std::max(1, opt.coarse_levels));
   return p;
 }
 
@@ -267,7 +287,49 @@ PreparedImage PreparedImage::mirrored() const {
   m.gx = -m.gx;
   cv::flip(gy, m.gy, 1);
   m.descriptor = std::make_shared<const DenseDescriptor>(descriptor->mirrored());
+  // Built anew from the mirrored image: pyrDown commutes with the mirror only on odd widths.
+  if (!coarse.empty()) m.coarse = coarse_descriptors(m.image, m, static_cast<int>(coarse.size()));
   return m;
+}
+
+namespace {
+
+// Only the gradient across the epipolar line (x) constrains a row search; an edge parallel to
+// the row slides along it (aperture problem), so candidates are ranked by |g_x| with a penalty
+// when the edge runs near-horizontally.
+inline float ranked_gradient(float gx, float gy) { return std::abs(gx) * std::min(1.f, 2.f * std::abs(gx) / (std::abs(gy) + 1e-3f)); }
+
+}  // namespace
+
+std::vector<cv::Point> select_candidates(const PreparedImage& left, const CpuMatcherOptions& opt) {
+  // The strongest ranked gradient per grid cell: coverage over the whole image.
+  const int W = left.image.cols, H = left.image.rows, c = opt.grid_cell_px, r = left.descriptor->radius();
+  cv::Mat mag(left.image.size(), CV_32F);
+  for (int y = 0; y < H; ++y) {
+    const float* px = left.gx.ptr<float>(y);
+    const float* py = left.gy.ptr<float>(y);
+    float* m = mag.ptr<float>(y);
+    for (int x = 0; x < W; ++x) m[x] = ranked_gradient(px[x], py[x]);
+  }
+  // An edge only a few noise sigmas strong is as likely the sensor's noise as the scene (dark
+  // RGB): the candidate floor follows the image's own noise level.
+  const float floor_ = static_cast<float>(opt.noise_snr_rgb > 0 ? std::max(opt.min_gradient, opt.noise_snr_rgb * left.noise_sigma)
+                                                                : opt.min_gradient);
+  std::vector<cv::Point> cand;
+  for (int y0 = r; y0 < H - r; y0 += c)
+    for (int x0 = r; x0 < W - r; x0 += c) {
+      float best = floor_;
+      cv::Point p(-1, -1);
+      for (int y = y0; y < std::min(y0 + c, H - r); ++y) {
+        const float* m = mag.ptr<float>(y);
+        const uint8_t* ok = left.inner.ptr<uint8_t>(y);
+        for (int x = x0; x < std::min(x0 + c, W - r); ++x)
+          if (m[x] >= best && ok[x]) { best = m[x]; p = {x, y}; }
+      }
+      if (p.x >= 0) cand.push_back(p);
+    }
+  std::sort(cand.begin(), cand.end(), [](const cv::Point& a, const cv::Point& b) { return a.y < b.y || (a.y == b.y && a.x < b.x); });
+  return cand;
 }
 
 std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& right, double d_min, double d_max,
@@ -280,7 +342,8 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
 
 VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& left_in, const PreparedImage& right_in, double d_min,
                                                            double d_max, const CpuMatcherOptions& opt, int* candidates_out,
-                                                           std::vector<CandidateTrace>* trace, TraceDetail detail) {
+                                                           std::vector<CandidateTrace>* trace, TraceDetail detail,
+                                                           const CandidateWindow* window) {
   const bool details = trace && detail == TraceDetail::kFull;
   const cv::Mat &left = left_in.image, &right = right_in.image;
   require(left.size() == right.size(), "match_rectified expects rectified images of one size");
@@ -296,44 +359,19 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
   const int n = L.size(), W = left.cols, H = left.rows;
   const cv::Mat &ok_l = left_in.inner, &ok_r = right_in.inner;
 
-  // Candidates: strongest RGB gradient per grid cell (coverage over the whole image).
   const cv::Mat &gx = left_in.gx, &gy = left_in.gy;
-  // Only the gradient across the epipolar line (x) constrains a row search; an edge parallel to
-  // the row slides along it (aperture problem), so candidates are ranked by |g_x| with a
-  // penalty when the edge runs near-horizontally.
-  cv::Mat mag(left.size(), CV_32F);
-  for (int y = 0; y < H; ++y) {
-    const float* px = gx.ptr<float>(y);
-    const float* py = gy.ptr<float>(y);
-    float* m = mag.ptr<float>(y);
-    for (int x = 0; x < W; ++x) m[x] = std::abs(px[x]) * std::min(1.f, 2.f * std::abs(px[x]) / (std::abs(py[x]) + 1e-3f));
-  }
   // The same gradient on the TIR side, for the centre check (edge seen in both modalities) and
   // the trace.
   const cv::Mat &rgx = right_in.gx, &rgy = right_in.gy;
   const double cos2_min = std::cos(2.0 * opt.max_orientation_diff_deg * M_PI / 180.0);
   // Each image's own pixel noise (grey levels), for the noise-relative floors and the trace.
   const double noise_l = left_in.noise_sigma, noise_r = right_in.noise_sigma;
-  // An edge only a few noise sigmas strong is as likely the sensor's noise as the scene (dark
-  // RGB): the candidate floor follows the image's own noise level.
-  const float rgb_floor = static_cast<float>(opt.noise_snr_rgb > 0 ? std::max(opt.min_gradient, opt.noise_snr_rgb * noise_l) : opt.min_gradient);
   // The TIR centre edge's floor: the fixed one, raised to the noise-relative one when that is on.
   const double tir_floor = std::max(opt.min_tir_gradient, opt.noise_snr_tir > 0 ? opt.noise_snr_tir * noise_r : 0.0);
-  std::vector<cv::Point> cand;
-  const int c = opt.grid_cell_px, r = L.radius();
-  for (int y0 = r; y0 < H - r; y0 += c)
-    for (int x0 = r; x0 < W - r; x0 += c) {
-      float best = rgb_floor;
-      cv::Point p(-1, -1);
-      for (int y = y0; y < std::min(y0 + c, H - r); ++y) {
-        const float* m = mag.ptr<float>(y);
-        const uint8_t* ok = ok_l.ptr<uint8_t>(y);
-        for (int x = x0; x < std::min(x0 + c, W - r); ++x)
-          if (m[x] >= best && ok[x]) { best = m[x]; p = {x, y}; }
-      }
-      if (p.x >= 0) cand.push_back(p);
-    }
-  std::sort(cand.begin(), cand.end(), [](const cv::Point& a, const cv::Point& b) { return a.y < b.y || (a.y == b.y && a.x < b.x); });
+  const int r = L.radius();
+  std::vector<cv::Point> own_candidates;
+  if (!(window && window->candidates)) own_candidates = select_candidates(left_in, opt);
+  const std::vector<cv::Point>& cand = window && window->candidates ? *window->candidates : own_candidates;
   if (candidates_out) *candidates_out = static_cast<int>(cand.size());
 
   // Optional dense guide on a coarse level: each candidate then searches only near it.
@@ -395,9 +433,12 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
     trace->push_back(cur);
   };
   const int dlo_all = static_cast<int>(std::ceil(d_min)), dhi_all = static_cast<int>(std::floor(d_max));
+  // The half-width of the window the search was restricted to (a guide or the caller's window).
+  const double g_radius = window ? window->radius_px : opt.guide_radius_px;
+  std::vector<double> out_centre;  // the window centre of each match in `out` (NaN: whole range)
   for (const auto& p : cand) {
     cur = CandidateTrace{};
-    cur.gradient = mag.at<float>(p.y, p.x);
+    cur.gradient = ranked_gradient(gx.at<float>(p.y, p.x), gy.at<float>(p.y, p.x));
     cur.noise_left = noise_l;
     cur.noise_right = noise_r;
     cur.rgb_gradient = std::hypot(gx.at<float>(p.y, p.x), gy.at<float>(p.y, p.x));
@@ -435,6 +476,13 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
       }
       dlo = std::max(dlo, static_cast<int>(std::floor(g - opt.guide_radius_px)));
       dhi = std::min(dhi, static_cast<int>(std::ceil(g + opt.guide_radius_px)));
+    }
+    if (window) {
+      g = window->centre(p.x, p.y);
+      cur.guide = g;
+      if (!std::isfinite(g)) { fate(p, CandidateFate::kNoGuide, NAN); continue; }
+      dlo = std::max(dlo, static_cast<int>(std::floor(g - window->radius_px)));
+      dhi = std::min(dhi, static_cast<int>(std::ceil(g + window->radius_px)));
     }
     if (dhi - dlo < 2) { fate(p, CandidateFate::kRangeEdge, NAN); continue; }
     const int nd = dhi - dlo + 1;
@@ -576,8 +624,8 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
     // to sub-pixel like the forward match.
     int elo = std::max(dlo_all, r - xr), ehi = std::min(dhi_all, W - 1 - r - xr);
     if (std::isfinite(g)) {
-      elo = std::max(elo, static_cast<int>(std::floor(g - opt.guide_radius_px)));
-      ehi = std::min(ehi, static_cast<int>(std::ceil(g + opt.guide_radius_px)));
+      elo = std::max(elo, static_cast<int>(std::floor(g - g_radius)));
+      ehi = std::min(ehi, static_cast<int>(std::ceil(g + g_radius)));
     }
     if (ehi < elo) { fate(p, CandidateFate::kLeftRight, disparity); continue; }
     const int ne = ehi - elo + 1;
@@ -600,6 +648,7 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
     m.score = score;
     m.uniqueness = uniq;
     out.push_back(m);
+    out_centre.push_back(window ? g : NAN);
     fate(p, CandidateFate::kAccepted, disparity);
     if (trace) out_trace.push_back(trace->size() - 1);
   }
@@ -610,22 +659,20 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
     // the context again, and the tolerance with it: a facade whose windows repeat with a period
     // of a few descriptor windows fools one level consistently, but not the level whose window
     // spans the facade's ends.
-    cv::Mat lc = left, rc = right;
+    const int levels = std::max(1, opt.coarse_levels);
+    require(static_cast<int>(left_in.coarse.size()) >= levels && static_cast<int>(right_in.coarse.size()) >= levels,
+            "match_prepared: the images were prepared without the coarse check's levels");
     std::vector<float> a(n), b(n), cc;
-    for (int level = 1; level <= std::max(1, opt.coarse_levels) && !out.empty(); ++level) {
-      cv::Mat l2, r2;
-      cv::pyrDown(lc, l2);
-      cv::pyrDown(rc, r2);
-      lc = l2;
-      rc = r2;
+    for (int level = 1; level <= levels && !out.empty(); ++level) {
       const double sc = std::ldexp(1.0, level);                   // pixels of the full image per coarse pixel
       const double tol = opt.coarse_tolerance_px * sc / 2.0;       // 1x at level 1, 2x at level 2, ...
-      const DenseDescriptor Lc(lc, kind, eps, cw), Rc(rc, kind, eps, cw);
+      const DenseDescriptor &Lc = *left_in.coarse[level - 1], &Rc = *right_in.coarse[level - 1];
       const Layout lay_c(Lc);
       DescriptorRow right_c(Rc, lay_c);
-      const int rr = Lc.radius(), Wc = lc.cols;
+      const int rr = Lc.radius(), Wc = Lc.width();
       std::vector<RectifiedMatch> kept;
       std::vector<size_t> kept_trace;
+      std::vector<double> kept_centre;
       for (size_t mi = 0; mi < out.size(); ++mi) {
         const RectifiedMatch& m = out[mi];
         auto reject = [&] { if (trace) (*trace)[out_trace[mi]].fate = CandidateFate::kCoarse; };
@@ -633,8 +680,13 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
         if (!Lc.valid(xc, yc)) { reject(); continue; }
         right_c.load(yc);
         if (Lc.extract(xc, yc, a.data()) <= 0) { reject(); continue; }
-        const int lo = std::max(static_cast<int>(std::floor(d_min / sc)), xc - (Wc - 1 - rr));
-        const int hi = std::min(static_cast<int>(std::ceil(d_max / sc)), xc - rr);
+        int lo = std::max(static_cast<int>(std::floor(d_min / sc)), xc - (Wc - 1 - rr));
+        int hi = std::min(static_cast<int>(std::ceil(d_max / sc)), xc - rr);
+        if (std::isfinite(out_centre[mi])) {
+          // A windowed search is checked on its window (plus the coarse pixel the rounding may cost).
+          lo = std::max(lo, static_cast<int>(std::floor((out_centre[mi] - g_radius) / sc)) - 1);
+          hi = std::min(hi, static_cast<int>(std::ceil((out_centre[mi] + g_radius) / sc)) + 1);
+        }
         if (hi < lo) { reject(); continue; }
         cc.assign(hi - lo + 1, 1.f);
         b.resize(std::max(b.size(), static_cast<size_t>(hi - lo + 1)));
@@ -653,6 +705,7 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
         }
         if (diff <= tol) {
           kept.push_back(m);
+          kept_centre.push_back(out_centre[mi]);
           if (trace) kept_trace.push_back(out_trace[mi]);
         } else {
           reject();
@@ -660,6 +713,7 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
       }
       out.swap(kept);
       out_trace.swap(kept_trace);
+      out_centre.swap(kept_centre);
     }
   }
   if (opt.min_support > 0) {
@@ -690,24 +744,39 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
 
 namespace {
 
-// The TIR-side search on prepared images: mirroring both rectified images turns
-// x_tir = x_rgb - d into x'_rgb = x'_tir - d, so the same search with the roles swapped picks its
-// candidates on TIR edges: those are mostly shape and material boundaries, which the RGB image
-// shares more often than its own texture.
-std::vector<RectifiedMatch> match_prepared_tir_side(const PreparedImage& left, const PreparedImage& right, double d_min, double d_max,
-                                                    const CpuMatcherOptions& opt, int* candidates, std::vector<CandidateTrace>* trace,
-                                                    TraceDetail detail) {
-  // The sensor checks follow the modality, not the side: the candidate floor is now the TIR's,
-  // the centre-edge check at the match the RGB's (with the RGB noise floor: a dark frame's
-  // noise must not pass as the RGB edge a thermal edge is matched to).
+// The TIR-side search's options. The sensor checks follow the modality, not the side: the
+// candidate floor is now the TIR's, the centre-edge check at the match the RGB's (with the RGB
+// noise floor: a dark frame's noise must not pass as the RGB edge a thermal edge is matched to).
+CpuMatcherOptions tir_side_options(const CpuMatcherOptions& opt) {
   CpuMatcherOptions o = opt;
   o.min_gradient = opt.tir_candidate_gradient;
   o.noise_snr_rgb = opt.noise_snr_tir;
   o.min_tir_gradient = opt.min_gradient;
   o.noise_snr_tir = opt.noise_snr_rgb;
   if (opt.tir_grid_cell_px > 0) o.grid_cell_px = opt.tir_grid_cell_px;
-  auto rev = match_prepared(right.mirrored(), left.mirrored(), d_min, d_max, o, candidates, trace, detail);
-  const double W1 = left.image.cols - 1;
+  return o;
+}
+
+// The TIR-side search on prepared images: mirroring both rectified images turns
+// x_tir = x_rgb - d into x'_rgb = x'_tir - d, so the same search with the roles swapped picks its
+// candidates on TIR edges: those are mostly shape and material boundaries, which the RGB image
+// shares more often than its own texture.
+// `left_mirrored` / `right_mirrored`: the mirrored() views of the RGB and TIR images.
+std::vector<RectifiedMatch> match_prepared_tir_side(const PreparedImage& left_mirrored, const PreparedImage& right_mirrored, double d_min,
+                                                    double d_max, const CpuMatcherOptions& opt, int* candidates,
+                                                    std::vector<CandidateTrace>* trace, TraceDetail detail,
+                                                    const CandidateWindow* window = nullptr) {
+  const CpuMatcherOptions o = tir_side_options(opt);
+  const double W1 = left_mirrored.image.cols - 1;
+  // A window given in TIR pixels, looked up at the mirrored candidate's TIR pixel.
+  CandidateWindow mirrored_window;
+  if (window) {
+    mirrored_window.radius_px = window->radius_px;
+    mirrored_window.candidates = window->candidates;
+    mirrored_window.centre = [&](int x, int y) { return window->centre(static_cast<int>(W1) - x, y); };
+  }
+  auto rev = match_prepared(right_mirrored, left_mirrored, d_min, d_max, o, candidates, trace, detail,
+                            window ? &mirrored_window : nullptr);
   for (auto& m : rev) {
     m.tir_side = true;
     m.right = Vec2(W1 - m.left.x(), m.left.y());
@@ -716,6 +785,104 @@ std::vector<RectifiedMatch> match_prepared_tir_side(const PreparedImage& left, c
   if (trace)
     for (auto& t : *trace) t.left = Vec2(W1 - t.left.x(), t.left.y());  // the TIR candidate, in the TIR image
   return rev;
+}
+
+// Matches indexed by one of their image positions on a grid of `cell`-px buckets.
+class MatchGrid {
+ public:
+  MatchGrid(const std::vector<RectifiedMatch>& matches, bool by_right, double cell) : m_(matches), by_right_(by_right), cell_(cell) {
+    for (size_t i = 0; i < m_.size(); ++i) buckets_[key(pos(m_[i]))].push_back(i);
+  }
+  /// Calls f(match) for every match whose position lies within `radius` of q.
+  template <class F>
+  void near(const Vec2& q, double radius, F&& f) const {
+    const int cx = bucket(q.x()), cy = bucket(q.y()), reach = static_cast<int>(std::ceil(radius / cell_));
+    for (int j = cy - reach; j <= cy + reach; ++j)
+      for (int i = cx - reach; i <= cx + reach; ++i) {
+        const auto it = buckets_.find(pack(i, j));
+        if (it == buckets_.end()) continue;
+        for (size_t k : it->second)
+          if ((pos(m_[k]) - q).squaredNorm() <= radius * radius) f(m_[k]);
+      }
+  }
+
+ private:
+  const Vec2& pos(const RectifiedMatch& m) const { return by_right_ ? m.right : m.left; }
+  int bucket(double v) const { return static_cast<int>(std::floor(v / cell_)); }
+  static int64_t pack(int i, int j) { return (static_cast<int64_t>(i) << 32) ^ static_cast<uint32_t>(j); }
+  int64_t key(const Vec2& p) const { return pack(bucket(p.x()), bucket(p.y())); }
+  const std::vector<RectifiedMatch>& m_;
+  bool by_right_;
+  double cell_;
+  std::unordered_map<int64_t, std::vector<size_t>> buckets_;
+};
+
+// The disparity the accepted matches around q (positions in the grid's image) agree on: their
+// median when at least grow_min_neighbours lie within grow_radius_px and all of them within
+// grow_window_px of it; NaN otherwise, and when a match already sits within 2 px of q.
+double predicted_disparity(const MatchGrid& grid, const Vec2& q, const CpuMatcherOptions& opt, std::vector<double>& scratch) {
+  scratch.clear();
+  bool taken = false;
+  grid.near(q, opt.grow_radius_px, [&](const RectifiedMatch& m) { scratch.push_back(m.disparity); });
+  grid.near(q, 2.0, [&](const RectifiedMatch&) { taken = true; });
+  if (taken || static_cast<int>(scratch.size()) < opt.grow_min_neighbours) return NAN;
+  std::nth_element(scratch.begin(), scratch.begin() + scratch.size() / 2, scratch.end());
+  const double median = scratch[scratch.size() / 2];
+  for (double d : scratch)
+    if (std::abs(d - median) > opt.grow_window_px) return NAN;
+  return median;
+}
+
+// Growing: the candidates of both sides that found no match are searched again, only within
+// grow_window_px of the disparity their accepted neighbours agree on, with the uniqueness ratio
+// taken inside that window (the rival minima a full-range search sees on repeated structure lie
+// outside it). Each round grows from all matches so far.
+// `left_mirrored` / `right_mirrored`: the images' mirrored() views (the TIR side's search), or
+// null when opt.tir_candidates is off.
+void grow_matches(const PreparedImage& left, const PreparedImage& right, const PreparedImage* left_mirrored,
+                  const PreparedImage* right_mirrored, double d_min, double d_max, const CpuMatcherOptions& opt,
+                  std::vector<RectifiedMatch>* out) {
+  CpuMatcherOptions o = opt;
+  o.uniqueness_ratio = opt.grow_uniqueness;
+  o.guide_level = 0;
+  o.min_support = 0;  // the window's neighbours are its support
+  // The candidates do not change between rounds; a candidate's prediction only changes when a
+  // match was added near it in the last round, so only those are searched again.
+  const std::vector<cv::Point> rgb_candidates = select_candidates(left, o);
+  const std::vector<cv::Point> tir_candidates =
+      opt.tir_candidates ? select_candidates(*right_mirrored, tir_side_options(o)) : std::vector<cv::Point>{};
+  std::vector<RectifiedMatch> fresh = *out;
+  std::vector<double> scratch;
+  for (int round = 0; round < opt.grow_rounds && !fresh.empty(); ++round) {
+    const MatchGrid by_left(*out, false, opt.grow_radius_px), by_right(*out, true, opt.grow_radius_px);
+    const MatchGrid fresh_left(fresh, false, opt.grow_radius_px), fresh_right(fresh, true, opt.grow_radius_px);
+    auto centre = [&](const MatchGrid& all, const MatchGrid& recent, const Vec2& q) {
+      bool changed = false;
+      recent.near(q, opt.grow_radius_px, [&](const RectifiedMatch&) { changed = true; });
+      return changed ? predicted_disparity(all, q, opt, scratch) : NAN;
+    };
+    CandidateWindow rgb_window{[&](int x, int y) { return centre(by_left, fresh_left, Vec2(x, y)); }, opt.grow_window_px,
+                               &rgb_candidates};
+    auto grown = match_prepared(left, right, d_min, d_max, o, nullptr, nullptr, TraceDetail::kFates, &rgb_window);
+    if (opt.tir_candidates) {
+      CandidateWindow tir_window{[&](int x, int y) { return centre(by_right, fresh_right, Vec2(x, y)); }, opt.grow_window_px,
+                                 &tir_candidates};
+      const auto tir =
+          match_prepared_tir_side(*left_mirrored, *right_mirrored, d_min, d_max, o, nullptr, nullptr, TraceDetail::kFates, &tir_window);
+      // A TIR-side match within 2 px of a grown RGB-side one is the same point.
+      const MatchGrid grown_rgb(grown, false, 4.0);  // holds a reference: nothing is added to `grown` until the end
+      std::vector<RectifiedMatch> tir_kept;
+      for (const auto& m : tir) {
+        bool duplicate = false;
+        grown_rgb.near(m.left, 2.0, [&](const RectifiedMatch&) { duplicate = true; });
+        if (!duplicate) tir_kept.push_back(m);
+      }
+      grown.insert(grown.end(), tir_kept.begin(), tir_kept.end());
+    }
+    for (auto& m : grown) m.grown = true;
+    out->insert(out->end(), grown.begin(), grown.end());
+    fresh.swap(grown);
+  }
 }
 
 }  // namespace
@@ -733,9 +900,13 @@ std::vector<RectifiedMatch> match_prepared_both_sides(const PreparedImage& left,
                                                       const CpuMatcherOptions& opt, int* candidates, std::vector<CandidateTrace>* trace,
                                                       std::vector<CandidateTrace>* tir_trace, TraceDetail detail) {
   auto out = match_prepared(left, right, d_min, d_max, opt, candidates, trace, detail);
-  if (!opt.tir_candidates) return out;
+  if (!opt.tir_candidates) {
+    if (opt.grow_rounds > 0) grow_matches(left, right, nullptr, nullptr, d_min, d_max, opt, &out);
+    return out;
+  }
   int tir_candidates = 0;
-  const auto rev = match_prepared_tir_side(left, right, d_min, d_max, opt, &tir_candidates, tir_trace, detail);
+  const PreparedImage left_mirrored = left.mirrored(), right_mirrored = right.mirrored();
+  const auto rev = match_prepared_tir_side(left_mirrored, right_mirrored, d_min, d_max, opt, &tir_candidates, tir_trace, detail);
   if (candidates) *candidates += tir_candidates;
   // The RGB-side matches run in row order: a duplicate lies within the rows y +- 2.
   const size_t n_rgb_side = out.size();
@@ -747,6 +918,7 @@ std::vector<RectifiedMatch> match_prepared_both_sides(const PreparedImage& left,
       duplicate = (it->left - m.left).squaredNorm() < 4.0;
     if (!duplicate) out.push_back(m);
   }
+  if (opt.grow_rounds > 0) grow_matches(left, right, &left_mirrored, &right_mirrored, d_min, d_max, opt, &out);
   return out;
 }
 
@@ -804,6 +976,7 @@ MatchSet CpuMatcher::match_traced(const MatchRequest& req, const PairGeometry& g
     c.score = m.score;
     c.uniqueness = m.uniqueness;
     c.tir_side = m.tir_side;
+    c.grown = m.grown;
     set.matches.push_back(c);
   }
   return set;

@@ -5,6 +5,7 @@
 // descriptor (dense_descriptor.hpp), parabolic sub-pixel refinement, a uniqueness ratio and a
 // left-right consistency check.
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -54,6 +55,14 @@ struct CpuMatcherOptions {
   double max_depth_m = 0.0;         // 0 = from PairGeometry
   bool tir_candidates = true;       // also pick candidates in the TIR image and search the RGB row for them
   int tir_grid_cell_px = 0;         // the TIR-side candidates' grid cell [px]; 0 = grid_cell_px
+  // Growing from the accepted matches (README "Growing from the accepted matches"): candidates
+  // the full-range search left ambiguous are searched again, only near the disparity their
+  // accepted neighbours agree on.
+  int grow_rounds = 0;              // rounds of growing (each from all matches so far); 0 = off
+  double grow_radius_px = 24.0;     // accepted matches within this distance predict a candidate's disparity [px]
+  int grow_min_neighbours = 3;      // ... at least this many, all within grow_window_px of their median
+  double grow_window_px = 2.0;      // the search window around the prediction: +- this [px]
+  double grow_uniqueness = 1.2;     // uniqueness ratio inside the window (runner-up >= 2 px from the best)
 
   template <class V>
   void visit(V& v) {
@@ -130,6 +139,16 @@ struct CpuMatcherOptions {
             "also pick candidates in the rectified TIR image (same grid and checks, roles swapped) and search the RGB row; "
             "matches within 2 px of an RGB-side one are dropped");
     v.field("tir_grid_cell_px", tir_grid_cell_px, "grid cell of the TIR-side candidates [px]; 0 = grid_cell_px", 0, 128);
+    v.field("grow_rounds", grow_rounds,
+            "rounds of growing from the accepted matches: unmatched candidates searched only near the disparity of their "
+            "accepted neighbours; 0 = off",
+            0, 20);
+    v.field("grow_radius_px", grow_radius_px, "growing: accepted matches within this distance predict a candidate's disparity [px]",
+            1.0, 1000.0);
+    v.field("grow_min_neighbours", grow_min_neighbours,
+            "growing: accepted neighbours a candidate needs, all within grow_window_px of their median disparity", 1, 100);
+    v.field("grow_window_px", grow_window_px, "growing: search +- this around the predicted disparity [px]", 1.0, 50.0);
+    v.field("grow_uniqueness", grow_uniqueness, "growing: uniqueness ratio inside the window (runner-up >= 2 px away)", 1.0, 10.0);
   }
 };
 
@@ -141,6 +160,7 @@ struct RectifiedMatch {
   double score = 0;
   double uniqueness = 0;
   bool tir_side = false;  // found by the TIR-side search (candidate picked in the TIR image)
+  bool grown = false;     // found by growing from the accepted matches (grow_rounds)
 };
 
 /// Why a candidate did not become a match (or that it did), in the order the checks run.
@@ -194,6 +214,9 @@ struct PreparedImage {
   cv::Mat gx, gy;                ///< CV_32F Sobel/8 of the sigma-1 image (candidate ranking, centre check)
   double noise_sigma = NAN;      ///< estimate_noise_sigma over the content
   std::shared_ptr<const DenseDescriptor> descriptor;
+  /// The coarse check's descriptors of the image's pyramid levels 1..coarse_levels (pyrDown of
+  /// the level above; empty when the check is off).
+  std::vector<std::shared_ptr<const DenseDescriptor>> coarse;
   std::string descriptor_kind;   ///< what it was built with: match_rectified checks them against its options
   double ngf_eps = 0, ngf2_coarse_weight = 0;
 
@@ -209,11 +232,23 @@ struct PreparedImage {
 /// `valid` (CV_8U, optional): where the image has content.
 PreparedImage prepare_image(const cv::Mat& image, const cv::Mat& valid, const CpuMatcherOptions& options);
 
+/// A per-candidate search window: the candidate at (x, y) of the left image searches only
+/// centre(x, y) +- radius_px (its left-right and coarse checks too); NaN skips it (fate kNoGuide).
+struct CandidateWindow {
+  std::function<double(int x, int y)> centre;
+  double radius_px = 2.0;
+  const std::vector<cv::Point>* candidates = nullptr;  ///< select_candidates' list, when known (else selected anew)
+};
+
+/// The candidates of the left image: in each grid cell the pixel with the strongest gradient
+/// across the row (above the floors of `options`), in row order.
+std::vector<cv::Point> select_candidates(const PreparedImage& left, const CpuMatcherOptions& options);
+
 /// match_rectified on prepared images (their descriptors built with `options`' descriptor settings).
 std::vector<RectifiedMatch> match_prepared(const PreparedImage& left, const PreparedImage& right, double d_min, double d_max,
                                            const CpuMatcherOptions& options, int* candidates = nullptr,
                                            std::vector<CandidateTrace>* trace = nullptr,
-                                           TraceDetail detail = TraceDetail::kFull);
+                                           TraceDetail detail = TraceDetail::kFull, const CandidateWindow* window = nullptr);
 
 /// The matching core on an already rectified 8-bit pair, disparities in [d_min, d_max] (may be
 /// negative: used on the registered LLVIP pairs, where the truth is 0). `valid_left` /

@@ -111,10 +111,12 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
   std::map<std::string, size_t> reasons_total, fates_total, tir_fates_total;
   // The priors whose candidate was picked in the TIR image (tir_candidates), and how many are right.
   size_t tir_side_priors = 0, tir_side_with_gt = 0, tir_side_inliers = 0;
+  // ... and those grown from accepted matches (grow_rounds).
+  size_t grown_priors = 0, grown_with_gt = 0, grown_inliers = 0;
   ProgressBar bar("match-eval", chosen.size(), eval.quiet);
   // Every prior with its GT, for offline analysis of the error structure.
   std::ofstream csv(out_dir + "/match_priors.csv");
-  csv << "pair,u_rgb,v_rgb,u_tir,v_tir,disparity_px,rho_hat,rho_gt,rel_error,score,on_depth_edge,tir_side\n";
+  csv << "pair,u_rgb,v_rgb,u_tir,v_tir,disparity_px,rho_hat,rho_gt,rel_error,score,on_depth_edge,tir_side,grown\n";
   // The PNG shows the pair with the most priors (a pair without any shows nothing).
   cv::Mat best_png;
   size_t best_priors = 0;
@@ -153,11 +155,14 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
       const MatchPoint& p = out.priors[i];
       csv << k << ',' << p.uv_rgb.x() << ',' << p.uv_rgb.y() << ',' << p.uv_tir.x() << ',' << p.uv_tir.y() << ','
           << p.disparity_px << ',' << p.rho_hat << ',' << sc.per_prior_rho_gt[i] << ',' << sc.per_prior_rel[i] << ','
-          << p.score << ',' << int(sc.per_prior_edge[i]) << ',' << int(p.tir_side) << '\n';
+          << p.score << ',' << int(sc.per_prior_edge[i]) << ',' << int(p.tir_side) << ',' << int(p.grown) << '\n';
     }
     tir_side_priors += sc.tir_side;
     tir_side_with_gt += sc.tir_side_with_gt;
     tir_side_inliers += sc.tir_side_inliers;
+    grown_priors += sc.grown;
+    grown_with_gt += sc.grown_with_gt;
+    grown_inliers += sc.grown_inliers;
     for (const auto& [name, n] : out.tir_side_fates) tir_fates_total[name] += n;
     for (const auto& [name, n] : out.candidate_fates) fates_total[name] += n;
     std::map<std::string, int> reasons;
@@ -177,6 +182,7 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
                       {"candidate_fates", out.candidate_fates},
                       {"tir_side_candidate_fates", out.tir_side_fates},
                       {"n_priors_tir_side", sc.tir_side},
+                      {"n_priors_grown", sc.grown},
                       {"n_priors", out.priors.size()},
                       {"n_seeds", out.seeds.size()},
                       {"seed_reasons", reasons},
@@ -249,6 +255,8 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
       {"tir_side_candidate_fates", tir_fates_total},
       {"tir_side_priors", tir_side_priors},
       {"tir_side_prior_inlier_rate", tir_side_with_gt ? nlohmann::json(tir_side_inliers / double(tir_side_with_gt)) : nlohmann::json(nullptr)},
+      {"grown_priors", grown_priors},
+      {"grown_prior_inlier_rate", grown_with_gt ? nlohmann::json(grown_inliers / double(grown_with_gt)) : nlohmann::json(nullptr)},
       {"latency_ms_median", num_or_null(median(latencies))},
       {"latency", summarize_latency(latencies).to_json()},
       {"fieldscale_ms_median", num_or_null(median(fs_ms))},

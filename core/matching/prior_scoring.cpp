@@ -65,6 +65,7 @@ PriorScore score_priors(const std::vector<MatchPoint>& priors, const cv::Mat& de
   for (size_t i = 0; i < priors.size(); ++i) {
     const MatchPoint& p = priors[i];
     s.tir_side += p.tir_side;
+    s.grown += p.grown;
     ++cells[spread_cell(p.uv_rgb, opt.spread_region, cam0.width, cam0.height, g)];
     ++cells_image[spread_cell(p.uv_rgb, cv::Rect2d(), cam0.width, cam0.height, g)];
     const double z = gt_depth_at(depth_gt, p.uv_rgb);
@@ -83,6 +84,10 @@ PriorScore score_priors(const std::vector<MatchPoint>& priors, const cv::Mat& de
     if (p.tir_side) {
       ++s.tir_side_with_gt;
       if (inlier) ++s.tir_side_inliers;
+    }
+    if (p.grown) {
+      ++s.grown_with_gt;
+      if (inlier) ++s.grown_inliers;
     }
     if (on_depth_edge(depth_gt, p.uv_rgb, opt.edge_rel)) {
       ++s.on_depth_edge;

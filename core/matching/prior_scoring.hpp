@@ -33,6 +33,7 @@ struct PriorScore {
   size_t priors = 0, with_gt = 0, inliers = 0;
   size_t on_depth_edge = 0, inliers_off_edge = 0, with_gt_off_edge = 0;
   size_t tir_side = 0, tir_side_with_gt = 0, tir_side_inliers = 0;  ///< the priors the TIR-side search found
+  size_t grown = 0, grown_with_gt = 0, grown_inliers = 0;           ///< the priors grown from accepted matches
   std::vector<double> rel;         ///< |rho_hat - rho_gt| / rho_gt of the priors with GT
   std::vector<double> signed_rel;  ///< rho_hat / rho_gt - 1
   std::vector<double> disparity_error_px;  ///< signed rectified disparity error d_hat - d_gt

@@ -10,6 +10,7 @@ MatchPoint triangulate_match(const Correspondence& c, const StereoRectifier& rec
   p.uv_tir = c.uv_tir;
   p.score = c.score;
   p.tir_side = c.tir_side;
+  p.grown = c.grown;
   Vec2 l, r;
   if (!rect.left_to_rect(c.uv_rgb, &l) || !rect.right_to_rect(c.uv_tir, &r)) {
     p.reason = RejectReason::kReprojection;  // a pixel that does not even undistort

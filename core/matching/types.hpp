@@ -29,6 +29,7 @@ struct Correspondence {
   double score = 0;            ///< similarity in [0, 1] (higher is better)
   double uniqueness = 0;       ///< best / second-best cost ratio; > 1, higher is more distinctive
   bool tir_side = false;       ///< picked in the TIR image and searched along the RGB row (else the reverse)
+  bool grown = false;          ///< found by growing from the accepted matches (searched near their disparity only)
 };
 
 struct MatchSet {
@@ -65,6 +66,7 @@ struct MatchPoint {
   double reprojection_error_px = 0;
   RejectReason reason = RejectReason::kNone;
   bool tir_side = false;        ///< the correspondence's candidate was picked in the TIR image
+  bool grown = false;           ///< the correspondence was grown from accepted matches
   bool is_prior() const { return reason == RejectReason::kNone; }
 };
 

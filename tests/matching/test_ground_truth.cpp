@@ -216,12 +216,19 @@ TEST(MatchEval, WritesTheIssuesKeysAPerPairRecordAndTheFigure) {
   std::ifstream csv(out + "/match_priors.csv");
   std::string line;
   std::getline(csv, line);
-  EXPECT_EQ(line.substr(line.rfind(',') + 1), "tir_side");
-  size_t rows = 0, tir_rows = 0;
+  // The last two columns: tir_side, grown.
+  auto last_two = [](const std::string& l) {
+    const size_t b = l.rfind(','), a = l.rfind(',', b - 1);
+    return std::make_pair(l.substr(a + 1, b - a - 1), l.substr(b + 1));
+  };
+  EXPECT_EQ(last_two(line), std::make_pair(std::string("tir_side"), std::string("grown")));
+  size_t rows = 0, tir_rows = 0, grown_rows = 0;
   while (std::getline(csv, line)) {
     ++rows;
-    tir_rows += line.substr(line.rfind(',') + 1) == "1";
+    tir_rows += last_two(line).first == "1";
+    grown_rows += last_two(line).second == "1";
   }
+  EXPECT_EQ(grown_rows, j["grown_priors"].get<size_t>());
   EXPECT_EQ(tir_rows, tir_side_priors);
   EXPECT_GE(rows, tir_rows);
   EXPECT_GT(candidates, 0);

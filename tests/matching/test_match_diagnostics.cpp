@@ -432,3 +432,50 @@ TEST(CandidateTrace, PipelineReportsTheMatchersRejectionHistogram) {
 
 }  // namespace
 }  // namespace vti::matching
+
+namespace vti::matching {
+namespace {
+
+TEST(CpuMatcherGrow, GrowingCarriesTheSeedsDisparityIntoARepeatedPattern) {
+  // The guide test's scene: blobs over vertical bars of period 24 px, which also match at
+  // d = 44 inside the search range. The full-range search rejects the bars as ambiguous; growing
+  // from the blobs' accepted matches searches them only within 2 px of d = 20.
+  const int W = 320, H = 240, d_true = 20;
+  cv::Mat tex = blobs(W + d_true, H, 41);
+  for (int y = H / 2; y < H; ++y)
+    for (int x = 0; x < W + d_true; ++x) tex.at<float>(y, x) = (x % 24) < 10 ? 60.f : 190.f;
+  cv::GaussianBlur(tex, tex, cv::Size(0, 0), 0.8);
+  cv::Mat left;
+  tex(cv::Rect(0, 0, W, H)).convertTo(left, CV_8U);
+  const cv::Mat right = invert_noisy(tex(cv::Rect(d_true, 0, W, H)).clone(), 42);
+  CpuMatcherOptions plain;
+  plain.min_tir_gradient = 0;  // the bars are the test, not the gates
+  CpuMatcherOptions grown = plain;
+  grown.grow_rounds = 8;
+  auto in_bars = [&](const RectifiedMatch& m) { return m.left.y() > H / 2 + 16 && m.left.x() >= 80; };
+  auto count = [&](const std::vector<RectifiedMatch>& ms, int* wrong) {
+    int bars = 0;
+    for (const auto& m : ms) {
+      if (!in_bars(m)) continue;
+      ++bars;
+      *wrong += std::abs(m.disparity - d_true) > 1.0;
+    }
+    return bars;
+  };
+  int wrong_plain = 0, wrong_grown = 0;
+  const auto m_plain = match_rectified_both_sides(left, right, 2, 60, plain);
+  const auto m_grown = match_rectified_both_sides(left, right, 2, 60, grown);
+  const int bars_plain = count(m_plain, &wrong_plain), bars_grown = count(m_grown, &wrong_grown);
+  EXPECT_GT(bars_grown, 10);
+  EXPECT_GT(bars_grown, 2 * bars_plain) << bars_grown << " vs " << bars_plain << " (wrong " << wrong_plain << ")";
+  EXPECT_EQ(wrong_grown, 0);
+  // Growing only adds: every plain match is still there, and no grown match lands within 2 px
+  // of one (the candidates of neighbouring cells may sit side by side, grown or plain).
+  ASSERT_GT(m_grown.size(), m_plain.size());
+  for (size_t i = 0; i < m_plain.size(); ++i) EXPECT_EQ(m_grown[i].left, m_plain[i].left);
+  for (size_t i = m_plain.size(); i < m_grown.size(); ++i)
+    for (size_t j = 0; j < m_plain.size(); ++j) EXPECT_GE((m_grown[i].left - m_grown[j].left).squaredNorm(), 4.0 - 1e-9) << i << " " << j;
+}
+
+}  // namespace
+}  // namespace vti::matching
