@@ -312,6 +312,8 @@ int main(int argc, char** argv) {
     s->add_option("--coarse", opt.coarse_tolerance_px, "half-resolution agreement tolerance [px] (0 = off)");
     s->add_option("--support", opt.min_support, "neighbour support count (0 = off)");
     s->add_option("--guide-level", opt.guide_level, "SGM disparity guide pyramid level (0 = off)");
+    s->add_option("--grow-rounds", opt.grow_rounds, "rounds of growing from the accepted matches (0 = off)");
+    s->add_option("--grow-uniqueness", opt.grow_uniqueness, "uniqueness ratio inside the growing window");
   }
   std::string seq;
   int pair = 0;

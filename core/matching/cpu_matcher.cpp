@@ -55,6 +55,26 @@ class DescriptorRow {
     row_ = y;
     d_.extract_row(y, v_.data(), energy_.data());
     have_norm2_ = false;
+    span0_ = 0;
+    span1_ = w_ - 1;
+  }
+  /// Only the columns [x0, x1] of row y (extract()'s values, bit for bit, as load()'s): a search
+  /// in a narrow window needs a few descriptors, not the row. Columns outside are stale.
+  VTI_INLINE_INTO_CLONES void load_span(int y, int x0, int x1) {
+    row_ = -1;  // the next load() extracts the whole row anew
+    span0_ = std::max(0, x0);
+    span1_ = std::min(w_ - 1, x1);
+    have_norm2_ = false;
+    scratch_.resize(n_);
+    for (int x = span0_; x <= span1_; ++x) {
+      if (d_.valid(x, y)) {
+        energy_[x] = d_.extract(x, y, scratch_.data());
+      } else {
+        energy_[x] = 0.f;
+        std::fill(scratch_.begin(), scratch_.end(), 0.f);
+      }
+      for (int k = 0; k < n_; ++k) v_[static_cast<size_t>(k) * w_ + x] = scratch_[k];
+    }
   }
   /// The loaded row has a descriptor with structure at x.
   bool ok(int x) const { return energy_[x] > 0; }
@@ -79,7 +99,7 @@ class DescriptorRow {
       const float* e = element(k);
       float* hx = norm2_.data() + static_cast<size_t>(lay_.part_x[k]) * w_;
       float* hy = norm2_.data() + static_cast<size_t>(lay_.part_y[k]) * w_;
-      for (int x = 0; x < w_; ++x) {
+      for (int x = span0_; x <= span1_; ++x) {
         const float q = e[x] * e[x];
         hx[x] += q;
         hy[x] += q;
@@ -89,8 +109,9 @@ class DescriptorRow {
   const DenseDescriptor& d_;
   const Layout& lay_;
   int n_, w_;
-  std::vector<float> v_, energy_, norm2_;
+  std::vector<float> v_, energy_, norm2_, scratch_;
   int row_ = -1;
+  int span0_ = 0, span1_ = -1;  // the loaded columns
   bool have_norm2_ = false;
 };
 
@@ -230,6 +251,13 @@ const char* candidate_fate_name(CandidateFate f) {
 
 namespace {
 
+// Integral image (CV_32S) of a 0/255 mask: counts of set pixels in any box.
+cv::Mat integral_of_mask(const cv::Mat& mask) {
+  cv::Mat i;
+  cv::integral(mask / 255, i, CV_32S);
+  return i;
+}
+
 // The descriptors of levels 1..levels of the image's pyramid, with `p`'s descriptor settings.
 std::vector<std::shared_ptr<const DenseDescriptor>> coarse_descriptors(const cv::Mat& image, const PreparedImage& p, int levels) {
   std::vector<std::shared_ptr<const DenseDescriptor>> out;
@@ -271,6 +299,10 @@ PreparedImage prepare_image(const cv::Mat& image, const cv::Mat& valid, const Cp
   // The image's own pixel noise (grey levels), for the noise-relative floors and the trace.
   p.noise_sigma = estimate_noise_sigma(image, p.inner);
   if (opt.coarse_tolerance_px > 0) p.coarse = coarse_descriptors(image, p, std::max(1, opt.coarse_levels));
+  if (opt.max_clipped_fraction < 1.0) {
+    p.clipped_level = opt.clip_level;
+    p.clipped_integral = integral_of_mask(image >= opt.clip_level);
+  }
   return p;
 }
 
@@ -289,6 +321,7 @@ PreparedImage PreparedImage::mirrored() const {
   m.descriptor = std::make_shared<const DenseDescriptor>(descriptor->mirrored());
   // Built anew from the mirrored image: pyrDown commutes with the mirror only on odd widths.
   if (!coarse.empty()) m.coarse = coarse_descriptors(m.image, m, static_cast<int>(coarse.size()));
+  if (!clipped_integral.empty()) m.clipped_integral = integral_of_mask(m.image >= clipped_level);  // not a flip of the integral
   return m;
 }
 
@@ -369,6 +402,7 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
   // The TIR centre edge's floor: the fixed one, raised to the noise-relative one when that is on.
   const double tir_floor = std::max(opt.min_tir_gradient, opt.noise_snr_tir > 0 ? opt.noise_snr_tir * noise_r : 0.0);
   const int r = L.radius();
+  const bool windowed = window && window->centre;  // else at most a candidate list
   std::vector<cv::Point> own_candidates;
   if (!(window && window->candidates)) own_candidates = select_candidates(left_in, opt);
   const std::vector<cv::Point>& cand = window && window->candidates ? *window->candidates : own_candidates;
@@ -397,16 +431,20 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
   }
 
   // Clipped pixels: integral images of the clipped masks (>= clip_level; <= 5 for the trace only).
-  auto integral_of = [](const cv::Mat& m) { cv::Mat i; cv::integral(m / 255, i, CV_32S); return i; };
+  // The prepared images' clipped integrals when they were built with this clip level.
+  auto clipped_of = [&](const PreparedImage& p) {
+    return !p.clipped_integral.empty() && p.clipped_level == opt.clip_level ? p.clipped_integral
+                                                                             : integral_of_mask(p.image >= opt.clip_level);
+  };
   const bool clip_check = opt.max_clipped_fraction < 1.0;
   cv::Mat sat_l, sat_r, dark_l, dark_r;
   if (details || clip_check) {
-    sat_l = integral_of(left >= opt.clip_level);
-    sat_r = integral_of(right >= opt.clip_level);
+    sat_l = clipped_of(left_in);
+    sat_r = clipped_of(right_in);
   }
   if (details) {
-    dark_l = integral_of(left <= 5);
-    dark_r = integral_of(right <= 5);
+    dark_l = integral_of_mask(left <= 5);
+    dark_r = integral_of_mask(right <= 5);
   }
   auto box_fraction = [&](const cv::Mat& ii, int x, int y, int rad) {
     const int x0 = std::max(0, x - rad), y0 = std::max(0, y - rad), x1 = std::min(W, x + rad + 1), y1 = std::min(H, y + rad + 1);
@@ -434,7 +472,7 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
   };
   const int dlo_all = static_cast<int>(std::ceil(d_min)), dhi_all = static_cast<int>(std::floor(d_max));
   // The half-width of the window the search was restricted to (a guide or the caller's window).
-  const double g_radius = window ? window->radius_px : opt.guide_radius_px;
+  const double g_radius = windowed ? window->radius_px : opt.guide_radius_px;
   std::vector<double> out_centre;  // the window centre of each match in `out` (NaN: whole range)
   for (const auto& p : cand) {
     cur = CandidateTrace{};
@@ -448,7 +486,7 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
     }
     // The left row is loaded only for the left-right check (few candidates get there): until
     // then the candidate's own descriptor is all the search needs (extract() equals extract_row()).
-    right_row.load(p.y);
+    if (!windowed) right_row.load(p.y);
     const float energy_left = L.valid(p.x, p.y) ? L.extract(p.x, p.y, dl.data()) : 0.f;
     if (energy_left <= 0) { fate(p, CandidateFate::kNoDescriptor, NAN); continue; }
     // Right pixel x - d must have a full descriptor.
@@ -477,7 +515,7 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
       dlo = std::max(dlo, static_cast<int>(std::floor(g - opt.guide_radius_px)));
       dhi = std::min(dhi, static_cast<int>(std::ceil(g + opt.guide_radius_px)));
     }
-    if (window) {
+    if (windowed) {
       g = window->centre(p.x, p.y);
       cur.guide = g;
       if (!std::isfinite(g)) { fate(p, CandidateFate::kNoGuide, NAN); continue; }
@@ -485,6 +523,7 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
       dhi = std::min(dhi, static_cast<int>(std::ceil(g + window->radius_px)));
     }
     if (dhi - dlo < 2) { fate(p, CandidateFate::kRangeEdge, NAN); continue; }
+    if (windowed) right_row.load_span(p.y, p.x - dhi, p.x - dlo);
     const int nd = dhi - dlo + 1;
     cost[0].resize(nd);
     const uint8_t* okr = ok_r.ptr<uint8_t>(p.y);
@@ -631,7 +670,8 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
     const int ne = ehi - elo + 1;
     back.assign(ne, 1.f);
     dots.resize(std::max(dots.size(), static_cast<size_t>(ne)));
-    left_row.load(p.y);
+    if (windowed) left_row.load_span(p.y, xr + elo, xr + ehi);
+    else left_row.load(p.y);
     dots_along_row(dr.data(), left_row, n, xr + elo, ne, dots.data());
     const uint8_t* okl = ok_l.ptr<uint8_t>(p.y);
     for (int d = elo; d <= ehi; ++d)
@@ -648,7 +688,7 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
     m.score = score;
     m.uniqueness = uniq;
     out.push_back(m);
-    out_centre.push_back(window ? g : NAN);
+    out_centre.push_back(windowed ? g : NAN);
     fate(p, CandidateFate::kAccepted, disparity);
     if (trace) out_trace.push_back(trace->size() - 1);
   }
@@ -678,16 +718,18 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
         auto reject = [&] { if (trace) (*trace)[out_trace[mi]].fate = CandidateFate::kCoarse; };
         const int xc = static_cast<int>(std::lround(m.left.x() / sc)), yc = static_cast<int>(std::lround(m.left.y() / sc));
         if (!Lc.valid(xc, yc)) { reject(); continue; }
-        right_c.load(yc);
         if (Lc.extract(xc, yc, a.data()) <= 0) { reject(); continue; }
         int lo = std::max(static_cast<int>(std::floor(d_min / sc)), xc - (Wc - 1 - rr));
         int hi = std::min(static_cast<int>(std::ceil(d_max / sc)), xc - rr);
-        if (std::isfinite(out_centre[mi])) {
+        const bool in_window = std::isfinite(out_centre[mi]);
+        if (in_window) {
           // A windowed search is checked on its window (plus the coarse pixel the rounding may cost).
           lo = std::max(lo, static_cast<int>(std::floor((out_centre[mi] - g_radius) / sc)) - 1);
           hi = std::min(hi, static_cast<int>(std::ceil((out_centre[mi] + g_radius) / sc)) + 1);
         }
         if (hi < lo) { reject(); continue; }
+        if (in_window) right_c.load_span(yc, xc - hi, xc - lo);
+        else right_c.load(yc);
         cc.assign(hi - lo + 1, 1.f);
         b.resize(std::max(b.size(), static_cast<size_t>(hi - lo + 1)));
         dots_along_row(a.data(), right_c, n, xc - hi, hi - lo + 1, b.data());  // b[j]: d = hi - j
@@ -772,8 +814,8 @@ std::vector<RectifiedMatch> match_prepared_tir_side(const PreparedImage& left_mi
   CandidateWindow mirrored_window;
   if (window) {
     mirrored_window.radius_px = window->radius_px;
-    mirrored_window.candidates = window->candidates;
-    mirrored_window.centre = [&](int x, int y) { return window->centre(static_cast<int>(W1) - x, y); };
+    mirrored_window.candidates = window->candidates;  // already the mirrored TIR image's
+    if (window->centre) mirrored_window.centre = [&](int x, int y) { return window->centre(static_cast<int>(W1) - x, y); };
   }
   auto rev = match_prepared(right_mirrored, left_mirrored, d_min, d_max, o, candidates, trace, detail,
                             window ? &mirrored_window : nullptr);
@@ -787,34 +829,52 @@ std::vector<RectifiedMatch> match_prepared_tir_side(const PreparedImage& left_mi
   return rev;
 }
 
-// Matches indexed by one of their image positions on a grid of `cell`-px buckets.
+// Matches (position in the left or, by_right, the right image, and disparity) sorted into a
+// dense grid of `cell`-px buckets over a w x h image: the neighbours of a point in a few
+// contiguous ranges. Holds copies, so the source vector may grow.
 class MatchGrid {
  public:
-  MatchGrid(const std::vector<RectifiedMatch>& matches, bool by_right, double cell) : m_(matches), by_right_(by_right), cell_(cell) {
-    for (size_t i = 0; i < m_.size(); ++i) buckets_[key(pos(m_[i]))].push_back(i);
+  struct Entry {
+    Vec2 p;
+    double disparity;
+  };
+  MatchGrid(const std::vector<RectifiedMatch>& matches, bool by_right, double cell, int w, int h)
+      : cell_(cell), nx_(std::max(1, static_cast<int>(std::ceil(w / cell)))), ny_(std::max(1, static_cast<int>(std::ceil(h / cell)))),
+        start_(static_cast<size_t>(nx_) * ny_ + 1, 0) {
+    std::vector<int> bucket_of(matches.size());
+    for (size_t i = 0; i < matches.size(); ++i) {
+      const Vec2& q = by_right ? matches[i].right : matches[i].left;
+      bucket_of[i] = index(bucket(q.x(), nx_), bucket(q.y(), ny_));
+      ++start_[bucket_of[i] + 1];
+    }
+    for (size_t b = 1; b < start_.size(); ++b) start_[b] += start_[b - 1];
+    entries_.resize(matches.size());
+    std::vector<int> fill(start_.begin(), start_.end() - 1);
+    for (size_t i = 0; i < matches.size(); ++i)
+      entries_[fill[bucket_of[i]]++] = {by_right ? matches[i].right : matches[i].left, matches[i].disparity};
   }
-  /// Calls f(match) for every match whose position lies within `radius` of q.
+  /// Calls f(entry, squared distance) for every match within `radius` of q.
   template <class F>
   void near(const Vec2& q, double radius, F&& f) const {
-    const int cx = bucket(q.x()), cy = bucket(q.y()), reach = static_cast<int>(std::ceil(radius / cell_));
-    for (int j = cy - reach; j <= cy + reach; ++j)
-      for (int i = cx - reach; i <= cx + reach; ++i) {
-        const auto it = buckets_.find(pack(i, j));
-        if (it == buckets_.end()) continue;
-        for (size_t k : it->second)
-          if ((pos(m_[k]) - q).squaredNorm() <= radius * radius) f(m_[k]);
+    const int reach = static_cast<int>(std::ceil(radius / cell_));
+    const int bx = bucket(q.x(), nx_), by = bucket(q.y(), ny_);
+    const double r2 = radius * radius;
+    for (int j = std::max(0, by - reach); j <= std::min(ny_ - 1, by + reach); ++j) {
+      const int i0 = std::max(0, bx - reach), i1 = std::min(nx_ - 1, bx + reach);
+      for (int k = start_[index(i0, j)]; k < start_[index(i1, j) + 1]; ++k) {
+        const double dist2 = (entries_[k].p - q).squaredNorm();
+        if (dist2 <= r2) f(entries_[k], dist2);
       }
+    }
   }
 
  private:
-  const Vec2& pos(const RectifiedMatch& m) const { return by_right_ ? m.right : m.left; }
-  int bucket(double v) const { return static_cast<int>(std::floor(v / cell_)); }
-  static int64_t pack(int i, int j) { return (static_cast<int64_t>(i) << 32) ^ static_cast<uint32_t>(j); }
-  int64_t key(const Vec2& p) const { return pack(bucket(p.x()), bucket(p.y())); }
-  const std::vector<RectifiedMatch>& m_;
-  bool by_right_;
+  int bucket(double v, int n) const { return std::clamp(static_cast<int>(std::floor(v / cell_)), 0, n - 1); }
+  int index(int i, int j) const { return j * nx_ + i; }
   double cell_;
-  std::unordered_map<int64_t, std::vector<size_t>> buckets_;
+  int nx_, ny_;
+  std::vector<int> start_;  // bucket b's entries: [start_[b], start_[b + 1])
+  std::vector<Entry> entries_;
 };
 
 // The disparity the accepted matches around q (positions in the grid's image) agree on: their
@@ -823,8 +883,10 @@ class MatchGrid {
 double predicted_disparity(const MatchGrid& grid, const Vec2& q, const CpuMatcherOptions& opt, std::vector<double>& scratch) {
   scratch.clear();
   bool taken = false;
-  grid.near(q, opt.grow_radius_px, [&](const RectifiedMatch& m) { scratch.push_back(m.disparity); });
-  grid.near(q, 2.0, [&](const RectifiedMatch&) { taken = true; });
+  grid.near(q, opt.grow_radius_px, [&](const MatchGrid::Entry& e, double dist2) {
+    scratch.push_back(e.disparity);
+    taken = taken || dist2 < 4.0;
+  });
   if (taken || static_cast<int>(scratch.size()) < opt.grow_min_neighbours) return NAN;
   std::nth_element(scratch.begin(), scratch.begin() + scratch.size() / 2, scratch.end());
   const double median = scratch[scratch.size() / 2];
@@ -839,26 +901,28 @@ double predicted_disparity(const MatchGrid& grid, const Vec2& q, const CpuMatche
 // outside it). Each round grows from all matches so far.
 // `left_mirrored` / `right_mirrored`: the images' mirrored() views (the TIR side's search), or
 // null when opt.tir_candidates is off.
+// `rgb_candidates` / `tir_candidates`: the first pass's (select_candidates of `left` and, with
+// the TIR side's options, of `right_mirrored`).
 void grow_matches(const PreparedImage& left, const PreparedImage& right, const PreparedImage* left_mirrored,
                   const PreparedImage* right_mirrored, double d_min, double d_max, const CpuMatcherOptions& opt,
+                  const std::vector<cv::Point>& rgb_candidates, const std::vector<cv::Point>& tir_candidates,
                   std::vector<RectifiedMatch>* out) {
   CpuMatcherOptions o = opt;
   o.uniqueness_ratio = opt.grow_uniqueness;
   o.guide_level = 0;
   o.min_support = 0;  // the window's neighbours are its support
-  // The candidates do not change between rounds; a candidate's prediction only changes when a
-  // match was added near it in the last round, so only those are searched again.
-  const std::vector<cv::Point> rgb_candidates = select_candidates(left, o);
-  const std::vector<cv::Point> tir_candidates =
-      opt.tir_candidates ? select_candidates(*right_mirrored, tir_side_options(o)) : std::vector<cv::Point>{};
+  // A candidate's prediction only changes when a match was added near it in the last round, so
+  // only those are searched again.
   std::vector<RectifiedMatch> fresh = *out;
   std::vector<double> scratch;
+  const int W = left.image.cols, H = left.image.rows;
   for (int round = 0; round < opt.grow_rounds && !fresh.empty(); ++round) {
-    const MatchGrid by_left(*out, false, opt.grow_radius_px), by_right(*out, true, opt.grow_radius_px);
-    const MatchGrid fresh_left(fresh, false, opt.grow_radius_px), fresh_right(fresh, true, opt.grow_radius_px);
+    const double R = opt.grow_radius_px;
+    const MatchGrid by_left(*out, false, R, W, H), by_right(*out, true, R, W, H);
+    const MatchGrid fresh_left(fresh, false, R, W, H), fresh_right(fresh, true, R, W, H);
     auto centre = [&](const MatchGrid& all, const MatchGrid& recent, const Vec2& q) {
-      bool changed = false;
-      recent.near(q, opt.grow_radius_px, [&](const RectifiedMatch&) { changed = true; });
+      bool changed = round == 0;  // in the first round every match is new
+      if (!changed) recent.near(q, R, [&](const MatchGrid::Entry&, double) { changed = true; });
       return changed ? predicted_disparity(all, q, opt, scratch) : NAN;
     };
     CandidateWindow rgb_window{[&](int x, int y) { return centre(by_left, fresh_left, Vec2(x, y)); }, opt.grow_window_px,
@@ -869,12 +933,15 @@ void grow_matches(const PreparedImage& left, const PreparedImage& right, const P
                                  &tir_candidates};
       const auto tir =
           match_prepared_tir_side(*left_mirrored, *right_mirrored, d_min, d_max, o, nullptr, nullptr, TraceDetail::kFates, &tir_window);
-      // A TIR-side match within 2 px of a grown RGB-side one is the same point.
-      const MatchGrid grown_rgb(grown, false, 4.0);  // holds a reference: nothing is added to `grown` until the end
+      // A TIR-side match within 2 px (in the RGB image) of another match is the same point, as
+      // in the first pass.
+      const MatchGrid grown_rgb(grown, false, 4.0, W, H);
       std::vector<RectifiedMatch> tir_kept;
       for (const auto& m : tir) {
         bool duplicate = false;
-        grown_rgb.near(m.left, 2.0, [&](const RectifiedMatch&) { duplicate = true; });
+        auto mark = [&](const MatchGrid::Entry&, double) { duplicate = true; };
+        grown_rgb.near(m.left, 2.0, mark);
+        by_left.near(m.left, 2.0, mark);
         if (!duplicate) tir_kept.push_back(m);
       }
       grown.insert(grown.end(), tir_kept.begin(), tir_kept.end());
@@ -899,14 +966,20 @@ std::vector<RectifiedMatch> match_rectified_both_sides(const cv::Mat& left_image
 std::vector<RectifiedMatch> match_prepared_both_sides(const PreparedImage& left, const PreparedImage& right, double d_min, double d_max,
                                                       const CpuMatcherOptions& opt, int* candidates, std::vector<CandidateTrace>* trace,
                                                       std::vector<CandidateTrace>* tir_trace, TraceDetail detail) {
-  auto out = match_prepared(left, right, d_min, d_max, opt, candidates, trace, detail);
+  // Each side's candidates once: growing searches them again.
+  const std::vector<cv::Point> rgb_candidates = select_candidates(left, opt);
+  const CandidateWindow rgb_list{{}, 0.0, &rgb_candidates};
+  auto out = match_prepared(left, right, d_min, d_max, opt, candidates, trace, detail, &rgb_list);
   if (!opt.tir_candidates) {
-    if (opt.grow_rounds > 0) grow_matches(left, right, nullptr, nullptr, d_min, d_max, opt, &out);
+    if (opt.grow_rounds > 0) grow_matches(left, right, nullptr, nullptr, d_min, d_max, opt, rgb_candidates, {}, &out);
     return out;
   }
   int tir_candidates = 0;
   const PreparedImage left_mirrored = left.mirrored(), right_mirrored = right.mirrored();
-  const auto rev = match_prepared_tir_side(left_mirrored, right_mirrored, d_min, d_max, opt, &tir_candidates, tir_trace, detail);
+  const std::vector<cv::Point> tir_side_candidates = select_candidates(right_mirrored, tir_side_options(opt));
+  const CandidateWindow tir_list{{}, 0.0, &tir_side_candidates};
+  const auto rev =
+      match_prepared_tir_side(left_mirrored, right_mirrored, d_min, d_max, opt, &tir_candidates, tir_trace, detail, &tir_list);
   if (candidates) *candidates += tir_candidates;
   // The RGB-side matches run in row order: a duplicate lies within the rows y +- 2.
   const size_t n_rgb_side = out.size();
@@ -918,7 +991,8 @@ std::vector<RectifiedMatch> match_prepared_both_sides(const PreparedImage& left,
       duplicate = (it->left - m.left).squaredNorm() < 4.0;
     if (!duplicate) out.push_back(m);
   }
-  if (opt.grow_rounds > 0) grow_matches(left, right, &left_mirrored, &right_mirrored, d_min, d_max, opt, &out);
+  if (opt.grow_rounds > 0)
+    grow_matches(left, right, &left_mirrored, &right_mirrored, d_min, d_max, opt, rgb_candidates, tir_side_candidates, &out);
   return out;
 }
 

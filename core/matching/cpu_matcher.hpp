@@ -58,11 +58,11 @@ struct CpuMatcherOptions {
   // Growing from the accepted matches (README "Growing from the accepted matches"): candidates
   // the full-range search left ambiguous are searched again, only near the disparity their
   // accepted neighbours agree on.
-  int grow_rounds = 0;              // rounds of growing (each from all matches so far); 0 = off
+  int grow_rounds = 1;              // rounds of growing (each from the matches of the round before); 0 = off
   double grow_radius_px = 24.0;     // accepted matches within this distance predict a candidate's disparity [px]
   int grow_min_neighbours = 3;      // ... at least this many, all within grow_window_px of their median
   double grow_window_px = 2.0;      // the search window around the prediction: +- this [px]
-  double grow_uniqueness = 1.2;     // uniqueness ratio inside the window (runner-up >= 2 px from the best)
+  double grow_uniqueness = 2.0;     // uniqueness ratio inside the window (runner-up >= 2 px from the best)
 
   template <class V>
   void visit(V& v) {
@@ -217,6 +217,10 @@ struct PreparedImage {
   /// The coarse check's descriptors of the image's pyramid levels 1..coarse_levels (pyrDown of
   /// the level above; empty when the check is off).
   std::vector<std::shared_ptr<const DenseDescriptor>> coarse;
+  /// Integral image (CV_32S) of the pixels at or above clipped_level (the clipped-window
+  /// check; empty when it is off).
+  cv::Mat clipped_integral;
+  double clipped_level = NAN;
   std::string descriptor_kind;   ///< what it was built with: match_rectified checks them against its options
   double ngf_eps = 0, ngf2_coarse_weight = 0;
 

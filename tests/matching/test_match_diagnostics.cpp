@@ -320,37 +320,54 @@ TEST(SgmGuide, RecoversAConstantDisparity) {
   EXPECT_GT(good, 0.95 * n) << good << " of " << n;
 }
 
+// Top half: blobs; bottom half: vertical bars with a period of 24 px (a facade's window
+// columns), the right image the polarity-flipped, noisy copy shifted by d = 20. The bars also
+// match at d = 44.
+struct BarsScene {
+  static constexpr int kW = 320, kH = 240, kDisparity = 20;
+  cv::Mat left, right;
+  BarsScene() {
+    cv::Mat tex = blobs(kW + kDisparity, kH, 41);
+    for (int y = kH / 2; y < kH; ++y)
+      for (int x = 0; x < kW + kDisparity; ++x) tex.at<float>(y, x) = (x % 24) < 10 ? 60.f : 190.f;
+    cv::GaussianBlur(tex, tex, cv::Size(0, 0), 0.8);
+    tex(cv::Rect(0, 0, kW, kH)).convertTo(left, CV_8U);
+    right = invert_noisy(tex(cv::Rect(kDisparity, 0, kW, kH)).clone(), 42);
+  }
+  /// How many of `ms` lie in the bars more than `margin` rows below their top edge, where both
+  /// d = 20 and d = 44 lie inside the image (x - 44 beyond the descriptor window); `wrong` adds
+  /// those more than 1 px off the truth.
+  static int in_bars(const std::vector<RectifiedMatch>& ms, int margin, int* wrong) {
+    int n = 0;
+    for (const auto& m : ms) {
+      if (!(m.left.y() > kH / 2 + margin && m.left.x() >= 80)) continue;
+      ++n;
+      *wrong += std::abs(m.disparity - kDisparity) > 1.0;
+    }
+    return n;
+  }
+  /// The full-range search alone: the bars are the test, not the gates or growing.
+  static CpuMatcherOptions plain() {
+    CpuMatcherOptions o;
+    o.min_tir_gradient = 0;
+    o.grow_rounds = 0;
+    return o;
+  }
+};
+
 TEST(SgmGuide, GuidedSearchResolvesARepeatedPattern) {
   // Top half: blobs; bottom half: vertical bars with a period of 24 px (a facade's window
   // columns). At d = 20 the bars also match at d = 44 inside the search range [2, 60]; the
   // full-range search can only reject them as ambiguous, the guide carries the blobs' disparity
   // down the columns into the bars.
-  const int W = 320, H = 240, d_true = 20;
-  cv::Mat tex = blobs(W + d_true, H, 41);
-  for (int y = H / 2; y < H; ++y)
-    for (int x = 0; x < W + d_true; ++x) tex.at<float>(y, x) = (x % 24) < 10 ? 60.f : 190.f;
-  cv::GaussianBlur(tex, tex, cv::Size(0, 0), 0.8);
-  cv::Mat left;
-  tex(cv::Rect(0, 0, W, H)).convertTo(left, CV_8U);
-  const cv::Mat right = invert_noisy(tex(cv::Rect(d_true, 0, W, H)).clone(), 42);
-  CpuMatcherOptions plain;
-  plain.min_tir_gradient = 0;  // the bars are the test, not the gates
+  const BarsScene scene;
+  const CpuMatcherOptions plain = BarsScene::plain();
   CpuMatcherOptions guided = plain;
   guided.guide_level = 2;
   guided.guide.uniqueness = 1.0;
-  // Bars where both d = 20 and d = 44 lie inside the image (x - 44 beyond the descriptor window).
-  auto in_bars = [&](const RectifiedMatch& m) { return m.left.y() > H / 2 + 40 && m.left.x() >= 80; };
-  int bars_plain = 0, bars_guided = 0, wrong_guided = 0, wrong_plain = 0;
-  for (const auto& m : match_rectified(left, right, 2, 60, plain))
-    if (in_bars(m)) {
-      ++bars_plain;
-      wrong_plain += std::abs(m.disparity - d_true) > 1.0;
-    }
-  for (const auto& m : match_rectified(left, right, 2, 60, guided))
-    if (in_bars(m)) {
-      ++bars_guided;
-      wrong_guided += std::abs(m.disparity - d_true) > 1.0;
-    }
+  int wrong_guided = 0, wrong_plain = 0;
+  const int bars_plain = BarsScene::in_bars(match_rectified(scene.left, scene.right, 2, 60, plain), 40, &wrong_plain);
+  const int bars_guided = BarsScene::in_bars(match_rectified(scene.left, scene.right, 2, 60, guided), 40, &wrong_guided);
   EXPECT_GT(bars_guided, 10);
   EXPECT_GT(bars_guided, 2 * bars_plain) << bars_guided << " vs " << bars_plain << " (wrong " << wrong_plain << ")";
   EXPECT_EQ(wrong_guided, 0);
@@ -440,41 +457,41 @@ TEST(CpuMatcherGrow, GrowingCarriesTheSeedsDisparityIntoARepeatedPattern) {
   // The guide test's scene: blobs over vertical bars of period 24 px, which also match at
   // d = 44 inside the search range. The full-range search rejects the bars as ambiguous; growing
   // from the blobs' accepted matches searches them only within 2 px of d = 20.
-  const int W = 320, H = 240, d_true = 20;
-  cv::Mat tex = blobs(W + d_true, H, 41);
-  for (int y = H / 2; y < H; ++y)
-    for (int x = 0; x < W + d_true; ++x) tex.at<float>(y, x) = (x % 24) < 10 ? 60.f : 190.f;
-  cv::GaussianBlur(tex, tex, cv::Size(0, 0), 0.8);
-  cv::Mat left;
-  tex(cv::Rect(0, 0, W, H)).convertTo(left, CV_8U);
-  const cv::Mat right = invert_noisy(tex(cv::Rect(d_true, 0, W, H)).clone(), 42);
-  CpuMatcherOptions plain;
-  plain.min_tir_gradient = 0;  // the bars are the test, not the gates
+  const BarsScene scene;
+  const CpuMatcherOptions plain = BarsScene::plain();
   CpuMatcherOptions grown = plain;
   grown.grow_rounds = 8;
-  auto in_bars = [&](const RectifiedMatch& m) { return m.left.y() > H / 2 + 16 && m.left.x() >= 80; };
-  auto count = [&](const std::vector<RectifiedMatch>& ms, int* wrong) {
-    int bars = 0;
-    for (const auto& m : ms) {
-      if (!in_bars(m)) continue;
-      ++bars;
-      *wrong += std::abs(m.disparity - d_true) > 1.0;
-    }
-    return bars;
-  };
   int wrong_plain = 0, wrong_grown = 0;
-  const auto m_plain = match_rectified_both_sides(left, right, 2, 60, plain);
-  const auto m_grown = match_rectified_both_sides(left, right, 2, 60, grown);
-  const int bars_plain = count(m_plain, &wrong_plain), bars_grown = count(m_grown, &wrong_grown);
+  const auto m_plain = match_rectified_both_sides(scene.left, scene.right, 2, 60, plain);
+  const auto m_grown = match_rectified_both_sides(scene.left, scene.right, 2, 60, grown);
+  const int bars_plain = BarsScene::in_bars(m_plain, 16, &wrong_plain), bars_grown = BarsScene::in_bars(m_grown, 16, &wrong_grown);
   EXPECT_GT(bars_grown, 10);
+  // The default, one round, reaches the bars' first rows (within grow_radius_px of the blobs).
+  CpuMatcherOptions one_round = plain;
+  one_round.grow_rounds = CpuMatcherOptions{}.grow_rounds;
+  ASSERT_EQ(one_round.grow_rounds, 1);
+  int wrong_near_plain = 0, wrong_near_one = 0;
+  const int near_plain = BarsScene::in_bars(m_plain, 0, &wrong_near_plain);
+  const int near_one = BarsScene::in_bars(match_rectified_both_sides(scene.left, scene.right, 2, 60, one_round), 0, &wrong_near_one);
+  EXPECT_GT(near_one, near_plain) << near_one << " vs " << near_plain;
+  EXPECT_EQ(wrong_near_one, wrong_near_plain);
   EXPECT_GT(bars_grown, 2 * bars_plain) << bars_grown << " vs " << bars_plain << " (wrong " << wrong_plain << ")";
   EXPECT_EQ(wrong_grown, 0);
-  // Growing only adds: every plain match is still there, and no grown match lands within 2 px
-  // of one (the candidates of neighbouring cells may sit side by side, grown or plain).
+  // Growing only appends, marked: every plain match is still there, and no grown match (of
+  // either side) lands within 2 px of one (the candidates of neighbouring cells may sit side by
+  // side, grown or plain).
   ASSERT_GT(m_grown.size(), m_plain.size());
-  for (size_t i = 0; i < m_plain.size(); ++i) EXPECT_EQ(m_grown[i].left, m_plain[i].left);
-  for (size_t i = m_plain.size(); i < m_grown.size(); ++i)
+  int grown_tir_side = 0;
+  for (size_t i = 0; i < m_grown.size(); ++i) {
+    EXPECT_EQ(m_grown[i].grown, i >= m_plain.size()) << i;
+    if (i < m_plain.size()) {
+      EXPECT_EQ(m_grown[i].left, m_plain[i].left);
+      continue;
+    }
+    grown_tir_side += m_grown[i].tir_side;
     for (size_t j = 0; j < m_plain.size(); ++j) EXPECT_GE((m_grown[i].left - m_grown[j].left).squaredNorm(), 4.0 - 1e-9) << i << " " << j;
+  }
+  EXPECT_GT(grown_tir_side, 0) << "both sides grow";
 }
 
 }  // namespace

@@ -146,6 +146,7 @@ TEST(CpuMatcher, TirSideCandidatesAddMatchesAtTheTrueDisparityAndNoDuplicates) {
   CpuMatcherOptions rgb_only, both;
   rgb_only.tir_candidates = false;
   both.tir_candidates = true;
+  rgb_only.grow_rounds = both.grow_rounds = 0;  // the first pass's two sides (growing appends to both)
   const MatchSet a = CpuMatcher(rgb_only).match(req, *pp.geometry);
   const MatchSet b = CpuMatcher(both).match(req, *pp.geometry);
   EXPECT_TRUE(a.tir_side_fates.empty());
