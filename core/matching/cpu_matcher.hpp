@@ -238,6 +238,7 @@ PreparedImage prepare_image(const cv::Mat& image, const cv::Mat& valid, const Cp
 
 /// A per-candidate search window: the candidate at (x, y) of the left image searches only
 /// centre(x, y) +- radius_px (its left-right and coarse checks too); NaN skips it (fate kNoGuide).
+/// Without `centre` only the candidate list is given, and every candidate searches the range.
 struct CandidateWindow {
   std::function<double(int x, int y)> centre;
   double radius_px = 2.0;
