@@ -25,6 +25,7 @@ MatchOutput run_match_pipeline(Matcher& matcher, const PairGeometry& geometry, c
   out.candidates = set.candidates;
   out.candidate_fates = set.candidate_fates;
   out.tir_side_fates = set.tir_side_fates;
+  out.grown = set.grown;
   triangulate_matches(set, geometry.rectifier, tri, &out.priors, &out.seeds);
   out.compute_ms = now_ms() - t0;
   return out;

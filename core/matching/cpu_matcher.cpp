@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
+#include <numeric>
 #include <unordered_map>
 
 #include "core/common/error.hpp"
@@ -901,6 +902,45 @@ double predicted_disparity(const MatchGrid& grid, const Vec2& q, const CpuMatche
 // outside it). Each round grows from all matches so far.
 // `left_mirrored` / `right_mirrored`: the images' mirrored() views (the TIR side's search), or
 // null when opt.tir_candidates is off.
+// One side's searches of a growing round: the candidates with a predicted disparity, at most
+// `cap` of them (a compute bound for dense texture: unbounded, the synthetic stress pair would
+// grow 8000 matches at some 20 us each; the generated pairs stay below it), with their
+// predictions keyed by the pixel the window is asked at. When bounded, the candidates are
+// visited in a stride order coprime with their count, so the sample spreads over the image and
+// the cost of predicting is bounded too; the searches then run in row order.
+struct GrowPlan {
+  std::vector<cv::Point> candidates;
+  std::unordered_map<int64_t, double> centre;
+  double centre_at(int x, int y) const {
+    const auto it = centre.find(key(x, y));
+    return it == centre.end() ? NAN : it->second;
+  }
+  static int64_t key(int x, int y) { return (static_cast<int64_t>(x) << 32) ^ static_cast<uint32_t>(y); }
+};
+
+template <class Asked, class Predict>
+GrowPlan plan_round(const std::vector<cv::Point>& candidates, int cap, Asked&& asked_at, Predict&& predict) {
+  const size_t n = candidates.size();
+  size_t stride = 1;
+  if (cap > 0 && n > static_cast<size_t>(cap)) {
+    stride = std::max<size_t>(1, static_cast<size_t>(0.618034 * n));
+    while (std::gcd(stride, n) != 1) ++stride;
+  }
+  std::vector<size_t> chosen;
+  GrowPlan plan;
+  for (size_t k = 0, i = 0; k < n && (cap <= 0 || chosen.size() < static_cast<size_t>(cap)); ++k, i = (i + stride) % n) {
+    const cv::Point q = asked_at(candidates[i]);
+    const double g = predict(Vec2(q.x, q.y));
+    if (!std::isfinite(g)) continue;
+    chosen.push_back(i);
+    plan.centre[GrowPlan::key(q.x, q.y)] = g;
+  }
+  std::sort(chosen.begin(), chosen.end());
+  plan.candidates.reserve(chosen.size());
+  for (size_t i : chosen) plan.candidates.push_back(candidates[i]);
+  return plan;
+}
+
 // `rgb_candidates` / `tir_candidates`: the first pass's (select_candidates of `left` and, with
 // the TIR side's options, of `right_mirrored`).
 void grow_matches(const PreparedImage& left, const PreparedImage& right, const PreparedImage* left_mirrored,
@@ -925,12 +965,16 @@ void grow_matches(const PreparedImage& left, const PreparedImage& right, const P
       if (!changed) recent.near(q, R, [&](const MatchGrid::Entry&, double) { changed = true; });
       return changed ? predicted_disparity(all, q, opt, scratch) : NAN;
     };
-    CandidateWindow rgb_window{[&](int x, int y) { return centre(by_left, fresh_left, Vec2(x, y)); }, opt.grow_window_px,
-                               &rgb_candidates};
+    const GrowPlan rgb_plan = plan_round(rgb_candidates, opt.grow_max_searches, [&](const cv::Point& c) { return c; },
+                                         [&](const Vec2& q) { return centre(by_left, fresh_left, q); });
+    CandidateWindow rgb_window{[&](int x, int y) { return rgb_plan.centre_at(x, y); }, opt.grow_window_px, &rgb_plan.candidates};
     auto grown = match_prepared(left, right, d_min, d_max, o, nullptr, nullptr, TraceDetail::kFates, &rgb_window);
     if (opt.tir_candidates) {
-      CandidateWindow tir_window{[&](int x, int y) { return centre(by_right, fresh_right, Vec2(x, y)); }, opt.grow_window_px,
-                                 &tir_candidates};
+      // The TIR-side candidates are pixels of the mirrored TIR image; the window is asked in TIR pixels.
+      const int W1 = W - 1;
+      const GrowPlan tir_plan = plan_round(tir_candidates, opt.grow_max_searches, [&](const cv::Point& c) { return cv::Point(W1 - c.x, c.y); },
+                                           [&](const Vec2& q) { return centre(by_right, fresh_right, q); });
+      CandidateWindow tir_window{[&](int x, int y) { return tir_plan.centre_at(x, y); }, opt.grow_window_px, &tir_plan.candidates};
       const auto tir =
           match_prepared_tir_side(*left_mirrored, *right_mirrored, d_min, d_max, o, nullptr, nullptr, TraceDetail::kFates, &tir_window);
       // A TIR-side match within 2 px (in the RGB image) of another match is the same point, as
@@ -966,12 +1010,17 @@ std::vector<RectifiedMatch> match_rectified_both_sides(const cv::Mat& left_image
 std::vector<RectifiedMatch> match_prepared_both_sides(const PreparedImage& left, const PreparedImage& right, double d_min, double d_max,
                                                       const CpuMatcherOptions& opt, int* candidates, std::vector<CandidateTrace>* trace,
                                                       std::vector<CandidateTrace>* tir_trace, TraceDetail detail) {
-  // Each side's candidates once: growing searches them again.
+  // Each side's candidates once (growing searches them again unless it has a grid of its own).
   const std::vector<cv::Point> rgb_candidates = select_candidates(left, opt);
   const CandidateWindow rgb_list{{}, 0.0, &rgb_candidates};
   auto out = match_prepared(left, right, d_min, d_max, opt, candidates, trace, detail, &rgb_list);
   if (!opt.tir_candidates) {
-    if (opt.grow_rounds > 0) grow_matches(left, right, nullptr, nullptr, d_min, d_max, opt, rgb_candidates, {}, &out);
+    if (opt.grow_rounds > 0) {
+      CpuMatcherOptions g = opt;
+      if (opt.grow_grid_cell_px > 0) g.grid_cell_px = opt.grow_grid_cell_px;
+      grow_matches(left, right, nullptr, nullptr, d_min, d_max, opt,
+                   opt.grow_grid_cell_px > 0 ? select_candidates(left, g) : rgb_candidates, {}, &out);
+    }
     return out;
   }
   int tir_candidates = 0;
@@ -991,8 +1040,17 @@ std::vector<RectifiedMatch> match_prepared_both_sides(const PreparedImage& left,
       duplicate = (it->left - m.left).squaredNorm() < 4.0;
     if (!duplicate) out.push_back(m);
   }
-  if (opt.grow_rounds > 0)
-    grow_matches(left, right, &left_mirrored, &right_mirrored, d_min, d_max, opt, rgb_candidates, tir_side_candidates, &out);
+  if (opt.grow_rounds > 0) {
+    if (opt.grow_grid_cell_px > 0) {
+      // The growing pass's own, denser grid on both sides.
+      CpuMatcherOptions g = opt;
+      g.grid_cell_px = g.tir_grid_cell_px = opt.grow_grid_cell_px;
+      grow_matches(left, right, &left_mirrored, &right_mirrored, d_min, d_max, opt, select_candidates(left, g),
+                   select_candidates(right_mirrored, tir_side_options(g)), &out);
+    } else {
+      grow_matches(left, right, &left_mirrored, &right_mirrored, d_min, d_max, opt, rgb_candidates, tir_side_candidates, &out);
+    }
+  }
   return out;
 }
 
@@ -1051,6 +1109,7 @@ MatchSet CpuMatcher::match_traced(const MatchRequest& req, const PairGeometry& g
     c.uniqueness = m.uniqueness;
     c.tir_side = m.tir_side;
     c.grown = m.grown;
+    set.grown += m.grown;
     set.matches.push_back(c);
   }
   return set;

@@ -62,7 +62,9 @@ struct CpuMatcherOptions {
   double grow_radius_px = 24.0;     // accepted matches within this distance predict a candidate's disparity [px]
   int grow_min_neighbours = 3;      // ... at least this many, all within grow_window_px of their median
   double grow_window_px = 2.0;      // the search window around the prediction: +- this [px]
-  double grow_uniqueness = 2.0;     // uniqueness ratio inside the window (runner-up >= 2 px from the best)
+  double grow_uniqueness = 3.0;     // uniqueness ratio inside the window (runner-up >= 2 px from the best)
+  int grow_grid_cell_px = 4;        // the growing pass's candidate grid, both sides [px]; 0 = the first pass's
+  int grow_max_searches = 300;      // windowed searches per side and round at most (spread sample); 0 = no bound
 
   template <class V>
   void visit(V& v) {
@@ -149,6 +151,14 @@ struct CpuMatcherOptions {
             "growing: accepted neighbours a candidate needs, all within grow_window_px of their median disparity", 1, 100);
     v.field("grow_window_px", grow_window_px, "growing: search +- this around the predicted disparity [px]", 1.0, 50.0);
     v.field("grow_uniqueness", grow_uniqueness, "growing: uniqueness ratio inside the window (runner-up >= 2 px away)", 1.0, 10.0);
+    v.field("grow_grid_cell_px", grow_grid_cell_px,
+            "growing: candidate grid cell of both sides [px] (denser than the first pass's: the window makes them affordable); "
+            "0 = grid_cell_px / tir_grid_cell_px",
+            0, 128);
+    v.field("grow_max_searches", grow_max_searches,
+            "growing: at most this many windowed searches per side and round, the candidates with a prediction evenly "
+            "thinned (bounds the cost on dense texture); 0 = no bound",
+            0, 1000000);
   }
 };
 

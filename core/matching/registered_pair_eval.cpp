@@ -33,6 +33,7 @@ RegisteredPairStats evaluate_registered_pair(const cv::Mat& visible, const cv::M
       ++s.fates_best_within_2px[candidate_fate_name(t.fate)];
     }
   s.matches = static_cast<int>(m.size());
+  s.grown = static_cast<int>(std::count_if(m.begin(), m.end(), [](const RectifiedMatch& x) { return x.grown; }));
   if (m.empty()) return s;
   std::vector<double> err, sgn;
   for (const auto& x : m) sgn.push_back(x.disparity);

@@ -20,6 +20,7 @@ struct RegisteredPairStats {
   double median_signed_px = 0;  ///< median disparity: a registration offset of the pair shows here
   double ms = 0;          ///< matching time (descriptors + search), one thread
   std::map<std::string, int> candidate_fates;  ///< both sides' candidates by fate (candidate_fate_name)
+  int grown = 0;                               ///< matches growing added (not in candidate_fates)
   int searched = 0;          ///< candidates whose search found a best disparity (any fate)
   int best_within_2px = 0;   ///< ... and that best within 2 px of the truth: what a perfect filter could keep
   std::map<std::string, int> fates_best_within_2px;  ///< those by fate

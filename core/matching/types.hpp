@@ -41,6 +41,7 @@ struct MatchSet {
   /// included); empty for matchers that do not report it.
   std::map<std::string, int> candidate_fates;
   std::map<std::string, int> tir_side_fates;  ///< the TIR-side candidates' share of candidate_fates (tir_candidates)
+  int grown = 0;  ///< matches found by growing from the accepted ones (a second pass: not in candidate_fates)
 };
 
 /// Why a match became a seed instead of a prior. kNone means it is a prior.
@@ -79,6 +80,7 @@ struct MatchOutput {
   int candidates = 0;
   std::map<std::string, int> candidate_fates;  ///< from MatchSet
   std::map<std::string, int> tir_side_fates;   ///< from MatchSet
+  int grown = 0;                               ///< from MatchSet
   double latency_ms = 0;   ///< submit -> result ready (queueing included)
   double compute_ms = 0;   ///< matcher + triangulation only
   std::string error;       ///< non-empty when the matcher threw; priors/seeds are then empty

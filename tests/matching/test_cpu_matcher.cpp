@@ -271,8 +271,9 @@ TEST(CpuMatcher, RegisteredLlvipPairsAreMatchedNearTheIdentity) {
       EXPECT_LE(s.best_within_2px, s.searched) << name;
       EXPECT_LE(s.searched, s.candidates) << name;
       EXPECT_GT(s.best_within_2px, s.searched / 5) << name;  // far above a uniform guess over +-16 px (15%)
-      // Accepted on either side; a TIR-side one within 2 px of an RGB-side match is dropped.
-      EXPECT_GE(s.candidate_fates.count("accepted") ? s.candidate_fates.at("accepted") : 0, s.matches) << name;
+      // Accepted on either side (a TIR-side one within 2 px of an RGB-side match is dropped), or grown.
+      EXPECT_GE(s.candidate_fates.count("accepted") ? s.candidate_fates.at("accepted") : 0, s.matches - s.grown) << name;
+      EXPECT_LE(s.grown, s.matches) << name;
       matches += s.matches;
       right += s.within_2px * s.matches;
     }

@@ -434,8 +434,14 @@ TEST(CandidateTrace, PipelineReportsTheMatchersRejectionHistogram) {
   for (const auto& [name, n] : out.candidate_fates) total += n;
   EXPECT_EQ(total, out.candidates);
   ASSERT_TRUE(out.candidate_fates.count("accepted"));
-  // Every prior and seed is an accepted match (some accepted ones may fall off a raw image).
-  EXPECT_GE(out.candidate_fates.at("accepted"), static_cast<int>(out.priors.size() + out.seeds.size()));
+  // Every prior and seed is an accepted or a grown match (some may fall off a raw image).
+  EXPECT_GT(out.grown, 0) << "the defaults grow";
+  EXPECT_GE(out.candidate_fates.at("accepted") + out.grown, static_cast<int>(out.priors.size() + out.seeds.size()));
+  int grown_points = 0;
+  for (const auto* points : {&out.priors, &out.seeds})
+    for (const auto& p : *points) grown_points += p.grown;
+  EXPECT_LE(grown_points, out.grown);
+  EXPECT_GT(grown_points, 0);
   EXPECT_GT(out.priors.size(), 20u);
   // match_traced hands out both sides' traces: they are the candidates and the fate counts.
   std::vector<CandidateTrace> rgb_trace, tir_trace;
