@@ -896,12 +896,6 @@ double predicted_disparity(const MatchGrid& grid, const Vec2& q, const CpuMatche
   return median;
 }
 
-// Growing: the candidates of both sides that found no match are searched again, only within
-// grow_window_px of the disparity their accepted neighbours agree on, with the uniqueness ratio
-// taken inside that window (the rival minima a full-range search sees on repeated structure lie
-// outside it). Each round grows from all matches so far.
-// `left_mirrored` / `right_mirrored`: the images' mirrored() views (the TIR side's search), or
-// null when opt.tir_candidates is off.
 // One side's searches of a growing round: the candidates with a predicted disparity, at most
 // `cap` of them (a compute bound for dense texture: unbounded, the synthetic stress pair would
 // grow 8000 matches at some 20 us each; the generated pairs stay below it), with their
@@ -941,8 +935,13 @@ GrowPlan plan_round(const std::vector<cv::Point>& candidates, int cap, Asked&& a
   return plan;
 }
 
-// `rgb_candidates` / `tir_candidates`: the first pass's (select_candidates of `left` and, with
-// the TIR side's options, of `right_mirrored`).
+// Growing: the candidates of both sides that found no match are searched again, only within
+// grow_window_px of the disparity their accepted neighbours agree on, with the uniqueness ratio
+// taken inside that window (the rival minima a full-range search sees on repeated structure lie
+// outside it). Each further round grows from the matches of the round before.
+// `left_mirrored` / `right_mirrored`: the images' mirrored() views (the TIR side's search), or
+// null when opt.tir_candidates is off; `rgb_candidates` / `tir_candidates`: select_candidates of
+// `left` and, with the TIR side's options, of `right_mirrored`.
 void grow_matches(const PreparedImage& left, const PreparedImage& right, const PreparedImage* left_mirrored,
                   const PreparedImage* right_mirrored, double d_min, double d_max, const CpuMatcherOptions& opt,
                   const std::vector<cv::Point>& rgb_candidates, const std::vector<cv::Point>& tir_candidates,
@@ -953,15 +952,15 @@ void grow_matches(const PreparedImage& left, const PreparedImage& right, const P
   o.min_support = 0;  // the window's neighbours are its support
   // A candidate's prediction only changes when a match was added near it in the last round, so
   // only those are searched again.
-  std::vector<RectifiedMatch> fresh = *out;
+  std::vector<RectifiedMatch> fresh;  // what the round before added (before the first: every match is new)
   std::vector<double> scratch;
   const int W = left.image.cols, H = left.image.rows;
-  for (int round = 0; round < opt.grow_rounds && !fresh.empty(); ++round) {
+  for (int round = 0; round < opt.grow_rounds && !out->empty() && (round == 0 || !fresh.empty()); ++round) {
     const double R = opt.grow_radius_px;
     const MatchGrid by_left(*out, false, R, W, H), by_right(*out, true, R, W, H);
     const MatchGrid fresh_left(fresh, false, R, W, H), fresh_right(fresh, true, R, W, H);
     auto centre = [&](const MatchGrid& all, const MatchGrid& recent, const Vec2& q) {
-      bool changed = round == 0;  // in the first round every match is new
+      bool changed = round == 0;
       if (!changed) recent.near(q, R, [&](const MatchGrid::Entry&, double) { changed = true; });
       return changed ? predicted_disparity(all, q, opt, scratch) : NAN;
     };
@@ -1014,13 +1013,21 @@ std::vector<RectifiedMatch> match_prepared_both_sides(const PreparedImage& left,
   const std::vector<cv::Point> rgb_candidates = select_candidates(left, opt);
   const CandidateWindow rgb_list{{}, 0.0, &rgb_candidates};
   auto out = match_prepared(left, right, d_min, d_max, opt, candidates, trace, detail, &rgb_list);
-  if (!opt.tir_candidates) {
-    if (opt.grow_rounds > 0) {
-      CpuMatcherOptions g = opt;
-      if (opt.grow_grid_cell_px > 0) g.grid_cell_px = opt.grow_grid_cell_px;
-      grow_matches(left, right, nullptr, nullptr, d_min, d_max, opt,
-                   opt.grow_grid_cell_px > 0 ? select_candidates(left, g) : rgb_candidates, {}, &out);
+  // Growing, on the first pass's candidates or on its own grid; the mirrored views are null
+  // without the TIR side.
+  auto grow = [&](const PreparedImage* left_mirrored, const PreparedImage* right_mirrored, const std::vector<cv::Point>& tir_first) {
+    if (opt.grow_rounds <= 0) return;
+    if (opt.grow_grid_cell_px <= 0) {
+      grow_matches(left, right, left_mirrored, right_mirrored, d_min, d_max, opt, rgb_candidates, tir_first, &out);
+      return;
     }
+    CpuMatcherOptions g = opt;
+    g.grid_cell_px = g.tir_grid_cell_px = opt.grow_grid_cell_px;
+    grow_matches(left, right, left_mirrored, right_mirrored, d_min, d_max, opt, select_candidates(left, g),
+                 right_mirrored ? select_candidates(*right_mirrored, tir_side_options(g)) : std::vector<cv::Point>{}, &out);
+  };
+  if (!opt.tir_candidates) {
+    grow(nullptr, nullptr, {});
     return out;
   }
   int tir_candidates = 0;
@@ -1040,17 +1047,7 @@ std::vector<RectifiedMatch> match_prepared_both_sides(const PreparedImage& left,
       duplicate = (it->left - m.left).squaredNorm() < 4.0;
     if (!duplicate) out.push_back(m);
   }
-  if (opt.grow_rounds > 0) {
-    if (opt.grow_grid_cell_px > 0) {
-      // The growing pass's own, denser grid on both sides.
-      CpuMatcherOptions g = opt;
-      g.grid_cell_px = g.tir_grid_cell_px = opt.grow_grid_cell_px;
-      grow_matches(left, right, &left_mirrored, &right_mirrored, d_min, d_max, opt, select_candidates(left, g),
-                   select_candidates(right_mirrored, tir_side_options(g)), &out);
-    } else {
-      grow_matches(left, right, &left_mirrored, &right_mirrored, d_min, d_max, opt, rgb_candidates, tir_side_candidates, &out);
-    }
-  }
+  grow(&left_mirrored, &right_mirrored, tir_side_candidates);
   return out;
 }
 
