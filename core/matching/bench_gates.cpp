@@ -18,8 +18,8 @@ namespace {
 class GtWalk {
  public:
   GtWalk(const std::string& seq, const MatchingOptions& mo, bool tir_candidates)
-      : ds_(io::Dataset::open(seq)), pairs_(gt_pairs(ds_)), g_(make_pair_geometry(ds_.calibration(), mo)),
-        T_r_l_(g_.rectifier.T_l_r().inverse()), co_(matcher_options(mo, tir_candidates)), matcher_(co_), fs_(mo.fieldscale),
+      : ds_(io::Dataset::open(seq)), pairs_(gt_pairs(ds_, mo)), g_(make_pair_geometry(ds_.calibration(), mo)),
+        T_r_l_(g_.rectifier.T_l_r().inverse()), co_(matcher_options(mo, tir_candidates)), matcher_(co_), fs_(mo.fieldscale), fs2_(mo.fieldscale),
         min_d_(mo.triangulation.sigma_disparity_px / std::max(mo.triangulation.max_rel_sigma, 1e-9)) {}
 
   /// One pair as the matcher saw it, with its GT depth and the prepared rectified images.
@@ -31,14 +31,15 @@ class GtWalk {
   };
   Pair load(size_t k) {
     Pair p;
-    const MatchRequest req = read_request(pairs_[k], fs_);
+    const MatchRequest req = read_request(pairs_[k], fs_, &fs2_);
     p.depth = io::read_exr_depth(pairs_[k].depth.path);
     // What match_traced runs, on images prepared once here and kept for the GT similarity.
     p.rectified = matcher_.rectify(req, g_);
     p.left = prepare_image(p.rectified.left, rectifier().valid_left(), co_);
     p.right = prepare_image(p.rectified.right, rectifier().valid_right(), co_);
+    const std::optional<SecondView> second = matcher_.second_view(req, g_);
     match_prepared_both_sides(p.left, p.right, p.rectified.d_min, p.rectified.d_max, co_, nullptr, &p.trace,
-                              co_.tir_candidates ? &p.tir_trace : nullptr);
+                              co_.tir_candidates ? &p.tir_trace : nullptr, TraceDetail::kFull, second ? &*second : nullptr);
     return p;
   }
   /// The GT disparity of a rectified-left pixel; NaN without GT.
@@ -69,7 +70,7 @@ class GtWalk {
   SE3 T_r_l_;
   CpuMatcherOptions co_;
   CpuMatcher matcher_;
-  thermal::Fieldscale fs_;
+  thermal::Fieldscale fs_, fs2_;  // the two TIR cameras' streams
   double min_d_;
 };
 

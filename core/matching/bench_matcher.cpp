@@ -133,7 +133,7 @@ int run_latency(const std::string& desc, int runs, const CpuMatcherOptions& base
 // invariant) is found. With a consistent rig and renderer the residuals centre on zero.
 int run_align(const std::string& seq, int pair) {
   const io::Dataset ds = io::Dataset::open(seq);
-  const std::vector<GtPair> ok = gt_pairs(ds);
+  const std::vector<GtPair> ok = gt_pairs(ds, MatchingOptions{});
   if (ok.empty()) return 1;
   const GtPair& rec = ok[std::min<size_t>(pair, ok.size() - 1)];
   const PairGeometry g(ds.calibration().camera("cam0"), ds.calibration().camera("cam3"));
@@ -211,7 +211,7 @@ int run_align(const std::string& seq, int pair) {
 // x-gradient (the candidate measure) above the candidate floor.
 int run_reach(const std::string& seq, int pair) {
   const io::Dataset ds = io::Dataset::open(seq);
-  const std::vector<GtPair> ok = gt_pairs(ds);
+  const std::vector<GtPair> ok = gt_pairs(ds, MatchingOptions{});
   if (ok.empty()) return 1;
   const GtPair& rec = ok[std::min<size_t>(pair, ok.size() - 1)];
   const PairGeometry g(ds.calibration().camera("cam0"), ds.calibration().camera("cam3"));
@@ -251,14 +251,14 @@ int run_reach(const std::string& seq, int pair) {
 // pair, as the asynchronous worker runs them. Image decoding and Fieldscale are outside the timer.
 int run_sequence_latency(const std::string& seq, int every, const MatchingOptions& mo) {
   const io::Dataset ds = io::Dataset::open(seq);
-  const std::vector<GtPair> pairs = gt_pairs(ds);
+  const std::vector<GtPair> pairs = gt_pairs(ds, mo);
   const PairGeometry g = make_pair_geometry(ds.calibration(), mo);
   const std::unique_ptr<Matcher> matcher = make_matcher(builtin_matchers(), mo);
-  thermal::Fieldscale fs(mo.fieldscale);
+  thermal::Fieldscale fs(mo.fieldscale), fs2(mo.fieldscale);
   LatencyRegistry reg;
   size_t priors = 0, n = 0;
   for (size_t k = 0; k < pairs.size(); k += std::max(1, every), ++n) {
-    const MatchRequest req = read_request(pairs[k], fs);
+    const MatchRequest req = read_request(pairs[k], fs, &fs2);
     ScopedTimer t(reg, "pair");
     priors += run_match_pipeline(*matcher, g, mo.triangulation, req).priors.size();
   }

@@ -14,17 +14,20 @@
 
 namespace vti::matching::bench {
 
-/// The generated pairs with ground truth: cam0 depth frames that have both a cam0 and a cam3 image.
+/// The generated pairs with ground truth: cam0 depth frames that have both a cam0 and a
+/// `tir_camera` image (and, with cpu.second_view, the second TIR camera's where it has one).
 struct GtPair {
   ImageRecord depth;
   std::string rgb_path, tir_path;
+  std::string tir2_path;  ///< the second TIR camera's image at the same time (empty: none)
 };
-std::vector<GtPair> gt_pairs(const io::Dataset& ds);
+std::vector<GtPair> gt_pairs(const io::Dataset& ds, const MatchingOptions& mo);
 
 cv::Mat read_grey(const std::string& path);
 
-/// The matcher's input for one generated pair: RGB grey and the Fieldscale 8-bit TIR.
-MatchRequest read_request(const GtPair& pair, thermal::Fieldscale& fs);
+/// The matcher's input for one generated pair: RGB grey and the Fieldscale 8-bit TIR (`fs2`,
+/// when given and the pair has a cam2 image: cam2's too).
+MatchRequest read_request(const GtPair& pair, thermal::Fieldscale& fs, thermal::Fieldscale* fs2 = nullptr);
 
 /// `gates`: every candidate's fate (both sides) against the GT disparity, the similarity at the
 /// truth, and (csv_path) one CSV row per candidate past the search.

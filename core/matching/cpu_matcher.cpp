@@ -210,7 +210,87 @@ double subpixel(const float* cost, int n, int i) {
   return den > 1e-9 ? std::clamp(0.5 * (cm - cp) / den, -0.5, 0.5) : 0.0;
 }
 
+// Scratch of the second view's search, reused across candidates.
+struct SecondViewScratch {
+  std::vector<float> desc, dots, cost;
+};
+
+// A candidate's cost curve in the second pair over the depths of the first pair's disparities
+// [dlo, dlo + nd - 1]: cost[i] belongs to the second pair's integer disparity lo + i of the
+// candidate rounded to its nearest column (its disparity there is d_b - shift).
+struct SecondCurve {
+  double scale = 0, shift = 0;
+  int lo = 0, n = 0;
+  const float* cost = nullptr;
+  /// The first pair's disparity of the second pair's index i (fractional).
+  double first_disparity(double i) const { return (lo + i + shift) / scale; }
+};
+
+// False where the candidate has no descriptor in the second pair's frame or its range there is
+// empty.
+VTI_INLINE_INTO_CLONES bool second_view_curve(const SecondView& sv, DescriptorRow& row, const cv::Point& p, int dlo, int nd,
+                                             SecondViewScratch& s, SecondCurve* c) {
+  Vec2 q;
+  if (!sv.map(p.x, p.y, &q, &c->scale)) return false;
+  const DenseDescriptor &L = *sv.left->descriptor, &R = *sv.right->descriptor;
+  const int xb = static_cast<int>(std::lround(q.x())), yb = static_cast<int>(std::lround(q.y()));
+  if (xb < 0 || yb < 0 || xb >= L.width() || yb >= L.height() || !L.valid(xb, yb) || !sv.left->inner.at<uint8_t>(yb, xb)) return false;
+  const int n = L.size();
+  s.desc.resize(n);
+  if (L.extract(xb, yb, s.desc.data()) <= 0) return false;
+  c->shift = q.x() - xb;
+  const int r = R.radius(), W = R.width();
+  c->lo = std::max(static_cast<int>(std::floor(c->scale * dlo - c->shift)), xb - (W - 1 - r));
+  const int hi = std::min(static_cast<int>(std::ceil(c->scale * (dlo + nd - 1) - c->shift)), xb - r);
+  if (hi - c->lo < 2) return false;
+  c->n = hi - c->lo + 1;
+  row.load_span(yb, xb - hi, xb - c->lo);
+  s.dots.resize(c->n);
+  s.cost.resize(c->n);
+  dots_along_row(s.desc.data(), row, n, xb - hi, c->n, s.dots.data());
+  const uint8_t* ok = sv.right->inner.ptr<uint8_t>(yb) + (xb - hi);
+  const float* en = row.energy_row() + (xb - hi);
+  for (int j = 0; j < c->n; ++j) s.cost[c->n - 1 - j] = (ok[j] != 0) & (en[j] > 0.f) ? 1.f - s.dots[j] : 1.f;
+  c->cost = s.cost.data();
+  return true;
+}
+
+// Averages the second view's cost into `cost` (cost[j]: the first pair's disparity dlo + j) at
+// the same depth, interpolated between the second pair's integer disparities.
+void average_second_view(const SecondCurve& c, int dlo, int nd, float* cost) {
+  for (int j = 0; j < nd; ++j) {
+    const double db = c.scale * (dlo + j) - c.shift - c.lo;
+    float cb = 1.f;
+    if (db >= 0 && db <= c.n - 1) {
+      const int i0 = std::min(static_cast<int>(db), c.n - 2);
+      const float t = static_cast<float>(db - i0);
+      cb = (1.f - t) * c.cost[i0] + t * c.cost[i0 + 1];
+    }
+    cost[j] = 0.5f * (cost[j] + cb);
+  }
+}
+
 }  // namespace
+
+SecondView SecondView::between(const StereoRectifier& first, const StereoRectifier& second) {
+  SecondView v;
+  v.R_b_a = second.R_rl_l() * first.R_rl_l().transpose();
+  v.rect_a = first.rectified();
+  v.rect_b = second.rectified();
+  v.fb_a = first.fb();
+  v.fb_b = second.fb();
+  return v;
+}
+
+bool SecondView::map(double x, double y, Vec2* xy_b, double* scale) const {
+  Vec3 ray_a;
+  if (!rect_a.unproject(Vec2(x, y), &ray_a) || ray_a.z() <= 0) return false;
+  const Vec3 ray_b = R_b_a * ray_a;
+  if (ray_b.z() <= 1e-6 || !rect_b.project(ray_b, xy_b)) return false;
+  // One point at depth z_a along the first frame's axis lies at z_b = z_a * ray_b.z / ray_a.z.
+  *scale = fb_b / fb_a * ray_a.z() / ray_b.z();
+  return true;
+}
 
 double estimate_noise_sigma(const cv::Mat& img, const cv::Mat& valid) {
   require(img.type() == CV_8UC1, "estimate_noise_sigma expects CV_8UC1");
@@ -245,7 +325,7 @@ double estimate_noise_sigma(const cv::Mat& img, const cv::Mat& valid) {
 
 const char* candidate_fate_name(CandidateFate f) {
   static const char* const names[] = {"accepted", "no_descriptor", "no_guide", "guide_edge", "range_edge", "score", "uniqueness", "margin",
-                                      "clipped", "curvature", "energy", "tir_centre", "split", "left_right", "coarse", "support"};
+                                      "second_view", "clipped", "curvature", "energy", "tir_centre", "split", "left_right", "coarse", "support"};
   const int i = static_cast<int>(f);
   return i >= 0 && i < static_cast<int>(CandidateFate::kCount) ? names[i] : "?";
 }
@@ -377,7 +457,7 @@ std::vector<RectifiedMatch> match_rectified(const cv::Mat& left, const cv::Mat& 
 VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& left_in, const PreparedImage& right_in, double d_min,
                                                            double d_max, const CpuMatcherOptions& opt, int* candidates_out,
                                                            std::vector<CandidateTrace>* trace, TraceDetail detail,
-                                                           const CandidateWindow* window) {
+                                                           const CandidateWindow* window, const SecondView* second) {
   const bool details = trace && detail == TraceDetail::kFull;
   const cv::Mat &left = left_in.image, &right = right_in.image;
   require(left.size() == right.size(), "match_rectified expects rectified images of one size");
@@ -454,6 +534,18 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
   };
 
   DescriptorRow left_row(L, lay), right_row(R, lay);
+  std::unique_ptr<Layout> second_lay;
+  std::unique_ptr<DescriptorRow> second_row;
+  SecondViewScratch second_scratch;
+  const bool average_second = opt.second_view == "average";
+  if (second) {
+    require(opt.uses_second_view(), "match_prepared: a second view given with cpu.second_view off");
+    require(second->left && second->right && second->left->descriptor_kind == opt.descriptor &&
+                second->right->descriptor_kind == opt.descriptor && second->left->descriptor->size() == n,
+            "match_prepared: the second view's images were prepared with other descriptor settings than the options'");
+    second_lay = std::make_unique<Layout>(*second->right->descriptor);
+    second_row = std::make_unique<DescriptorRow>(*second->right->descriptor, *second_lay);
+  }
   const bool split = opt.split_tolerance_px > 0;
   std::vector<float> cost[kParts], back, fine, dl(n), dr(n), dots, fine_desc, fine_energy, fine_dots;
   std::vector<double> fine_x;
@@ -538,6 +630,11 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
       float* cst = cost[0].data();
       for (int j = 0; j < nd; ++j) cst[nd - 1 - j] = (ok[j] != 0) & (en[j] > 0.f) ? 1.f - dots[j] : 1.f;
     }
+    // "average": the second view's cost averaged in over the same depths (where the candidate
+    // has one), so the search's best, score and uniqueness are the two pairs' together.
+    SecondCurve second_curve;
+    if (second && average_second && second_view_curve(*second, *second_row, p, dlo, nd, second_scratch, &second_curve))
+      average_second_view(second_curve, dlo, nd, cost[0].data());
     const SearchResult s = best_of(cost[0].data(), nd, opt.uniqueness_basin);
     const double score = 1.0 - s.cost;
     if (score < opt.min_score) { fate(p, CandidateFate::kScore, dlo + s.best); continue; }
@@ -550,6 +647,15 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
     // The ratio alone is fragile near cost 0 (a 0.02 vs 0.028 cost passes 1.4 on repeated
     // facades): the runner-up must also trail by an absolute similarity margin.
     if (s.second - s.cost < opt.min_margin) { fate(p, CandidateFate::kMargin, dlo + s.best); continue; }
+    if (second && !average_second && second_view_curve(*second, *second_row, p, dlo, nd, second_scratch, &second_curve)) {
+      // "agree": both pairs' own bests at one depth. A minimum that one baseline's geometry
+      // produces (repeated structure along its epipolar direction) rarely recurs along the
+      // other's; a candidate without a second view passes.
+      const int b = static_cast<int>(std::min_element(second_curve.cost, second_curve.cost + second_curve.n) - second_curve.cost);
+      const double d_second = second_curve.first_disparity(b + subpixel(second_curve.cost, second_curve.n, b));
+      const double d_first = dlo + s.best + subpixel(cost[0].data(), nd, s.best);
+      if (std::abs(d_second - d_first) > opt.second_view_tolerance_px) { fate(p, CandidateFate::kSecondView, dlo + s.best); continue; }
+    }
     const int d1 = dlo + s.best;
     if (clip_check) {
       // A clipped (saturated) region has no structure of its own: its outline is where the
@@ -945,7 +1051,7 @@ GrowPlan plan_round(const std::vector<cv::Point>& candidates, int cap, Asked&& a
 void grow_matches(const PreparedImage& left, const PreparedImage& right, const PreparedImage* left_mirrored,
                   const PreparedImage* right_mirrored, double d_min, double d_max, const CpuMatcherOptions& opt,
                   const std::vector<cv::Point>& rgb_candidates, const std::vector<cv::Point>& tir_candidates,
-                  std::vector<RectifiedMatch>* out) {
+                  const SecondView* second, std::vector<RectifiedMatch>* out) {
   CpuMatcherOptions o = opt;
   o.uniqueness_ratio = opt.grow_uniqueness;
   o.guide_level = 0;
@@ -967,7 +1073,7 @@ void grow_matches(const PreparedImage& left, const PreparedImage& right, const P
     const GrowPlan rgb_plan = plan_round(rgb_candidates, opt.grow_max_searches, [&](const cv::Point& c) { return c; },
                                          [&](const Vec2& q) { return centre(by_left, fresh_left, q); });
     CandidateWindow rgb_window{[&](int x, int y) { return rgb_plan.centre_at(x, y); }, opt.grow_window_px, &rgb_plan.candidates};
-    auto grown = match_prepared(left, right, d_min, d_max, o, nullptr, nullptr, TraceDetail::kFates, &rgb_window);
+    auto grown = match_prepared(left, right, d_min, d_max, o, nullptr, nullptr, TraceDetail::kFates, &rgb_window, second);
     if (opt.tir_candidates) {
       // The TIR-side candidates are pixels of the mirrored TIR image; the window is asked in TIR pixels.
       const int W1 = W - 1;
@@ -1008,23 +1114,24 @@ std::vector<RectifiedMatch> match_rectified_both_sides(const cv::Mat& left_image
 
 std::vector<RectifiedMatch> match_prepared_both_sides(const PreparedImage& left, const PreparedImage& right, double d_min, double d_max,
                                                       const CpuMatcherOptions& opt, int* candidates, std::vector<CandidateTrace>* trace,
-                                                      std::vector<CandidateTrace>* tir_trace, TraceDetail detail) {
+                                                      std::vector<CandidateTrace>* tir_trace, TraceDetail detail,
+                                                      const SecondView* second) {
   // Each side's candidates once (growing searches them again unless it has a grid of its own).
   const std::vector<cv::Point> rgb_candidates = select_candidates(left, opt);
   const CandidateWindow rgb_list{{}, 0.0, &rgb_candidates};
-  auto out = match_prepared(left, right, d_min, d_max, opt, candidates, trace, detail, &rgb_list);
+  auto out = match_prepared(left, right, d_min, d_max, opt, candidates, trace, detail, &rgb_list, second);
   // Growing, on the first pass's candidates or on its own grid; the mirrored views are null
   // without the TIR side.
   auto grow = [&](const PreparedImage* left_mirrored, const PreparedImage* right_mirrored, const std::vector<cv::Point>& tir_first) {
     if (opt.grow_rounds <= 0) return;
     if (opt.grow_grid_cell_px <= 0) {
-      grow_matches(left, right, left_mirrored, right_mirrored, d_min, d_max, opt, rgb_candidates, tir_first, &out);
+      grow_matches(left, right, left_mirrored, right_mirrored, d_min, d_max, opt, rgb_candidates, tir_first, second, &out);
       return;
     }
     CpuMatcherOptions g = opt;
     g.grid_cell_px = g.tir_grid_cell_px = opt.grow_grid_cell_px;
     grow_matches(left, right, left_mirrored, right_mirrored, d_min, d_max, opt, select_candidates(left, g),
-                 right_mirrored ? select_candidates(*right_mirrored, tir_side_options(g)) : std::vector<cv::Point>{}, &out);
+                 right_mirrored ? select_candidates(*right_mirrored, tir_side_options(g)) : std::vector<cv::Point>{}, second, &out);
   };
   if (!opt.tir_candidates) {
     grow(nullptr, nullptr, {});
@@ -1051,20 +1158,21 @@ std::vector<RectifiedMatch> match_prepared_both_sides(const PreparedImage& left,
   return out;
 }
 
+cv::Mat CpuMatcher::destriped(const cv::Mat& tir) const {
+  if (options_.destripe_px <= 0) return tir;
+  // Column fixed-pattern noise survives Fieldscale and is a periodic texture that matches RGB
+  // edges at a wrong disparity. Into a new buffer: `tir` shares the caller's image.
+  cv::Mat out;
+  thermal::remove_column_pattern(tir, options_.destripe_px).convertTo(out, CV_8U);
+  return out;
+}
+
 RectifiedPair CpuMatcher::rectify(const MatchRequest& req, const PairGeometry& g) const {
   const StereoRectifier& rect = g.rectifier;
   require(!req.rgb_grey.empty() && !req.tir_8u.empty(), "match request " + std::to_string(req.keyframe_id) + " has an empty image");
   RectifiedPair p;
   p.left = rect.rectify_left(req.rgb_grey);
-  cv::Mat tir = req.tir_8u;
-  if (options_.destripe_px > 0) {
-    // Column fixed-pattern noise survives Fieldscale and is a periodic texture that matches
-    // RGB edges at a wrong disparity. Into a new buffer: `tir` shares the caller's image.
-    cv::Mat destriped;
-    thermal::remove_column_pattern(tir, options_.destripe_px).convertTo(destriped, CV_8U);
-    tir = destriped;
-  }
-  p.right = rect.rectify_right(tir);
+  p.right = rect.rectify_right(destriped(req.tir_8u));
   const double zmin = options_.min_depth_m > 0 ? options_.min_depth_m : g.min_depth_m;
   const double zmax = options_.max_depth_m > 0 ? options_.max_depth_m : g.max_depth_m;
   require(zmin > 0 && zmax > zmin, "invalid matcher depth range", {"", 0, "min_depth_m/max_depth_m"});
@@ -1072,6 +1180,15 @@ RectifiedPair CpuMatcher::rectify(const MatchRequest& req, const PairGeometry& g
   p.d_min = std::max(0.0, rect.fb() / zmax - 1.0);
   p.d_max = rect.fb() / zmin + 1.0;
   return p;
+}
+
+std::optional<SecondView> CpuMatcher::second_view(const MatchRequest& req, const PairGeometry& g) const {
+  if (!options_.uses_second_view() || !g.second || req.tir2_8u.empty()) return std::nullopt;
+  const StereoRectifier& rb = *g.second;
+  SecondView v = SecondView::between(g.rectifier, rb);
+  v.left = std::make_shared<const PreparedImage>(prepare_image(rb.rectify_left(req.rgb_grey), rb.valid_left(), options_));
+  v.right = std::make_shared<const PreparedImage>(prepare_image(rb.rectify_right(destriped(req.tir2_8u)), rb.valid_right(), options_));
+  return v;
 }
 
 MatchSet CpuMatcher::match_traced(const MatchRequest& req, const PairGeometry& g, std::vector<CandidateTrace>* trace,
@@ -1089,8 +1206,11 @@ MatchSet CpuMatcher::match_traced(const MatchRequest& req, const PairGeometry& g
   std::vector<CandidateTrace> tir_local;
   std::vector<CandidateTrace>& tir_trace = tir_trace_out ? *tir_trace_out : tir_local;
   const TraceDetail detail = trace || tir_trace_out ? TraceDetail::kFull : TraceDetail::kFates;
-  const auto rm = match_rectified_both_sides(pair.left, pair.right, pair.d_min, pair.d_max, options_, &set.candidates,
-                                             rect.valid_left(), rect.valid_right(), tr, &tir_trace, detail);
+  const PreparedImage left = prepare_image(pair.left, rect.valid_left(), options_);
+  const PreparedImage right = prepare_image(pair.right, rect.valid_right(), options_);
+  const std::optional<SecondView> second = second_view(req, g);
+  const auto rm = match_prepared_both_sides(left, right, pair.d_min, pair.d_max, options_, &set.candidates, tr, &tir_trace, detail,
+                                            second ? &*second : nullptr);
   for (const auto& t : *tr) ++set.candidate_fates[candidate_fate_name(t.fate)];
   for (const auto& t : tir_trace) {
     ++set.tir_side_fates[candidate_fate_name(t.fate)];

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,13 @@ struct CpuMatcherOptions {
   double max_depth_m = 0.0;         // 0 = from PairGeometry
   bool tir_candidates = true;       // also pick candidates in the TIR image and search the RGB row for them
   int tir_grid_cell_px = 0;         // the TIR-side candidates' grid cell [px]; 0 = grid_cell_px
+  // A second TIR view (README "A second TIR view"), for the RGB-side candidates when the request
+  // carries cam2's image and the geometry its rectification: "average" their cost against cam3
+  // with their cost against cam2 over one depth before the search picks its best (multi-baseline
+  // stereo), or require the two pairs' own bests to "agree" within second_view_tolerance_px.
+  std::string second_view = "off";
+  double second_view_tolerance_px = 1.0;  // "agree": the two bests' difference, in cam3's disparity [px]
+  bool uses_second_view() const { return second_view != "off"; }
   // Growing from the accepted matches (README "Growing from the accepted matches"): candidates
   // the full-range search left ambiguous are searched again, only near the disparity their
   // accepted neighbours agree on.
@@ -137,6 +145,12 @@ struct CpuMatcherOptions {
             0.0, 100.0);
     v.field("min_depth_m", min_depth_m, "nearest searched depth [m]; 0 = the pipeline's depth range", 0.0, 1000.0);
     v.field("max_depth_m", max_depth_m, "farthest searched depth [m]; 0 = the pipeline's depth range", 0.0, 10000.0);
+    v.choice("second_view", second_view,
+             "the RGB-side candidates' second TIR view (cam2): off, average (its cost averaged in over one depth), "
+             "agree (its own best must agree with the cam3 search's)",
+             {"off", "average", "agree"});
+    v.field("second_view_tolerance_px", second_view_tolerance_px,
+            "second_view agree: largest difference of the two bests, in the cam0/cam3 pair's disparity [px]", 0.0, 100.0);
     v.field("tir_candidates", tir_candidates,
             "also pick candidates in the rectified TIR image (same grid and checks, roles swapped) and search the RGB row; "
             "matches within 2 px of an RGB-side one are dropped");
@@ -175,7 +189,7 @@ struct RectifiedMatch {
 
 /// Why a candidate did not become a match (or that it did), in the order the checks run.
 enum class CandidateFate {
-  kAccepted = 0, kNoDescriptor, kNoGuide, kGuideEdge, kRangeEdge, kScore, kUniqueness, kMargin, kClipped, kCurvature, kEnergy,
+  kAccepted = 0, kNoDescriptor, kNoGuide, kGuideEdge, kRangeEdge, kScore, kUniqueness, kMargin, kSecondView, kClipped, kCurvature, kEnergy,
   kTirCentre, kSplit, kLeftRight, kCoarse, kSupport, kCount
 };
 const char* candidate_fate_name(CandidateFate f);
@@ -259,11 +273,30 @@ struct CandidateWindow {
 /// across the row (above the floors of `options`), in row order.
 std::vector<cv::Point> select_candidates(const PreparedImage& left, const CpuMatcherOptions& options);
 
+/// A second TIR camera seeing the left image's candidates (multi-baseline stereo, Okutomi and
+/// Kanade): cam0 against cam2, rectified in a frame of its own. The two pairs' costs, averaged
+/// over one depth, keep the truth's minimum while the rival minima of repeated structure, whose
+/// disparity period follows each baseline's length and direction, fall apart.
+struct SecondView {
+  std::shared_ptr<const PreparedImage> left;   ///< cam0 in the second pair's rectified frame
+  std::shared_ptr<const PreparedImage> right;  ///< cam2 in it
+  Mat3 R_b_a = Mat3::Identity();         ///< first pair's rectified cam0 frame -> the second's
+  CameraModel rect_a, rect_b;            ///< the two rectified pinholes
+  double fb_a = 0, fb_b = 0;             ///< f * B of each pair [px m]
+  /// The first pair's rectified pixel (x, y) in the second pair's frame, and the ratio of the
+  /// two disparities of one depth there (d_b = scale * d_a); false when it does not map.
+  bool map(double x, double y, Vec2* xy_b, double* scale) const;
+  /// The geometry of two pairs sharing their left camera (the images are left unset).
+  static SecondView between(const StereoRectifier& first, const StereoRectifier& second);
+};
+
 /// match_rectified on prepared images (their descriptors built with `options`' descriptor settings).
+/// `second` (optional): a second view of the left image's candidates (SecondView).
 std::vector<RectifiedMatch> match_prepared(const PreparedImage& left, const PreparedImage& right, double d_min, double d_max,
                                            const CpuMatcherOptions& options, int* candidates = nullptr,
                                            std::vector<CandidateTrace>* trace = nullptr,
-                                           TraceDetail detail = TraceDetail::kFull, const CandidateWindow* window = nullptr);
+                                           TraceDetail detail = TraceDetail::kFull, const CandidateWindow* window = nullptr,
+                                           const SecondView* second = nullptr);
 
 /// The matching core on an already rectified 8-bit pair, disparities in [d_min, d_max] (may be
 /// negative: used on the registered LLVIP pairs, where the truth is 0). `valid_left` /
@@ -294,7 +327,8 @@ std::vector<RectifiedMatch> match_prepared_both_sides(const PreparedImage& left,
                                                       double d_max, const CpuMatcherOptions& options, int* candidates = nullptr,
                                                       std::vector<CandidateTrace>* trace = nullptr,
                                                       std::vector<CandidateTrace>* tir_trace = nullptr,
-                                                      TraceDetail detail = TraceDetail::kFull);
+                                                      TraceDetail detail = TraceDetail::kFull,
+                                                      const SecondView* second = nullptr);
 
 /// What the CPU matcher searches: the rectified RGB (left) and TIR (right, destriped first when
 /// configured) images and the disparity range of the configured depths.
@@ -317,10 +351,16 @@ class CpuMatcher : public Matcher {
                         std::vector<CandidateTrace>* tir_trace = nullptr);
   /// The pair as match() sees it (bench_matcher gates scores the GT disparity on it).
   RectifiedPair rectify(const MatchRequest& request, const PairGeometry& geometry) const;
+  /// The second view match() uses: prepared cam0 / cam2 images of the geometry's second pair,
+  /// or nullopt when second_view is off, the geometry has no second pair or the request no cam2.
+  std::optional<SecondView> second_view(const MatchRequest& request, const PairGeometry& geometry) const;
 
   const CpuMatcherOptions& options() const { return options_; }
 
  private:
+  /// The 8-bit TIR image with its column pattern removed (destripe_px; else `tir` itself).
+  cv::Mat destriped(const cv::Mat& tir) const;
+
   CpuMatcherOptions options_;
 };
 

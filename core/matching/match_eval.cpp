@@ -58,14 +58,22 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
                               const MatchingOptions& options, const MatchEvalOptions& eval, Logger& log) {
   const io::Dataset ds = io::Dataset::open(sequence_dir);
   const Calibration& calib = ds.calibration();
-  require(calib.has_camera("cam0") && calib.has_camera("cam3"), "sequence needs cam0 (RGB) and cam3 (TIR)",
-          {sequence_dir + "/calib/camchain-imucam.yaml", 0, "cam0/cam3"});
+  const std::string& tir_cam = options.tir_camera;
+  require(calib.has_camera("cam0") && calib.has_camera(tir_cam), "sequence needs cam0 (RGB) and " + tir_cam + " (TIR, tir_camera)",
+          {sequence_dir + "/calib/camchain-imucam.yaml", 0, "cam0/" + tir_cam});
   const auto depth = ds.depth_frames("cam0");
   require(!depth.empty(), "no ground-truth depth", {sequence_dir + "/mav0/depth/cam0/data.csv", 0, ""});
   std::map<int64_t, std::string> rgb, tir;
   for (const auto& r : ds.frames("cam0")) rgb[r.t_ns] = r.path;
-  for (const auto& r : ds.frames("cam3")) tir[r.t_ns] = r.path;
-  const std::set<int64_t> frozen = read_frozen(sequence_dir + "/mav0/cam3/frozen.csv");
+  for (const auto& r : ds.frames(tir_cam)) tir[r.t_ns] = r.path;
+  const std::set<int64_t> frozen = read_frozen(sequence_dir + "/mav0/" + tir_cam + "/frozen.csv");
+  // The second TIR view (cpu.second_view): cam2's frames, where it has one that is not frozen.
+  std::map<int64_t, std::string> tir2;
+  std::set<int64_t> frozen2;
+  if (options.cpu.uses_second_view() && calib.has_camera(options.second_tir_camera)) {
+    for (const auto& r : ds.frames(options.second_tir_camera)) tir2[r.t_ns] = r.path;
+    frozen2 = read_frozen(sequence_dir + "/mav0/" + options.second_tir_camera + "/frozen.csv");
+  }
 
   // Keyframe-rate pairs: frames with depth, a TIR image (none during a NUC) that is not a repeat.
   std::vector<ImageRecord> pairs;
@@ -86,7 +94,7 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
   const auto geometry = std::make_shared<PairGeometry>(make_pair_geometry(calib, options));
   const MatcherRegistry registry = builtin_matchers();
   std::unique_ptr<Matcher> matcher = make_matcher(registry, options);
-  thermal::Fieldscale fieldscale(options.fieldscale);
+  thermal::Fieldscale fieldscale(options.fieldscale), fieldscale2(options.fieldscale);
   log.info("match-eval: {} pairs of {} (every {}), matcher {}, rectified {}x{} f={:.1f} B={:.3f} m", chosen.size(),
            sequence_dir, eval.every, matcher->name(), geometry->rectifier.rectified().width,
            geometry->rectifier.rectified().height, geometry->rectifier.focal_px(), geometry->rectifier.baseline_m());
@@ -97,7 +105,7 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
   const TriangulationOptions& tri = options.triangulation;
   const double min_prior_d = std::max({tri.min_disparity_px, tri.max_rel_sigma > 0 ? tri.sigma_disparity_px / tri.max_rel_sigma : 0.0, 1e-3});
   const double region_depth_m = std::clamp(geometry->rectifier.fb() / min_prior_d, tri.min_depth_m, tri.max_depth_m);
-  const cv::Rect2d region = shared_region_rgb(calib.camera("cam0"), calib.camera("cam3"), region_depth_m);
+  const cv::Rect2d region = shared_region_rgb(calib.camera("cam0"), calib.camera(tir_cam), region_depth_m);
   log.info("match-eval: spread grid over the shared region u [{:.0f}, {:.0f}) v [{:.0f}, {:.0f}) of cam0 (depth {:.1f} m)",
            region.x, region.x + region.width, region.y, region.y + region.height, region_depth_m);
   fs::create_directories(out_dir);
@@ -132,6 +140,7 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
     const double t_fs = now_ms();
     req.tir_8u = fieldscale.process(io::read_image(tir[t]));
     fs_ms.push_back(now_ms() - t_fs);
+    if (tir2.count(t) && !frozen2.count(t)) req.tir2_8u = fieldscale2.process(io::read_image(tir2[t]));
     const cv::Mat depth_gt = io::read_exr_depth(chosen[k].path);
     require(depth_gt.cols == cam0.width && depth_gt.rows == cam0.height, "depth map size differs from cam0",
             {chosen[k].path, 0, "resolution"});

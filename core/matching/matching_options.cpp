@@ -1,5 +1,6 @@
 #include "core/matching/matching_options.hpp"
 
+#include "core/common/error.hpp"
 #include "core/config/config.hpp"
 
 namespace vti::matching {
@@ -14,7 +15,15 @@ std::unique_ptr<Matcher> make_matcher(const MatcherRegistry& registry, const Mat
 }
 
 PairGeometry make_pair_geometry(const Calibration& calib, const MatchingOptions& options) {
-  PairGeometry g(calib.camera("cam0"), calib.camera("cam3"), options.rectify);
+  for (const std::string* label : {&options.tir_camera, &options.second_tir_camera}) {
+    if (label == &options.second_tir_camera && !options.cpu.uses_second_view()) continue;
+    require(calib.has_camera(*label), "the calibration has no camera '" + *label + "'",
+            {"", 0, label == &options.tir_camera ? "tir_camera" : "second_tir_camera"});
+  }
+  require(calib.has_camera("cam0"), "the calibration has no camera 'cam0' (the RGB host camera)", {"", 0, "cam0"});
+  PairGeometry g(calib.camera("cam0"), calib.camera(options.tir_camera), options.rectify);
+  if (options.cpu.uses_second_view())
+    g.second = std::make_shared<const StereoRectifier>(calib.camera("cam0"), calib.camera(options.second_tir_camera), options.rectify);
   g.min_depth_m = options.triangulation.min_depth_m;
   g.max_depth_m = options.triangulation.max_depth_m;
   return g;

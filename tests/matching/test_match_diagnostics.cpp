@@ -346,6 +346,21 @@ struct BarsScene {
     }
     return n;
   }
+  /// A second TIR camera's view at 1.5 times the baseline (d = 30): the bars' period is the same
+  /// 24 px there, so the rival minima at d_a = 44 meet none of its own. The texture ends
+  /// disparity - 20 columns short of the image's right border (replicated: no left pixel sees
+  /// them).
+  cv::Mat second_right(int disparity = kSecondDisparity) const {
+    cv::Mat tex = blobs(kW + kDisparity, kH, 41);
+    for (int y = kH / 2; y < kH; ++y)
+      for (int x = 0; x < kW + kDisparity; ++x) tex.at<float>(y, x) = (x % 24) < 10 ? 60.f : 190.f;
+    cv::GaussianBlur(tex, tex, cv::Size(0, 0), 0.8);
+    cv::Mat shifted;
+    cv::copyMakeBorder(tex(cv::Rect(disparity, 0, kW - (disparity - kDisparity), kH)), shifted, 0, 0, 0, disparity - kDisparity,
+                       cv::BORDER_REPLICATE);
+    return invert_noisy(shifted.clone(), 43);
+  }
+  static constexpr int kSecondDisparity = 30;
   /// The full-range search alone: the bars are the test, not the gates or growing.
   static CpuMatcherOptions plain() {
     CpuMatcherOptions o;
@@ -354,6 +369,65 @@ struct BarsScene {
     return o;
   }
 };
+
+TEST(SecondView, ASecondBaselineResolvesARepeatedPattern) {
+  // Three identical pinholes in a row: cam0, cam3 0.3 m and cam2 0.45 m to its right (d = 20
+  // and 30 at the scene's depth). The bars' rival minimum at d = 44 (cam3) has no partner at
+  // d = 66 for cam2, so the two pairs' averaged cost leaves one minimum where each alone has two.
+  const BarsScene scene;
+  PairGeometry geometry(test::make_pinhole("cam0", BarsScene::kW, BarsScene::kH, 300, 0.0),
+                        test::make_pinhole("cam3", BarsScene::kW, BarsScene::kH, 300, 0.3));
+  geometry.second = std::make_shared<const StereoRectifier>(test::make_pinhole("cam0", BarsScene::kW, BarsScene::kH, 300, 0.0),
+                                                            test::make_pinhole("cam2", BarsScene::kW, BarsScene::kH, 300, 0.45));
+  MatchRequest req;
+  req.rgb_grey = scene.left;
+  req.tir_8u = scene.right;
+  req.tir2_8u = scene.second_right();
+  CpuMatcherOptions plain = BarsScene::plain();
+  plain.tir_candidates = false;  // the second view serves the RGB-side candidates
+  plain.min_depth_m = 300 * 0.3 / 60.0;  // the other bars tests' range, d <= 60
+  plain.destripe_px = 0;
+  CpuMatcherOptions both = plain;
+  both.second_view = "average";
+  auto bars = [&](const CpuMatcherOptions& o, int* wrong) {
+    CpuMatcher m(o);
+    std::vector<RectifiedMatch> rect;
+    for (const auto& c : m.match(req, geometry).matches) {
+      RectifiedMatch r;
+      r.left = c.uv_rgb;
+      r.disparity = c.uv_rgb.x() - c.uv_tir.x();
+      rect.push_back(r);
+    }
+    return BarsScene::in_bars(rect, 40, wrong);
+  };
+  int wrong_plain = 0, wrong_both = 0;
+  const int bars_plain = bars(plain, &wrong_plain), bars_both = bars(both, &wrong_both);
+  EXPECT_GT(bars_both, 10) << bars_both << " vs " << bars_plain;
+  EXPECT_GT(bars_both, 2 * bars_plain) << bars_both << " vs " << bars_plain << " (wrong " << wrong_plain << ")";
+  EXPECT_EQ(wrong_both, 0);
+  // "agree": cam2's own best must lie at the depth of cam3's. In the blobs (unambiguous) it
+  // keeps nearly every match; with cam2's image from another depth than the geometry's (d = 36,
+  // 4 px off in cam3's disparity) it keeps none.
+  CpuMatcherOptions agree = plain;
+  agree.second_view = "agree";
+  auto blobs_matched = [&](const CpuMatcherOptions& o) {
+    CpuMatcher m(o);
+    int n = 0;
+    for (const auto& c : m.match(req, geometry).matches) n += c.uv_rgb.y() < BarsScene::kH / 2 - 16;
+    return n;
+  };
+  const int blobs_plain = blobs_matched(plain), blobs_agree = blobs_matched(agree);
+  req.tir2_8u = scene.second_right(36);
+  const int blobs_off = blobs_matched(agree);
+  EXPECT_GT(blobs_plain, 50);
+  EXPECT_GE(blobs_agree, 0.8 * blobs_plain) << blobs_agree << " of " << blobs_plain;
+  EXPECT_LE(blobs_off, 0.05 * blobs_plain) << blobs_off << " of " << blobs_plain;
+  // Without cam2's image the request is matched as before.
+  req.tir2_8u = cv::Mat();
+  int wrong_none = 0;
+  EXPECT_EQ(bars(both, &wrong_none), bars_plain);
+  EXPECT_EQ(blobs_matched(agree), blobs_plain);
+}
 
 TEST(SgmGuide, GuidedSearchResolvesARepeatedPattern) {
   // Top half: blobs; bottom half: vertical bars with a period of 24 px (a facade's window
