@@ -210,6 +210,49 @@ double subpixel(const float* cost, int n, int i) {
   return den > 1e-9 ? std::clamp(0.5 * (cm - cp) / den, -0.5, 0.5) : 0.0;
 }
 
+// Scratch of the fine sub-pixel search, reused across candidates.
+struct FineScratch {
+  std::vector<float> cost, desc, energy, dots;
+  std::vector<double> x;
+  std::vector<int> at;
+};
+
+struct FineResult {
+  double disparity = NAN;
+  double cost = NAN, curvature = NAN;  // at the fine minimum (curvature NaN on the window's edge)
+};
+
+// The fine search on interpolated descriptors over [d1 - 1, d1 + 1] in steps of `step`, then a
+// parabola: the left descriptor `dl` (n elements) of the pixel (x, y) against the right image's.
+// A parabola through three integer samples of a broad pooled cost is biased towards the integers.
+VTI_INLINE_INTO_CLONES FineResult fine_disparity(const float* dl, int n, const PreparedImage& right, int x, int y, int d1, double step,
+                                                FineScratch& s) {
+  const int steps = static_cast<int>(std::lround(1.0 / step));
+  s.cost.assign(2 * steps + 1, 1.f);
+  // The usable positions' descriptors at once, element-major, and their costs in one pass.
+  s.x.clear();
+  s.at.clear();
+  for (int i = -steps; i <= steps; ++i) {
+    const double xr = x - (d1 + i * step);
+    if (!right.subpixel_window_on_content(xr, y)) continue;
+    s.x.push_back(xr);
+    s.at.push_back(i + steps);
+  }
+  const int m = static_cast<int>(s.x.size());
+  s.desc.resize(static_cast<size_t>(n) * m);
+  s.energy.resize(m);
+  s.dots.resize(m);
+  right.descriptor->extract_subpixel_many(s.x.data(), m, y, s.desc.data(), s.energy.data());
+  dots_element_major(dl, n, s.desc.data(), m, m, s.dots.data());
+  for (int j = 0; j < m; ++j) s.cost[s.at[j]] = 1.f - s.dots[j];
+  const int b = static_cast<int>(std::min_element(s.cost.begin(), s.cost.end()) - s.cost.begin());
+  FineResult r;
+  r.disparity = d1 + (b - steps + subpixel(s.cost.data(), static_cast<int>(s.cost.size()), b)) * step;
+  r.cost = s.cost[b];
+  if (b > 0 && b + 1 < static_cast<int>(s.cost.size())) r.curvature = (s.cost[b - 1] - 2.0 * s.cost[b] + s.cost[b + 1]) / (step * step);
+  return r;
+}
+
 // Scratch of the second view's search, reused across candidates.
 struct SecondViewScratch {
   std::vector<float> desc, dots, cost;
@@ -221,7 +264,7 @@ struct SecondViewScratch {
 struct SecondCurve {
   double scale = 0, shift = 0;
   int lo = 0, n = 0;
-  const float* cost = nullptr;
+  const float* cost = nullptr;  // SecondViewScratch::cost
   /// The first pair's disparity of the second pair's index i (fractional).
   double first_disparity(double i) const { return (lo + i + shift) / scale; }
 };
@@ -547,9 +590,8 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
     second_row = std::make_unique<DescriptorRow>(*second->right->descriptor, *second_lay);
   }
   const bool split = opt.split_tolerance_px > 0;
-  std::vector<float> cost[kParts], back, fine, dl(n), dr(n), dots, fine_desc, fine_energy, fine_dots;
-  std::vector<double> fine_x;
-  std::vector<int> fine_at;
+  std::vector<float> cost[kParts], back, dl(n), dr(n), dots;
+  FineScratch fine_scratch;
   std::vector<RectifiedMatch> out;
   std::vector<size_t> out_trace;  // trace index of each match in `out`
   if (trace) trace->clear();
@@ -666,31 +708,10 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
     }
     double disparity = d1 + subpixel(cost[0].data(), nd, s.best);
     if (opt.subpixel_step > 0) {
-      // Fine search on interpolated descriptors over [d1 - 1, d1 + 1]: a parabola through three
-      // integer samples of a broad pooled cost is biased towards the integers.
-      const int steps = static_cast<int>(std::lround(1.0 / opt.subpixel_step));
-      fine.assign(2 * steps + 1, 1.f);
-      // The usable positions' descriptors at once, element-major, and their costs in one pass.
-      fine_x.clear();
-      fine_at.clear();
-      for (int i = -steps; i <= steps; ++i) {
-        const double xr = p.x - (d1 + i * opt.subpixel_step);
-        if (!right_in.subpixel_window_on_content(xr, p.y)) continue;
-        fine_x.push_back(xr);
-        fine_at.push_back(i + steps);
-      }
-      const int m = static_cast<int>(fine_x.size());
-      fine_desc.resize(static_cast<size_t>(n) * m);
-      fine_energy.resize(m);
-      fine_dots.resize(m);
-      R.extract_subpixel_many(fine_x.data(), m, p.y, fine_desc.data(), fine_energy.data());
-      dots_element_major(dl.data(), n, fine_desc.data(), m, m, fine_dots.data());
-      for (int j = 0; j < m; ++j) fine[fine_at[j]] = 1.f - fine_dots[j];
-      const int b = static_cast<int>(std::min_element(fine.begin(), fine.end()) - fine.begin());
-      disparity = d1 + (b - steps + subpixel(fine.data(), static_cast<int>(fine.size()), b)) * opt.subpixel_step;
-      cur.fine_cost = fine[b];
-      if (b > 0 && b + 1 < static_cast<int>(fine.size()))
-        cur.curvature = (fine[b - 1] - 2.0 * fine[b] + fine[b + 1]) / (opt.subpixel_step * opt.subpixel_step);
+      const FineResult f = fine_disparity(dl.data(), n, right_in, p.x, p.y, d1, opt.subpixel_step, fine_scratch);
+      disparity = f.disparity;
+      cur.fine_cost = f.cost;
+      cur.curvature = f.curvature;
     } else {
       cur.curvature = s.best > 0 && s.best < nd - 1 ? cost[0][s.best - 1] - 2.0 * cost[0][s.best] + cost[0][s.best + 1] : NAN;
     }
