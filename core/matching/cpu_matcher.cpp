@@ -580,6 +580,7 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
   std::unique_ptr<Layout> second_lay;
   std::unique_ptr<DescriptorRow> second_row;
   SecondViewScratch second_scratch;
+  SecondCurve second_curve;  // the current candidate's (set anew where used)
   const bool average_second = opt.second_view == "average";
   if (second) {
     require(opt.uses_second_view(), "match_prepared: a second view given with cpu.second_view off");
@@ -674,7 +675,6 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
     }
     // "average": the second view's cost averaged in over the same depths (where the candidate
     // has one), so the search's best, score and uniqueness are the two pairs' together.
-    SecondCurve second_curve;
     if (second && average_second && second_view_curve(*second, *second_row, p, dlo, nd, second_scratch, &second_curve))
       average_second_view(second_curve, dlo, nd, cost[0].data());
     const SearchResult s = best_of(cost[0].data(), nd, opt.uniqueness_basin);
