@@ -18,6 +18,7 @@
 #include "core/io/dataset.hpp"
 #include "core/io/image_io.hpp"
 #include "core/matching/match_eval.hpp"
+#include "core/matching/matching_options.hpp"
 #include "core/matching/matcher.hpp"
 #include "core/matching/prior_scoring.hpp"
 #include "core/matching/triangulation.hpp"
@@ -104,6 +105,34 @@ TEST(MatchGroundTruth, DepthMapsAreZDepthOfOneConsistentRig) {
     }
   ASSERT_GT(tested, 500);
   EXPECT_GT(agree, 0.97 * tested) << agree << " of " << tested;
+}
+
+// The matcher's cameras come from the options: the second TIR pair of the generated rig is a
+// second 0.30 m baseline (as long as cam0/cam3's) whose direction differs by 60 degrees (what the
+// matching README's "A second TIR view" states), and a camera the calibration lacks is an error
+// naming the field.
+TEST(MatchGroundTruth, TheMatchersCamerasAreConfigured) {
+  const Calibration rig = sequences::make_rig(1.0);
+  MatchingOptions mo;
+  mo.cpu.second_view = "agree";
+  const PairGeometry g = make_pair_geometry(rig, mo);
+  ASSERT_TRUE(g.second);
+  EXPECT_NEAR(g.rectifier.baseline_m(), 0.30, 0.005);
+  EXPECT_NEAR(g.second->baseline_m(), 0.30, 0.005);
+  const Vec3 b3 = g.rectifier.T_l_r().translation(), b2 = g.second->T_l_r().translation();
+  EXPECT_NEAR(std::acos(b3.dot(b2) / (b3.norm() * b2.norm())) * 180.0 / M_PI, 60.0, 1.0);
+  EXPECT_FALSE(make_pair_geometry(rig, MatchingOptions{}).second) << "off: no second pair";
+  for (const char* field : {"tir_camera", "second_tir_camera"}) {
+    MatchingOptions bad = mo;
+    (std::string(field) == "tir_camera" ? bad.tir_camera : bad.second_tir_camera) = "cam9";
+    try {
+      make_pair_geometry(rig, bad);
+      ADD_FAILURE() << field << ": no error";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("cam9"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(MatchGroundTruth, ExactCorrespondencesBecomeInlierPriors) {
