@@ -94,6 +94,7 @@ cv::Mat render_line_plot(const std::vector<PlotSeries>& series, const PlotOption
       ymax = std::max(ymax, s.y[i]);
     }
   if (!std::isfinite(xmin)) xmin = 0, xmax = 1, ymin = 0, ymax = 1;
+  if (std::isfinite(o.y_lo) && std::isfinite(o.y_hi) && o.y_hi > o.y_lo) ymin = o.y_lo, ymax = o.y_hi;
   if (xmax - xmin < 1e-12) xmin -= 0.5, xmax += 0.5;
   if (ymax - ymin < 1e-12) ymin -= 0.5, ymax += 0.5;
   const double px = 0.04 * (xmax - xmin), py = 0.06 * (ymax - ymin);
@@ -136,7 +137,9 @@ cv::Mat render_line_plot(const std::vector<PlotSeries>& series, const PlotOption
     std::vector<cv::Point2d> pts;
     for (size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i)
       if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) pts.push_back(to_px(s.x[i], s.y[i]) - cv::Point2d(area.x, area.y));
-    if (s.dashed) {
+    if (s.markers) {
+      for (const auto& q : pts) cv::circle(canvas, q, 2 + s.thickness, s.color, cv::FILLED, cv::LINE_AA);
+    } else if (s.dashed) {
       dashed_polyline(canvas, pts, s.color, s.thickness);
     } else {
       for (size_t i = 1; i < pts.size(); ++i) cv::line(canvas, pts[i - 1], pts[i], s.color, s.thickness, cv::LINE_AA);
@@ -169,13 +172,15 @@ cv::Mat render_line_plot(const std::vector<PlotSeries>& series, const PlotOption
   for (const auto& s : series) lw = std::max(lw, text_size(s.label, 0.5).width);
   if (!series.empty() && lw > 0) {
     const int row = 22, w = lw + 60, h = row * static_cast<int>(series.size()) + 10;
-    const cv::Rect box(area.x + area.width - w - 10, area.y + 10, w, h);
+    const cv::Rect box = o.legend_bottom_left ? cv::Rect(area.x + 10, area.y + area.height - h - 10, w, h)
+                                              : cv::Rect(area.x + area.width - w - 10, area.y + 10, w, h);
     cv::rectangle(img, box, cv::Scalar(255, 255, 255), cv::FILLED);
     cv::rectangle(img, box, cv::Scalar(180, 180, 180), 1);
     for (size_t i = 0; i < series.size(); ++i) {
       const int y = box.y + 5 + row * static_cast<int>(i) + row / 2;
       const cv::Point2d a(box.x + 8, y), b(box.x + 40, y);
-      if (series[i].dashed) dashed_line(img, a, b, series[i].color, series[i].thickness);
+      if (series[i].markers) cv::circle(img, (a + b) * 0.5, 2 + series[i].thickness, series[i].color, cv::FILLED, cv::LINE_AA);
+      else if (series[i].dashed) dashed_line(img, a, b, series[i].color, series[i].thickness);
       else cv::line(img, a, b, series[i].color, series[i].thickness, cv::LINE_AA);
       put_text(img, series[i].label, {box.x + 48, y + 5}, 0.5, text);
     }

@@ -5,7 +5,7 @@ vti_add_library(vti_matching
           builtin_matchers.cpp triangulation.cpp async_matcher.cpp registered_pair_eval.cpp
           matching_options.cpp prior_scoring.cpp shared_region.cpp sgm_guide.cpp match_eval.cpp
           rectified_gt.cpp mutual_information.cpp
-  DEPS vti_common vti_config vti_geometry vti_io vti_thermal ${OpenCV_LIBS} Threads::Threads)
+  DEPS vti_common vti_config vti_geometry vti_io vti_thermal vti_eval ${OpenCV_LIBS} Threads::Threads)
 target_include_directories(vti_matching PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 # Figures for README.md (LLVIP accuracy, one-core latency, candidates against the GT); built into build/bin.

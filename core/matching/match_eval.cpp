@@ -16,6 +16,8 @@
 #include "core/io/image_io.hpp"
 #include "core/matching/prior_scoring.hpp"
 #include "core/matching/shared_region.hpp"
+#include "eval/figures.hpp"
+#include "eval/plot.hpp"
 
 namespace vti::matching {
 
@@ -232,6 +234,17 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
   }
   bar.finish();
   if (!best_png.empty()) io::write_png(out_dir + "/match_eval.png", best_png);
+  // Priors, seeds and the inlier rate per pair along the sequence: where the priors come from.
+  eval::MatchEvalPairs along;
+  along.title = "match-eval " + fs::path(sequence_dir).filename().string() + ": " + matcher->name() +
+                (eval.every > 1 ? ", every " + std::to_string(eval.every) + "th pair" : ", every pair");
+  for (const auto& p : jpairs) {
+    along.t_s.push_back((p["t_ns"].get<int64_t>() - chosen.front().t_ns) * 1e-9);
+    along.priors.push_back(p["n_priors"].get<double>());
+    along.seeds.push_back(p["n_seeds"].get<double>());
+    along.inlier_rate.push_back(p["inlier_rate"].is_null() ? NAN : p["inlier_rate"].get<double>());
+  }
+  eval::write_png(out_dir + "/match_eval_pairs.png", eval::plot_match_eval_pairs(along));
 
   nlohmann::json spreads = nlohmann::json::array();
   std::vector<double> sp;

@@ -2,6 +2,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/config/config.hpp"
+#include "eval/figures.hpp"
 #include "eval/plot.hpp"
 #include "eval/report.hpp"
 #include "eval/run_eval.hpp"
@@ -45,6 +46,47 @@ TEST(EvalPlot, RendersSeriesInTheirColours) {
   EXPECT_GT(count_colour(palette_color(0)), 200);
   EXPECT_GT(count_colour(palette_color(1)), 200);
   EXPECT_GT(count_colour(cv::Scalar(30, 30, 30)), 100);  // text and ticks
+}
+
+// The match-eval figure: priors above, the per-pair rates below as dots on a fixed [0, 1] axis
+// (a pair without priors has none), the two panels stacked.
+TEST(EvalPlot, MatchEvalPairsStacksCountsOverRates) {
+  MatchEvalPairs m;
+  m.title = "test";
+  m.t_s = {0, 1, 2, 3};
+  m.priors = {0, 40, 80, 0};
+  m.seeds = {5, 5, 0, 20};
+  m.inlier_rate = {NAN, 1.0, 0.9, NAN};
+  const cv::Mat img = plot_match_eval_pairs(m);
+  ASSERT_EQ(img.cols, 1000);
+  ASSERT_EQ(img.rows, 480 + 320);
+  auto count_in = [&](const cv::Rect& r, const cv::Scalar& c) {
+    int n = 0;
+    for (int y = r.y; y < r.y + r.height; ++y)
+      for (int x = r.x; x < r.x + r.width; ++x) {
+        const auto p = img.at<cv::Vec3b>(y, x);
+        n += (p[0] == c[0] && p[1] == c[1] && p[2] == c[2]) ? 1 : 0;
+      }
+    return n;
+  };
+  const cv::Rect top(0, 0, 1000, 480), bottom(0, 480, 1000, 320);
+  EXPECT_GT(count_in(top, palette_color(0)), 200);     // the priors' line
+  EXPECT_EQ(count_in(bottom, palette_color(0)), 0);
+  EXPECT_GT(count_in(bottom, palette_color(2)), 10);   // two rate dots and the legend's
+  EXPECT_LT(count_in(bottom, palette_color(2)), 200);  // dots, not a line
+  // The rate axis is fixed at [0, 1]: the dot at 0.9 (t = 2, right of the legend) sits near the
+  // panel's top, where a data-fitted axis (0.9 to 1.0) would put it at the bottom.
+  int lowest = -1;
+  const cv::Scalar c = palette_color(2);
+  for (int y = bottom.y; y < bottom.y + bottom.height; ++y)
+    for (int x = 560; x < img.cols; ++x) {
+      const auto p = img.at<cv::Vec3b>(y, x);
+      if (p[0] == c[0] && p[1] == c[1] && p[2] == c[2]) lowest = y;
+    }
+  ASSERT_GE(lowest, 0);
+  EXPECT_LT(lowest - bottom.y, 100) << lowest;
+  m.seeds.pop_back();
+  EXPECT_THROW(plot_match_eval_pairs(m), Error);
 }
 
 TEST(EvalPlot, ReportDrawsTrajectoryAndErrorFigures) {

@@ -262,7 +262,7 @@ TEST(MatchEval, WritesTheIssuesKeysAPerPairRecordAndTheFigure) {
   EXPECT_GE(rows, tir_rows);
   EXPECT_GT(candidates, 0);
   EXPECT_EQ(j["matcher"], "cpu-ngf2");
-  for (const char* file : {"match_eval.json", "match_eval.png", "match_priors.csv"})
+  for (const char* file : {"match_eval.json", "match_eval.png", "match_eval_pairs.png", "match_priors.csv"})
     EXPECT_TRUE(std::filesystem::exists(out + "/" + file)) << file;
 }
 
