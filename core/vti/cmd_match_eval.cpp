@@ -20,7 +20,10 @@ void add_match_eval_command(CLI::App& app, Action* action) {
   auto args = std::make_shared<Args>();
   cmd->add_option("--sequence", args->sequence, "sequence folder (extended ASL layout with mav0/depth/cam0)")
       ->required();
-  cmd->add_option("--out", args->out, "output folder for match_eval.json and match_eval.png")->required();
+  cmd->add_option("--out", args->out,
+                  "output folder for match_eval.json, match_priors.csv, match_eval.png (the pair with the most priors) and "
+                  "match_eval_pairs.png (priors per pair along the sequence)")
+      ->required();
   cmd->add_option("--every", args->eval.every, "use every Nth pair among the frames with GT depth")->capture_default_str();
   cmd->add_option("--max-pairs", args->eval.max_pairs, "stop after this many pairs (0 = all)")->capture_default_str();
   cmd->add_option("--config", args->config, "matching config (JSON, may extend another); default: in-code defaults");
