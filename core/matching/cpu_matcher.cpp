@@ -132,6 +132,18 @@ VTI_INLINE_INTO_CLONES void dots_along_row(const float* a, const DescriptorRow& 
   dots_element_major(a, n, row.element(0) + x0, row.element(1) - row.element(0), count, dots);
 }
 
+// Costs 1 - a . (descriptor of `row` at x0 + j) into cost[count - 1 - j] (so cost[i] belongs to
+// the disparity d_lo + i of a search whose right pixels run x0 .. x0 + count - 1 from d_hi
+// down), and 1 where the right pixel has no descriptor on content (`ok`: the right image's
+// `inner` row). Branch-free, so it vectorises; `dots` is scratch of `count` values.
+VTI_INLINE_INTO_CLONES void costs_along_row(const float* a, const DescriptorRow& row, int n, const uint8_t* ok, int x0, int count,
+                                           float* dots, float* cost) {
+  dots_along_row(a, row, n, x0, count, dots);
+  const uint8_t* okx = ok + x0;
+  const float* en = row.energy_row() + x0;
+  for (int j = 0; j < count; ++j) cost[count - 1 - j] = (okx[j] != 0) & (en[j] > 0.f) ? 1.f - dots[j] : 1.f;
+}
+
 // The halves' dots (dots[part * count + j], part 1..4) of a against the descriptors of `row`
 // at x0 + j.
 VTI_INLINE_INTO_CLONES void half_dots_along_row(const float* a, const DescriptorRow& row, const Layout& lay, int x0, int count, float* dots) {
@@ -290,10 +302,7 @@ VTI_INLINE_INTO_CLONES bool second_view_curve(const SecondView& sv, DescriptorRo
   row.load_span(yb, xb - hi, xb - c->lo);
   s.dots.resize(c->n);
   s.cost.resize(c->n);
-  dots_along_row(s.desc.data(), row, n, xb - hi, c->n, s.dots.data());
-  const uint8_t* ok = sv.right->inner.ptr<uint8_t>(yb) + (xb - hi);
-  const float* en = row.energy_row() + (xb - hi);
-  for (int j = 0; j < c->n; ++j) s.cost[c->n - 1 - j] = (ok[j] != 0) & (en[j] > 0.f) ? 1.f - s.dots[j] : 1.f;
+  costs_along_row(s.desc.data(), row, n, sv.right->inner.ptr<uint8_t>(yb), xb - hi, c->n, s.dots.data(), s.cost.data());
   c->cost = s.cost.data();
   return true;
 }
@@ -577,8 +586,7 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
   };
 
   DescriptorRow left_row(L, lay), right_row(R, lay);
-  std::unique_ptr<Layout> second_lay;
-  std::unique_ptr<DescriptorRow> second_row;
+  std::optional<DescriptorRow> second_row;  // the second view's right image (same layout: same descriptor settings)
   SecondViewScratch second_scratch;
   SecondCurve second_curve;  // the current candidate's (set anew where used)
   const bool average_second = opt.second_view == "average";
@@ -587,8 +595,7 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
     require(second->left && second->right && second->left->descriptor_kind == opt.descriptor &&
                 second->right->descriptor_kind == opt.descriptor && second->left->descriptor->size() == n,
             "match_prepared: the second view's images were prepared with other descriptor settings than the options'");
-    second_lay = std::make_unique<Layout>(*second->right->descriptor);
-    second_row = std::make_unique<DescriptorRow>(*second->right->descriptor, *second_lay);
+    second_row.emplace(*second->right->descriptor, lay);
   }
   const bool split = opt.split_tolerance_px > 0;
   std::vector<float> cost[kParts], back, dl(n), dr(n), dots;
@@ -663,16 +670,9 @@ VTI_SIMD_CLONES std::vector<RectifiedMatch> match_prepared(const PreparedImage& 
     const int nd = dhi - dlo + 1;
     cost[0].resize(nd);
     const uint8_t* okr = ok_r.ptr<uint8_t>(p.y);
-    // Right pixels p.x - dhi .. p.x - dlo: dots[j] belongs to d = dhi - j.
+    // Right pixels p.x - dhi .. p.x - dlo; cost[0][i] belongs to d = dlo + i.
     dots.resize(static_cast<size_t>(kParts) * nd);
-    dots_along_row(dl.data(), right_row, n, p.x - dhi, nd, dots.data());
-    {
-      // Branch-free (vectorised): cost 1 where the right pixel has no descriptor on content.
-      const uint8_t* ok = okr + (p.x - dhi);
-      const float* en = right_row.energy_row() + (p.x - dhi);
-      float* cst = cost[0].data();
-      for (int j = 0; j < nd; ++j) cst[nd - 1 - j] = (ok[j] != 0) & (en[j] > 0.f) ? 1.f - dots[j] : 1.f;
-    }
+    costs_along_row(dl.data(), right_row, n, okr, p.x - dhi, nd, dots.data(), cost[0].data());
     // "average": the second view's cost averaged in over the same depths (where the candidate
     // has one), so the search's best, score and uniqueness are the two pairs' together.
     if (second && average_second && second_view_curve(*second, *second_row, p, dlo, nd, second_scratch, &second_curve))

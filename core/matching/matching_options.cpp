@@ -15,12 +15,12 @@ std::unique_ptr<Matcher> make_matcher(const MatcherRegistry& registry, const Mat
 }
 
 PairGeometry make_pair_geometry(const Calibration& calib, const MatchingOptions& options) {
-  for (const std::string* label : {&options.tir_camera, &options.second_tir_camera}) {
-    if (label == &options.second_tir_camera && !options.cpu.uses_second_view()) continue;
-    require(calib.has_camera(*label), "the calibration has no camera '" + *label + "'",
-            {"", 0, label == &options.tir_camera ? "tir_camera" : "second_tir_camera"});
-  }
-  require(calib.has_camera("cam0"), "the calibration has no camera 'cam0' (the RGB host camera)", {"", 0, "cam0"});
+  auto require_camera = [&](const std::string& label, const char* field) {
+    require(calib.has_camera(label), "the calibration has no camera '" + label + "'", {"", 0, field});
+  };
+  require_camera("cam0", "cam0");  // the RGB host camera
+  require_camera(options.tir_camera, "tir_camera");
+  if (options.cpu.uses_second_view()) require_camera(options.second_tir_camera, "second_tir_camera");
   PairGeometry g(calib.camera("cam0"), calib.camera(options.tir_camera), options.rectify);
   if (options.cpu.uses_second_view())
     g.second = std::make_shared<const StereoRectifier>(calib.camera("cam0"), calib.camera(options.second_tir_camera), options.rectify);

@@ -325,14 +325,15 @@ TEST(SgmGuide, RecoversAConstantDisparity) {
 // match at d = 44.
 struct BarsScene {
   static constexpr int kW = 320, kH = 240, kDisparity = 20;
+  cv::Mat texture;  // the scene, kW + kDisparity wide (CV_32F)
   cv::Mat left, right;
   BarsScene() {
-    cv::Mat tex = blobs(kW + kDisparity, kH, 41);
+    texture = blobs(kW + kDisparity, kH, 41);
     for (int y = kH / 2; y < kH; ++y)
-      for (int x = 0; x < kW + kDisparity; ++x) tex.at<float>(y, x) = (x % 24) < 10 ? 60.f : 190.f;
-    cv::GaussianBlur(tex, tex, cv::Size(0, 0), 0.8);
-    tex(cv::Rect(0, 0, kW, kH)).convertTo(left, CV_8U);
-    right = invert_noisy(tex(cv::Rect(kDisparity, 0, kW, kH)).clone(), 42);
+      for (int x = 0; x < kW + kDisparity; ++x) texture.at<float>(y, x) = (x % 24) < 10 ? 60.f : 190.f;
+    cv::GaussianBlur(texture, texture, cv::Size(0, 0), 0.8);
+    texture(cv::Rect(0, 0, kW, kH)).convertTo(left, CV_8U);
+    right = invert_noisy(texture(cv::Rect(kDisparity, 0, kW, kH)).clone(), 42);
   }
   /// How many of `ms` lie in the bars more than `margin` rows below their top edge, where both
   /// d = 20 and d = 44 lie inside the image (x - 44 beyond the descriptor window); `wrong` adds
@@ -351,12 +352,8 @@ struct BarsScene {
   /// disparity - 20 columns short of the image's right border (replicated: no left pixel sees
   /// them).
   cv::Mat second_right(int disparity = kSecondDisparity) const {
-    cv::Mat tex = blobs(kW + kDisparity, kH, 41);
-    for (int y = kH / 2; y < kH; ++y)
-      for (int x = 0; x < kW + kDisparity; ++x) tex.at<float>(y, x) = (x % 24) < 10 ? 60.f : 190.f;
-    cv::GaussianBlur(tex, tex, cv::Size(0, 0), 0.8);
     cv::Mat shifted;
-    cv::copyMakeBorder(tex(cv::Rect(disparity, 0, kW - (disparity - kDisparity), kH)), shifted, 0, 0, 0, disparity - kDisparity,
+    cv::copyMakeBorder(texture(cv::Rect(disparity, 0, kW - (disparity - kDisparity), kH)), shifted, 0, 0, 0, disparity - kDisparity,
                        cv::BORDER_REPLICATE);
     return invert_noisy(shifted.clone(), 43);
   }
