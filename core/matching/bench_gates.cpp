@@ -22,24 +22,18 @@ class GtWalk {
         T_r_l_(g_.rectifier.T_l_r().inverse()), co_(matcher_options(mo, tir_candidates)), matcher_(co_), fs_(mo.fieldscale), fs2_(mo.fieldscale),
         min_d_(mo.triangulation.sigma_disparity_px / std::max(mo.triangulation.max_rel_sigma, 1e-9)) {}
 
-  /// One pair as the matcher saw it, with its GT depth and the prepared rectified images.
+  /// One pair as the matcher saw it, with its GT depth and the prepared rectified images (kept
+  /// for the GT similarity).
   struct Pair {
     cv::Mat depth;
-    RectifiedPair rectified;
-    PreparedImage left, right;
+    PreparedPair prepared;
     std::vector<CandidateTrace> trace, tir_trace;  // full detail
   };
   Pair load(size_t k) {
     Pair p;
-    const MatchRequest req = read_request(pairs_[k], fs_, &fs2_);
     p.depth = io::read_exr_depth(pairs_[k].depth.path);
-    // What match_traced runs, on images prepared once here and kept for the GT similarity.
-    p.rectified = matcher_.rectify(req, g_);
-    p.left = prepare_image(p.rectified.left, rectifier().valid_left(), co_);
-    p.right = prepare_image(p.rectified.right, rectifier().valid_right(), co_);
-    const std::optional<SecondView> second = matcher_.second_view(req, g_);
-    match_prepared_both_sides(p.left, p.right, p.rectified.d_min, p.rectified.d_max, co_, nullptr, &p.trace,
-                              co_.tir_candidates ? &p.tir_trace : nullptr, TraceDetail::kFull, second ? &*second : nullptr);
+    p.prepared = matcher_.prepare(read_request(pairs_[k], fs_, &fs2_), g_);
+    matcher_.match_traced(p.prepared, g_, &p.trace, co_.tir_candidates ? &p.tir_trace : nullptr);
     return p;
   }
   /// The GT disparity of a rectified-left pixel; NaN without GT.
@@ -48,7 +42,7 @@ class GtWalk {
     return gt_rectified_match(rectifier(), T_r_l_, p.depth, rect_left, -1.0, &uv, &rr) ? rect_left.x() - rr.x() : NAN;
   }
   cv::Mat gt_disparity_map(const Pair& p) const {
-    return matching::gt_disparity_map(rectifier(), T_r_l_, p.depth, p.rectified.left.size());
+    return matching::gt_disparity_map(rectifier(), T_r_l_, p.depth, p.prepared.rectified.left.size());
   }
 
   size_t size() const { return pairs_.size(); }
@@ -107,7 +101,7 @@ int run_gates(const std::string& seq, int every, const MatchingOptions& mo, cons
   std::vector<double> right_per_pair, accepted_per_pair;
   for (size_t k = 0; k < walk.size(); k += std::max(1, every)) {
     const GtWalk::Pair pair = walk.load(k);
-    const RectifiedPair& rp = pair.rectified;
+    const RectifiedPair& rp = pair.prepared.rectified;
     const cv::Mat dmap = pair.tir_trace.empty() ? cv::Mat() : walk.gt_disparity_map(pair);
     right_per_pair.push_back(0);
     accepted_per_pair.push_back(0);
@@ -125,7 +119,7 @@ int run_gates(const std::string& seq, int every, const MatchingOptions& mo, cons
         }
         const int y = static_cast<int>(t.left.y());
         const double x_l = side == 0 ? t.left.x() : t.left.x() + dgt, x_r = x_l - dgt;
-        const double score_gt = similarity_at(pair.left, pair.right, x_l, x_r, y);
+        const double score_gt = similarity_at(pair.prepared.left, pair.prepared.right, x_l, x_r, y);
         c.gt_similar[f] += score_gt >= co.min_score;
         const bool is_right = std::isfinite(t.disparity) && std::abs(t.disparity - dgt) < 0.05 * dgt;
         c.right[f] += is_right;
@@ -210,8 +204,8 @@ int run_costs(const std::string& seq, int every, const MatchingOptions& mo, cons
   const double t0 = now_ms();
   for (size_t k = 0; k < walk.size(); k += std::max(1, every), ++pairs) {
     const GtWalk::Pair pair = walk.load(k);
-    const RectifiedPair& rp = pair.rectified;
-    const PreparedImage& Rt = pair.right;
+    const RectifiedPair& rp = pair.prepared.rectified;
+    const PreparedImage& Rt = pair.prepared.right;
     const WindowMutualInformation mi(rp.left, rp.right, mio);
     const int dlo = static_cast<int>(std::ceil(rp.d_min)), dhi = static_cast<int>(std::floor(rp.d_max));
     for (const auto& t : pair.trace) {

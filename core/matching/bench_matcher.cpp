@@ -19,6 +19,7 @@
 #include "core/common/allocator.hpp"
 #include "core/common/latency_stats.hpp"
 #include "core/matching/async_matcher.hpp"
+#include "core/matching/request_images.hpp"
 #include "core/matching/registered_pair_eval.hpp"
 #include "core/common/source_dir.hpp"
 #include "core/io/dataset.hpp"
@@ -138,7 +139,7 @@ int run_align(const std::string& seq, int pair) {
   const GtPair& rec = ok[std::min<size_t>(pair, ok.size() - 1)];
   const PairGeometry g(ds.calibration().camera("cam0"), ds.calibration().camera("cam3"));
   const StereoRectifier& R = g.rectifier;
-  const cv::Mat grey = read_grey(rec.rgb_path);
+  const cv::Mat grey = read_grey_8u(rec.rgb_path);
   thermal::Fieldscale fs;
   const cv::Mat t8 = fs.process(io::read_image(rec.tir_path));
   const cv::Mat z0 = io::read_exr_depth(rec.depth.path);
@@ -216,7 +217,7 @@ int run_reach(const std::string& seq, int pair) {
   const GtPair& rec = ok[std::min<size_t>(pair, ok.size() - 1)];
   const PairGeometry g(ds.calibration().camera("cam0"), ds.calibration().camera("cam3"));
   const StereoRectifier& R = g.rectifier;
-  const cv::Mat grey = read_grey(rec.rgb_path);
+  const cv::Mat grey = read_grey_8u(rec.rgb_path);
   const cv::Mat z0 = io::read_exr_depth(rec.depth.path);
   const cv::Mat L = R.rectify_left(grey);
   cv::Mat f, gx;

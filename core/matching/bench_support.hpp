@@ -15,18 +15,17 @@
 namespace vti::matching::bench {
 
 /// The generated pairs with ground truth: cam0 depth frames that have both a cam0 and a
-/// `tir_camera` image (and, with cpu.second_view, the second TIR camera's where it has one).
+/// `tir_camera` image (and, with cpu.second_view, the second view camera's where it has one).
 struct GtPair {
   ImageRecord depth;
   std::string rgb_path, tir_path;
-  std::string tir2_path;  ///< the second TIR camera's image at the same time (empty: none)
+  std::string second_path;  ///< the second view camera's image at the same time (empty: none)
+  Modality second_modality = Modality::kThermal;
 };
 std::vector<GtPair> gt_pairs(const io::Dataset& ds, const MatchingOptions& mo);
 
-cv::Mat read_grey(const std::string& path);
-
 /// The matcher's input for one generated pair: RGB grey and the Fieldscale 8-bit TIR (`fs2`,
-/// when given and the pair has a cam2 image: cam2's too).
+/// when given and the pair has a second view image: that one too, through `fs2` if thermal).
 MatchRequest read_request(const GtPair& pair, thermal::Fieldscale& fs, thermal::Fieldscale* fs2 = nullptr);
 
 /// `gates`: every candidate's fate (both sides) against the GT disparity, the similarity at the

@@ -1204,22 +1204,36 @@ RectifiedPair CpuMatcher::rectify(const MatchRequest& req, const PairGeometry& g
 }
 
 std::optional<SecondView> CpuMatcher::second_view(const MatchRequest& req, const PairGeometry& g) const {
-  if (!options_.uses_second_view() || !g.second || req.tir2_8u.empty()) return std::nullopt;
+  if (!options_.uses_second_view() || !g.second || req.second_8u.empty()) return std::nullopt;
   const StereoRectifier& rb = *g.second;
   SecondView v = SecondView::between(g.rectifier, rb);
   v.left = std::make_shared<const PreparedImage>(prepare_image(rb.rectify_left(req.rgb_grey), rb.valid_left(), options_));
-  v.right = std::make_shared<const PreparedImage>(prepare_image(rb.rectify_right(destriped(req.tir2_8u)), rb.valid_right(), options_));
+  const cv::Mat second = g.second_is_thermal ? destriped(req.second_8u) : req.second_8u;
+  v.right = std::make_shared<const PreparedImage>(prepare_image(rb.rectify_right(second), rb.valid_right(), options_));
   return v;
 }
 
-MatchSet CpuMatcher::match_traced(const MatchRequest& req, const PairGeometry& g, std::vector<CandidateTrace>* trace,
-                                  std::vector<CandidateTrace>* tir_trace_out) {
-  const StereoRectifier& rect = g.rectifier;
-  const RectifiedPair pair = rectify(req, g);
+PreparedPair CpuMatcher::prepare(const MatchRequest& req, const PairGeometry& g) const {
+  PreparedPair p;
+  p.rectified = rectify(req, g);
+  p.left = prepare_image(p.rectified.left, g.rectifier.valid_left(), options_);
+  p.right = prepare_image(p.rectified.right, g.rectifier.valid_right(), options_);
+  p.second = second_view(req, g);
+  return p;
+}
 
-  MatchSet set;
+MatchSet CpuMatcher::match_traced(const MatchRequest& req, const PairGeometry& g, std::vector<CandidateTrace>* trace,
+                                  std::vector<CandidateTrace>* tir_trace) {
+  MatchSet set = match_traced(prepare(req, g), g, trace, tir_trace);
   set.keyframe_id = req.keyframe_id;
   set.t_ns = req.t_ns;
+  return set;
+}
+
+MatchSet CpuMatcher::match_traced(const PreparedPair& pair, const PairGeometry& g, std::vector<CandidateTrace>* trace,
+                                  std::vector<CandidateTrace>* tir_trace_out) const {
+  const StereoRectifier& rect = g.rectifier;
+  MatchSet set;
   // The trace is kept even when the caller wants none: its fate counts are the matcher's own
   // rejection histogram (MatchSet::candidate_fates), a few kB per pair.
   std::vector<CandidateTrace> local;
@@ -1227,11 +1241,8 @@ MatchSet CpuMatcher::match_traced(const MatchRequest& req, const PairGeometry& g
   std::vector<CandidateTrace> tir_local;
   std::vector<CandidateTrace>& tir_trace = tir_trace_out ? *tir_trace_out : tir_local;
   const TraceDetail detail = trace || tir_trace_out ? TraceDetail::kFull : TraceDetail::kFates;
-  const PreparedImage left = prepare_image(pair.left, rect.valid_left(), options_);
-  const PreparedImage right = prepare_image(pair.right, rect.valid_right(), options_);
-  const std::optional<SecondView> second = second_view(req, g);
-  const auto rm = match_prepared_both_sides(left, right, pair.d_min, pair.d_max, options_, &set.candidates, tr, &tir_trace, detail,
-                                            second ? &*second : nullptr);
+  const auto rm = match_prepared_both_sides(pair.left, pair.right, pair.rectified.d_min, pair.rectified.d_max, options_,
+                                            &set.candidates, tr, &tir_trace, detail, pair.second ? &*pair.second : nullptr);
   for (const auto& t : *tr) ++set.candidate_fates[candidate_fate_name(t.fate)];
   for (const auto& t : tir_trace) {
     ++set.tir_side_fates[candidate_fate_name(t.fate)];

@@ -56,10 +56,11 @@ struct CpuMatcherOptions {
   double max_depth_m = 0.0;         // 0 = from PairGeometry
   bool tir_candidates = true;       // also pick candidates in the TIR image and search the RGB row for them
   int tir_grid_cell_px = 0;         // the TIR-side candidates' grid cell [px]; 0 = grid_cell_px
-  // A second TIR view (README "A second TIR view"), for the RGB-side candidates when the request
-  // carries cam2's image and the geometry its rectification: "average" their cost against cam3
-  // with their cost against cam2 over one depth before the search picks its best (multi-baseline
-  // stereo), or require the two pairs' own bests to "agree" within second_view_tolerance_px.
+  // A second view (README "A second TIR view"), for the RGB-side candidates when the request
+  // carries the second camera's image (cam2, the other TIR camera; or cam1, the other RGB one) and
+  // the geometry its rectification: "average" their cost against cam3 with their cost against the
+  // second camera over one depth before the search picks its best (multi-baseline stereo), or
+  // require the two pairs' own bests to "agree" within second_view_tolerance_px.
   std::string second_view = "off";
   double second_view_tolerance_px = 1.0;  // "agree": the two bests' difference, in cam3's disparity [px]
   bool uses_second_view() const { return second_view != "off"; }
@@ -146,7 +147,7 @@ struct CpuMatcherOptions {
     v.field("min_depth_m", min_depth_m, "nearest searched depth [m]; 0 = the pipeline's depth range", 0.0, 1000.0);
     v.field("max_depth_m", max_depth_m, "farthest searched depth [m]; 0 = the pipeline's depth range", 0.0, 10000.0);
     v.choice("second_view", second_view,
-             "the RGB-side candidates' second TIR view (cam2): off, average (its cost averaged in over one depth), "
+             "the RGB-side candidates' second view (MatchingOptions::second_view_camera): off, average (its cost averaged in over one depth), "
              "agree (its own best must agree with the cam3 search's)",
              {"off", "average", "agree"});
     v.field("second_view_tolerance_px", second_view_tolerance_px,
@@ -273,14 +274,14 @@ struct CandidateWindow {
 /// across the row (above the floors of `options`), in row order.
 std::vector<cv::Point> select_candidates(const PreparedImage& left, const CpuMatcherOptions& options);
 
-/// A second TIR camera seeing the left image's candidates (multi-baseline stereo, Okutomi and
-/// Kanade): cam0 against cam2, rectified in a frame of its own. Over one depth the two pairs share
+/// A second camera seeing the left image's candidates (multi-baseline stereo, Okutomi and
+/// Kanade): cam0 against cam2 (or cam1), rectified in a frame of its own. Over one depth the two pairs share
 /// the truth's minimum, while the rival minima of repeated structure, whose disparity period
 /// follows each baseline's length and direction, fall apart: the costs are averaged or the two
 /// bests must agree (CpuMatcherOptions::second_view).
 struct SecondView {
   std::shared_ptr<const PreparedImage> left;   ///< cam0 in the second pair's rectified frame
-  std::shared_ptr<const PreparedImage> right;  ///< cam2 in it
+  std::shared_ptr<const PreparedImage> right;  ///< the second camera (cam2 or cam1) in it
   Mat3 R_b_a = Mat3::Identity();         ///< first pair's rectified cam0 frame -> the second's
   CameraModel rect_a, rect_b;            ///< the two rectified pinholes
   double fb_a = 0, fb_b = 0;             ///< f * B of each pair [px m]
@@ -338,6 +339,14 @@ struct RectifiedPair {
   double d_min = 0, d_max = 0;
 };
 
+/// A request as the CPU matcher searches it: the rectified pair, both images prepared, and the
+/// second view when one is configured and given.
+struct PreparedPair {
+  RectifiedPair rectified;
+  PreparedImage left, right;
+  std::optional<SecondView> second;
+};
+
 class CpuMatcher : public Matcher {
  public:
   explicit CpuMatcher(CpuMatcherOptions options = {}) : options_(std::move(options)) {}
@@ -350,15 +359,20 @@ class CpuMatcher : public Matcher {
   /// traces are TraceDetail::kFull when the caller asks for either, else fates only.
   MatchSet match_traced(const MatchRequest& request, const PairGeometry& geometry, std::vector<CandidateTrace>* trace,
                         std::vector<CandidateTrace>* tir_trace = nullptr);
-  /// The pair as match() sees it (bench_matcher gates scores the GT disparity on it).
-  RectifiedPair rectify(const MatchRequest& request, const PairGeometry& geometry) const;
-  /// The second view match() uses: prepared cam0 / cam2 images of the geometry's second pair,
-  /// or nullopt when second_view is off, the geometry has no second pair or the request no cam2.
-  std::optional<SecondView> second_view(const MatchRequest& request, const PairGeometry& geometry) const;
+  /// match_traced on a request already prepared (keyframe id and time left unset).
+  MatchSet match_traced(const PreparedPair& pair, const PairGeometry& geometry, std::vector<CandidateTrace>* trace,
+                        std::vector<CandidateTrace>* tir_trace = nullptr) const;
+  /// The request as match() searches it (bench_matcher gates scores the GT on these images). Its
+  /// second view: prepared cam0 / second camera images of the geometry's second pair (a thermal
+  /// one destriped as cam3 is); none when second_view is off, the geometry has no second pair or
+  /// the request no second image.
+  PreparedPair prepare(const MatchRequest& request, const PairGeometry& geometry) const;
 
   const CpuMatcherOptions& options() const { return options_; }
 
  private:
+  RectifiedPair rectify(const MatchRequest& request, const PairGeometry& geometry) const;
+  std::optional<SecondView> second_view(const MatchRequest& request, const PairGeometry& geometry) const;
   /// The 8-bit TIR image with its column pattern removed (destripe_px; else `tir` itself).
   cv::Mat destriped(const cv::Mat& tir) const;
 

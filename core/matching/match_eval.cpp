@@ -15,6 +15,7 @@
 #include "core/io/dataset.hpp"
 #include "core/io/image_io.hpp"
 #include "core/matching/prior_scoring.hpp"
+#include "core/matching/request_images.hpp"
 #include "core/matching/shared_region.hpp"
 #include "eval/figures.hpp"
 #include "eval/plot.hpp"
@@ -69,12 +70,13 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
   for (const auto& r : ds.frames("cam0")) rgb[r.t_ns] = r.path;
   for (const auto& r : ds.frames(tir_cam)) tir[r.t_ns] = r.path;
   const std::set<int64_t> frozen = read_frozen(sequence_dir + "/mav0/" + tir_cam + "/frozen.csv");
-  // The second TIR view (cpu.second_view): cam2's frames, where it has one that is not frozen.
-  std::map<int64_t, std::string> tir2;
-  std::set<int64_t> frozen2;
-  if (options.cpu.uses_second_view() && calib.has_camera(options.second_tir_camera)) {
-    for (const auto& r : ds.frames(options.second_tir_camera)) tir2[r.t_ns] = r.path;
-    frozen2 = read_frozen(sequence_dir + "/mav0/" + options.second_tir_camera + "/frozen.csv");
+  // The second view (cpu.second_view): the second camera's frames, where it has one that is not
+  // frozen (a thermal camera's NUC).
+  std::map<int64_t, std::string> second;
+  std::set<int64_t> second_frozen;
+  if (options.cpu.uses_second_view() && calib.has_camera(options.second_view_camera)) {
+    for (const auto& r : ds.frames(options.second_view_camera)) second[r.t_ns] = r.path;
+    second_frozen = read_frozen(sequence_dir + "/mav0/" + options.second_view_camera + "/frozen.csv");
   }
 
   // Keyframe-rate pairs: frames with depth, a TIR image (none during a NUC) that is not a repeat.
@@ -96,7 +98,7 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
   const auto geometry = std::make_shared<PairGeometry>(make_pair_geometry(calib, options));
   const MatcherRegistry registry = builtin_matchers();
   std::unique_ptr<Matcher> matcher = make_matcher(registry, options);
-  thermal::Fieldscale fieldscale(options.fieldscale), fieldscale2(options.fieldscale);
+  thermal::Fieldscale fieldscale(options.fieldscale), second_fieldscale(options.fieldscale);
   log.info("match-eval: {} pairs of {} (every {}), matcher {}, rectified {}x{} f={:.1f} B={:.3f} m", chosen.size(),
            sequence_dir, eval.every, matcher->name(), geometry->rectifier.rectified().width,
            geometry->rectifier.rectified().height, geometry->rectifier.focal_px(), geometry->rectifier.baseline_m());
@@ -135,14 +137,12 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
     MatchRequest req;
     req.keyframe_id = static_cast<int64_t>(k);
     req.t_ns = t;
-    const cv::Mat bgr = io::read_image(rgb[t]);
-    if (bgr.channels() == 3) cv::cvtColor(bgr, req.rgb_grey, cv::COLOR_BGR2GRAY);
-    else req.rgb_grey = bgr;
-    if (req.rgb_grey.depth() != CV_8U) req.rgb_grey.convertTo(req.rgb_grey, CV_8U, 1.0 / 256.0);
+    req.rgb_grey = read_grey_8u(rgb[t]);
     const double t_fs = now_ms();
     req.tir_8u = fieldscale.process(io::read_image(tir[t]));
     fs_ms.push_back(now_ms() - t_fs);
-    if (tir2.count(t) && !frozen2.count(t)) req.tir2_8u = fieldscale2.process(io::read_image(tir2[t]));
+    if (second.count(t) && !second_frozen.count(t))
+      req.second_8u = read_matcher_image(second[t], calib.camera(options.second_view_camera).modality, second_fieldscale);
     const cv::Mat depth_gt = io::read_exr_depth(chosen[k].path);
     require(depth_gt.cols == cam0.width && depth_gt.rows == cam0.height, "depth map size differs from cam0",
             {chosen[k].path, 0, "resolution"});

@@ -20,8 +20,10 @@ struct PairGeometry {
   PairGeometry(const CameraCalibration& rgb, const CameraCalibration& tir, const RectifyOptions& rectify = {})
       : rectifier(rgb, tir, rectify) {}
   StereoRectifier rectifier;  ///< left = cam0 (RGB), right = cam3 (TIR)
-  /// left = cam0, right = cam2 (the other TIR camera): optional, for a matcher's second view.
+  /// left = cam0, right = the second view's camera (cam2, the other TIR camera, or cam1):
+  /// optional, for a matcher's second view.
   std::shared_ptr<const StereoRectifier> second;
+  bool second_is_thermal = true;  ///< the second camera is thermal (its column pattern is removed as cam3's)
   double min_depth_m = 0.5;   ///< search range, from the configured depth range
   double max_depth_m = 80.0;
 };

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <opencv2/imgproc.hpp>
 #include <random>
 
 #include "core/common/log.hpp"
@@ -19,8 +20,10 @@
 #include "core/io/image_io.hpp"
 #include "core/matching/match_eval.hpp"
 #include "core/matching/matching_options.hpp"
+#include "core/matching/cpu_matcher.hpp"
 #include "core/matching/matcher.hpp"
 #include "core/matching/prior_scoring.hpp"
+#include "core/matching/request_images.hpp"
 #include "core/matching/triangulation.hpp"
 #include "sequences/generate.hpp"
 #include "sequences/rig.hpp"
@@ -122,9 +125,9 @@ TEST(MatchGroundTruth, TheMatchersCamerasAreConfigured) {
   const Vec3 b3 = g.rectifier.T_l_r().translation(), b2 = g.second->T_l_r().translation();
   EXPECT_NEAR(std::acos(b3.dot(b2) / (b3.norm() * b2.norm())) * 180.0 / M_PI, 60.0, 1.0);
   EXPECT_FALSE(make_pair_geometry(rig, MatchingOptions{}).second) << "off: no second pair";
-  for (const char* field : {"tir_camera", "second_tir_camera"}) {
+  for (const char* field : {"tir_camera", "second_view_camera"}) {
     MatchingOptions bad = mo;
-    (std::string(field) == "tir_camera" ? bad.tir_camera : bad.second_tir_camera) = "cam9";
+    (std::string(field) == "tir_camera" ? bad.tir_camera : bad.second_view_camera) = "cam9";
     try {
       make_pair_geometry(rig, bad);
       ADD_FAILURE() << field << ": no error";
@@ -133,6 +136,72 @@ TEST(MatchGroundTruth, TheMatchersCamerasAreConfigured) {
       EXPECT_NE(std::string(e.what()).find("cam9"), std::string::npos) << e.what();
     }
   }
+}
+
+// The second view can be the other RGB camera (cam1): the generated rig's cam0/cam1 pair is a
+// third 0.30 m baseline, 60 degrees from cam0/cam3's, and its image is the grey frame as it is,
+// while a thermal second camera's column pattern is removed as cam3's is.
+TEST(MatchGroundTruth, TheSecondViewCanBeTheOtherRgbCamera) {
+  const Calibration rig = sequences::make_rig(1.0);
+  MatchingOptions mo;
+  mo.cpu.second_view = "agree";
+  EXPECT_TRUE(make_pair_geometry(rig, mo).second_is_thermal) << "cam2";
+  mo.second_view_camera = "cam1";
+  const PairGeometry g = make_pair_geometry(rig, mo);
+  ASSERT_TRUE(g.second);
+  EXPECT_FALSE(g.second_is_thermal);
+  EXPECT_NEAR(g.second->baseline_m(), 0.30, 0.005);
+  const Vec3 b3 = g.rectifier.T_l_r().translation(), b1 = g.second->T_l_r().translation();
+  EXPECT_NEAR(std::acos(b3.dot(b1) / (b3.norm() * b1.norm())) * 180.0 / M_PI, 60.0, 1.0);
+
+  // A column pattern (every 8th column 40 counts up) in the second image: kept for cam1,
+  // removed for cam2.
+  auto striped = [](const CameraModel& m) {
+    cv::Mat img(m.height, m.width, CV_8U);
+    cv::randu(img, 60, 160);
+    for (int x = 0; x < img.cols; x += 8) img.col(x) += 40;
+    return img;
+  };
+  const CpuMatcher matcher(mo.cpu);
+  MatchRequest req;
+  req.rgb_grey = striped(rig.camera("cam0").model);
+  req.tir_8u = striped(rig.camera("cam3").model);
+  req.second_8u = striped(rig.camera("cam1").model);
+  const auto rgb_view = matcher.prepare(req, g).second;
+  ASSERT_TRUE(rgb_view);
+  EXPECT_EQ(cv::norm(rgb_view->right->image, g.second->rectify_right(req.second_8u), cv::NORM_INF), 0.0);
+
+  mo.second_view_camera = "cam2";
+  const PairGeometry g2 = make_pair_geometry(rig, mo);
+  req.second_8u = striped(rig.camera("cam2").model);
+  const auto tir_view = matcher.prepare(req, g2).second;
+  ASSERT_TRUE(tir_view);
+  EXPECT_GT(cv::norm(tir_view->right->image, g2.second->rectify_right(req.second_8u), cv::NORM_INF), 10.0) << "destriped";
+}
+
+// match-eval and bench_matcher read each camera's frame into the matcher's 8-bit input alike:
+// RGB as grey (16-bit files scaled to 8 bits), thermal counts through Fieldscale.
+TEST(RequestImages, RgbIsReadGreyAndThermalThroughFieldscale) {
+  const std::string dir = test::temp_dir("request_images");
+  cv::Mat bgr(48, 64, CV_8UC3), grey16(48, 64, CV_16U), raw(48, 64, CV_16U);
+  cv::randu(bgr, 0, 256);
+  cv::randu(grey16, 0, 65536);
+  cv::randu(raw, 7000, 9000);
+  io::write_png(dir + "/bgr.png", bgr);
+  io::write_png(dir + "/grey16.png", grey16);
+  io::write_png(dir + "/raw.png", raw);
+  cv::Mat grey, grey8;
+  cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+  grey16.convertTo(grey8, CV_8U, 1.0 / 256.0);
+  thermal::Fieldscale fs, fs_ref;
+  const cv::Mat a = read_matcher_image(dir + "/bgr.png", Modality::kRgb, fs);
+  ASSERT_EQ(a.type(), CV_8UC1);
+  EXPECT_EQ(cv::norm(a, grey, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(read_grey_8u(dir + "/grey16.png"), grey8, cv::NORM_INF), 0.0);
+  const cv::Mat t = read_matcher_image(dir + "/raw.png", Modality::kThermal, fs);
+  ASSERT_EQ(t.type(), CV_8UC1);
+  EXPECT_EQ(cv::norm(t, fs_ref.process(raw), cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::norm(t, grey8(cv::Rect(0, 0, 64, 48)), cv::NORM_INF), 0.0);
 }
 
 TEST(MatchGroundTruth, ExactCorrespondencesBecomeInlierPriors) {

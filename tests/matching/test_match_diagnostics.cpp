@@ -379,7 +379,7 @@ TEST(SecondView, ASecondBaselineResolvesARepeatedPattern) {
   MatchRequest req;
   req.rgb_grey = scene.left;
   req.tir_8u = scene.right;
-  req.tir2_8u = scene.second_right();
+  req.second_8u = scene.second_right();
   CpuMatcherOptions plain = BarsScene::plain();
   plain.tir_candidates = false;  // the second view serves the RGB-side candidates
   plain.min_depth_m = 300 * 0.3 / 60.0;  // the other bars tests' range, d <= 60
@@ -414,13 +414,13 @@ TEST(SecondView, ASecondBaselineResolvesARepeatedPattern) {
     return n;
   };
   const int blobs_plain = blobs_matched(plain), blobs_agree = blobs_matched(agree);
-  req.tir2_8u = scene.second_right(36);
+  req.second_8u = scene.second_right(36);
   const int blobs_off = blobs_matched(agree);
   EXPECT_GT(blobs_plain, 50);
   EXPECT_GE(blobs_agree, 0.8 * blobs_plain) << blobs_agree << " of " << blobs_plain;
   EXPECT_LE(blobs_off, 0.05 * blobs_plain) << blobs_off << " of " << blobs_plain;
   // Without cam2's image the request is matched as before.
-  req.tir2_8u = cv::Mat();
+  req.second_8u = cv::Mat();
   int wrong_none = 0;
   EXPECT_EQ(bars(both, &wrong_none), bars_plain);
   EXPECT_EQ(blobs_matched(agree), blobs_plain);
