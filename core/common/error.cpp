@@ -1,5 +1,7 @@
 #include "core/common/error.hpp"
 
+#include <cstdio>
+
 namespace vti {
 
 std::string format_error(const std::string& message, const ErrorContext& c) {
@@ -16,5 +18,17 @@ std::string format_error(const std::string& message, const ErrorContext& c) {
 
 Error::Error(const std::string& message, ErrorContext context)
     : std::runtime_error(format_error(message, context)), message_(message), context_(std::move(context)) {}
+
+int report_errors(const char* program, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const Error& e) {
+    std::fprintf(stderr, "%s: error: %s\n", program, e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: internal error: %s\n", program, e.what());
+    return 3;
+  }
+}
 
 }  // namespace vti

@@ -1,6 +1,7 @@
 #pragma once
 // One error type for bad input and broken invariants. It carries where the problem is
 // (file, line, field) so the message a user sees names exactly what to fix.
+#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -34,5 +35,10 @@ std::string format_error(const std::string& message, const ErrorContext& context
 inline void require(bool cond, const std::string& message, ErrorContext context = {}) {
   if (!cond) throw Error(message, std::move(context));
 }
+
+/// A program's body with its errors reported as one line on stderr instead of an abort:
+/// "<program>: error: <message>" and exit status 1 for a vti::Error (bad input), "internal
+/// error" and 3 for any other exception. Returns the body's status otherwise.
+int report_errors(const char* program, const std::function<int()>& body);
 
 }  // namespace vti

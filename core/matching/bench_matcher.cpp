@@ -17,6 +17,7 @@
 #include <map>
 
 #include "core/common/allocator.hpp"
+#include "core/common/error.hpp"
 #include "core/common/latency_stats.hpp"
 #include "core/matching/async_matcher.hpp"
 #include "core/matching/request_images.hpp"
@@ -340,21 +341,23 @@ int main(int argc, char** argv) {
   costs->add_option("--mi-radius", mio.radius, "MI window radius [px]");
   costs->add_option("--mi-bins", mio.bins, "MI intensity levels");
   CLI11_PARSE(app, argc, argv);
-  if (gates->parsed()) {
-    cv::setNumThreads(1);
-    MatchingOptions mo;
-    if (!config.empty()) mo = config::load_file<MatchingOptions>(config);
-    return run_gates(seq, every, mo, csv_path);
-  }
-  if (costs->parsed()) {
-    cv::setNumThreads(1);
-    const MatchingOptions mo = config.empty() ? MatchingOptions{} : config::load_file<MatchingOptions>(config);
-    return run_costs(seq, every, mo, mio);
-  }
-  if (align->parsed()) return run_align(seq, pair);
-  if (reach->parsed()) return run_reach(seq, pair);
-  cv::setNumThreads(1);  // the latency target is per core
-  if (llvip->parsed()) return run_llvip(data, desc, scale, search, opt);
-  if (!lat_seq.empty()) return run_sequence_latency(lat_seq, lat_every, lat_config.empty() ? MatchingOptions{} : config::load_file<MatchingOptions>(lat_config));
-  return run_latency(desc, runs, opt);
+  return vti::report_errors("bench_matcher", [&] {
+    if (gates->parsed()) {
+      cv::setNumThreads(1);
+      MatchingOptions mo;
+      if (!config.empty()) mo = config::load_file<MatchingOptions>(config);
+      return run_gates(seq, every, mo, csv_path);
+    }
+    if (costs->parsed()) {
+      cv::setNumThreads(1);
+      const MatchingOptions mo = config.empty() ? MatchingOptions{} : config::load_file<MatchingOptions>(config);
+      return run_costs(seq, every, mo, mio);
+    }
+    if (align->parsed()) return run_align(seq, pair);
+    if (reach->parsed()) return run_reach(seq, pair);
+    cv::setNumThreads(1);  // the latency target is per core
+    if (llvip->parsed()) return run_llvip(data, desc, scale, search, opt);
+    if (!lat_seq.empty()) return run_sequence_latency(lat_seq, lat_every, lat_config.empty() ? MatchingOptions{} : config::load_file<MatchingOptions>(lat_config));
+    return run_latency(desc, runs, opt);
+  });
 }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/common/allocator.hpp"
+#include "core/common/error.hpp"
 #include "core/common/latency_stats.hpp"
 #include "core/srw/ewg.hpp"
 #include "core/srw/flat_mask.hpp"
@@ -142,7 +143,7 @@ int main(int argc, char** argv) {
   std::string frame = shared_dir() + "/thermal_raw/fieldscale/thermal_14bit.png";
   int reps = 100;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--calibrate")) return calibrate();
+    if (!std::strcmp(argv[i], "--calibrate")) return vti::report_errors("bench_srw", calibrate);
     if (!std::strcmp(argv[i], "--frame") && i + 1 < argc) frame = argv[++i];
     else if (!std::strcmp(argv[i], "--reps") && i + 1 < argc) reps = std::atoi(argv[++i]);
     else {
@@ -150,5 +151,5 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  return bench(frame, reps);
+  return vti::report_errors("bench_srw", [&] { return bench(frame, reps); });
 }

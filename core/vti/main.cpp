@@ -34,13 +34,5 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "vti: error: %s (see 'vti --help')\n", e.what());
     return 2;
   }
-  try {
-    return action ? action() : 2;
-  } catch (const vti::Error& e) {
-    std::fprintf(stderr, "vti: error: %s\n", e.what());
-    return 1;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "vti: internal error: %s\n", e.what());
-    return 3;
-  }
+  return vti::report_errors("vti", [&] { return action ? action() : 2; });
 }

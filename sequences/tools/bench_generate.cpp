@@ -30,14 +30,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: %s <smoke|quick|full> <out_dir> [NAME|all] [seed] [max_seconds]\n", argv[0]);
     return 2;
   }
-  const std::string profile = argv[1], out = argv[2], which = argc > 3 ? argv[3] : "all";
-  const uint64_t seed = argc > 4 ? std::stoull(argv[4]) : 1;
-  const double max_s = argc > 5 ? std::stod(argv[5]) : 0.0;
-  std::vector<std::string> names = which == "all" ? vti::sequences::sequence_names() : std::vector<std::string>{which};
-  vti::Logger log(vti::LogLevel::kInfo);
-  double total = 0, total_cpu = 0;
-  int frames = 0;
-  try {
+  return vti::report_errors("bench_generate", [&] {
+    const std::string profile = argv[1], out = argv[2], which = argc > 3 ? argv[3] : "all";
+    const uint64_t seed = argc > 4 ? std::stoull(argv[4]) : 1;
+    const double max_s = argc > 5 ? std::stod(argv[5]) : 0.0;
+    std::vector<std::string> names = which == "all" ? vti::sequences::sequence_names() : std::vector<std::string>{which};
+    vti::Logger log(vti::LogLevel::kInfo);
+    double total = 0, total_cpu = 0;
+    int frames = 0;
     for (const auto& n : names) {
       vti::sequences::Profile p = vti::sequences::profile_by_name(profile, n);
       if (max_s > 0) p.max_duration_s = max_s;
@@ -52,11 +52,8 @@ int main(int argc, char** argv) {
                   n.c_str(), profile.c_str(), r.frames, r.length_m, r.duration_s, r.wall_s, cpu,
                   1000 * cpu / r.frames, r.figures.dump().c_str());
     }
-  } catch (const vti::Error& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
-  }
-  std::printf("total %zu sequence(s), %d frame sets, %.1f s wall, %.1f s cpu\n", names.size(), frames, total,
-              total_cpu);
-  return 0;
+    std::printf("total %zu sequence(s), %d frame sets, %.1f s wall, %.1f s cpu\n", names.size(), frames, total,
+                total_cpu);
+    return 0;
+  });
 }

@@ -42,4 +42,15 @@ TEST(Error, NamesFileLineAndField) {
   EXPECT_THROW(require(false, "boom"), Error);
 }
 
+// A program's bad input ends in one line naming it and status 1, not an abort.
+TEST(Error, ReportErrorsTurnsExceptionsIntoOneLineAndAStatus) {
+  EXPECT_EQ(report_errors("prog", [] { return 7; }), 7);
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(report_errors("prog", []() -> int { throw Error("no such folder", {"/x", 0, "sequence"}); }), 1);
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "prog: error: /x: field 'sequence': no such folder\n");
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(report_errors("prog", []() -> int { throw std::out_of_range("stoull"); }), 3);
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "prog: internal error: stoull\n");
+}
+
 }  // namespace vti
