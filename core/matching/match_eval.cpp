@@ -89,11 +89,16 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
     pairs.push_back(depth[i]);
   }
   std::vector<ImageRecord> chosen;
-  for (size_t i = 0; i < pairs.size(); i += static_cast<size_t>(std::max(1, eval.every))) {
+  const size_t step = static_cast<size_t>(std::max(1, eval.every));
+  for (size_t i = static_cast<size_t>(std::max(0, eval.first_pair)); i < pairs.size(); i += step) {
     chosen.push_back(pairs[i]);
     if (eval.max_pairs > 0 && static_cast<int>(chosen.size()) >= eval.max_pairs) break;
   }
-  require(!chosen.empty(), "no synchronised RGB/TIR pair with depth", {sequence_dir, 0, ""});
+  require(!chosen.empty(),
+          eval.first_pair > 0 ? "no synchronised RGB/TIR pair with depth at or after pair " + std::to_string(eval.first_pair) + " (of " +
+                                    std::to_string(pairs.size()) + ")"
+                              : std::string("no synchronised RGB/TIR pair with depth"),
+          {sequence_dir, 0, eval.first_pair > 0 ? "first_pair" : ""});
 
   const auto geometry = std::make_shared<PairGeometry>(make_pair_geometry(calib, options));
   const MatcherRegistry registry = builtin_matchers();
@@ -256,6 +261,7 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
       {"pairs_evaluated", chosen.size()},
       {"pairs_skipped_no_tir", skipped_tir},
       {"every", eval.every},
+      {"first_pair", eval.first_pair},
       {"priors_per_pair_median", num_or_null(median(per_pair_priors))},
       {"prior_inlier_rate", all_with_gt ? nlohmann::json(all_inliers / double(all_with_gt)) : nlohmann::json(nullptr)},
       {"prior_inlier_threshold_rel", eval.inlier_rel},

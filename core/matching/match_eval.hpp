@@ -13,6 +13,7 @@ namespace vti::matching {
 
 struct MatchEvalOptions {
   int every = 1;         ///< every Nth pair among the frames that have ground-truth depth
+  int first_pair = 0;    ///< start at this pair among them (0-based; a stretch of a long route)
   int max_pairs = 0;     ///< 0 = all
   double inlier_rel = 0.05;  ///< |rho_hat - rho_gt| / rho_gt below this is an inlier
   int spread_grid = 4;   ///< spread = the largest fraction of priors in one cell of a g x g grid

@@ -25,6 +25,9 @@ void add_match_eval_command(CLI::App& app, Action* action) {
                   "match_eval_pairs.png (priors per pair along the sequence)")
       ->required();
   cmd->add_option("--every", args->eval.every, "use every Nth pair among the frames with GT depth")->capture_default_str();
+  cmd->add_option("--first-pair", args->eval.first_pair, "start at this pair among the frames with GT depth (0-based)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--max-pairs", args->eval.max_pairs, "stop after this many pairs (0 = all)")->capture_default_str();
   cmd->add_option("--config", args->config, "matching config (JSON, may extend another); default: in-code defaults");
   cmd->add_option("--matcher", args->matcher, "override the configured matcher name (cpu-goh, cpu-ngf, cpu-ngf2, cpu-lss, cpu-dasc)");

@@ -335,5 +335,22 @@ TEST(MatchEval, WritesTheIssuesKeysAPerPairRecordAndTheFigure) {
     EXPECT_TRUE(std::filesystem::exists(out + "/" + file)) << file;
 }
 
+// --first-pair / --max-pairs pick a stretch of a route: the pair they name and no other.
+TEST(MatchEval, FirstPairStartsTheStretch) {
+  const io::Dataset& ds = tiny_sequence();
+  MatchEvalOptions eval;
+  eval.quiet = true;
+  eval.max_pairs = 1;
+  const nlohmann::json first = run_match_eval(ds.root(), test::process_temp_dir("match_eval_first0"), MatchingOptions{}, eval, Logger::silent());
+  eval.first_pair = 1;
+  const nlohmann::json second = run_match_eval(ds.root(), test::process_temp_dir("match_eval_first1"), MatchingOptions{}, eval, Logger::silent());
+  ASSERT_EQ(first["pairs"].size(), 1u);
+  ASSERT_EQ(second["pairs"].size(), 1u);
+  EXPECT_EQ(second["first_pair"], 1);
+  EXPECT_GT(second["pairs"][0]["t_ns"].get<int64_t>(), first["pairs"][0]["t_ns"].get<int64_t>());
+  eval.first_pair = 100000;
+  EXPECT_THROW(run_match_eval(ds.root(), test::process_temp_dir("match_eval_first_past"), MatchingOptions{}, eval, Logger::silent()), Error);
+}
+
 }  // namespace
 }  // namespace vti::matching
