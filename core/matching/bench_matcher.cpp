@@ -129,22 +129,38 @@ int run_latency(const std::string& desc, int runs, const CpuMatcherOptions& base
   return 0;
 }
 
+// One generated pair with GT (the last one when `pair` is past the end), in the default cam0 /
+// cam3 geometry: what align and reach look at.
+struct OnePair {
+  OnePair(const std::string& seq, int pair)
+      : ds(io::Dataset::open(seq)),
+        rec(pick(gt_pairs(ds, MatchingOptions{}), pair, seq)),
+        geometry(make_pair_geometry(ds.calibration(), MatchingOptions{})),
+        grey(read_grey_8u(rec.rgb_path)),
+        depth(io::read_exr_depth(rec.depth.path)) {}
+  io::Dataset ds;
+  GtPair rec;
+  PairGeometry geometry;
+  cv::Mat grey, depth;
+
+ private:
+  static GtPair pick(const std::vector<GtPair>& pairs, int pair, const std::string& seq) {
+    vti::require(!pairs.empty(), "no pair with GT depth and a TIR image", {seq, 0, ""});
+    return pairs[std::min<size_t>(static_cast<size_t>(std::max(0, pair)), pairs.size() - 1)];
+  }
+};
+
 // Image-level check of the rig geometry on a generated sequence: the rectified TIR is warped into
 // the rectified RGB frame with the GT disparity (cam0 depth projected into cam3), then each
 // 32x32 patch's residual shift (sx, sy) maximising the NCC of gradient magnitudes (polarity
 // invariant) is found. With a consistent rig and renderer the residuals centre on zero.
 int run_align(const std::string& seq, int pair) {
-  const io::Dataset ds = io::Dataset::open(seq);
-  const std::vector<GtPair> ok = gt_pairs(ds, MatchingOptions{});
-  if (ok.empty()) return 1;
-  const GtPair& rec = ok[std::min<size_t>(pair, ok.size() - 1)];
-  const PairGeometry g(ds.calibration().camera("cam0"), ds.calibration().camera("cam3"));
-  const StereoRectifier& R = g.rectifier;
-  const cv::Mat grey = read_grey_8u(rec.rgb_path);
+  const OnePair one(seq, pair);
+  const StereoRectifier& R = one.geometry.rectifier;
+  const cv::Mat& z0 = one.depth;
   thermal::Fieldscale fs;
-  const cv::Mat t8 = fs.process(io::read_image(rec.tir_path));
-  const cv::Mat z0 = io::read_exr_depth(rec.depth.path);
-  const cv::Mat L = R.rectify_left(grey), Rr = R.rectify_right(t8);
+  const cv::Mat t8 = fs.process(io::read_image(one.rec.tir_path));
+  const cv::Mat L = R.rectify_left(one.grey), Rr = R.rectify_right(t8);
   const int W = L.cols, H = L.rows;
   cv::Mat mx(H, W, CV_32F, cv::Scalar(-1)), my(H, W, CV_32F, cv::Scalar(-1));
   const SE3 T_r_l = R.T_l_r().inverse();
@@ -212,15 +228,10 @@ int run_align(const std::string& seq, int pair) {
 // both cameras at their GT depth, binned by GT disparity, and how many of them carry an
 // x-gradient (the candidate measure) above the candidate floor.
 int run_reach(const std::string& seq, int pair) {
-  const io::Dataset ds = io::Dataset::open(seq);
-  const std::vector<GtPair> ok = gt_pairs(ds, MatchingOptions{});
-  if (ok.empty()) return 1;
-  const GtPair& rec = ok[std::min<size_t>(pair, ok.size() - 1)];
-  const PairGeometry g(ds.calibration().camera("cam0"), ds.calibration().camera("cam3"));
-  const StereoRectifier& R = g.rectifier;
-  const cv::Mat grey = read_grey_8u(rec.rgb_path);
-  const cv::Mat z0 = io::read_exr_depth(rec.depth.path);
-  const cv::Mat L = R.rectify_left(grey);
+  const OnePair one(seq, pair);
+  const StereoRectifier& R = one.geometry.rectifier;
+  const cv::Mat& z0 = one.depth;
+  const cv::Mat L = R.rectify_left(one.grey);
   cv::Mat f, gx;
   L.convertTo(f, CV_32F);
   cv::GaussianBlur(f, f, cv::Size(0, 0), 1.0);
@@ -357,7 +368,9 @@ int main(int argc, char** argv) {
     if (reach->parsed()) return run_reach(seq, pair);
     cv::setNumThreads(1);  // the latency target is per core
     if (llvip->parsed()) return run_llvip(data, desc, scale, search, opt);
-    if (!lat_seq.empty()) return run_sequence_latency(lat_seq, lat_every, lat_config.empty() ? MatchingOptions{} : config::load_file<MatchingOptions>(lat_config));
+    if (!lat_seq.empty())
+      return run_sequence_latency(lat_seq, lat_every,
+                                  lat_config.empty() ? MatchingOptions{} : config::load_file<MatchingOptions>(lat_config));
     return run_latency(desc, runs, opt);
   });
 }
