@@ -55,6 +55,30 @@ cv::Scalar error_colour(double rel) {  // BGR
   return {0, 0, 255};
 }
 
+// One pair's matches coloured by error: left the RGB image (priors and seeds), right the
+// Fieldscale TIR (priors).
+cv::Mat matches_figure(const MatchRequest& req, const MatchOutput& out, const std::vector<double>& prior_rel, size_t k) {
+  cv::Mat canvas, tir_bgr;
+  cv::cvtColor(req.rgb_grey, canvas, cv::COLOR_GRAY2BGR);
+  cv::cvtColor(req.tir_8u, tir_bgr, cv::COLOR_GRAY2BGR);
+  for (const auto& s : out.seeds) cv::circle(canvas, cv::Point2d(s.uv_rgb.x(), s.uv_rgb.y()), 1, {160, 160, 160}, -1, cv::LINE_AA);
+  for (size_t i = 0; i < out.priors.size(); ++i) {
+    const auto& p = out.priors[i];
+    cv::circle(canvas, cv::Point2d(p.uv_rgb.x(), p.uv_rgb.y()), 3, error_colour(prior_rel[i]), -1, cv::LINE_AA);
+    cv::circle(tir_bgr, cv::Point2d(p.uv_tir.x(), p.uv_tir.y()), 3, error_colour(prior_rel[i]), -1, cv::LINE_AA);
+  }
+  cv::Mat both(std::max(canvas.rows, tir_bgr.rows), canvas.cols + tir_bgr.cols, CV_8UC3, cv::Scalar(0, 0, 0));
+  canvas.copyTo(both(cv::Rect(0, 0, canvas.cols, canvas.rows)));
+  tir_bgr.copyTo(both(cv::Rect(canvas.cols, 0, tir_bgr.cols, tir_bgr.rows)));
+  cv::putText(both, "priors: green <2%, yellow <5%, red >=5% rel. depth error, blue no GT; grey: seeds", {8, 18},
+              cv::FONT_HERSHEY_SIMPLEX, 0.45, {255, 255, 255}, 1, cv::LINE_AA);
+  char label[96];
+  std::snprintf(label, sizeof label, "pair %zu (t = %.2f s): %zu priors, %zu seeds", k, req.t_ns * 1e-9, out.priors.size(),
+                out.seeds.size());
+  cv::putText(both, label, {8, 38}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {255, 255, 255}, 1, cv::LINE_AA);
+  return both;
+}
+
 }  // namespace
 
 nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string& out_dir,
@@ -137,6 +161,12 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
   // The PNG shows the pair with the most priors (a pair without any shows nothing).
   cv::Mat best_png;
   size_t best_priors = 0;
+  // Priors, seeds and the inlier rate per pair along the sequence (match_eval_pairs.png: where
+  // the priors come from), and each pair's spread.
+  eval::MatchEvalPairs along;
+  along.title = "match-eval " + fs::path(sequence_dir).filename().string() + ": " + matcher->name() +
+                (eval.every > 1 ? ", every " + std::to_string(eval.every) + "th pair" : ", every pair");
+  std::vector<double> spreads;
   for (size_t k = 0; k < chosen.size(); ++k) {
     const int64_t t = chosen[k].t_ns;
     MatchRequest req;
@@ -212,49 +242,19 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
 
     if (best_png.empty() || out.priors.size() > best_priors) {
       best_priors = out.priors.size();
-      // Matches coloured by error: left the RGB image (priors), right the Fieldscale TIR.
-      cv::Mat canvas;
-      cv::cvtColor(req.rgb_grey, canvas, cv::COLOR_GRAY2BGR);
-      cv::Mat tir_bgr;
-      cv::cvtColor(req.tir_8u, tir_bgr, cv::COLOR_GRAY2BGR);
-      for (const auto& s : out.seeds)
-        cv::circle(canvas, cv::Point2d(s.uv_rgb.x(), s.uv_rgb.y()), 1, {160, 160, 160}, -1, cv::LINE_AA);
-      for (size_t i = 0; i < out.priors.size(); ++i) {
-        const auto& p = out.priors[i];
-        cv::circle(canvas, cv::Point2d(p.uv_rgb.x(), p.uv_rgb.y()), 3, error_colour(prior_rel[i]), -1, cv::LINE_AA);
-        cv::circle(tir_bgr, cv::Point2d(p.uv_tir.x(), p.uv_tir.y()), 3, error_colour(prior_rel[i]), -1, cv::LINE_AA);
-      }
-      cv::Mat both(std::max(canvas.rows, tir_bgr.rows), canvas.cols + tir_bgr.cols, CV_8UC3, cv::Scalar(0, 0, 0));
-      canvas.copyTo(both(cv::Rect(0, 0, canvas.cols, canvas.rows)));
-      tir_bgr.copyTo(both(cv::Rect(canvas.cols, 0, tir_bgr.cols, tir_bgr.rows)));
-      cv::putText(both, "priors: green <2%, yellow <5%, red >=5% rel. depth error, blue no GT; grey: seeds",
-                  {8, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {255, 255, 255}, 1, cv::LINE_AA);
-      char label[96];
-      std::snprintf(label, sizeof label, "pair %zu (t = %.2f s): %zu priors, %zu seeds", k, t * 1e-9, out.priors.size(),
-                    out.seeds.size());
-      cv::putText(both, label, {8, 38}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {255, 255, 255}, 1, cv::LINE_AA);
-      best_png = both;
+      best_png = matches_figure(req, out, prior_rel, k);
     }
+    along.t_s.push_back((t - chosen.front().t_ns) * 1e-9);
+    along.priors.push_back(static_cast<double>(out.priors.size()));
+    along.seeds.push_back(static_cast<double>(out.seeds.size()));
+    along.inlier_rate.push_back(rel.empty() ? NAN : inliers / double(rel.size()));
+    if (std::isfinite(spread)) spreads.push_back(spread);
     bar.update(k + 1);
   }
   bar.finish();
   if (!best_png.empty()) io::write_png(out_dir + "/match_eval.png", best_png);
-  // Priors, seeds and the inlier rate per pair along the sequence: where the priors come from.
-  eval::MatchEvalPairs along;
-  along.title = "match-eval " + fs::path(sequence_dir).filename().string() + ": " + matcher->name() +
-                (eval.every > 1 ? ", every " + std::to_string(eval.every) + "th pair" : ", every pair");
-  for (const auto& p : jpairs) {
-    along.t_s.push_back((p["t_ns"].get<int64_t>() - chosen.front().t_ns) * 1e-9);
-    along.priors.push_back(p["n_priors"].get<double>());
-    along.seeds.push_back(p["n_seeds"].get<double>());
-    along.inlier_rate.push_back(p["inlier_rate"].is_null() ? NAN : p["inlier_rate"].get<double>());
-  }
   eval::write_png(out_dir + "/match_eval_pairs.png", eval::plot_match_eval_pairs(along));
 
-  nlohmann::json spreads = nlohmann::json::array();
-  std::vector<double> sp;
-  for (const auto& p : jpairs)
-    if (!p["spread_max_cell_fraction"].is_null()) sp.push_back(p["spread_max_cell_fraction"].get<double>());
   nlohmann::json j = {
       {"sequence", ds.info().value("name", fs::path(sequence_dir).filename().string())},
       {"matcher", matcher->name()},
@@ -289,8 +289,9 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
       {"latency", summarize_latency(latencies).to_json()},
       {"fieldscale_ms_median", num_or_null(median(fs_ms))},
       {"spread_grid", g},
-      {"spread_max_cell_fraction_median", num_or_null(median(sp))},
-      {"spread_max_cell_fraction_max", sp.empty() ? nlohmann::json(nullptr) : nlohmann::json(*std::max_element(sp.begin(), sp.end()))},
+      {"spread_max_cell_fraction_median", num_or_null(median(spreads))},
+      {"spread_max_cell_fraction_max",
+       spreads.empty() ? nlohmann::json(nullptr) : nlohmann::json(*std::max_element(spreads.begin(), spreads.end()))},
       {"spread_region", {{"u0", region.x}, {"v0", region.y}, {"width", region.width}, {"height", region.height},
                          {"depth_m", region_depth_m}}},
       {"rectified", {{"width", geometry->rectifier.rectified().width}, {"height", geometry->rectifier.rectified().height},
