@@ -1005,6 +1005,14 @@ class MatchGrid {
   std::vector<Entry> entries_;
 };
 
+// A TIR-side match closer than 2 px (in the RGB image) to a match already kept is the same
+// point found from the other side.
+bool same_point_in(const MatchGrid& kept, const Vec2& q) {
+  bool same = false;
+  kept.near(q, 2.0, [&](const MatchGrid::Entry&, double dist2) { same = same || dist2 < 4.0; });
+  return same;
+}
+
 // The disparity the accepted matches around q (positions in the grid's image) agree on: their
 // median when at least grow_min_neighbours lie within grow_radius_px and all of them within
 // grow_window_px of it; NaN otherwise, and when a match already sits within 2 px of q.
@@ -1103,18 +1111,9 @@ void grow_matches(const PreparedImage& left, const PreparedImage& right, const P
       CandidateWindow tir_window{[&](int x, int y) { return tir_plan.centre_at(x, y); }, opt.grow_window_px, &tir_plan.candidates};
       const auto tir =
           match_prepared_tir_side(*left_mirrored, *right_mirrored, d_min, d_max, o, nullptr, nullptr, TraceDetail::kFates, &tir_window);
-      // A TIR-side match within 2 px (in the RGB image) of another match is the same point, as
-      // in the first pass.
       const MatchGrid grown_rgb(grown, false, 4.0, W, H);
-      std::vector<RectifiedMatch> tir_kept;
-      for (const auto& m : tir) {
-        bool duplicate = false;
-        auto mark = [&](const MatchGrid::Entry&, double) { duplicate = true; };
-        grown_rgb.near(m.left, 2.0, mark);
-        by_left.near(m.left, 2.0, mark);
-        if (!duplicate) tir_kept.push_back(m);
-      }
-      grown.insert(grown.end(), tir_kept.begin(), tir_kept.end());
+      for (const auto& m : tir)
+        if (!same_point_in(grown_rgb, m.left) && !same_point_in(by_left, m.left)) grown.push_back(m);
     }
     for (auto& m : grown) m.grown = true;
     out->insert(out->end(), grown.begin(), grown.end());
@@ -1165,16 +1164,9 @@ std::vector<RectifiedMatch> match_prepared_both_sides(const PreparedImage& left,
   const auto rev =
       match_prepared_tir_side(left_mirrored, right_mirrored, d_min, d_max, opt, &tir_candidates, tir_trace, detail, &tir_list);
   if (candidates) *candidates += tir_candidates;
-  // The RGB-side matches run in row order: a duplicate lies within the rows y +- 2.
-  const size_t n_rgb_side = out.size();
-  for (const auto& m : rev) {
-    const auto begin = out.cbegin(), rgb_end = begin + n_rgb_side;  // taken anew: push_back moves them
-    bool duplicate = false;
-    for (auto it = first_on_or_below_row(begin, rgb_end, m.left.y() - 2.0), end = first_on_or_below_row(begin, rgb_end, m.left.y() + 2.0);
-         it != end && !duplicate; ++it)
-      duplicate = (it->left - m.left).squaredNorm() < 4.0;
-    if (!duplicate) out.push_back(m);
-  }
+  const MatchGrid rgb_side(out, false, 4.0, left.image.cols, left.image.rows);
+  for (const auto& m : rev)
+    if (!same_point_in(rgb_side, m.left)) out.push_back(m);
   grow(&left_mirrored, &right_mirrored, tir_side_candidates);
   return out;
 }
