@@ -1,7 +1,6 @@
 #include "core/matching/bench_support.hpp"
 
 #include <map>
-#include <opencv2/imgproc.hpp>
 
 #include "core/io/image_io.hpp"
 #include "core/matching/request_images.hpp"
@@ -14,11 +13,13 @@ std::vector<GtPair> gt_pairs(const io::Dataset& ds, const MatchingOptions& mo) {
   for (const auto& r : ds.frames(mo.tir_camera)) tir[r.t_ns] = r.path;
   if (mo.cpu.uses_second_view() && ds.calibration().has_camera(mo.second_view_camera))
     for (const auto& r : ds.frames(mo.second_view_camera)) second[r.t_ns] = r.path;
+  const Calibration& calib = ds.calibration();
+  const Modality second_modality =
+      calib.has_camera(mo.second_view_camera) ? calib.camera(mo.second_view_camera).modality : Modality::kThermal;
   std::vector<GtPair> out;
   for (const auto& d : ds.depth_frames("cam0"))
-    if (rgb.count(d.t_ns) && tir.count(d.t_ns)) out.push_back({d, rgb[d.t_ns], tir[d.t_ns], second.count(d.t_ns) ? second[d.t_ns] : "",
-                     ds.calibration().has_camera(mo.second_view_camera) ? ds.calibration().camera(mo.second_view_camera).modality
-                                                                        : Modality::kThermal});
+    if (rgb.count(d.t_ns) && tir.count(d.t_ns))
+      out.push_back({d, rgb[d.t_ns], tir[d.t_ns], second.count(d.t_ns) ? second[d.t_ns] : "", second_modality});
   return out;
 }
 
