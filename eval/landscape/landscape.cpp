@@ -121,8 +121,10 @@ Curves sweep(const std::vector<PairInput>& pairs, const LandscapeOptions& opt) {
   require(!pairs.empty(), "landscape: no frame pairs");
   Curves c;
   c.yaw_deg = yaw_offsets(opt);
-  std::vector<double> yaw_rad;
-  for (double d : c.yaw_deg) yaw_rad.push_back(d * kDegToRad);
+  // Sized up front: GCC 12 at -O3 warns on the push_back version (-Wfree-nonheap-object, a false
+  // positive).
+  std::vector<double> yaw_rad(c.yaw_deg.size());
+  for (size_t k = 0; k < yaw_rad.size(); ++k) yaw_rad[k] = c.yaw_deg[k] * kDegToRad;
   const size_t K = yaw_rad.size();
   std::vector<double> rgb_sum(K, 0), tir_sum(K, 0), rgb_wsum(K, 0), tir_wsum(K, 0);
   for (const PairInput& pair : pairs) {
