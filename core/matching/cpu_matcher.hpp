@@ -147,8 +147,8 @@ struct CpuMatcherOptions {
     v.field("min_depth_m", min_depth_m, "nearest searched depth [m]; 0 = the pipeline's depth range", 0.0, 1000.0);
     v.field("max_depth_m", max_depth_m, "farthest searched depth [m]; 0 = the pipeline's depth range", 0.0, 10000.0);
     v.choice("second_view", second_view,
-             "the RGB-side candidates' second view (MatchingOptions::second_view_camera): off, average (its cost averaged in over one depth), "
-             "agree (its own best must agree with the cam3 search's)",
+             "the RGB-side candidates' second view (MatchingOptions::second_view_camera): off, "
+             "average (its cost averaged in over one depth), agree (its own best must agree with the cam3 search's)",
              {"off", "average", "agree"});
     v.field("second_view_tolerance_px", second_view_tolerance_px,
             "second_view agree: largest difference of the two bests, in the cam0/cam3 pair's disparity [px]", 0.0, 100.0);
@@ -275,8 +275,8 @@ struct CandidateWindow {
 std::vector<cv::Point> select_candidates(const PreparedImage& left, const CpuMatcherOptions& options);
 
 /// A second camera seeing the left image's candidates (multi-baseline stereo, Okutomi and
-/// Kanade): cam0 against cam2 (or cam1), rectified in a frame of its own. Over one depth the two pairs share
-/// the truth's minimum, while the rival minima of repeated structure, whose disparity period
+/// Kanade): cam0 against cam2 (or cam1), rectified in a frame of its own. Over one depth the two
+/// pairs share the truth's minimum, while the rival minima of repeated structure, whose disparity period
 /// follows each baseline's length and direction, fall apart: the costs are averaged or the two
 /// bests must agree (CpuMatcherOptions::second_view).
 struct SecondView {
