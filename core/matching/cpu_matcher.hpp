@@ -276,9 +276,9 @@ std::vector<cv::Point> select_candidates(const PreparedImage& left, const CpuMat
 
 /// A second camera seeing the left image's candidates (multi-baseline stereo, Okutomi and
 /// Kanade): cam0 against cam2 (or cam1), rectified in a frame of its own. Over one depth the two
-/// pairs share the truth's minimum, while the rival minima of repeated structure, whose disparity period
-/// follows each baseline's length and direction, fall apart: the costs are averaged or the two
-/// bests must agree (CpuMatcherOptions::second_view).
+/// pairs share the truth's minimum, while the rival minima of repeated structure, whose
+/// disparity period follows each baseline's length and direction, fall apart: the costs are
+/// averaged or the two bests must agree (CpuMatcherOptions::second_view).
 struct SecondView {
   std::shared_ptr<const PreparedImage> left;   ///< cam0 in the second pair's rectified frame
   std::shared_ptr<const PreparedImage> right;  ///< the second camera (cam2 or cam1) in it
