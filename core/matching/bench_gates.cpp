@@ -64,7 +64,7 @@ class GtWalk {
   SE3 T_r_l_;
   CpuMatcherOptions co_;
   CpuMatcher matcher_;
-  thermal::Fieldscale fs_, fs2_;  // the two TIR cameras' streams
+  thermal::Fieldscale fs_, fs2_;  // the TIR camera's stream and the second view's (when thermal)
   double min_d_;
 };
 

@@ -1200,7 +1200,8 @@ std::optional<SecondView> CpuMatcher::second_view(const MatchRequest& req, const
   const StereoRectifier& rb = *g.second;
   SecondView v = SecondView::between(g.rectifier, rb);
   v.left = std::make_shared<const PreparedImage>(prepare_image(rb.rectify_left(req.rgb_grey), rb.valid_left(), options_));
-  const cv::Mat second = g.second_is_thermal ? destriped(req.second_8u) : req.second_8u;
+  // A thermal second camera's column pattern is removed as cam3's; an RGB one's frame is used as it is.
+  const cv::Mat second = rb.right().modality == Modality::kThermal ? destriped(req.second_8u) : req.second_8u;
   v.right = std::make_shared<const PreparedImage>(prepare_image(rb.rectify_right(second), rb.valid_right(), options_));
   return v;
 }
@@ -1215,7 +1216,7 @@ PreparedPair CpuMatcher::prepare(const MatchRequest& req, const PairGeometry& g)
 }
 
 MatchSet CpuMatcher::match_traced(const MatchRequest& req, const PairGeometry& g, std::vector<CandidateTrace>* trace,
-                                  std::vector<CandidateTrace>* tir_trace) {
+                                  std::vector<CandidateTrace>* tir_trace) const {
   MatchSet set = match_traced(prepare(req, g), g, trace, tir_trace);
   set.keyframe_id = req.keyframe_id;
   set.t_ns = req.t_ns;

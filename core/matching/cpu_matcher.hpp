@@ -358,7 +358,7 @@ class CpuMatcher : public Matcher {
   /// gates); `tir_trace` (optional) gets the TIR-side candidates' (`left` = the TIR pixel). The
   /// traces are TraceDetail::kFull when the caller asks for either, else fates only.
   MatchSet match_traced(const MatchRequest& request, const PairGeometry& geometry, std::vector<CandidateTrace>* trace,
-                        std::vector<CandidateTrace>* tir_trace = nullptr);
+                        std::vector<CandidateTrace>* tir_trace = nullptr) const;
   /// match_traced on a request already prepared (keyframe id and time left unset).
   MatchSet match_traced(const PreparedPair& pair, const PairGeometry& geometry, std::vector<CandidateTrace>* trace,
                         std::vector<CandidateTrace>* tir_trace = nullptr) const;

@@ -177,7 +177,7 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
     req.tir_8u = fieldscale.process(io::read_image(tir[t]));
     fs_ms.push_back(now_ms() - t_fs);
     if (second.count(t) && !second_frozen.count(t))
-      req.second_8u = read_matcher_image(second[t], calib.camera(options.second_view_camera).modality, second_fieldscale);
+      req.second_8u = read_matcher_image(second[t], geometry->second->right().modality, second_fieldscale);
     const cv::Mat depth_gt = io::read_exr_depth(chosen[k].path);
     require(depth_gt.cols == cam0.width && depth_gt.rows == cam0.height, "depth map size differs from cam0",
             {chosen[k].path, 0, "resolution"});

@@ -23,7 +23,6 @@ struct PairGeometry {
   /// left = cam0, right = the second view's camera (cam2, the other TIR camera, or cam1):
   /// optional, for a matcher's second view.
   std::shared_ptr<const StereoRectifier> second;
-  bool second_is_thermal = true;  ///< the second camera is thermal (its column pattern is removed as cam3's)
   double min_depth_m = 0.5;   ///< search range, from the configured depth range
   double max_depth_m = 80.0;
 };

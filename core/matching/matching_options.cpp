@@ -22,11 +22,8 @@ PairGeometry make_pair_geometry(const Calibration& calib, const MatchingOptions&
   require_camera(options.tir_camera, "tir_camera");
   if (options.cpu.uses_second_view()) require_camera(options.second_view_camera, "second_view_camera");
   PairGeometry g(calib.camera("cam0"), calib.camera(options.tir_camera), options.rectify);
-  if (options.cpu.uses_second_view()) {
-    const CameraCalibration& second = calib.camera(options.second_view_camera);
-    g.second = std::make_shared<const StereoRectifier>(calib.camera("cam0"), second, options.rectify);
-    g.second_is_thermal = second.modality == Modality::kThermal;
-  }
+  if (options.cpu.uses_second_view())
+    g.second = std::make_shared<const StereoRectifier>(calib.camera("cam0"), calib.camera(options.second_view_camera), options.rectify);
   g.min_depth_m = options.triangulation.min_depth_m;
   g.max_depth_m = options.triangulation.max_depth_m;
   return g;

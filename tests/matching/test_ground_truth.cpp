@@ -145,11 +145,11 @@ TEST(MatchGroundTruth, TheSecondViewCanBeTheOtherRgbCamera) {
   const Calibration rig = sequences::make_rig(1.0);
   MatchingOptions mo;
   mo.cpu.second_view = "agree";
-  EXPECT_TRUE(make_pair_geometry(rig, mo).second_is_thermal) << "cam2";
+  EXPECT_EQ(make_pair_geometry(rig, mo).second->right().modality, Modality::kThermal) << "cam2";
   mo.second_view_camera = "cam1";
   const PairGeometry g = make_pair_geometry(rig, mo);
   ASSERT_TRUE(g.second);
-  EXPECT_FALSE(g.second_is_thermal);
+  EXPECT_EQ(g.second->right().modality, Modality::kRgb);
   EXPECT_NEAR(g.second->baseline_m(), 0.30, 0.005);
   const Vec3 b3 = g.rectifier.T_l_r().translation(), b1 = g.second->T_l_r().translation();
   EXPECT_NEAR(std::acos(b3.dot(b1) / (b3.norm() * b1.norm())) * 180.0 / M_PI, 60.0, 1.0);
