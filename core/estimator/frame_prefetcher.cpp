@@ -5,57 +5,42 @@
 namespace vti::estimator {
 
 FramePrefetcher::FramePrefetcher(Loader load, size_t count, size_t depth, int nice)
-    : load_(std::move(load)), count_(count), depth_(depth < 1 ? 1 : depth), nice_(nice) {
+    : load_(std::move(load)), count_(count), nice_(nice), queue_(depth < 1 ? 1 : depth) {
   worker_ = std::thread([this] { run(); });
 }
 
 FramePrefetcher::~FramePrefetcher() {
-  {
-    std::lock_guard<std::mutex> lk(m_);
-    stop_ = true;
-  }
-  cv_.notify_all();
+  queue_.close();
   worker_.join();
 }
 
 void FramePrefetcher::run() {
   if (nice_ > 0) set_this_thread_nice(nice_);
   for (size_t i = 0; i < count_; ++i) {
-    {
-      std::unique_lock<std::mutex> lk(m_);
-      cv_.wait(lk, [&] { return stop_ || ready_.size() < depth_; });
-      if (stop_) return;
-    }
+    // Decode only once the frame is wanted: `depth` bounds what is read ahead.
+    if (!queue_.wait_for_room()) return;
+    Loaded item;
     try {
-      FrameSet f = load_(i);
-      std::lock_guard<std::mutex> lk(m_);
-      ready_.push_back(std::move(f));
+      item.frame = load_(i);
     } catch (...) {
-      std::lock_guard<std::mutex> lk(m_);
-      error_ = std::current_exception();
-      cv_.notify_all();
-      return;
+      item.error = std::current_exception();
     }
-    cv_.notify_all();
+    const bool failed = item.error != nullptr;
+    if (!queue_.push(std::move(item)) || failed) return;
   }
 }
 
 std::optional<FrameSet> FramePrefetcher::next() {
-  std::unique_lock<std::mutex> lk(m_);
   if (taken_ >= count_) return std::nullopt;
-  cv_.wait(lk, [&] { return !ready_.empty() || error_; });
-  if (ready_.empty()) std::rethrow_exception(error_);
-  FrameSet f = std::move(ready_.front());
-  ready_.pop_front();
+  if (error_) std::rethrow_exception(error_);  // the loader stopped at that frame
+  auto item = queue_.pop();
+  if (!item) return std::nullopt;  // closed: the prefetcher is being destroyed
+  if (item->error) {
+    error_ = item->error;
+    std::rethrow_exception(error_);
+  }
   ++taken_;
-  lk.unlock();
-  cv_.notify_all();
-  return f;
-}
-
-size_t FramePrefetcher::buffered() const {
-  std::lock_guard<std::mutex> lk(m_);
-  return ready_.size();
+  return std::move(item->frame);
 }
 
 }  // namespace vti::estimator

@@ -1,18 +1,16 @@
 #pragma once
 // Decodes the input frames ahead of the estimator on a thread of its own, the way a camera
 // driver hands over images: PNG decoding (~15 ms per stereo pair at 640x512) then no longer sits
-// on the tracking thread. The queue is bounded (`depth` frames ahead), frames come out in index
-// order, and an exception thrown while loading frame i is rethrown by the next() that would have
-// returned it, so a bad file stops the run at the same frame as a synchronous read would.
-#include <condition_variable>
+// on the tracking thread. A BoundedQueue of `depth` frames sits between the two, frames come out
+// in index order, and an exception thrown while loading frame i is rethrown by the next() that
+// would have returned it, so a bad file stops the run at the same frame as a synchronous read would.
 #include <cstddef>
-#include <deque>
 #include <exception>
 #include <functional>
-#include <mutex>
 #include <optional>
 #include <thread>
 
+#include "core/common/bounded_queue.hpp"
 #include "core/estimator/frame.hpp"
 
 namespace vti::estimator {
@@ -30,20 +28,21 @@ class FramePrefetcher {
   /// The next frame in order (waits for it if it is still loading); nullopt after the last.
   std::optional<FrameSet> next();
   /// Frames loaded and not yet taken (for tests and diagnostics).
-  size_t buffered() const;
+  size_t buffered() const { return queue_.size(); }
 
  private:
+  struct Loaded {
+    FrameSet frame;
+    std::exception_ptr error;  ///< set instead of the frame when loading it threw
+  };
   void run();
 
   Loader load_;
-  size_t count_, depth_;
+  size_t count_;
   int nice_;
-  size_t taken_ = 0;
-  mutable std::mutex m_;
-  std::condition_variable cv_;
-  std::deque<FrameSet> ready_;
-  std::exception_ptr error_;  ///< from the frame just after those in ready_
-  bool stop_ = false;
+  size_t taken_ = 0;          ///< consumer side only
+  std::exception_ptr error_;  ///< consumer side: the load error already rethrown once
+  BoundedQueue<Loaded> queue_;
   std::thread worker_;
 };
 

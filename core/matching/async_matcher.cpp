@@ -1,5 +1,6 @@
 #include "core/matching/async_matcher.hpp"
 
+#include <algorithm>
 #include <exception>
 
 namespace vti::matching {
@@ -37,7 +38,8 @@ AsyncMatcher::AsyncMatcher(std::unique_ptr<Matcher> matcher, std::shared_ptr<con
       geometry_(std::move(geometry)),
       triangulation_(triangulation),
       options_(options),
-      latency_(latency) {
+      latency_(latency),
+      queue_(static_cast<size_t>(std::max(1, options.queue_capacity))) {
   require(matcher_ != nullptr && geometry_ != nullptr, "AsyncMatcher needs a matcher and a pair geometry");
   worker_ = std::thread([this] { worker_loop(); });
 }
@@ -48,28 +50,29 @@ bool AsyncMatcher::submit(MatchRequest request) {
   const double t = now_ms();
   std::lock_guard<std::mutex> lock(mutex_);
   if (stop_ || states_.count(request.keyframe_id)) return false;
-  while (static_cast<int>(queue_.size()) >= options_.queue_capacity) {
-    states_[queue_.front().request.keyframe_id] = RequestState::kDropped;
-    queue_.pop_front();
+  const int64_t id = request.keyframe_id;
+  states_[id] = RequestState::kQueued;
+  // Under mutex_, so that the evicted request's state changes together with the new one's.
+  if (auto evicted = queue_.push_evicting({std::move(request), t})) {
+    states_[evicted->request.keyframe_id] = RequestState::kDropped;
     ++dropped_;
   }
-  states_[request.keyframe_id] = RequestState::kQueued;
-  queue_.push_back({std::move(request), t});
   ++submitted_;
-  work_cv_.notify_one();
   done_cv_.notify_all();  // a waiter on a now-dropped id wakes up
   return true;
 }
 
 void AsyncMatcher::worker_loop() {
-  for (;;) {
-    Pending job;
+  while (auto next = queue_.pop()) {
+    Pending job = std::move(*next);
     {
-      std::unique_lock<std::mutex> lock(mutex_);
-      work_cv_.wait(lock, [this] { return stop_ || !queue_.empty(); });
-      if (stop_) return;
-      job = std::move(queue_.front());
-      queue_.pop_front();
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (stop_) {  // taken just as shutdown() drained the rest: dropped like them
+        states_[job.request.keyframe_id] = RequestState::kDropped;
+        ++dropped_;
+        done_cv_.notify_all();
+        return;
+      }
       states_[job.request.keyframe_id] = RequestState::kRunning;
     }
     // Matching runs without the lock: submit() and poll() stay free for the caller.
@@ -140,11 +143,12 @@ void AsyncMatcher::shutdown() {
     std::lock_guard<std::mutex> lock(mutex_);
     if (stop_ && !worker_.joinable()) return;
     stop_ = true;
-    for (const auto& p : queue_) states_[p.request.keyframe_id] = RequestState::kDropped;
-    dropped_ += queue_.size();
-    queue_.clear();
+    for (const auto& p : queue_.drain()) {
+      states_[p.request.keyframe_id] = RequestState::kDropped;
+      ++dropped_;
+    }
   }
-  work_cv_.notify_all();
+  queue_.close();
   done_cv_.notify_all();
   if (worker_.joinable()) worker_.join();
 }

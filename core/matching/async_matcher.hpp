@@ -3,8 +3,8 @@
 // for results later; it never waits for the matcher. One worker thread owns the matcher.
 //
 // - submit() takes the queue lock only to push, never while matching runs;
-// - the queue is bounded: when full, the oldest queued request is dropped (stale keyframes are
-//   worth least, since the window may already have marginalised them);
+// - the queue is a BoundedQueue: when full, the oldest queued request is evicted (stale keyframes
+//   are worth least, since the window may already have marginalised them);
 // - results are collected by keyframe id with poll();
 // - latency (submit -> ready) goes to LatencyRegistry under "async_matching", the matcher's own
 //   time under "matcher_compute";
@@ -18,6 +18,7 @@
 #include <optional>
 #include <thread>
 
+#include "core/common/bounded_queue.hpp"
 #include "core/common/latency_stats.hpp"
 #include "core/matching/matcher.hpp"
 #include "core/matching/triangulation.hpp"
@@ -81,9 +82,8 @@ class AsyncMatcher {
   LatencyRegistry* latency_;
 
   mutable std::mutex mutex_;
-  std::condition_variable work_cv_;
   std::condition_variable done_cv_;
-  std::deque<Pending> queue_;
+  BoundedQueue<Pending> queue_;
   std::map<int64_t, RequestState> states_;
   std::deque<MatchOutput> results_;
   size_t submitted_ = 0, dropped_ = 0, completed_ = 0;
