@@ -90,8 +90,6 @@ struct WindowOptions {
   /// the idle policy and then starve preprocessing's parallel loops). On a machine shared with
   /// other work an idle-policy window gets only what is left.
   bool backend_idle_policy = false;
-  double min_point_fraction = 0.05; ///< marginalise a keyframe keeping fewer of its points visible (DSO)
-  double max_affine_change = 0.7;   ///< or whose |log a| to the newest exceeds this (DSO)
   double affine_prior_sigma_a = 1.0;  ///< weak prior on each (a, b): fixes the brightness gauge
   double affine_prior_sigma_b = 50.0;
   bool marginalize = true;          ///< keep a Schur-complement prior of what leaves the window
@@ -108,8 +106,6 @@ struct WindowOptions {
     v.field("max_solver_time_s", max_solver_time_s, "time cap of one window solve in realtime mode [s]: no iteration starts that would end past it (blocking mode has none: determinism)", 0.001, 10.0);
     v.field("backend_nice", backend_nice, "realtime: nice value of the window thread (0 = same as tracking)", 0, 19);
     v.field("backend_idle_policy", backend_idle_policy, "realtime: run the window thread under SCHED_IDLE (Linux): tracking preempts it at once");
-    v.field("min_point_fraction", min_point_fraction, "marginalise a keyframe with fewer visible points", 0.0, 1.0);
-    v.field("max_affine_change", max_affine_change, "marginalise a keyframe with |log a_rel| above this", 0.0, 10.0);
     v.field("affine_prior_sigma_a", affine_prior_sigma_a, "std of the weak prior on a", 1e-6, 1e6);
     v.field("affine_prior_sigma_b", affine_prior_sigma_b, "std of the weak prior on b", 1e-6, 1e6);
     v.field("marginalize", marginalize, "keep the marginalisation prior (off: drop old keyframes)");

@@ -9,7 +9,7 @@
 #include "core/backend/imu_factor.hpp"
 #include "core/backend/parameter_blocks.hpp"
 #include "core/common/error.hpp"
-#include "core/estimator/rig.hpp"
+#include "core/estimator/camera_stream.hpp"
 #include "core/frontend/coarse_tracker.hpp"
 #include "core/frontend/epipolar_search.hpp"
 #include "core/imu/interpolation.hpp"
@@ -49,7 +49,7 @@ const GroundTruthState* gt_at(const std::map<Timestamp, GroundTruthState>& gt, T
   return it == gt.end() ? nullptr : &it->second;
 }
 
-photometric::ImagePyramid prepare(const RigCamera& cam, const cv::Mat& raw, const EstimatorOptions& o,
+photometric::ImagePyramid prepare(const CameraStream& cam, const cv::Mat& raw, const EstimatorOptions& o,
                                   double destripe_px) {
   cv::Mat intensity = photometric::to_intensity(raw, cam.modality, cam.bit_depth, o.intensity);
   if (destripe_px > 0 && cam.modality == Modality::kThermal)
@@ -80,7 +80,7 @@ struct GtPoint {
   double rho = 0;
 };
 
-std::vector<GtPoint> gt_points(const RigCamera& cam, const CameraModel& distorted, const photometric::ImagePyramid& pyr,
+std::vector<GtPoint> gt_points(const CameraStream& cam, const CameraModel& distorted, const photometric::ImagePyramid& pyr,
                                const cv::Mat& depth, const EstimatorOptions& o, int max_points) {
   const auto sel = photometric::select_pixels(pyr, o.selector, 8);
   std::vector<GtPoint> out;
@@ -188,13 +188,13 @@ nlohmann::json run_oracle(const std::string& sequence_dir, const EstimatorOption
                           Logger& log) {
   const io::Dataset ds = io::Dataset::open(sequence_dir);
   require(!ds.groundtruth().empty(), "the oracle needs state_groundtruth_estimate0", {sequence_dir});
-  const Rig rig = make_rig(ds.calibration(), o.sensors, o.preintegration.noise_scale);
+  const Rig rig = make_rig(ds.calibration(), o.sensors, o.intensity, o.preintegration.noise_scale);
   std::map<Timestamp, GroundTruthState> gt;
   for (const auto& s : ds.groundtruth()) gt[s.t_ns] = s;
   nlohmann::json out;
   out["imu"] = imu_check(ds, rig, gt, oo, log);
 
-  const RigCamera& c0 = rig.cams[0];
+  const CameraStream& c0 = rig.cams[0];
   const CameraModel& dist0 = ds.calibration().camera(c0.label).model;
   const auto depth_recs = ds.depth_frames(c0.label);
   std::map<Timestamp, size_t> idx0, idx1;
@@ -230,7 +230,7 @@ nlohmann::json run_oracle(const std::string& sequence_dir, const EstimatorOption
     if (rig.stereo()) {
       auto i1 = idx1.find(t);
       if (i1 != idx1.end()) {
-        const RigCamera& c1 = rig.cams[1];
+        const CameraStream& c1 = rig.cams[1];
         const auto pyr1 = prepare(c1, ds.read_frame(c1.label, i1->second), o, oo.destripe_px);
         const SE3 T_c1_c0 = rig.T_c1_c0();
         const auto& L1 = pyr1.level(0);
@@ -330,7 +330,7 @@ nlohmann::json run_oracle(const std::string& sequence_dir, const EstimatorOption
     std::vector<frontend::DepthPoint> dps;
     if (oo.stereo_depth && rig.stereo() && idx1.count(t)) {
       // The same pixels at the depth the stereo search gives them (what the estimator uses).
-      const RigCamera& c1 = rig.cams[1];
+      const CameraStream& c1 = rig.cams[1];
       const auto pyr1 = prepare(c1, ds.read_frame(c1.label, idx1[t]), o, oo.destripe_px);
       for (const auto& p : pts) {
         const auto r = frontend::epipolar_search(p.patch, c0.K, c1.K, pyr1.level(0), rig.T_c1_c0(), o.stereo.min_rho,

@@ -29,6 +29,174 @@ double peak_rss_mb() {
   return 0;
 }
 
+namespace {
+
+/// The frame list is camera 0's; other cameras join by exact stamp (hardware trigger). A missing
+/// row in another camera (thermal NUC) leaves its image empty for that frame set.
+struct FrameIndex {
+  const std::vector<ImageRecord>* master = nullptr;
+  std::vector<std::map<Timestamp, std::string>> others;
+};
+
+FrameIndex index_frames(const io::Dataset& ds, const std::vector<std::string>& labels, const std::string& config_path) {
+  for (const auto& l : labels)
+    require(ds.calibration().has_camera(l), "sequence has no camera '" + l + "'", {config_path, 0, "sensors.cameras"});
+  FrameIndex idx;
+  idx.master = &ds.frames(labels[0]);
+  idx.others.resize(labels.size());
+  for (size_t c = 1; c < labels.size(); ++c)
+    for (const auto& r : ds.frames(labels[c])) idx.others[c][r.t_ns] = r.path;
+  return idx;
+}
+
+/// What one replay of the sequence through the estimator produced.
+struct Replay {
+  Trajectory traj;
+  std::vector<StampedPose> keyframes;
+  EstimatorStatus status;
+  std::string crash;  ///< the exception that stopped the estimator, if any
+  int frames = 0;
+};
+
+/// Feeds IMU samples and frame sets in time order (at the camera rate in real time) and collects
+/// the poses, with the replay's latency figures in `lat`.
+Replay replay(const io::Dataset& ds, const FrameIndex& idx, const EstimatorOptions& opts, const RunOptions& ro,
+              const std::string& seq_name, Logger& log, LatencyRegistry& lat) {
+  Replay out;
+  const auto& master = *idx.master;
+  const auto& imu = ds.imu();
+  Estimator est(ds.calibration(), opts, ro.mode, &log, &lat);
+  const size_t n = ro.max_frames > 0 ? std::min<size_t>(master.size(), ro.max_frames) : master.size();
+  ProgressBar bar("vti run " + seq_name + " " + opts.name, n, !ro.progress);
+  size_t imu_i = 0;
+  double last_out_ms = -1;
+  // Real time: this thread tracks every frame as it arrives and must win a core the moment it
+  // wakes (TrackingOptions::fifo_priority); restored when the run ends.
+  std::optional<ScopedFifoPriority> fifo;
+  if (ro.mode == Mode::kRealtime && opts.tracking.fifo_priority > 0) {
+    fifo.emplace(opts.tracking.fifo_priority);
+    if (!fifo->active())
+      log.warn("tracking.fifo_priority {}: SCHED_FIFO not permitted here (needs CAP_SYS_NICE or RLIMIT_RTPRIO); "
+               "tracking runs under normal scheduling",
+               opts.tracking.fifo_priority);
+  }
+  const auto t_start = std::chrono::steady_clock::now();
+  auto due = t_start;  // real time: when the current frame 'arrived'
+  // The camera 'driver' decodes up to 4 frames ahead at a lower priority: PNG decoding is an
+  // artefact of the dataset, and the tracking thread must get a core when a frame is due.
+  constexpr int kDecoderNice = 8;
+  // The estimator works on intensities only, so the driver delivers grey, as a camera set to
+  // mono8 would (the same grey values, read_grey_image).
+  FramePrefetcher frames(
+      [&](size_t i) {
+        FrameSet f;
+        f.t_ns = master[i].t_ns;
+        f.images.push_back(io::read_grey_image(master[i].path));
+        for (size_t c = 1; c < idx.others.size(); ++c) {
+          auto it = idx.others[c].find(f.t_ns);
+          f.images.push_back(it == idx.others[c].end() ? cv::Mat() : io::read_grey_image(it->second));
+        }
+        return f;
+      },
+      n, 4, kDecoderNice);
+  try {
+    for (size_t i = 0; i < n; ++i) {
+      const Timestamp t = master[i].t_ns;
+      if (ro.mode == Mode::kRealtime) {
+        // Frames arrive at the camera rate: wait for this frame's wall-clock time.
+        due = t_start + std::chrono::nanoseconds(t - master[0].t_ns);
+        std::this_thread::sleep_until(due);
+        // How late the replay's own wake-up was: what the estimator cannot make up for.
+        lat.add("frame_arrival_delay",
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - due).count());
+      }
+      while (imu_i < imu.size() && imu[imu_i].t_ns <= t) est.add_imu(imu[imu_i++]);
+      // One sample past the frame lets the IMU be interpolated exactly at the stamp.
+      if (imu_i < imu.size()) est.add_imu(imu[imu_i]);
+      FrameSet fsets;
+      {
+        // Time spent waiting for the decoded frame (decoding itself runs ahead).
+        ScopedTimer timer(lat, "image_io");
+        fsets = std::move(*frames.next());
+      }
+      const FrameEstimate e = est.add_frame(fsets);
+      if (e.valid) {
+        out.traj.push_back({t, e.T_w_b});
+        const double now = now_ms();
+        if (last_out_ms >= 0) lat.add("pose_output_period", now - last_out_ms);
+        last_out_ms = now;
+        if (ro.mode == Mode::kRealtime)  // now_ms() is steady_clock time as well
+          lat.add("pose_latency", now - std::chrono::duration<double, std::milli>(due.time_since_epoch()).count());
+      }
+      bar.update(i + 1, e.valid ? (e.tracked ? "tracking" : "imu") : "no pose");
+      out.frames = static_cast<int>(i + 1);
+    }
+  } catch (const std::exception& ex) {
+    // Recorded as a crash in status.json (the harness tables it), with the files written.
+    out.crash = ex.what();
+    log.error("estimator crashed: {}", out.crash);
+  }
+  out.keyframes = est.finish();
+  out.status = est.status();
+  bar.finish();
+  return out;
+}
+
+void classify(const Replay& r, RunSummary* sum) {
+  if (!r.crash.empty()) {
+    sum->status = "crashed";
+    sum->message = r.crash;
+  } else if (!r.status.initialised) {
+    sum->status = "IF";
+    sum->message = r.status.message.empty() ? "never initialised" : r.status.message;
+  } else if (r.status.tracking_lost) {
+    sum->status = "TF";
+    sum->message = r.status.message;
+  } else {
+    sum->status = "ok";
+    sum->message = r.status.message;
+  }
+}
+
+config::json status_json(const RunSummary& sum, const EstimatorStatus& st, const std::string& seq_name,
+                         const std::string& config_name) {
+  return {{"status", sum.status},
+          {"initialised", st.initialised},
+          {"init_time_s", st.init_time_s ? config::json(*st.init_time_s) : config::json(nullptr)},
+          {"tracking_lost", st.tracking_lost},
+          {"lost_time_s", st.lost_time_s ? config::json(*st.lost_time_s) : config::json(nullptr)},
+          {"frames_processed", sum.frames},
+          {"sequence", seq_name},
+          {"config", config_name},
+          {"message", sum.message},
+          {"poses", sum.poses},
+          {"keyframes", sum.keyframes},
+          {"tracking_failures", st.tracking_failures},
+          {"imu_coasted_frames", st.coasted_frames},
+          {"frozen_frames", st.frozen_frames},
+          {"frames_tracked_while_window_busy", st.frames_tracked_while_window_busy}};
+}
+
+config::json stats_json(const RunSummary& sum, const LatencyRegistry& lat, Mode mode) {
+  config::json latency = config::json::object();
+  const auto summaries = lat.summaries();
+  // window_optimisation is the keyframe job after keyframe_preprocess (the pyramids of the cameras
+  // tracking does not use); the window_* entries after it are its parts.
+  for (const char* k : {"preprocess", "frontend_tracking", "window_optimisation", "async_matching", "pose_output_period",
+                        "pose_latency", "frame_arrival_delay", "image_io", "keyframe_preprocess", "window_new_points",
+                        "window_solve", "window_marginalisation", "window_optimisation_cpu", "immature_tracing"}) {
+    auto it = summaries.find(k);
+    latency[k] = it == summaries.end() ? LatencySummary{}.to_json() : it->second.to_json();
+  }
+  return {{"latency", latency},
+          {"fps", sum.fps},
+          {"peak_rss_mb", peak_rss_mb()},
+          {"wall_s", sum.wall_s},
+          {"mode", mode == Mode::kBlocking ? "blocking" : "realtime"}};
+}
+
+}  // namespace
+
 RunSummary run_sequence(const RunOptions& ro) {
   require(!ro.out_dir.empty(), "an output folder is required", {"", 0, "--out"});
   const std::string config_path = config::resolve_config(ro.config, ro.config_dir);
@@ -40,158 +208,25 @@ RunSummary run_sequence(const RunOptions& ro) {
   const std::string seq_name = ds.info().value("name", fs::path(ro.sequence_dir).filename().string());
   log.info("vti run: sequence {} config {} ({}) mode {}", seq_name, opts.name, config_path,
            ro.mode == Mode::kBlocking ? "blocking" : "realtime");
-
-  // The frame list is camera 0's; other cameras join by exact stamp (hardware trigger). A
-  // missing row in camera 1 (thermal NUC) leaves its image empty for that frame set.
-  const auto& labels = opts.sensors.cameras;
-  for (const auto& l : labels)
-    require(ds.calibration().has_camera(l), "sequence has no camera '" + l + "'", {config_path, 0, "sensors.cameras"});
-  const auto& master = ds.frames(labels[0]);
-  std::vector<std::map<Timestamp, std::string>> others(labels.size());
-  for (size_t c = 1; c < labels.size(); ++c)
-    for (const auto& r : ds.frames(labels[c])) others[c][r.t_ns] = r.path;
-  const auto& imu = ds.imu();
+  const FrameIndex idx = index_frames(ds, opts.sensors.cameras, config_path);
 
   LatencyRegistry lat;
-  RunSummary sum;
-  Trajectory traj;
-  std::vector<StampedPose> kfs;
-  EstimatorStatus st;
-  std::string crash;
   const double wall0 = now_ms();
-  {
-    Estimator est(ds.calibration(), opts, ro.mode, &log, &lat);
-    const size_t n = ro.max_frames > 0 ? std::min<size_t>(master.size(), ro.max_frames) : master.size();
-    ProgressBar bar("vti run " + seq_name + " " + opts.name, n, !ro.progress);
-    size_t imu_i = 0;
-    double last_out_ms = -1;
-    // Real time: this thread tracks every frame as it arrives and must win a core the moment it
-    // wakes (TrackingOptions::fifo_priority); restored when the run ends.
-    std::optional<ScopedFifoPriority> fifo;
-    if (ro.mode == Mode::kRealtime && opts.tracking.fifo_priority > 0) {
-      fifo.emplace(opts.tracking.fifo_priority);
-      if (!fifo->active())
-        log.warn("tracking.fifo_priority {}: SCHED_FIFO not permitted here (needs CAP_SYS_NICE or RLIMIT_RTPRIO); "
-                 "tracking runs under normal scheduling",
-                 opts.tracking.fifo_priority);
-    }
-    const auto t_start = std::chrono::steady_clock::now();
-    auto due = t_start;  // real time: when the current frame 'arrived'
-    // The camera 'driver': decodes up to 4 frames ahead on its own thread (frame_prefetcher.hpp),
-    // at a lower priority: PNG decoding is an artefact of the dataset, and the tracking thread
-    // must get a core when a frame is due (real-time pose period P95 on quick DAY-OUT, idle
-    // 2-core machine: 47.6/48.6 ms at nice 0, 44.7/45.5 ms at nice 8).
-    constexpr int kDecoderNice = 8;
-    // The estimator works on intensities only, so the driver delivers grey, as a camera set to
-    // mono8 would: an RGB frame is converted while it is decoded instead of on the tracking
-    // thread (the same grey values, read_grey_image).
-    FramePrefetcher frames(
-        [&](size_t i) {
-          FrameSet f;
-          f.t_ns = master[i].t_ns;
-          f.images.push_back(io::read_grey_image(master[i].path));
-          for (size_t c = 1; c < labels.size(); ++c) {
-            auto it = others[c].find(f.t_ns);
-            f.images.push_back(it == others[c].end() ? cv::Mat() : io::read_grey_image(it->second));
-          }
-          return f;
-        },
-        n, 4, kDecoderNice);
-    try {
-      for (size_t i = 0; i < n; ++i) {
-        const Timestamp t = master[i].t_ns;
-        if (ro.mode == Mode::kRealtime) {
-          // Frames arrive at the camera rate: wait for this frame's wall-clock time.
-          due = t_start + std::chrono::nanoseconds(t - master[0].t_ns);
-          std::this_thread::sleep_until(due);
-          // How late the replay's own wake-up was: what the estimator cannot make up for.
-          lat.add("frame_arrival_delay",
-                  std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - due).count());
-        }
-        while (imu_i < imu.size() && imu[imu_i].t_ns <= t) est.add_imu(imu[imu_i++]);
-        // One sample past the frame lets the IMU be interpolated exactly at the stamp.
-        if (imu_i < imu.size()) est.add_imu(imu[imu_i]);
-        FrameSet fsets;
-        {
-          // Time spent waiting for the decoded frame (decoding itself runs ahead).
-          ScopedTimer timer(lat, "image_io");
-          fsets = std::move(*frames.next());
-        }
-        const FrameEstimate e = est.add_frame(fsets);
-        if (e.valid) {
-          traj.push_back({t, e.T_w_b});
-          const double now = now_ms();
-          if (last_out_ms >= 0) lat.add("pose_output_period", now - last_out_ms);
-          last_out_ms = now;
-          if (ro.mode == Mode::kRealtime)  // now_ms() is steady_clock time as well
-            lat.add("pose_latency", now - std::chrono::duration<double, std::milli>(due.time_since_epoch()).count());
-        }
-        bar.update(i + 1, e.valid ? (e.tracked ? "tracking" : "imu") : "no pose");
-        sum.frames = static_cast<int>(i + 1);
-      }
-    } catch (const std::exception& ex) {
-      // Recorded as a crash in status.json (the harness tables it), with the files written.
-      crash = ex.what();
-      log.error("estimator crashed: {}", crash);
-    }
-    kfs = est.finish();
-    st = est.status();
-    bar.finish();
-  }
+  const Replay r = replay(ds, idx, opts, ro, seq_name, log, lat);
+  RunSummary sum;
+  sum.frames = r.frames;
   sum.wall_s = (now_ms() - wall0) / 1000.0;
   sum.fps = sum.wall_s > 0 ? sum.frames / sum.wall_s : 0;
-  sum.poses = static_cast<int>(traj.size());
-  sum.keyframes = static_cast<int>(kfs.size());
-  if (!crash.empty()) {
-    sum.status = "crashed";
-    sum.message = crash;
-  } else if (!st.initialised) {
-    sum.status = "IF";
-    sum.message = st.message.empty() ? "never initialised" : st.message;
-  } else if (st.tracking_lost) {
-    sum.status = "TF";
-    sum.message = st.message;
-  } else {
-    sum.status = "ok";
-    sum.message = st.message;
-  }
+  sum.poses = static_cast<int>(r.traj.size());
+  sum.keyframes = static_cast<int>(r.keyframes.size());
+  classify(r, &sum);
 
   const fs::path out(ro.out_dir);
-  io::write_tum((out / "trajectory.tum").string(), traj);
-  io::write_tum((out / "keyframes.tum").string(), kfs);
-  config::json status = {{"status", sum.status},
-                         {"initialised", st.initialised},
-                         {"init_time_s", st.init_time_s ? config::json(*st.init_time_s) : config::json(nullptr)},
-                         {"tracking_lost", st.tracking_lost},
-                         {"lost_time_s", st.lost_time_s ? config::json(*st.lost_time_s) : config::json(nullptr)},
-                         {"frames_processed", sum.frames},
-                         {"sequence", seq_name},
-                         {"config", opts.name},
-                         {"message", sum.message},
-                         {"poses", sum.poses},
-                         {"keyframes", sum.keyframes},
-                         {"tracking_failures", st.tracking_failures},
-                         {"imu_coasted_frames", st.coasted_frames},
-                         {"frozen_frames", st.frozen_frames},
-                         {"frames_tracked_while_window_busy", st.frames_tracked_while_window_busy}};
-  config::write_json_file((out / "status.json").string(), status);
-  config::json latency = config::json::object();
-  const auto summaries = lat.summaries();
-  // window_optimisation is the keyframe job after keyframe_preprocess (the pyramids of the cameras
-  // tracking does not use); the window_* entries after it are its parts.
-  for (const char* k : {"preprocess", "frontend_tracking", "window_optimisation", "async_matching", "pose_output_period",
-                        "pose_latency", "frame_arrival_delay", "image_io", "keyframe_preprocess", "window_new_points", "window_solve", "window_marginalisation",
-                        "window_optimisation_cpu", "immature_tracing"}) {
-    auto it = summaries.find(k);
-    latency[k] = it == summaries.end() ? LatencySummary{}.to_json() : it->second.to_json();
-  }
-  config::json stats = {{"latency", latency},
-                        {"fps", sum.fps},
-                        {"peak_rss_mb", peak_rss_mb()},
-                        {"wall_s", sum.wall_s},
-                        {"mode", ro.mode == Mode::kBlocking ? "blocking" : "realtime"}};
-  config::write_json_file((out / "stats.json").string(), stats);
-  sum.stats = stats;
+  io::write_tum((out / "trajectory.tum").string(), r.traj);
+  io::write_tum((out / "keyframes.tum").string(), r.keyframes);
+  config::write_json_file((out / "status.json").string(), status_json(sum, r.status, seq_name, opts.name));
+  sum.stats = stats_json(sum, lat, ro.mode);
+  config::write_json_file((out / "stats.json").string(), sum.stats);
   config::write_json_file((out / "config.json").string(), config::to_json(opts));
   fs::create_directories(out / "calibration");
   io::write_kalibr((out / "calibration" / "camchain-imucam.yaml").string(), (out / "calibration" / "imu.yaml").string(),

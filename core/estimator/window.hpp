@@ -14,7 +14,7 @@
 #include "core/backend/parameter_blocks.hpp"
 #include "core/common/log.hpp"
 #include "core/estimator/keyframe.hpp"
-#include "core/estimator/rig.hpp"
+#include "core/estimator/camera_stream.hpp"
 #include "core/frontend/coarse_tracker.hpp"
 #include "core/imu/imu_initializer.hpp"
 #include "core/io/trajectory.hpp"
@@ -46,7 +46,10 @@ class SlidingWindow {
   void add_keyframe(std::unique_ptr<Keyframe> kf);
   /// One window solve, then outlier rejection (DSO's per-frame energy threshold).
   WindowSolveStats optimize();
-  /// Marginalises (or drops) keyframes until the window fits; returns their final poses.
+  /// Marginalises (or, with window.marginalize off, drops) the oldest keyframe until the window
+  /// holds window.max_keyframes; returns their final poses. The oldest goes first because the
+  /// IMU factors chain consecutive keyframes: removing it keeps the chain connected, and the
+  /// prior it leaves touches only its successor (and the blocks of the previous prior).
   std::vector<StampedPose> marginalize();
 
   bool empty() const { return kfs_.empty(); }
@@ -54,6 +57,7 @@ class SlidingWindow {
   const Keyframe& newest() const { return *kfs_.back(); }
   Keyframe& newest() { return *kfs_.back(); }
   const Keyframe& at(size_t i) const { return *kfs_[i]; }
+  Keyframe& at(size_t i) { return *kfs_[i]; }
   /// All window points projected into the newest keyframe's camera 0 (for tracking).
   std::vector<frontend::DepthPoint> depth_points_in_newest(int max_points) const;
   std::vector<StampedPose> poses() const;

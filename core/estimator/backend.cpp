@@ -1,0 +1,268 @@
+#include "core/estimator/backend.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "core/common/thread_priority.hpp"
+#include "core/imu/imu_initializer.hpp"
+#include "core/imu/interpolation.hpp"
+
+namespace vti::estimator {
+
+namespace {
+bool finite(const SE3& T) { return T.translation().allFinite() && T.so3().coeffs().allFinite(); }
+}  // namespace
+
+Backend::Backend(const Rig& rig, const EstimatorOptions& options, Mode mode, const ImuBuffer& imu, Logger* log,
+                 LatencyRegistry* latency)
+    : rig_(rig),
+      o_(options),
+      mode_(mode),
+      imu_(imu),
+      log_(log),
+      lat_(latency),
+      window_(rig, options, log),
+      health_(options.health, options.window.first_state_prior, options.sensors.use_imu) {
+  // Mono: visual-only until the IMU initialisation gives scale and gravity.
+  if (!rig_.stereo()) window_.set_imu_enabled(false);
+  if (mode_ == Mode::kRealtime) thread_ = std::thread([this] { loop(); });
+}
+
+Backend::~Backend() {
+  queue_.close();
+  if (thread_.joinable()) thread_.join();
+}
+
+void Backend::submit(KeyframeJob job) {
+  last_submit_t_ = job.frame->t_ns;
+  ++pending_;
+  if (mode_ == Mode::kBlocking) {
+    process(job);
+    --pending_;
+    return;
+  }
+  queue_.push(std::move(job));
+}
+
+void Backend::loop() {
+  // The solver's worker threads start from this one and inherit its priority.
+  if (o_.window.backend_idle_policy && !set_this_thread_idle_policy())
+    log_->warn("window thread: SCHED_IDLE refused; using nice {}", o_.window.backend_nice);
+  if (o_.window.backend_nice > 0) set_this_thread_nice(o_.window.backend_nice);
+  while (auto job = queue_.pop()) {
+    try {
+      process(*job);
+    } catch (const std::exception& e) {
+      // The frontend sees the flag and reports TF; a thread must not take the process down.
+      log_->error("window thread: {}", e.what());
+      corrupt_ = true;
+    }
+    {
+      std::lock_guard<std::mutex> lk(idle_mutex_);
+      --pending_;
+    }
+    idle_cv_.notify_all();
+  }
+}
+
+void Backend::wait_idle() {
+  std::unique_lock<std::mutex> lk(idle_mutex_);
+  idle_cv_.wait(lk, [&] { return pending_ == 0; });
+}
+
+ReferencePtr Backend::reference() const {
+  std::lock_guard<std::mutex> lk(ref_mutex_);
+  return ref_;
+}
+
+std::string Backend::imu_init_message() const {
+  std::lock_guard<std::mutex> lk(message_mutex_);
+  return imu_init_message_;
+}
+
+std::string Backend::inconsistency() const {
+  std::lock_guard<std::mutex> lk(message_mutex_);
+  return inconsistent_;
+}
+
+std::vector<StampedPose> Backend::keyframe_poses() const {
+  std::vector<StampedPose> all = marginalised_;
+  const auto rest = window_.poses();
+  all.insert(all.end(), rest.begin(), rest.end());
+  std::sort(all.begin(), all.end(), [](const StampedPose& a, const StampedPose& b) { return a.t_ns < b.t_ns; });
+  return all;
+}
+
+void Backend::process(const KeyframeJob& job) {
+  if (job.frame->cams.size() > 1) {
+    std::optional<ScopedTimer> timer;
+    if (lat_) timer.emplace(*lat_, "keyframe_preprocess");
+    // The tracking thread may still read camera 0 of this frame: only the other cameras change.
+    for (size_t c = 1; c < job.frame->cams.size(); ++c) {
+      auto& pc = job.frame->cams[c];
+      if (!pc.pyramid_pending()) continue;
+      pc.pyramid = rig_.cams[c].pyramid(pc.raw);
+      pc.raw.release();
+    }
+  }
+  std::optional<ScopedTimer> timer;
+  if (lat_) timer.emplace(*lat_, "window_optimisation");
+  std::optional<ScopedThreadCpuTimer> cpu_timer;
+  if (lat_) cpu_timer.emplace(*lat_, "window_optimisation_cpu");
+  std::unique_ptr<Keyframe> kf = make_keyframe(job);
+  std::vector<std::pair<int, MapPoint>> activated = job.activated;
+  if (job.epoch < metric_epoch_)  // real time: a job made before the IMU initialisation
+    for (auto& a : activated) a.second.rho /= metric_scale_;
+
+  std::optional<ScopedTimer> points_timer;
+  if (lat_) points_timer.emplace(*lat_, "window_new_points");
+  std::vector<MapPoint> pts;
+  if (job.has_points) pts = job.points;
+  std::shared_ptr<std::vector<frontend::ImmaturePoint>> new_immature;
+  if (!rig_.stereo())
+    new_immature = std::make_shared<std::vector<frontend::ImmaturePoint>>(new_immature_points(*job.frame));
+  size_t candidates = 0;
+  if (rig_.stereo() && job.frame->stereo_usable()) {
+    auto found = stereo_points(*job.frame, *kf, &candidates);
+    for (auto& p : found) pts.push_back(std::move(p));
+  }
+  if (job.bootstrap && static_cast<int>(pts.size()) < o_.init.min_stereo_points) {
+    log_->info("bootstrap at t={}: only {} stereo points of {} candidates", format_seconds(kf->t_ns), pts.size(),
+               candidates);
+    bootstrap_result_ = BootstrapResult::kRejected;
+    return;
+  }
+  points_timer.reset();
+  ++next_kf_id_;
+  if (window_.empty()) health_.set_bias_prior(kf->gyro_bias(), kf->accel_bias());
+  kf->points = std::move(pts);
+  size_t npts = kf->points.size();
+  window_.add_keyframe(std::move(kf));
+  npts += add_activated(std::move(activated));
+
+  std::optional<ScopedTimer> solve_timer;
+  if (lat_) solve_timer.emplace(*lat_, "window_solve");
+  auto st = window_.optimize();
+  if (!rig_.stereo() && o_.sensors.use_imu && metric_epoch_ == 0) {
+    try_imu_init();
+    if (metric_epoch_ > 0) st = window_.optimize();  // the first visual-inertial solve
+  }
+  solve_timer.reset();
+  for (size_t i = 0; i < window_.size(); ++i)
+    if (!finite(window_.at(i).T_w_b()) || !window_.at(i).speed_bias.allFinite()) corrupt_ = true;
+  log_solve(st, npts);
+  const std::string why = health_.update(st, window_.newest().gyro_bias(), window_.newest().accel_bias());
+  if (!why.empty()) {
+    std::lock_guard<std::mutex> lk(message_mutex_);
+    if (inconsistent_.empty()) inconsistent_ = why;
+  }
+  std::optional<ScopedTimer> marg_timer;
+  if (lat_) marg_timer.emplace(*lat_, "window_marginalisation");
+  auto gone = window_.marginalize();
+  marg_timer.reset();
+  marginalised_.insert(marginalised_.end(), gone.begin(), gone.end());
+  publish(new_immature);
+  if (job.bootstrap) bootstrap_result_ = BootstrapResult::kAccepted;
+}
+
+std::unique_ptr<Keyframe> Backend::make_keyframe(const KeyframeJob& job) const {
+  auto kf = std::make_unique<Keyframe>();
+  kf->id = next_kf_id_;
+  kf->t_ns = job.frame->t_ns;
+  kf->frame = job.frame;
+  SE3 T_w_b = job.T_w_b;
+  if (job.epoch < metric_epoch_)  // real time: a job made before the IMU initialisation
+    T_w_b = imu::metric_body_pose(T_w_b, rig_.cams[0].T_b_c, metric_R_w_v_, metric_scale_);
+  kf->pose = backend::se3_to_block(T_w_b);
+  kf->speed_bias.setZero();
+  kf->speed_bias.head<3>() = job.v_w;
+  kf->speed_bias.segment<3>(3) = job.bg;
+  if (window_.empty()) return kf;
+  const Keyframe& prev = window_.newest();
+  kf->speed_bias = prev.speed_bias;
+  if (o_.sensors.use_imu) {
+    const auto slice = imu_.slice(prev.t_ns, kf->t_ns);
+    if (imu::covers(slice, prev.t_ns, kf->t_ns)) {
+      kf->preint = std::make_shared<imu::Preintegration>(
+          imu::preintegrate(slice, prev.t_ns, kf->t_ns, prev.gyro_bias(), prev.accel_bias(), rig_.noise));
+      SE3 T_pred;
+      Vec3 v_pred;
+      kf->preint->predict(prev.T_w_b(), prev.velocity(), prev.gyro_bias(), prev.accel_bias(), &T_pred, &v_pred);
+      if (v_pred.allFinite()) kf->speed_bias.head<3>() = v_pred;
+    }
+  }
+  // Absolute affine from the tracked relative one: a_t = a_h + alpha, b_t = b + e^alpha b_h.
+  const Keyframe* ref = &prev;
+  for (size_t i = 0; i < window_.size(); ++i)
+    if (window_.at(i).id == job.ref_kf_id) ref = &window_.at(i);
+  kf->affine[0] = {ref->affine[0][0] + job.alpha, job.b + std::exp(job.alpha) * ref->affine[0][1]};
+  kf->affine[1] = {kf->affine[0][0] + ref->affine[1][0] - ref->affine[0][0],
+                   kf->affine[0][1] + ref->affine[1][1] - ref->affine[0][1]};
+  return kf;
+}
+
+size_t Backend::add_activated(std::vector<std::pair<int, MapPoint>> activated) {
+  size_t added = 0;
+  std::vector<int> ids;
+  for (const auto& a : activated)
+    if (std::find(ids.begin(), ids.end(), a.first) == ids.end()) ids.push_back(a.first);
+  for (int id : ids) {
+    std::vector<MapPoint> mine;
+    for (auto& a : activated)
+      if (a.first == id) mine.push_back(std::move(a.second));
+    added += window_.add_points(id, std::move(mine), o_.window.max_points_per_keyframe);
+  }
+  return added;
+}
+
+void Backend::log_solve(const WindowSolveStats& st, size_t new_points) const {
+  log_->debug(
+      "kf {} t={} new_pts={} window={} residuals={} iters={} cost {:.1f}->{:.1f} outliers={} inliers={}/{} rms={:.2f} "
+      "imu: rot {:.3f} deg pos {:.3f} m chi2 {:.1f} |bg| {:.4f} |ba| {:.3f}",
+      window_.newest().id, format_seconds(window_.newest().t_ns), new_points, window_.size(), st.residual_blocks,
+      st.iterations, st.initial_cost, st.final_cost, st.outliers_removed, st.inlier_residuals, st.photometric_residuals,
+      st.inlier_rms, st.imu_rotation_error_deg, st.imu_position_error_m, st.imu_chi2,
+      window_.newest().gyro_bias().norm(), window_.newest().accel_bias().norm());
+  if (!o_.sensors.use_imu) return;
+  // Every IMU factor of the window at the solution: where vision and the IMU disagree.
+  std::string line;
+  for (size_t i = 1; i < window_.size(); ++i) {
+    const Keyframe& a = window_.at(i - 1);
+    const Keyframe& b = window_.at(i);
+    if (!b.preint) continue;
+    const backend::ImuFactor f(b.preint);
+    const double* params[4] = {a.pose.data(), a.speed_bias.data(), b.pose.data(), b.speed_bias.data()};
+    const backend::ImuFactorError e = f.error(params);
+    line += fmt::format(" [{}-{}: rot {:.3f} deg pos {:.3f} m chi2 {:.0f}]", a.id, b.id, e.rotation_deg, e.position_m,
+                        e.chi2);
+  }
+  log_->debug("window imu factors:{}", line);
+}
+
+void Backend::publish(std::shared_ptr<std::vector<frontend::ImmaturePoint>> new_immature) {
+  const auto& cam0 = rig_.cams[0];
+  auto ref = std::make_shared<Reference>();
+  const Keyframe& nw = window_.newest();
+  ref->kf_id = nw.id;
+  ref->t_ns = nw.t_ns;
+  ref->T_w_b = nw.T_w_b();
+  ref->v_w = nw.velocity();
+  ref->bg = nw.gyro_bias();
+  ref->ba = nw.accel_bias();
+  ref->affine0 = nw.affine[0];
+  ref->frame = nw.frame;
+  ref->metric = rig_.stereo() || metric_epoch_ > 0;
+  ref->epoch = metric_epoch_;
+  ref->epoch_scale = metric_scale_;
+  ref->new_immature = new_immature;
+  for (size_t i = 0; i < window_.size(); ++i)
+    ref->hosts.push_back({window_.at(i).id, window_.at(i).T_w_b(), window_.at(i).affine[0]});
+  ref->tracking = std::make_shared<frontend::TrackingReference>(
+      nw.frame->cams[0].pyramid, cam0.K, window_.depth_points_in_newest(o_.tracking.reference_max_points),
+      o_.tracking.coarse.max_levels);
+  std::lock_guard<std::mutex> lk(ref_mutex_);
+  ref_ = ref;
+}
+
+}  // namespace vti::estimator

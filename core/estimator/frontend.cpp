@@ -1,0 +1,262 @@
+#include "core/estimator/frontend.hpp"
+
+#include <cmath>
+
+#include "core/frontend/keyframe_policy.hpp"
+#include "core/imu/interpolation.hpp"
+
+namespace vti::estimator {
+
+namespace {
+bool finite(const SE3& T) { return T.translation().allFinite() && T.so3().coeffs().allFinite(); }
+double sec(Timestamp dt) { return ns_to_sec(dt); }
+double angle_deg(const SE3& a, const SE3& b) {
+  return so3::angle(a.rotation().transpose() * b.rotation()) * 180.0 / M_PI;
+}
+}  // namespace
+
+Frontend::Frontend(const Rig& rig, const EstimatorOptions& options, Mode mode, const ImuBuffer& imu, Logger* log,
+                   LatencyRegistry* latency, EstimatorStatus* status)
+    : rig_(rig),
+      o_(options),
+      mode_(mode),
+      imu_(imu),
+      log_(log),
+      lat_(latency),
+      status_(status),
+      repeats_(rig.cams.size(), RepeatDetector(options.tracking.freeze_threshold)),
+      tracer_(rig.cams[0], options) {}
+
+PendingFramePtr Frontend::preprocess(const FrameSet& fs) {
+  if (first_frame_t_ < 0) first_frame_t_ = fs.t_ns;
+  std::optional<ScopedTimer> timer;
+  if (lat_) timer.emplace(*lat_, "preprocess");
+  auto pf = std::make_shared<PreparedFrame>();
+  pf->t_ns = fs.t_ns;
+  pf->cams.resize(rig_.cams.size());
+  bool frozen_any = false;
+  for (size_t c = 0; c < rig_.cams.size(); ++c) {
+    if (c >= fs.images.size() || fs.images[c].empty()) continue;
+    const cv::Mat& raw = fs.images[c];
+    auto& pc = pf->cams[c];
+    if (repeats_[c].repeats(raw)) {
+      pc.frozen = true;
+      frozen_any = true;
+      continue;
+    }
+    pc.valid = true;
+    // Tracking needs the host camera only; the others are for keyframes (half the work per
+    // stereo frame).
+    if (c == 0)
+      pc.pyramid = rig_.cams[0].pyramid(raw);
+    else
+      pc.raw = raw;
+  }
+  if (frozen_any) ++status_->frozen_frames;
+  frozen_run_ = frozen_any ? frozen_run_ + 1 : 0;
+  return pf;
+}
+
+void Frontend::mark_lost(Timestamp t, const std::string& why) {
+  if (status_->tracking_lost) return;
+  status_->tracking_lost = true;
+  status_->lost_time_s = sec(t - first_frame_t_);
+  status_->message = "tracking lost at t=" + format_seconds(t) + ": " + why;
+  log_->warn("{}", status_->message);
+}
+
+void Frontend::on_new_reference(const Reference& ref) {
+  if (!rig_.stereo() && tracer_.update_hosts(ref)) {
+    // Earlier poses live in the visual frame: no constant-velocity guess across the change.
+    last_pose_.reset();
+    prev_pose_.reset();
+  }
+  tracked_ref_id_ = ref.kf_id;
+  awaiting_reanchor_ = false;
+  alpha_ = b_ = 0;
+  first_rmse_ = -1;
+}
+
+bool Frontend::imu_predict(const Reference& ref, Timestamp t, SE3* T_w_b) const {
+  if (t <= ref.t_ns) {
+    *T_w_b = ref.T_w_b;
+    return true;
+  }
+  const auto slice = imu_.slice(ref.t_ns, t);
+  if (!imu::covers(slice, ref.t_ns, t)) return false;
+  const auto p = imu::preintegrate(slice, ref.t_ns, t, ref.bg, ref.ba, rig_.noise);
+  Vec3 v;
+  p.predict(ref.T_w_b, ref.v_w, ref.bg, ref.ba, T_w_b, &v);
+  return finite(*T_w_b);
+}
+
+std::vector<SE3> Frontend::hypotheses(const Reference& ref, const SE3* T_pred) const {
+  const SE3& T_b_c = rig_.cams[0].T_b_c;
+  const SE3 T_c_b = T_b_c.inverse();
+  auto to_rel = [&](const SE3& T_w_b) { return T_c_b * T_w_b.inverse() * ref.T_w_b * T_b_c; };
+  std::vector<SE3> hyp;
+  if (T_pred) hyp.push_back(to_rel(*T_pred));
+  if (last_pose_ && prev_pose_)
+    hyp.push_back(to_rel(last_pose_->T_w_b * (prev_pose_->T_w_b.inverse() * last_pose_->T_w_b)));
+  if (last_pose_) hyp.push_back(to_rel(last_pose_->T_w_b));
+  hyp.push_back(SE3());
+  // DSO's small-rotation alternatives around the best motion guess.
+  const SE3 base = hyp.front();
+  for (int k = 0; k < 26 && static_cast<int>(hyp.size()) < o_.tracking.max_hypotheses; ++k) {
+    const int a = k % 3, sgn = (k / 3) % 2 ? 1 : -1;
+    Vec3 w = Vec3::Zero();
+    w[a] = sgn * 0.02;
+    hyp.push_back(SE3(so3::exp(w), Vec3::Zero()) * base);
+  }
+  return hyp;
+}
+
+frontend::TrackingResult Frontend::align(const PreparedFrame& pf, const Reference& ref, const SE3* T_pred,
+                                         int* tried) const {
+  std::optional<ScopedTimer> timer;
+  if (lat_) timer.emplace(*lat_, "frontend_tracking");
+  const SE3& T_b_c = rig_.cams[0].T_b_c;
+  const SE3 T_c_b = T_b_c.inverse();
+  const std::vector<SE3> hyp = hypotheses(ref, T_pred);
+  frontend::CoarseTracker tracker(o_.tracking.coarse);
+  frontend::TrackingResult best;
+  for (size_t i = 0; i < hyp.size() && static_cast<int>(i) < o_.tracking.max_hypotheses; ++i) {
+    const double abort = best.success ? best.coarsest_rmse * 1.5 : -1;
+    auto r = tracker.track(*ref.tracking, pf.cams[0].pyramid, hyp[i], alpha_, b_, abort);
+    ++*tried;
+    if (r.success && T_pred) {
+      const SE3 T = ref.T_w_b * T_b_c * r.T_new_ref.inverse() * T_c_b;
+      const double dt_m = (T.translation() - T_pred->translation()).norm();
+      if (dt_m > o_.tracking.max_imu_disagreement_m || angle_deg(*T_pred, T) > o_.tracking.max_imu_disagreement_deg)
+        r.success = false;
+    }
+    if (r.success && (!best.success || r.rmse < best.rmse)) best = r;
+    if (best.success && (last_good_rmse_ < 0 || best.rmse < o_.tracking.hypothesis_accept_factor * last_good_rmse_))
+      break;
+  }
+  return best;
+}
+
+bool Frontend::too_many_failures(Timestamp t, bool failed) {
+  // Intermittent failures never reach the coasting limit (each re-anchor resets it), so the
+  // share of failed alignments over the recent frames is tested as well. A frame that fails while
+  // the re-anchor asked for by an earlier failure is still being built (real time: the window
+  // thread is busy) belongs to the same outage, which the coasting limit bounds; counting every
+  // such frame would turn one slow re-anchor (after a thermal NUC gap) into intermittent failures.
+  if (!(failed && awaiting_reanchor_)) recent_alignments_.push_back({t, failed});
+  if (failed) awaiting_reanchor_ = true;
+  while (!recent_alignments_.empty() && sec(t - recent_alignments_.front().first) > o_.tracking.failure_window_s)
+    recent_alignments_.pop_front();
+  int n_failed = 0;
+  for (const auto& a : recent_alignments_) n_failed += a.second;
+  const bool spans = !recent_alignments_.empty() &&
+                     sec(t - recent_alignments_.front().first) >= 0.9 * o_.tracking.failure_window_s;
+  if (!spans || n_failed <= o_.tracking.max_failed_fraction * recent_alignments_.size()) return false;
+  mark_lost(t, fmt::format("image alignment failed on {} of the last {} frames ({:.1f} s)", n_failed,
+                           recent_alignments_.size(), o_.tracking.failure_window_s));
+  return true;
+}
+
+bool Frontend::coast(Timestamp t, bool have_pred, const SE3& T_pred, FrameEstimate* est) {
+  if (!have_pred) {
+    mark_lost(t, "image alignment failed and there is no IMU prediction");
+    return false;
+  }
+  if (coast_start_t_ < 0) coast_start_t_ = t;
+  if (sec(t - coast_start_t_) > o_.tracking.max_coast_s) {
+    mark_lost(t, fmt::format("no image alignment for {:.2f} s (IMU coasting limit)", sec(t - coast_start_t_)));
+    return false;
+  }
+  est->valid = true;
+  est->T_w_b = T_pred;
+  ++status_->coasted_frames;
+  return true;
+}
+
+FrameEstimate Frontend::track(const PendingFramePtr& pf, const Reference& ref, KeyframeSink& backend) {
+  const Timestamp t = pf->t_ns;
+  FrameEstimate est;
+  est.t_ns = t;
+  if (ref.kf_id != tracked_ref_id_) on_new_reference(ref);
+  SE3 T_pred;
+  const bool have_pred = o_.sensors.use_imu && ref.metric && imu_predict(ref, t, &T_pred);
+  // The reference keyframe itself (bootstrap, or a keyframe in blocking mode) is not aligned.
+  const bool is_reference = ref.t_ns == t;
+  const bool alignable = pf->usable() && !is_reference;
+  frontend::TrackingResult best;
+  int tried = 0;
+  if (alignable) best = align(*pf, ref, have_pred ? &T_pred : nullptr, &tried);
+  if (is_reference) {
+    est.valid = true;
+    est.tracked = true;
+    est.T_w_b = ref.T_w_b;
+  } else if (best.success) {
+    const SE3& T_b_c = rig_.cams[0].T_b_c;
+    const SE3 T_w_b = ref.T_w_b * T_b_c * best.T_new_ref.inverse() * T_b_c.inverse();
+    if (finite(T_w_b)) {
+      est.valid = true;
+      est.tracked = true;
+      est.T_w_b = T_w_b;
+      est.rmse = best.rmse;
+      alpha_ = best.alpha;
+      b_ = best.b;
+      if (first_rmse_ < 0) first_rmse_ = best.rmse;
+      last_good_rmse_ = best.rmse;
+      coast_start_t_ = -1;
+    }
+  }
+  if (alignable && too_many_failures(t, !est.valid)) {
+    FrameEstimate lost;
+    lost.t_ns = t;
+    return lost;
+  }
+  if (!est.valid) {
+    if (alignable) ++status_->tracking_failures;
+    if (!coast(t, have_pred, T_pred, &est)) return est;
+  }
+  if (mode_ == Mode::kRealtime && est.tracked && !backend.idle()) ++status_->frames_tracked_while_window_busy;
+  if (have_pred && est.tracked && !is_reference)
+    log_->debug("frame t={} rmse {:.2f} inl {:.2f} vs imu: {:.3f} m {:.2f} deg; hypotheses {}, reference {:.2f} s old",
+                format_seconds(t), best.rmse, best.inlier_fraction, (est.T_w_b.translation() - T_pred.translation()).norm(),
+                angle_deg(T_pred, est.T_w_b), tried, sec(t - ref.t_ns));
+  else if (!is_reference)
+    log_->debug("frame t={} not tracked (usable={})", format_seconds(t), pf->usable());
+  if (!rig_.stereo() && est.tracked && !is_reference) {
+    std::optional<ScopedTimer> timer;
+    if (lat_) timer.emplace(*lat_, "immature_tracing");
+    tracer_.trace(ref, *pf, est.T_w_b, alpha_, b_);
+  }
+  maybe_submit_keyframe(pf, ref, best, have_pred, backend, &est);
+  if (est.valid) {
+    prev_pose_ = last_pose_;
+    last_pose_ = StampedPose{t, est.T_w_b};
+  }
+  return est;
+}
+
+void Frontend::maybe_submit_keyframe(const PendingFramePtr& pf, const Reference& ref,
+                                     const frontend::TrackingResult& best, bool have_pred, KeyframeSink& backend,
+                                     FrameEstimate* est) {
+  const Timestamp t = pf->t_ns;
+  const bool pending = backend.last_submit_t() > ref.t_ns;  // submitted but not yet the reference
+  const bool stereo_ok = !rig_.stereo() || pf->stereo_usable();
+  if (!backend.idle() || pending || !stereo_ok || !pf->usable() || ref.t_ns == t) return;
+  const auto& K = rig_.cams[0].K;
+  // Tracking failed but the pair is fine: re-anchor with fresh stereo depth at the IMU pose.
+  const bool reanchor = !est->tracked && have_pred;
+  const bool due = est->tracked && frontend::needs_keyframe(best, K.width, K.height, first_rmse_, sec(t - ref.t_ns),
+                                                            o_.keyframes);
+  if (!reanchor && !due) return;
+  KeyframeJob job;
+  job.frame = pf;
+  job.T_w_b = est->T_w_b;
+  job.alpha = est->tracked ? alpha_ : 0;
+  job.b = est->tracked ? b_ : 0;
+  job.ref_kf_id = ref.kf_id;
+  job.epoch = ref.epoch;
+  if (!rig_.stereo()) job.activated = tracer_.collect_activated();
+  backend.submit(std::move(job));
+  est->keyframe = true;
+}
+
+}  // namespace vti::estimator

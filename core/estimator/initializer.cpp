@@ -1,0 +1,131 @@
+#include "core/estimator/initializer.hpp"
+
+#include "core/imu/gravity_alignment.hpp"
+
+namespace vti::estimator {
+
+using init::InitState;
+
+namespace {
+double sec(Timestamp dt) { return ns_to_sec(dt); }
+}  // namespace
+
+Initializer::Initializer(const Rig& rig, const EstimatorOptions& options, Mode mode, const ImuBuffer& imu,
+                         Logger* log, EstimatorStatus* status)
+    : rig_(rig), o_(options), mode_(mode), imu_(imu), log_(log), status_(status), machine_(log) {}
+
+void Initializer::fail(Timestamp t, const std::string& reason, const std::string& message) {
+  machine_.transition(InitState::kFailed, t, reason);
+  status_->init_failed = true;
+  status_->message = message;
+}
+
+ReferencePtr Initializer::step(const PendingFramePtr& pf, Timestamp first_frame_t, KeyframeSink& backend) {
+  const Timestamp t = pf->t_ns;
+  ReferencePtr ref = backend.reference();
+  if (!ref) ref = start(pf, t, first_frame_t, backend);
+  if (!ref || !follow_reference(*ref, t, first_frame_t, backend)) return nullptr;
+  return ref;
+}
+
+ReferencePtr Initializer::start(const PendingFramePtr& pf, Timestamp t, Timestamp first_frame_t,
+                                KeyframeSink& backend) {
+  if (bootstrap_pending_) {
+    if (backend.bootstrap_result() != BootstrapResult::kRejected) return nullptr;  // real time: still building
+    retry_stereo_start(t, backend);
+  }
+  if (sec(t - first_frame_t) > o_.init.max_wait_s) {
+    std::string message = fmt::format("initialisation failed: no usable start within {} s", o_.init.max_wait_s);
+    if (!rig_.stereo())
+      message += " (visual bootstrap: " + (bootstrap_note_.empty() ? std::string("never started") : bootstrap_note_) + ")";
+    fail(t, "not initialised within init.max_wait_s", message);
+    return nullptr;
+  }
+  if (rig_.stereo()) return stereo_start(pf, t, backend);
+  if (!o_.sensors.use_imu) {
+    // Without an IMU a monocular map has no metric scale to report.
+    fail(t, "monocular without IMU is not supported",
+         "monocular configuration without IMU: no metric scale (not supported)");
+    return nullptr;
+  }
+  // Two-view bootstrap; once it has submitted its keyframes, wait for the window.
+  if (machine_.state() != InitState::kImuInitialisation) mono_bootstrap(pf, t, backend);
+  return nullptr;
+}
+
+void Initializer::retry_stereo_start(Timestamp t, KeyframeSink& backend) {
+  bootstrap_pending_ = false;
+  backend.clear_bootstrap_result();
+  machine_.transition(InitState::kWaitingForImu, t, "too few stereo matches; retrying");
+}
+
+ReferencePtr Initializer::stereo_start(const PendingFramePtr& pf, Timestamp t, KeyframeSink& backend) {
+  if (!pf->stereo_usable()) return nullptr;
+  SE3 T_w_b0;
+  Vec3 bg0 = Vec3::Zero();
+  std::string why = "no IMU: identity start";
+  if (o_.sensors.use_imu) {
+    const Timestamp t0 = t - static_cast<Timestamp>(o_.init.gravity_window_s * 1e9);
+    const auto g = imu::estimate_gravity_alignment(imu_.slice(t0, t), t0, t, o_.init.gravity);
+    if (!g.valid) return nullptr;
+    T_w_b0 = SE3(g.R_w_b, Vec3::Zero());
+    if (g.is_static) bg0 = g.gyro_mean;
+    why = fmt::format("gravity from {} accel samples (static={}, direction std {:.2f} deg)", g.num_samples,
+                      g.is_static, g.direction_std_rad * 180.0 / M_PI);
+  }
+  machine_.transition(InitState::kStereoBootstrap, t, why);
+  KeyframeJob job;
+  job.frame = pf;
+  job.T_w_b = T_w_b0;
+  job.bootstrap = true;
+  job.bg = bg0;
+  bootstrap_pending_ = true;
+  backend.clear_bootstrap_result();
+  backend.submit(std::move(job));
+  if (mode_ != Mode::kBlocking) return nullptr;  // real time: the window thread builds it
+  if (backend.bootstrap_result() != BootstrapResult::kAccepted) {
+    retry_stereo_start(t, backend);
+    return nullptr;
+  }
+  return backend.reference();
+}
+
+bool Initializer::follow_reference(const Reference& ref, Timestamp t, Timestamp first_frame_t,
+                                   const KeyframeSink& backend) {
+  if (machine_.state() == InitState::kStereoBootstrap) {
+    bootstrap_pending_ = false;
+    machine_.transition(InitState::kVisualInertialRefinement, t,
+                        fmt::format("first keyframe with metric stereo depth ({} points)", ref.tracking->num_points()));
+  }
+  const int refinement = o_.init.refinement_keyframes;
+  if (rig_.stereo()) {
+    if (machine_.state() == InitState::kVisualInertialRefinement && ref.kf_id + 1 >= refinement)
+      machine_.transition(InitState::kRunning, t, fmt::format("{} keyframes of visual-inertial refinement", ref.kf_id + 1));
+    return true;
+  }
+  if (ref.epoch > 0 && machine_.state() == InitState::kImuInitialisation) {
+    machine_.transition(InitState::kVisualInertialRefinement, t, "IMU initialised: " + backend.imu_init_message());
+    init_kf_id_ = ref.kf_id;
+  }
+  if (machine_.state() == InitState::kVisualInertialRefinement && ref.kf_id - init_kf_id_ >= refinement)
+    machine_.transition(InitState::kRunning, t,
+                        fmt::format("{} keyframes of visual-inertial refinement", ref.kf_id - init_kf_id_));
+  if (!machine_.initialised() && sec(t - first_frame_t) > o_.init.max_wait_s) {
+    std::string last = backend.imu_init_message();
+    if (last.empty()) last = "no attempt (too few keyframes)";
+    fail(t, "IMU initialisation did not succeed within init.max_wait_s",
+         fmt::format("initialisation failed: the IMU initialisation did not succeed within {} s (last: {})",
+                     o_.init.max_wait_s, last));
+    return false;
+  }
+  return true;
+}
+
+std::string Initializer::unfinished_reason(const KeyframeSink& backend) const {
+  if (machine_.initialised()) return {};
+  const std::string last = backend.imu_init_message();
+  return fmt::format("not initialised by the end of the input (state {}{})", init::to_string(machine_.state()),
+                     last.empty() ? "" : "; last IMU initialisation attempt: " + last);
+}
+
+}  // namespace vti::estimator

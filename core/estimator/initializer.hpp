@@ -1,0 +1,76 @@
+#pragma once
+// The start of the estimator as an explicit state machine (init::InitStateMachine), on the
+// frontend's thread. The Initializer performs every transition; the backend only reports what it
+// found (the stereo start's point count, the monocular IMU initialisation's outcome).
+//
+// Stereo: waiting for IMU -> stereo bootstrap (gravity from the accelerometer; the first keyframe
+//         gets metric depth from the stereo pair, or is rejected and the start retried) ->
+//         visual-inertial refinement -> running.
+// Mono:   waiting for IMU -> visual bootstrap (two-view pose with the gyro's rotation, depths
+//         traced along its epipolar lines) -> IMU initialisation (in the backend, over the
+//         window's visual keyframes) -> visual-inertial refinement -> running.
+// Any state fails (IF) when the start takes longer than init.max_wait_s, and at once for a
+// monocular configuration without an IMU.
+#include <memory>
+#include <string>
+
+#include "core/common/log.hpp"
+#include "core/estimator/backend.hpp"
+#include "core/estimator/camera_stream.hpp"
+#include "core/estimator/imu_buffer.hpp"
+#include "core/estimator/options.hpp"
+#include "core/estimator/stage_data.hpp"
+#include "core/init/init_state_machine.hpp"
+#include "core/init/visual_bootstrap.hpp"
+
+namespace vti::estimator {
+
+class Initializer {
+ public:
+  /// `status` (the facade's) receives the IF verdict and its message.
+  Initializer(const Rig& rig, const EstimatorOptions& options, Mode mode, const ImuBuffer& imu, Logger* log,
+              EstimatorStatus* status);
+
+  /// Drives the start with one frame (`first_frame_t`: the first frame's stamp). Returns the
+  /// reference to track this frame against, or null when the frame gets no pose.
+  ReferencePtr step(const PendingFramePtr& pf, Timestamp first_frame_t, KeyframeSink& backend);
+
+  init::InitState state() const { return machine_.state(); }
+  bool initialised() const { return machine_.initialised(); }
+  bool failed() const { return machine_.state() == init::InitState::kFailed; }
+  const init::InitStateMachine& machine() const { return machine_; }
+  /// Why the estimator is not initialised at the end of the input (empty once initialised).
+  std::string unfinished_reason(const KeyframeSink& backend) const;
+
+ private:
+  /// No reference yet: the stereo or monocular start. Returns the first reference when a
+  /// blocking-mode stereo start produced it with this frame.
+  ReferencePtr start(const PendingFramePtr& pf, Timestamp t, Timestamp first_frame_t, KeyframeSink& backend);
+  ReferencePtr stereo_start(const PendingFramePtr& pf, Timestamp t, KeyframeSink& backend);
+  /// The stereo start's keyframe was rejected: back to waiting.
+  void retry_stereo_start(Timestamp t, KeyframeSink& backend);
+  /// Mono: the two-view bootstrap (initializer_mono.cpp); submits its two keyframes when done.
+  void mono_bootstrap(const PendingFramePtr& pf, Timestamp t, KeyframeSink& backend);
+  /// Transitions that follow the published reference. False when the start failed.
+  bool follow_reference(const Reference& ref, Timestamp t, Timestamp first_frame_t, const KeyframeSink& backend);
+  void fail(Timestamp t, const std::string& reason, const std::string& message);
+
+  const Rig& rig_;
+  const EstimatorOptions& o_;
+  const Mode mode_;
+  const ImuBuffer& imu_;
+  Logger* log_;
+  EstimatorStatus* status_;
+  init::InitStateMachine machine_;
+
+  bool bootstrap_pending_ = false;  ///< the stereo start's keyframe is with the backend
+  int init_kf_id_ = -1;             ///< mono: reference keyframe id at the IMU initialisation
+  // Mono visual bootstrap.
+  std::unique_ptr<init::VisualBootstrap> vbs_;
+  PendingFramePtr vbs_first_;
+  SE3 vbs_T_w_b0_;
+  Vec3 vbs_bg_ = Vec3::Zero();
+  std::string bootstrap_note_;  ///< why the visual bootstrap has not succeeded yet (for the IF message)
+};
+
+}  // namespace vti::estimator
