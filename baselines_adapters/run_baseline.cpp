@@ -9,9 +9,9 @@
 #include <nlohmann/json.hpp>
 
 #include "baselines_adapters/common/command_template.hpp"
-#include "baselines_adapters/common/process.hpp"
 #include "baselines_adapters/common/run_status.hpp"
 #include "baselines_adapters/registry.hpp"
+#include "core/common/child_process.hpp"
 #include "core/common/error.hpp"
 #include "core/config/config.hpp"
 #include "core/io/dataset.hpp"
@@ -192,20 +192,20 @@ BaselineResult run_baseline(const std::string& name, Setup setup, const std::str
   stats["wall_s"] = nullptr;
 
   const BinaryChoice bin = choose_binary(name, sys, overrides);
-  auto finish = [&](const std::string& st, const std::string& message) {
-    status["status"] = st;
+  auto finish = [&](RunStatus st, const std::string& message) {
+    status["status"] = to_string(st);
     status["message"] = message;
     result.status = st;
     result.message = message;
     config::write_json_file(run_dir + "/status.json", status);
     config::write_json_file(run_dir + "/stats.json", stats);
     config::write_json_file(run_dir + "/config.json", cfg);
-    rlog.line("status " + st + ": " + message);
+    rlog.line(std::string("status ") + to_string(st) + ": " + message);
     return result;
   };
   cfg["binary"] = bin.path;
   cfg["binary_source"] = bin.source;
-  if (!bin.problem.empty()) return finish("n/a", "not available: " + bin.problem);
+  if (!bin.problem.empty()) return finish(RunStatus::kNotAvailable, "not available: " + bin.problem);
 
   // A clean work folder each time: a stale native output must never pass for this run's.
   const std::string work = run_dir + "/work";
@@ -238,7 +238,11 @@ BaselineResult run_baseline(const std::string& name, Setup setup, const std::str
   cfg["export"] = ex.vars;
   rlog.line("running (timeout " + std::to_string(sys.timeout_s) + " s): " + cmdline);
 
-  const ProcessResult pr = run_process(argv, work, run_dir + "/log.txt", sys.timeout_s);
+  ProcessOptions po;
+  po.cwd = work;
+  po.timeout_s = sys.timeout_s;
+  po.grace_s = 2.0;  // a system gets SIGTERM first, to flush its trajectory
+  const ProcessResult pr = run_process(argv, run_dir + "/log.txt", po);
   stats["wall_s"] = pr.wall_s;
   stats["peak_rss_mb"] = pr.peak_rss_mb;
   cfg["exit_code"] = pr.exit_code;
@@ -269,13 +273,13 @@ BaselineResult run_baseline(const std::string& name, Setup setup, const std::str
   result.frames_processed = oc.frames_processed;
   if (pr.wall_s > 0 && oc.frames_processed > 0) stats["fps"] = oc.frames_processed / pr.wall_s;
 
-  if (!pr.started) return finish("crashed", "could not start: " + pr.error);
+  if (!pr.started) return finish(RunStatus::kCrashed, "could not start: " + pr.error);
   if (pr.timed_out)
-    return finish("timeout", "killed after " + std::to_string(sys.timeout_s) + " s (" + std::to_string(poses.size()) +
+    return finish(RunStatus::kTimeout, "killed after " + std::to_string(sys.timeout_s) + " s (" + std::to_string(poses.size()) +
                                  " poses written)");
-  if (pr.signal != 0) return finish("crashed", "killed by signal " + std::to_string(pr.signal));
-  if (pr.exit_code != 0) return finish("crashed", "exit code " + std::to_string(pr.exit_code));
-  if (!import_problem.empty()) return finish("IF", import_problem);
+  if (pr.signal != 0) return finish(RunStatus::kCrashed, "killed by signal " + std::to_string(pr.signal));
+  if (pr.exit_code != 0) return finish(RunStatus::kCrashed, "exit code " + std::to_string(pr.exit_code));
+  if (!import_problem.empty()) return finish(RunStatus::kInitFailure, import_problem);
   return finish(oc.status, oc.message);
 }
 

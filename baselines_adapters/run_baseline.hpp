@@ -5,7 +5,7 @@
 //
 //   auto opts = baselines::load_options(baselines::default_options_path());
 //   auto r = baselines::run_baseline("vins-fusion", baselines::Setup::kStereoTir, seq, run_dir, opts, {}, log);
-//   // r.status: "ok" | "TF" | "IF" | "crashed" | "timeout" | "n/a"
+//   // r.status: a vti::RunStatus
 #include <string>
 #include <vector>
 
@@ -38,7 +38,7 @@ struct RunOverrides {
 };
 
 struct BaselineResult {
-  std::string status;   ///< status.json "status"
+  RunStatus status = RunStatus::kNotAvailable;  ///< status.json "status"
   std::string message;
   std::string method, group;
   int frames_processed = 0;

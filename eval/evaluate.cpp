@@ -9,10 +9,8 @@
 namespace vti::eval {
 
 void EvalOptions::validate() const {
-  parse_align_mode(align);
-  const DeltaUnit unit = parse_delta_unit(delta_unit);
   require(delta > 0, "delta must be positive", {"", 0, "delta"});
-  if (unit == DeltaUnit::kFrames)
+  if (delta_unit == DeltaUnit::kFrames)
     require(std::floor(delta) == delta, fmt::format("delta {} must be an integer for unit f (frames)", delta),
             {"", 0, "delta"});
   require(max_diff_s >= 0, "max_diff_s must not be negative", {"", 0, "max_diff_s"});
@@ -58,8 +56,7 @@ EvalResult evaluate(const TrajectoryData& gt, const TrajectoryData& est, const E
                             100.0 * r.coverage, range_text(r.matched_range), 100.0 * options.min_coverage, context),
                 {est.path});
 
-  const AlignMode mode = parse_align_mode(options.align);
-  r.alignment = compute_alignment(mode, est_m.positions(), gt_m.positions());
+  r.alignment = compute_alignment(options.align, est_m.positions(), gt_m.positions());
   apply_alignment(r.alignment, &est_m);
 
   r.ate_trans_errors = ape_translation(gt_m, est_m);
@@ -67,7 +64,7 @@ EvalResult evaluate(const TrajectoryData& gt, const TrajectoryData& est, const E
   r.ate_trans_m = compute_stats(r.ate_trans_errors);
   r.ate_rot_deg = compute_stats(r.ate_rot_errors);
 
-  const DeltaUnit unit = parse_delta_unit(options.delta_unit);
+  const DeltaUnit unit = options.delta_unit;
   const TrajectoryData& pair_source = options.pairs_from_reference ? gt_m : est_m;
   const IdPairs pairs = unit == DeltaUnit::kFrames
                             ? pairs_by_frames(pair_source.size(), static_cast<size_t>(options.delta), options.all_pairs)
@@ -76,7 +73,7 @@ EvalResult evaluate(const TrajectoryData& gt, const TrajectoryData& est, const E
   if (pairs.empty())
     throw Error(fmt::format("RTE: delta = {} {} produced no pose pairs over {} matched poses (the estimate travels "
                             "less than two deltas?): {}",
-                            options.delta, options.delta_unit, r.n_matched_poses, context),
+                            options.delta, delta_unit_name(options.delta_unit), r.n_matched_poses, context),
                 {est.path, 0, "delta"});
   r.n_rte_pairs = pairs.size();
   const RelativeErrors rel = rpe(gt_m, est_m, pairs);
@@ -108,8 +105,8 @@ nlohmann::json EvalResult::to_json() const {
   j["n_matched_poses"] = n_matched_poses;
   j["n_rte_pairs"] = n_rte_pairs;
   j["delta"] = options.delta;
-  j["delta_unit"] = options.delta_unit;
-  j["align"] = options.align;
+  j["delta_unit"] = delta_unit_name(options.delta_unit);
+  j["align"] = align_mode_name(options.align);
   j["all_pairs"] = options.all_pairs;
   j["pairs_from"] = options.pairs_from_reference ? "reference" : "estimate";
   j["max_diff_s"] = options.max_diff_s;
@@ -139,13 +136,13 @@ std::string EvalResult::summary() const {
   std::string out;
   out += fmt::format("matched {} poses (gt {}, est {}; max_diff {} s, offset {} s), coverage {:.1f}%\n",
                      n_matched_poses, n_gt_poses, n_est_poses, options.max_diff_s, options.offset_s, 100.0 * coverage);
-  out += fmt::format("alignment {}{}\n", options.align,
+  out += fmt::format("alignment {}{}\n", align_mode_name(options.align),
                      alignment.mode == AlignMode::kSim3 ? fmt::format(" (scale {:.6f})", alignment.scale) : "");
   for (const auto& w : warnings) out += "warning: " + w + "\n";
   out += "ATE\n";
   out += stats_line("trans", ate_trans_m, "m");
   out += stats_line("rot", ate_rot_deg, "deg");
-  out += fmt::format("RTE (delta {} {}, {} pairs, {})\n", options.delta, options.delta_unit, n_rte_pairs,
+  out += fmt::format("RTE (delta {} {}, {} pairs, {})\n", options.delta, delta_unit_name(options.delta_unit), n_rte_pairs,
                      options.all_pairs ? "all pairs" : "consecutive");
   out += stats_line("trans", rte_trans_m, "m");
   out += stats_line("rot", rte_rot_deg, "deg");

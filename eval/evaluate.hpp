@@ -17,9 +17,9 @@ namespace vti::eval {
 struct EvalOptions {
   double max_diff_s = 0.01;
   double offset_s = 0.0;
-  std::string align = "se3";
+  AlignMode align = AlignMode::kSE3;
   double delta = 1.0;
-  std::string delta_unit = "m";
+  DeltaUnit delta_unit = DeltaUnit::kMeters;
   bool all_pairs = false;
   double rel_delta_tol = 0.1;
   bool pairs_from_reference = false;
@@ -32,10 +32,15 @@ struct EvalOptions {
   void visit(V& v) {
     v.field("max_diff_s", max_diff_s, "largest |dt| (s) for a timestamp match (evo --t_max_diff)", 0.0, 10.0);
     v.field("offset_s", offset_s, "time offset (s) added to the estimate's stamps (evo --t_offset)", -1e6, 1e6);
-    v.choice("align", align, "alignment before APE: se3 (Umeyama, no scale), sim3, posyaw (4-DoF), none",
+    // The config layer knows string choices; the enums round-trip through their names.
+    std::string align_name = align_mode_name(align);
+    v.choice("align", align_name, "alignment before APE: se3 (Umeyama, no scale), sim3, posyaw (4-DoF), none",
              {"se3", "sim3", "posyaw", "none"});
+    align = parse_align_mode(align_name);
     v.field("delta", delta, "RPE/RTE pair distance, in delta_unit", 1e-9, 1e9);
-    v.choice("delta_unit", delta_unit, "RPE pair distance unit: m (travelled path) or f (frames)", {"m", "f"});
+    std::string unit_name = delta_unit_name(delta_unit);
+    v.choice("delta_unit", unit_name, "RPE pair distance unit: m (travelled path) or f (frames)", {"m", "f"});
+    delta_unit = parse_delta_unit(unit_name);
     v.field("all_pairs", all_pairs, "RPE: all pairs at distance delta instead of consecutive ones");
     v.field("rel_delta_tol", rel_delta_tol, "RPE all-pairs tolerance, relative to delta (evo default 0.1)", 0.0, 1.0);
     v.field("pairs_from_reference", pairs_from_reference, "choose RPE pairs on the ground truth, not the estimate");

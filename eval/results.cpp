@@ -13,9 +13,14 @@ namespace fs = std::filesystem;
 namespace vti::eval {
 
 std::string RunRecord::status_cell() const {
-  if (status == "TF" || status == "IF") return status;
-  if (status == "crashed") return "crash";
-  if (status == "timeout") return "timeout";
+  switch (status) {
+    case RunStatus::kTrackingFailure: return "TF";
+    case RunStatus::kInitFailure: return "IF";
+    case RunStatus::kCrashed: return "crash";
+    case RunStatus::kTimeout: return "timeout";
+    case RunStatus::kOk:
+    case RunStatus::kNotAvailable: break;
+  }
   return "n/a";
 }
 
@@ -56,9 +61,8 @@ void read_eval(RunRecord& r, const std::string& file) {
   const auto& j = r.eval;
   if (!j.is_object()) throw Error("eval.json must hold an object", {file});
   if (j.contains("status")) {
-    if (!j["status"].is_string() || !is_known_status(j["status"].get<std::string>()))
-      throw Error("unknown status " + j["status"].dump(), {file, 0, "status"});
-    r.status = j["status"].get<std::string>();
+    if (!j["status"].is_string()) throw Error("expected a string, got " + j["status"].dump(), {file, 0, "status"});
+    r.status = parse_run_status_word(j["status"].get<std::string>(), file);
   }
   const bool evaluated = j.value("evaluated", j.contains("ate_trans_rmse_m"));
   if (j.contains("error") && j["error"].is_string()) r.note = j["error"].get<std::string>();
@@ -104,7 +108,7 @@ ResultsSet gather_results(const std::string& dir, GroupRegistry& registry) {
       bool status_read = false;
       if (fs::exists(status_file)) {
         try {
-          const RunStatus st = read_run_status(status_file);
+          const StatusRecord st = read_status_record(status_file);
           r.status = st.status;
           r.method = st.method;
           r.group = st.group;
@@ -115,30 +119,31 @@ ResultsSet gather_results(const std::string& dir, GroupRegistry& registry) {
       } else {
         out.warnings.push_back("missing status.json: " + status_file);
       }
-      const std::string status_from_file = r.status;
+      const RunStatus status_from_file = r.status;
       if (fs::exists(eval_file)) {
         try {
           read_eval(r, eval_file);
-          const bool downgraded = status_from_file == "ok" && r.status == "TF" && !r.has_metrics;
+          const bool downgraded =
+              status_from_file == RunStatus::kOk && r.status == RunStatus::kTrackingFailure && !r.has_metrics;
           if (status_read && downgraded) {
             // The bench's verdict on a run that claimed ok but whose trajectory could not be
             // evaluated (eval/bench/evaluate_job.cpp): a tracking failure, reason in the note.
           } else if (status_read && r.status != status_from_file) {
-            out.warnings.push_back("status disagrees between " + status_file + " (" + status_from_file + ") and " +
-                                   eval_file + " (" + r.status + "); using status.json");
+            out.warnings.push_back("status disagrees between " + status_file + " (" + to_string(status_from_file) + ") and " +
+                                   eval_file + " (" + to_string(r.status) + "); using status.json");
             r.status = status_from_file;
-            if (r.status != "ok") r.has_metrics = false;
+            if (r.status != RunStatus::kOk) r.has_metrics = false;
           }
         } catch (const Error& e) {
           r.has_metrics = false;
           out.warnings.push_back("malformed eval.json: " + std::string(e.what()));
         }
-      } else if (r.status == "ok") {
+      } else if (r.status == RunStatus::kOk) {
         out.warnings.push_back("missing eval.json for a run with status ok: " + eval_file);
       }
-      if (r.status == "ok" && !r.has_metrics && fs::exists(eval_file) && !r.note.empty())
+      if (r.status == RunStatus::kOk && !r.has_metrics && fs::exists(eval_file) && !r.note.empty())
         out.warnings.push_back("run " + r.config + "/" + r.sequence + " is ok but was not evaluated: " + r.note);
-      if (r.status != "ok") r.has_metrics = false;  // TF/IF never print numbers
+      if (r.status != RunStatus::kOk) r.has_metrics = false;  // TF/IF never print numbers
       if (fs::exists(stats_file)) {
         try {
           const auto j = config::read_json_file(stats_file);

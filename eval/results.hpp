@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/run_status.hpp"
 #include "eval/groups.hpp"
 
 namespace vti::eval {
@@ -19,7 +20,7 @@ constexpr const char* kTablesMarker = ".vti-tables";
 /// One run as the tables see it.
 struct RunRecord {
   std::string config, sequence, dir;
-  std::string status = "n/a";  ///< ok | TF | IF | crashed | timeout | n/a
+  RunStatus status = RunStatus::kNotAvailable;
   std::string method, group, label;
   bool has_metrics = false;
   double ate_rot_deg = 0, ate_trans_m = 0, rte_rot_deg = 0, rte_trans_m = 0;

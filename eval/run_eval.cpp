@@ -11,7 +11,7 @@ namespace vti::eval {
 
 nlohmann::json RunEvaluation::to_json() const {
   nlohmann::json j = result && evaluated ? result->to_json() : nlohmann::json::object();
-  j["status"] = status.status;
+  j["status"] = to_string(status.status);
   j["run_status"] = status.to_json();
   j["evaluated"] = evaluated;
   j["error"] = error.empty() ? nlohmann::json() : nlohmann::json(error);
@@ -32,9 +32,9 @@ RunEvaluation evaluate_run(const std::string& run_dir, const std::string& gt_pat
   r.est_path = (fs::path(run_dir) / est_name).string();
   const std::string status_path = (fs::path(run_dir) / "status.json").string();
   if (fs::exists(status_path)) {
-    r.status = read_run_status(status_path);
+    r.status = read_status_record(status_path);
   } else {
-    r.status.status = "crashed";
+    r.status.status = RunStatus::kCrashed;
     r.status.message = "status.json missing: the run did not finish";
   }
   if (r.status.ok()) {

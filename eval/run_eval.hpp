@@ -13,7 +13,7 @@ namespace vti::eval {
 
 struct RunEvaluation {
   std::string run_dir, gt_path, est_path;
-  RunStatus status;
+  StatusRecord status;
   bool evaluated = false;        ///< metrics present
   std::string error;             ///< why not evaluated ("" when evaluated or not ok)
   EvalOptions options;

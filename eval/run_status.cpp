@@ -5,12 +5,8 @@
 
 namespace vti::eval {
 
-bool is_known_status(const std::string& s) {
-  return s == "ok" || s == "TF" || s == "IF" || s == "crashed" || s == "timeout" || s == "n/a";
-}
-
-nlohmann::json RunStatus::to_json() const {
-  nlohmann::json j = {{"status", status},
+nlohmann::json StatusRecord::to_json() const {
+  nlohmann::json j = {{"status", to_string(status)},
                       {"initialised", initialised},
                       {"init_time_s", init_time_s ? nlohmann::json(*init_time_s) : nlohmann::json()},
                       {"tracking_lost", tracking_lost},
@@ -47,15 +43,15 @@ void get_optional_number(const nlohmann::json& j, const char* key, std::optional
 }
 }  // namespace
 
-RunStatus parse_run_status(const nlohmann::json& j, const std::string& file) {
+StatusRecord parse_status_record(const nlohmann::json& j, const std::string& file) {
   if (!j.is_object()) throw Error("status.json must hold an object", {file});
-  RunStatus s;
+  StatusRecord s;
   auto is_str = [](const nlohmann::json& v) { return v.is_string(); };
   auto is_bool = [](const nlohmann::json& v) { return v.is_boolean(); };
   auto is_int = [](const nlohmann::json& v) { return v.is_number_integer(); };
-  get(j, "status", s.status, file, "a string", is_str, true);
-  if (!is_known_status(s.status))
-    throw Error("unknown status '" + s.status + "' (expected ok, TF, IF, crashed, timeout or n/a)", {file, 0, "status"});
+  std::string word;
+  get(j, "status", word, file, "a string", is_str, true);
+  s.status = parse_run_status_word(word, file);
   get(j, "initialised", s.initialised, file, "a boolean", is_bool, false);
   get(j, "tracking_lost", s.tracking_lost, file, "a boolean", is_bool, false);
   get(j, "frames_processed", s.frames_processed, file, "an integer", is_int, false);
@@ -69,6 +65,6 @@ RunStatus parse_run_status(const nlohmann::json& j, const std::string& file) {
   return s;
 }
 
-RunStatus read_run_status(const std::string& path) { return parse_run_status(config::read_json_file(path), path); }
+StatusRecord read_status_record(const std::string& path) { return parse_status_record(config::read_json_file(path), path); }
 
 }  // namespace vti::eval

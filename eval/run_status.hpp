@@ -5,10 +5,12 @@
 #include <optional>
 #include <string>
 
+#include "core/common/run_status.hpp"
+
 namespace vti::eval {
 
-struct RunStatus {
-  std::string status = "n/a";  ///< "ok" | "TF" | "IF" | "crashed" | "timeout" | "n/a"
+struct StatusRecord {
+  RunStatus status = RunStatus::kNotAvailable;
   bool initialised = false;
   std::optional<double> init_time_s;
   bool tracking_lost = false;
@@ -18,16 +20,13 @@ struct RunStatus {
   std::string method;  ///< optional: display name (baselines), "" = use the config name
   std::string group;   ///< optional: table column group, "" = look the config up
 
-  bool ok() const { return status == "ok"; }
+  bool ok() const { return status == RunStatus::kOk; }
   nlohmann::json to_json() const;
 };
 
-/// True for the six status words of the schema.
-bool is_known_status(const std::string& status);
-
 /// Parses a status object; errors name `file` and the field.
-RunStatus parse_run_status(const nlohmann::json& j, const std::string& file);
+StatusRecord parse_status_record(const nlohmann::json& j, const std::string& file);
 /// Reads <path>; a missing or malformed file is a vti::Error naming it.
-RunStatus read_run_status(const std::string& path);
+StatusRecord read_status_record(const std::string& path);
 
 }  // namespace vti::eval

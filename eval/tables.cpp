@@ -374,7 +374,7 @@ std::string render_csv(const ResultsSet& results) {
   out += ",fps,peak_rss_mb,wall_s,mode,note\n";
   auto num = [](double v) { return fmt::format("{:.9g}", v); };
   for (const auto& r : results.runs) {
-    out += q(r.config) + "," + q(r.label) + "," + q(r.group) + "," + q(r.sequence) + "," + q(r.status) + ",";
+    out += q(r.config) + "," + q(r.label) + "," + q(r.group) + "," + q(r.sequence) + "," + q(to_string(r.status)) + ",";
     out += (r.has_metrics ? std::string("value") : r.status_cell());
     if (r.has_metrics) {
       out += "," + num(r.ate_rot_deg) + "," + num(r.ate_trans_m) + "," + num(r.rte_rot_deg) + "," + num(r.rte_trans_m) +

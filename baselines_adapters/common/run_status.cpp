@@ -36,7 +36,7 @@ OutputClass classify_output(const Trajectory& poses, const std::vector<int64_t>&
   const int64_t first_frame = frame_stamps.empty() ? (poses.empty() ? 0 : poses.front().t_ns) : frame_stamps.front();
   const int64_t last_frame = frame_stamps.empty() ? (poses.empty() ? 0 : poses.back().t_ns) : frame_stamps.back();
   if (static_cast<int>(poses.size()) < options.min_poses) {
-    c.status = "IF";
+    c.status = RunStatus::kInitFailure;
     c.message = poses.empty() ? "no poses in the output: never initialised"
                               : "only " + std::to_string(poses.size()) + " pose(s) in the output: never initialised";
     return c;
@@ -48,7 +48,7 @@ OutputClass classify_output(const Trajectory& poses, const std::vector<int64_t>&
   const int64_t max_gap = static_cast<int64_t>(std::llround(options.max_gap_s * 1e9));
   for (size_t k = 1; k < poses.size(); ++k) {
     if (poses[k].t_ns - poses[k - 1].t_ns > max_gap) {
-      c.status = "TF";
+      c.status = RunStatus::kTrackingFailure;
       c.tracking_lost = true;
       c.lost_time_s = ns_to_sec(poses[k - 1].t_ns - first_frame);
       c.message = "output has a " + std::to_string(ns_to_sec(poses[k].t_ns - poses[k - 1].t_ns)) +
@@ -58,14 +58,14 @@ OutputClass classify_output(const Trajectory& poses, const std::vector<int64_t>&
   }
   const int64_t end_tol = static_cast<int64_t>(std::llround(options.end_tolerance_s * 1e9));
   if (last_frame - poses.back().t_ns > end_tol) {
-    c.status = "TF";
+    c.status = RunStatus::kTrackingFailure;
     c.tracking_lost = true;
     c.lost_time_s = ns_to_sec(poses.back().t_ns - first_frame);
     c.message = "output ends at t = " + std::to_string(*c.lost_time_s) + " s, " +
                 std::to_string(ns_to_sec(last_frame - poses.back().t_ns)) + " s before the last frame: tracking lost";
     return c;
   }
-  c.status = "ok";
+  c.status = RunStatus::kOk;
   c.message = std::to_string(poses.size()) + " poses";
   return c;
 }

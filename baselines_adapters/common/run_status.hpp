@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "baselines_adapters/options.hpp"
+#include "core/common/run_status.hpp"
 #include "core/io/trajectory.hpp"
 
 namespace vti::baselines {
@@ -16,7 +17,7 @@ namespace vti::baselines {
 Trajectory finalize_trajectory(Trajectory poses, const std::vector<int64_t>& frame_stamps, double snap_tolerance_ms);
 
 struct OutputClass {
-  std::string status;  ///< "ok" | "TF" | "IF"
+  RunStatus status = RunStatus::kInitFailure;  ///< ok, TF or IF
   bool initialised = false;
   std::optional<double> init_time_s;  ///< first pose - first input frame
   bool tracking_lost = false;

@@ -9,6 +9,7 @@
 
 #include "core/common/error.hpp"
 #include "core/common/progress.hpp"
+#include "core/common/run_status.hpp"
 #include "core/common/thread_priority.hpp"
 #include "core/config/config.hpp"
 #include "core/estimator/frame_prefetcher.hpp"
@@ -143,16 +144,16 @@ RunSummary run_sequence(const RunOptions& ro) {
   sum.poses = static_cast<int>(traj.size());
   sum.keyframes = static_cast<int>(kfs.size());
   if (!crash.empty()) {
-    sum.status = "crashed";
+    sum.status = to_string(RunStatus::kCrashed);
     sum.message = crash;
   } else if (!st.initialised) {
-    sum.status = "IF";
+    sum.status = to_string(RunStatus::kInitFailure);
     sum.message = st.message.empty() ? "never initialised" : st.message;
   } else if (st.tracking_lost) {
-    sum.status = "TF";
+    sum.status = to_string(RunStatus::kTrackingFailure);
     sum.message = st.message;
   } else {
-    sum.status = "ok";
+    sum.status = to_string(RunStatus::kOk);
     sum.message = st.message;
   }
 

@@ -52,7 +52,7 @@ void add_baseline_command(CLI::App& app, Action* action) {
       ov.timeout_s = args->timeout_s;
       const auto r = baselines::run_baseline(args->name, baselines::parse_setup(args->setup), args->sequence,
                                              args->out, options, ov, log);
-      std::printf("%s %s: %s (%s) -> %s\n", r.method.c_str(), r.group.c_str(), r.status.c_str(), r.message.c_str(),
+      std::printf("%s %s: %s (%s) -> %s\n", r.method.c_str(), r.group.c_str(), to_string(r.status), r.message.c_str(),
                   r.run_dir.c_str());
       return 0;
     };

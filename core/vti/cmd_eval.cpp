@@ -17,6 +17,7 @@ namespace {
 struct EvalArgs {
   std::string gt, est, run, out, plot_prefix, config_file;
   eval::EvalOptions options;
+  std::string align = "se3", delta_unit = "m";  ///< the flags' words, parsed into options
   bool json = false;
 };
 
@@ -60,9 +61,9 @@ void add_eval_command(CLI::App& app, Action* action) {
   cmd->add_option("--est", args->est, "estimate: TUM or ASL");
   cmd->add_option("--run", args->run, "run folder: evaluates <DIR>/trajectory.tum and writes <DIR>/eval.json");
   cmd->add_option("--delta", args->options.delta, "RTE pair distance (default 1)");
-  cmd->add_option("--delta-unit", args->options.delta_unit, "m (travelled path) or f (frames)")
+  cmd->add_option("--delta-unit", args->delta_unit, "m (travelled path) or f (frames)")
       ->check(CLI::IsMember({"m", "f"}));
-  cmd->add_option("--align", args->options.align, "se3 (default) | sim3 | posyaw | none")
+  cmd->add_option("--align", args->align, "se3 (default) | sim3 | posyaw | none")
       ->check(CLI::IsMember({"se3", "sim3", "posyaw", "none"}));
   cmd->add_option("--max-diff", args->options.max_diff_s, "association max |dt| in s (default 0.01)");
   cmd->add_option("--offset", args->options.offset_s, "time offset added to the estimate in s (default 0)");
@@ -74,6 +75,8 @@ void add_eval_command(CLI::App& app, Action* action) {
   cmd->callback([action, args, cmd] {
     *action = [args, cmd]() -> int {
       EvalArgs a = *args;
+      a.options.align = eval::parse_align_mode(a.align, "--align");
+      a.options.delta_unit = eval::parse_delta_unit(a.delta_unit, "--delta-unit");
       if (!a.config_file.empty()) {
         // File first, then command-line flags that were actually given on top.
         eval::EvalOptions from_file = config::load_file<eval::EvalOptions>(a.config_file);

@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "core/common/error.hpp"
+#include "core/common/run_status.hpp"
 #include "core/estimator/run_sequence.hpp"
 #include "core/vti/commands.hpp"
 
@@ -41,7 +42,7 @@ void add_run_command(CLI::App& app, Action* action) {
       }
       std::printf("  fps %.2f  peak_rss_mb %.1f  mode %s\n", s.stats.value("fps", 0.0), s.stats.value("peak_rss_mb", 0.0),
                   s.stats.value("mode", "").c_str());
-      return s.status == "crashed" ? 1 : 0;
+      return s.status == to_string(RunStatus::kCrashed) ? 1 : 0;
     };
   });
 }

@@ -34,7 +34,7 @@ BenchSummary run_benchmark(const BenchOptions& o, Logger& log) {
   summary.outcomes = run_jobs(jobs, ro, evaluate_job, log);
 
   std::map<std::string, int> counts;
-  for (const auto& out : summary.outcomes) ++counts[out.status];
+  for (const auto& out : summary.outcomes) ++counts[to_string(out.status)];
   std::string line;
   for (const auto& [status, n] : counts) line += fmt::format("{}{}: {}", line.empty() ? "" : ", ", status, n);
   log.info("bench: job statuses: {}", line.empty() ? "none" : line);
@@ -45,7 +45,8 @@ BenchSummary run_benchmark(const BenchOptions& o, Logger& log) {
   fs::create_directories(summary.tables_dir);
   const std::string tables_log = (results / "tables.log").string();
   fs::remove(tables_log);
-  const auto r = run_process({vti, "tables", "--results", results.string(), "--out", summary.tables_dir}, tables_log, 600);
+  const auto r = run_process({vti, "tables", "--results", results.string(), "--out", summary.tables_dir}, tables_log,
+                             ProcessOptions{"", 600, 0});
   std::ifstream tl(tables_log);
   std::cerr << tl.rdbuf();
   if (!r.ok()) {

@@ -15,7 +15,7 @@ void evaluate_job(const Job& job) {
   if (r.status.ok() && !r.evaluated) {
     // The run claimed success but its trajectory cannot be evaluated (too short, too few poses,
     // unreadable): for the tables that is a tracking failure, with the reason kept beside it.
-    r.status.status = "TF";
+    r.status.status = RunStatus::kTrackingFailure;
     r.status.message = "run reported ok but its trajectory could not be evaluated: " + r.error;
     config::write_json_file((fs::path(job.run_dir) / "eval.json").string(), r.to_json());
   }

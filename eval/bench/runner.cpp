@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 
 #include "core/common/latency_stats.hpp"
 #include "core/config/config.hpp"
@@ -46,23 +47,30 @@ json read_json_or_null(const std::string& path) {
   }
 }
 
+/// The status word of a status.json / eval.json object, when it holds a known one.
+std::optional<RunStatus> status_of(const json& j) {
+  if (!j.is_object() || !j.contains("status") || !j["status"].is_string()) return std::nullopt;
+  return run_status_from_string(j["status"].get<std::string>());
+}
+
 }  // namespace
 
 bool job_finished(const Job& job) {
   const json e = read_json_or_null((fs::path(job.run_dir) / "eval.json").string());
-  return e.is_object() && e.contains("status") && e["status"].is_string();
+  return status_of(e).has_value();
 }
 
-std::string finalize_status(const Job& job, bool timed_out, bool crashed, const std::string& how) {
+RunStatus finalize_status(const Job& job, bool timed_out, bool crashed, const std::string& how) {
   const std::string path = (fs::path(job.run_dir) / "status.json").string();
   json status = read_json_or_null(path);
-  const bool wrote_status = status.is_object() && status.contains("status") && status["status"].is_string();
+  const std::optional<RunStatus> reported = status_of(status);
+  const bool wrote_status = reported.has_value();
   if (!status.is_object()) status = json::object();
   // A job that said "not available" (a baseline without a binary) is honest even with exit != 0.
-  const bool declared_na = wrote_status && status["status"] == "n/a";
+  const bool declared_na = reported == RunStatus::kNotAvailable;
   if (timed_out || (crashed && !declared_na) || !wrote_status) {
     if (wrote_status) status["reported_status"] = status["status"];
-    status["status"] = timed_out ? "timeout" : "crashed";
+    status["status"] = to_string(timed_out ? RunStatus::kTimeout : RunStatus::kCrashed);
     status["message"] = (!wrote_status && !timed_out && !crashed) ? "the job wrote no status.json (" + how + ")"
                                                                    : "job " + how;
     status["log_tail"] = log_tail((fs::path(job.run_dir) / "job.log").string(), 2000);
@@ -71,7 +79,7 @@ std::string finalize_status(const Job& job, bool timed_out, bool crashed, const 
   status["config"] = job.config;
   status["job_exit"] = how;
   config::write_json_file(path, status);
-  return status["status"].get<std::string>();
+  return *status_of(status);
 }
 
 std::vector<JobOutcome> run_jobs(const std::vector<Job>& jobs, const RunnerOptions& o, const EvaluateFn& evaluate,
@@ -83,7 +91,7 @@ std::vector<JobOutcome> run_jobs(const std::vector<Job>& jobs, const RunnerOptio
     outcomes[i].job = jobs[i];
     if (!o.force && job_finished(jobs[i])) {
       const json e = read_json_or_null((fs::path(jobs[i].run_dir) / "eval.json").string());
-      outcomes[i].status = e["status"].get<std::string>();
+      outcomes[i].status = *status_of(e);
       outcomes[i].skipped = true;
       ++skipped;
       continue;
@@ -116,7 +124,9 @@ std::vector<JobOutcome> run_jobs(const std::vector<Job>& jobs, const RunnerOptio
     std::ofstream(job_log) << "$ " << shell_join(job.argv) << "\n";
     if (!o.quiet) log.info("bench: start {}", job.id());
     ++running;
-    return std::make_unique<ChildProcess>(job.argv, job_log, o.timeout_s);
+    ProcessOptions po;
+    po.timeout_s = o.timeout_s;
+    return std::make_unique<ChildProcess>(job.argv, job_log, po);
   };
   auto finished = [&](size_t k, const ProcessResult& r) {
     --running;
@@ -128,17 +138,17 @@ std::vector<JobOutcome> run_jobs(const std::vector<Job>& jobs, const RunnerOptio
     try {
       evaluate(jobs[i]);
       const json e = read_json_or_null((fs::path(jobs[i].run_dir) / "eval.json").string());
-      if (e.is_object() && e.contains("status")) out.status = e["status"].get<std::string>();
+      if (const auto s = status_of(e)) out.status = *s;
       if (e.is_object() && e.contains("message") && e["message"].is_string()) out.message = e["message"];
     } catch (const std::exception& ex) {
       out.message = std::string("evaluation failed: ") + ex.what();
       log.error("bench: {}: {}", jobs[i].id(), out.message);
     }
     ++done;
-    const bool bad = out.status == "crashed" || out.status == "timeout";
+    const bool bad = out.status == RunStatus::kCrashed || out.status == RunStatus::kTimeout;
     if (bad) ++failed;
     if (!o.quiet)
-      log.info("bench: [{}/{}] {} -> {} ({}, {:.1f} s) | {}", done, to_run, jobs[i].id(), out.status, r.describe(),
+      log.info("bench: [{}/{}] {} -> {} ({}, {:.1f} s) | {}", done, to_run, jobs[i].id(), to_string(out.status), r.describe(),
                r.wall_s, status_line());
   };
   auto idle = [&](size_t) {

@@ -6,13 +6,14 @@
 #include <vector>
 
 #include "core/common/log.hpp"
+#include "core/common/run_status.hpp"
 #include "eval/bench/job_plan.hpp"
 
 namespace vti::bench {
 
 struct JobOutcome {
   Job job;
-  std::string status;   ///< final status written to status.json: ok, TF, IF, crashed, timeout, n/a
+  RunStatus status = RunStatus::kNotAvailable;  ///< final status written to status.json
   bool skipped = false; ///< finished earlier, not rerun (resume)
   double wall_s = 0.0;
   std::string message;
@@ -37,6 +38,6 @@ std::vector<JobOutcome> run_jobs(const std::vector<Job>& jobs, const RunnerOptio
 
 /// Writes the final status after the process: keeps what the job wrote unless it crashed or
 /// hung, in which case status.json says so (with the exit code / signal and the log's tail).
-std::string finalize_status(const Job& job, bool timed_out, bool crashed, const std::string& how);
+RunStatus finalize_status(const Job& job, bool timed_out, bool crashed, const std::string& how);
 
 }  // namespace vti::bench

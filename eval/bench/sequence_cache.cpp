@@ -36,7 +36,7 @@ void ensure_sequences(const std::string& vti, const std::string& cache_root, con
     return std::make_unique<ChildProcess>(
         std::vector<std::string>{vti, "generate", "--sequence", missing[k], "--profile", profile, "--out",
                                  tmp_dir(k).string()},
-        log_path(k), 0.0);
+        log_path(k));
   };
   auto done = [&](size_t k, const ProcessResult& r) {
     const fs::path produced = tmp_dir(k) / missing[k];

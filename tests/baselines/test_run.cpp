@@ -96,7 +96,7 @@ TEST_F(BaselineRun, EverySystemRunsImportsAndEvaluatesThroughItsDefaultTemplate)
   for (const auto& [system, setup] : jobs) {
     SCOPED_TRACE(system + " " + setup_name(setup));
     const auto r = run(system, setup, "ok", "ok_" + system + "_" + setup_name(setup));
-    EXPECT_EQ(r.status, "ok") << r.message;
+    EXPECT_EQ(r.status, vti::RunStatus::kOk) << r.message;
     const json st = read_json(r.run_dir + "/status.json");
     EXPECT_EQ(st["status"], "ok");
     EXPECT_EQ(st["method"], find_adapter(system).method());
@@ -130,7 +130,7 @@ TEST_F(BaselineRun, TimeoutKillsTheProcessGroupAndKeepsThePartialTrajectory) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto r = run("rovtio", bl::Setup::kRgbTir, "hang", "timeout", ov);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_EQ(r.status, "timeout") << r.message;
+  EXPECT_EQ(r.status, vti::RunStatus::kTimeout) << r.message;
   EXPECT_LT(wall, 50.0);  // killed: the stand-in would otherwise sleep 60 s
   // Whatever the stand-in wrote before it hung is imported (how much depends on machine load).
   const std::string native = r.run_dir + "/work/rovtio_odometry.tum";
@@ -148,36 +148,36 @@ TEST_F(BaselineRun, TimeoutKillsTheProcessGroupAndKeepsThePartialTrajectory) {
 
 TEST_F(BaselineRun, CrashAndFailureAreCrashedWithTheReason) {
   const auto c = run("vins-fusion", bl::Setup::kStereoTir, "crash", "crash");
-  EXPECT_EQ(c.status, "crashed");
+  EXPECT_EQ(c.status, vti::RunStatus::kCrashed);
   EXPECT_NE(c.message.find("signal 6"), std::string::npos) << c.message;
   EXPECT_GT(c.poses, 0u);
   const auto f = run("okvis2", bl::Setup::kStereoTir, "fail", "fail");
-  EXPECT_EQ(f.status, "crashed");
+  EXPECT_EQ(f.status, vti::RunStatus::kCrashed);
   EXPECT_NE(f.message.find("exit code 3"), std::string::npos) << f.message;
 }
 
 TEST_F(BaselineRun, EmptyOutputIsIfAndTruncatedOrLostOutputIsTf) {
   const auto e = run("dmvio", bl::Setup::kMonoRgb, "empty", "empty");
-  EXPECT_EQ(e.status, "IF") << e.message;
+  EXPECT_EQ(e.status, vti::RunStatus::kInitFailure) << e.message;
   EXPECT_FALSE(read_json(e.run_dir + "/status.json")["initialised"].get<bool>());
   EXPECT_FALSE(fs::exists(e.run_dir + "/trajectory.tum"));
 
   const auto t = run("vins-fusion", bl::Setup::kStereoRgb, "truncate", "truncate");
-  EXPECT_EQ(t.status, "TF") << t.message;
+  EXPECT_EQ(t.status, vti::RunStatus::kTrackingFailure) << t.message;
   const json st = read_json(t.run_dir + "/status.json");
   EXPECT_TRUE(st["tracking_lost"].get<bool>());
   EXPECT_NEAR(st["lost_time_s"].get<double>(), 0.04 * (seq_->stamps.size() / 2 - 1), 1e-6);
   EXPECT_EQ(t.poses, seq_->stamps.size() / 2);  // the cut last line is dropped
 
   const auto l = run("orbslam3", bl::Setup::kStereoRgb, "lost", "lost");
-  EXPECT_EQ(l.status, "TF") << l.message;
+  EXPECT_EQ(l.status, vti::RunStatus::kTrackingFailure) << l.message;
   EXPECT_NE(l.message.find("gap"), std::string::npos);
 }
 
 TEST_F(BaselineRun, MissingBinaryIsNotAvailable) {
   ::setenv("VTI_STANDIN_SYSTEM", "okvis2", 1);
   const auto r = run_baseline("okvis2", bl::Setup::kStereoRgb, seq_->root, test::process_temp_dir("baselines_run_na"), options_);
-  EXPECT_EQ(r.status, "n/a");
+  EXPECT_EQ(r.status, vti::RunStatus::kNotAvailable);
   EXPECT_NE(r.message.find("VTI_OKVIS2_BINARY"), std::string::npos) << r.message;
   const json st = read_json(r.run_dir + "/status.json");
   EXPECT_EQ(st["status"], "n/a");
@@ -186,13 +186,13 @@ TEST_F(BaselineRun, MissingBinaryIsNotAvailable) {
 
   RunOverrides ov;
   ov.binary = "/nonexistent/okvis_app_synchronous";
-  EXPECT_EQ(run("okvis2", bl::Setup::kStereoRgb, "ok", "na2", ov).status, "n/a");
+  EXPECT_EQ(run("okvis2", bl::Setup::kStereoRgb, "ok", "na2", ov).status, vti::RunStatus::kNotAvailable);
 
   // The environment variable is honoured.
   ::setenv("VTI_ROVTIO_BINARY", standin_.c_str(), 1);
   ::setenv("VTI_STANDIN_SYSTEM", "rovtio", 1);
   const auto e = run_baseline("rovtio", bl::Setup::kRgbTir, seq_->root, test::process_temp_dir("baselines_run_env"), options_);
-  EXPECT_EQ(e.status, "ok") << e.message;
+  EXPECT_EQ(e.status, vti::RunStatus::kOk) << e.message;
 }
 
 TEST_F(BaselineRun, BadRequestsAreErrors) {
@@ -243,22 +243,22 @@ TEST(BaselineStatus, ClassificationAndSnapping) {
   ASSERT_EQ(snapped.size(), frames.size());
   EXPECT_EQ(snapped[7].t_ns, frames[7]);
   const auto ok = classify_output(snapped, frames, opt);
-  EXPECT_EQ(ok.status, "ok");
+  EXPECT_EQ(ok.status, vti::RunStatus::kOk);
   EXPECT_NEAR(*ok.init_time_s, 0.0, 1e-12);
   EXPECT_EQ(ok.frames_processed, 100);
 
-  EXPECT_EQ(classify_output({}, frames, opt).status, "IF");
-  EXPECT_EQ(classify_output(Trajectory(snapped.begin(), snapped.begin() + 1), frames, opt).status, "IF");
+  EXPECT_EQ(classify_output({}, frames, opt).status, vti::RunStatus::kInitFailure);
+  EXPECT_EQ(classify_output(Trajectory(snapped.begin(), snapped.begin() + 1), frames, opt).status, vti::RunStatus::kInitFailure);
   const auto early = classify_output(Trajectory(snapped.begin(), snapped.begin() + 60), frames, opt);
-  EXPECT_EQ(early.status, "TF");
+  EXPECT_EQ(early.status, vti::RunStatus::kTrackingFailure);
   EXPECT_NEAR(*early.lost_time_s, 59 * 0.04, 1e-9);
   EXPECT_EQ(early.frames_processed, 60);
   Trajectory gap(snapped.begin(), snapped.begin() + 20);
   gap.insert(gap.end(), snapped.begin() + 60, snapped.end());
-  EXPECT_EQ(classify_output(gap, frames, opt).status, "TF");
+  EXPECT_EQ(classify_output(gap, frames, opt).status, vti::RunStatus::kTrackingFailure);
   // Late initialisation is not a failure, but it is reported.
   const auto late = classify_output(Trajectory(snapped.begin() + 25, snapped.end()), frames, opt);
-  EXPECT_EQ(late.status, "ok");
+  EXPECT_EQ(late.status, vti::RunStatus::kOk);
   EXPECT_NEAR(*late.init_time_s, 1.0, 1e-9);
   // Duplicates: the last one written wins; far stamps are not snapped.
   Trajectory dup = {{frames[1], SE3(Quat::Identity(), Vec3(1, 0, 0))}, {frames[1], SE3(Quat::Identity(), Vec3(2, 0, 0))},

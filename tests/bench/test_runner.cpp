@@ -49,11 +49,11 @@ TEST(BenchRunner, CrashAndHangAreRecordedAndTheRestFinish) {
   o.quiet = true;
   const auto outcomes = run_jobs(jobs, o, copy_status, Logger::silent());
   ASSERT_EQ(outcomes.size(), 5u);
-  EXPECT_EQ(outcomes[0].status, "ok");
-  EXPECT_EQ(outcomes[1].status, "crashed");
-  EXPECT_EQ(outcomes[2].status, "timeout");
-  EXPECT_EQ(outcomes[3].status, "crashed");  // exit 0 without a status is not a success
-  EXPECT_EQ(outcomes[4].status, "ok");
+  EXPECT_EQ(outcomes[0].status, vti::RunStatus::kOk);
+  EXPECT_EQ(outcomes[1].status, vti::RunStatus::kCrashed);
+  EXPECT_EQ(outcomes[2].status, vti::RunStatus::kTimeout);
+  EXPECT_EQ(outcomes[3].status, vti::RunStatus::kCrashed);  // exit 0 without a status is not a success
+  EXPECT_EQ(outcomes[4].status, vti::RunStatus::kOk);
   EXPECT_LT(outcomes[2].wall_s, 10.0);
   const auto crash = config::read_json_file(jobs[1].run_dir + "/status.json");
   EXPECT_NE(crash["job_exit"].get<std::string>().find("signal 11"), std::string::npos);
@@ -76,7 +76,7 @@ TEST(BenchRunner, ResumeSkipsFinishedJobsUnlessForced) {
   EXPECT_TRUE(second[0].skipped);
   EXPECT_FALSE(second[1].skipped);
   EXPECT_TRUE(second[2].skipped);
-  EXPECT_EQ(second[0].status, "ok");
+  EXPECT_EQ(second[0].status, vti::RunStatus::kOk);
   auto lines = [&](const char* name) {
     std::ifstream in(root + "/count_" + name);
     int n = 0;

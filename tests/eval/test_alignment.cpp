@@ -40,9 +40,9 @@ TEST(EvalAlignment, PositionYawRecoversYawAndTranslationOnly) {
   // A roll/pitch error is not removed by a 4-DoF alignment, but is by SE(3).
   const auto tilted = from_tum_trajectory(test::transformed(test::helix(120), kT));
   EvalOptions o;
-  o.align = "posyaw";
+  o.align = AlignMode::kPosYaw;
   EXPECT_GT(evaluate(gt, tilted, o).ate_trans_m.rmse, 0.1);
-  o.align = "se3";
+  o.align = AlignMode::kSE3;
   EXPECT_LT(evaluate(gt, tilted, o).ate_trans_m.rmse, 1e-9);
 }
 
@@ -88,7 +88,7 @@ TEST(EvalInvariance, RigidTransformGivesZeroAteAndUnchangedRte) {
   EXPECT_EQ(a.n_rte_pairs, b.n_rte_pairs);
   // RTE needs no alignment at all: without it the moved estimate gives the same RTE.
   EvalOptions none;
-  none.align = "none";
+  none.align = AlignMode::kNone;
   const EvalResult c = evaluate(gt, est_moved, none);
   EXPECT_NEAR(a.rte_trans_m.rmse, c.rte_trans_m.rmse, 1e-9);
   EXPECT_GT(c.ate_trans_m.rmse, 1.0);  // but ATE is large without alignment

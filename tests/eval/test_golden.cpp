@@ -57,12 +57,12 @@ TEST(EvalGolden, TumFr1XyzSanity) {
   EXPECT_GT(r.coverage, 0.8);  // the ground truth starts ~3.5 s before the estimate
   // Alignment cannot make things worse than none at all.
   EvalOptions none;
-  none.align = "none";
+  none.align = AlignMode::kNone;
   const EvalResult n = evaluate_files(dir + "/freiburg1_xyz-groundtruth.txt", dir + "/freiburg1_xyz-rgbdslam.txt", none);
   EXPECT_LE(r.ate_trans_m.rmse, n.ate_trans_m.rmse + 1e-12);
   // Sim(3) minimises over a superset of SE(3).
   EvalOptions sim;
-  sim.align = "sim3";
+  sim.align = AlignMode::kSim3;
   const EvalResult s = evaluate_files(dir + "/freiburg1_xyz-groundtruth.txt", dir + "/freiburg1_xyz-rgbdslam.txt", sim);
   EXPECT_LE(s.ate_trans_m.rmse, r.ate_trans_m.rmse + 1e-12);
 }

@@ -1,6 +1,7 @@
 #include <cmath>
 
 #include "core/common/error.hpp"
+#include "core/config/config.hpp"
 #include "eval/evaluate.hpp"
 #include "eval/metrics.hpp"
 #include "tests/support/test_support.hpp"
@@ -53,7 +54,7 @@ TEST(EvalAnalytic, ConstantHeadingDriftGivesRtePerMetre) {
   const auto gt = straight([](double x) { return SE3(Quat::Identity(), Vec3(x, 0, 0)); });
   const auto est = straight([&](double x) { return SE3(Quat::Identity(), Vec3(x, c * x, 0)); });
   EvalOptions o;
-  o.align = "none";  // a straight line leaves the rotation about it unobservable
+  o.align = AlignMode::kNone;  // a straight line leaves the rotation about it unobservable
   const EvalResult r = evaluate(gt, est, o);
   // Estimate steps are 0.125 * sqrt(1 + c^2) > 0.125 m, so every 8th pose closes 1 m: pairs
   // (8, 16), ..., (152, 160), each spanning 1 m of ground truth.
@@ -73,13 +74,13 @@ TEST(EvalAnalytic, ConstantYawDriftGivesRotationRtePerMetre) {
   const auto gt = straight([](double x) { return SE3(Quat::Identity(), Vec3(x, 0, 0)); });
   const auto est = straight([&](double x) { return SE3(so3::exp_quat(Vec3(0, 0, k * x)), Vec3(x, 0, 0)); });
   EvalOptions o;
-  o.align = "none";
+  o.align = AlignMode::kNone;
   const EvalResult r = evaluate(gt, est, o);
   EXPECT_NEAR(r.rte_rot_deg.rmse, k_deg_per_m, 1e-9);
   EXPECT_NEAR(r.rte_rot_deg.max, k_deg_per_m, 1e-9);
   EXPECT_EQ(r.n_rte_pairs, 19u);
   // By frames: 4-frame pairs span 0.5 m, half the angle.
-  o.delta_unit = "f";
+  o.delta_unit = DeltaUnit::kFrames;
   o.delta = 4;
   const EvalResult f = evaluate(gt, est, o);
   EXPECT_EQ(f.n_rte_pairs, 40u);
@@ -88,13 +89,24 @@ TEST(EvalAnalytic, ConstantYawDriftGivesRotationRtePerMetre) {
 
 TEST(EvalOptionsTest, FractionalFrameDeltaIsAnError) {
   EvalOptions o;
-  o.delta_unit = "f";
+  o.delta_unit = DeltaUnit::kFrames;
   o.delta = 2.5;
   EXPECT_THROW(o.validate(), Error);
   o.delta = 2;
   EXPECT_NO_THROW(o.validate());
-  o.align = "bogus";
-  EXPECT_THROW(o.validate(), Error);
+}
+
+TEST(EvalOptionsTest, EnumsRoundTripThroughTheConfigAndRejectUnknownWords) {
+  EvalOptions o;
+  config::apply_json(o, {{"align", "posyaw"}, {"delta_unit", "f"}, {"delta", 3}}, "eval.json");
+  EXPECT_EQ(o.align, AlignMode::kPosYaw);
+  EXPECT_EQ(o.delta_unit, DeltaUnit::kFrames);
+  const auto j = config::to_json(o);
+  EXPECT_EQ(j["align"], "posyaw");
+  EXPECT_EQ(j["delta_unit"], "f");
+  EvalOptions bad;
+  EXPECT_THROW(config::apply_json(bad, {{"align", "bogus"}}, "eval.json"), Error);
+  EXPECT_THROW(config::apply_json(bad, {{"delta_unit", "km"}}, "eval.json"), Error);
 }
 
 }  // namespace vti::eval

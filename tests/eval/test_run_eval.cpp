@@ -58,7 +58,7 @@ TEST(EvalRun, FailedRunsKeepTheirStatusAndCarryNoNumbers) {
 TEST(EvalRun, MissingStatusIsCrashedAndMalformedStatusIsAnError) {
   const std::string dir = vti::test::temp_dir("eval_run_crash");
   const std::string gt = test::write_temp_tum(dir, "gt.tum", test::helix(100));
-  EXPECT_EQ(evaluate_run(dir, gt).status.status, "crashed");
+  EXPECT_EQ(evaluate_run(dir, gt).status.status, vti::RunStatus::kCrashed);
   std::ofstream(dir + "/status.json") << R"({"status": "fine"})";
   try {
     evaluate_run(dir, gt);
