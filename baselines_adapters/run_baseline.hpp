@@ -12,6 +12,7 @@
 #include "baselines_adapters/baseline.hpp"
 #include "baselines_adapters/options.hpp"
 #include "core/common/log.hpp"
+#include "core/common/run_status.hpp"
 
 namespace vti::baselines {
 

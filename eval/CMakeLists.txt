@@ -5,7 +5,7 @@ if(NOT TARGET fmt::fmt)
 endif()
 vti_add_library(vti_eval
   SOURCES stats.cpp trajectory_data.cpp association.cpp alignment.cpp metrics.cpp evaluate.cpp run_status.cpp run_eval.cpp
-    groups.cpp results.cpp tables.cpp plot.cpp figures.cpp report.cpp
+    groups.cpp seeds.cpp results.cpp cells.cpp tables.cpp paper_results.cpp landscape_results.cpp claims.cpp plot.cpp figures.cpp report.cpp
   DEPS vti_common vti_config vti_geometry vti_io fmt::fmt opencv_core opencv_imgproc opencv_imgcodecs)
 target_include_directories(vti_eval PUBLIC ${OpenCV_INCLUDE_DIRS})
 

@@ -7,10 +7,18 @@ namespace vti::eval {
 GroupRegistry GroupRegistry::defaults() {
   GroupRegistry r;
   r.groups_ = {"Mono RGB", "Stereo RGB", "Stereo TIR", "Cross-spectral", "Other"};
-  r.add({"mono-rgb", "Mono RGB", "Ours (mono RGB)"});
-  r.add({"stereo-rgb", "Stereo RGB", "Ours (stereo RGB)"});
-  r.add({"stereo-tir", "Stereo TIR", "Ours (stereo TIR)"});
-  r.add({"cross", "Cross-spectral", "Ours"});
+  r.add({"dmvio-mono-rgb", "Mono RGB", "DM-VIO"});
+  r.add({"mono-rgb", "Mono RGB", "Ours (mono RGB)", true, true});
+  for (const char* setup : {"stereo-rgb", "stereo-tir"}) {
+    const std::string group = std::string(setup) == "stereo-rgb" ? "Stereo RGB" : "Stereo TIR";
+    r.add({std::string("vins-fusion-") + setup, group, "VINS-Fusion"});
+    r.add({std::string("orbslam3-") + setup, group, "ORB-SLAM3"});
+    r.add({std::string("okvis2-") + setup, group, "OKVIS2"});
+    r.add({std::string("openvins-") + setup, group, "OpenVINS"});
+    r.add({setup, group, std::string("Ours (") + (group == "Stereo RGB" ? "stereo RGB" : "stereo TIR") + ")", true, true});
+  }
+  r.add({"rovtio-rgb-tir", "Cross-spectral", "ROVTIO"});
+  r.add({"cross", "Cross-spectral", "Ours", true, true});
   r.add({"cross-no-srw", "Cross-spectral", "Ours w/o SRW", false});
   r.add({"cross-no-priors", "Cross-spectral", "Ours w/o priors", false});
   r.add({"cross-rgb-only", "Mono RGB", "Ours (RGB only)", false});
@@ -55,6 +63,12 @@ std::vector<ConfigEntry> ablation_entries() {
           {"cross-no-srw", "SRW ablation", "w/o SRW"},
           {"cross-no-priors", "SRW ablation", "w/o priors"},
           {"cross-rgb-only", "SRW ablation", "RGB only"}};
+}
+
+int ablation_sequence_rank(const std::string& sequence) {
+  if (sequence == "DAY-OUT") return 0;
+  if (sequence == "GLARE-OUT") return 1;
+  return 2 + sequence_rank(sequence);
 }
 
 int sequence_rank(const std::string& sequence) {

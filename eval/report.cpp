@@ -6,7 +6,9 @@
 
 #include "core/common/error.hpp"
 #include "core/config/config.hpp"
+#include "eval/claims.hpp"
 #include "eval/figures.hpp"
+#include "eval/landscape_results.hpp"
 #include "eval/plot.hpp"
 #include "eval/results.hpp"
 
@@ -86,10 +88,16 @@ ReportSummary write_report(const std::string& results_dir, const std::string& ou
   emit("results.md", render_markdown(main_table, results, options.table) + problems);
   emit("results.tex", render_latex(main_table, results, options.table));
   const MetricTable ablation = build_ablation_table(results);
-  if (!ablation.empty()) {
-    emit("ablation.md", render_markdown(ablation, results, options.table));
-    emit("ablation.tex", render_latex(ablation, results, options.table));
-  }
+  emit("ablation.md", render_markdown(ablation, results, options.table));
+  emit("ablation.tex", render_latex(ablation, results, options.table));
+  const LandscapeSet landscapes = gather_landscapes((fs::path(results_dir) / "landscapes").string());
+  for (const auto& w : landscapes.warnings) summary.warnings.push_back(w);
+  emit("landscapes.md", render_landscape_markdown(landscapes, options.table.precision));
+  if (write_landscape_figure(landscapes, (out / "landscapes.png").string())) summary.files.push_back("landscapes.png");
+  const ClaimInputs inputs{results, landscapes};
+  const auto claims = evaluate_claims(paper_claims(), inputs);
+  emit("claims.md", render_claims_markdown(claims, inputs));
+  emit("claims_summary.md", render_claims_summary(claims));
   emit("runtime.md", render_runtime_markdown(results, registry));
   emit("runtime.tex", render_runtime_latex(results, registry));
   emit("results.csv", render_csv(results));

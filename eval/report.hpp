@@ -26,8 +26,9 @@ struct ReportSummary {
   std::vector<std::string> warnings;  ///< every missing/malformed input and skipped figure
 };
 
-/// Writes results.md, results.tex, ablation.md/.tex (when ablation runs exist), runtime.md/.tex,
-/// results.csv, warnings.txt and plots/<sequence>_{trajectories,ate_trans}.png into `out_dir`.
+/// Writes results.md/.tex, ablation.md/.tex, runtime.md/.tex, results.csv, landscapes.md (and
+/// landscapes.png when <results_dir>/landscapes holds any), claims.md, claims_summary.md,
+/// warnings.txt and plots/<sequence>_{trajectories,ate_trans}.png into `out_dir`.
 ReportSummary write_report(const std::string& results_dir, const std::string& out_dir, const ReportOptions& options,
                            GroupRegistry registry = GroupRegistry::defaults(), Logger& log = Logger::silent());
 

@@ -7,6 +7,8 @@
 #include "core/common/error.hpp"
 #include "core/config/config.hpp"
 #include "eval/run_status.hpp"
+#include "eval/landscape_results.hpp"
+#include "eval/seeds.hpp"
 
 namespace fs = std::filesystem;
 
@@ -28,6 +30,14 @@ const RunRecord* ResultsSet::find(const std::string& config, const std::string& 
   for (const auto& r : runs)
     if (r.config == config && r.sequence == sequence) return &r;
   return nullptr;
+}
+
+std::vector<const RunRecord*> ResultsSet::find_all(const std::string& config, const std::string& sequence) const {
+  std::vector<const RunRecord*> out;
+  for (const auto& r : runs)
+    if (r.config == config && r.sequence == sequence) out.push_back(&r);
+  std::stable_sort(out.begin(), out.end(), [](const RunRecord* a, const RunRecord* b) { return a->seed < b->seed; });
+  return out;
 }
 
 std::vector<std::string> ResultsSet::sequences() const {
@@ -89,7 +99,8 @@ ResultsSet gather_results(const std::string& dir, GroupRegistry& registry) {
   std::vector<fs::path> configs;
   // Hidden folders (the sequence cache's temporaries) and table output folders are not configs.
   for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_directory() && e.path().filename().string()[0] != '.' && !fs::exists(e.path() / kTablesMarker))
+    if (e.is_directory() && e.path().filename().string()[0] != '.' && !fs::exists(e.path() / kTablesMarker) &&
+        !fs::exists(e.path() / kLandscapesMarker))
       configs.push_back(e.path());
   std::sort(configs.begin(), configs.end());
   for (const auto& cdir : configs) {
@@ -100,7 +111,9 @@ ResultsSet gather_results(const std::string& dir, GroupRegistry& registry) {
     for (const auto& sdir : seqs) {
       RunRecord r;
       r.config = cdir.filename().string();
-      r.sequence = sdir.filename().string();
+      const SeededName name = split_seeded_name(sdir.filename().string());
+      r.sequence = name.sequence;
+      r.seed = name.seed;
       r.dir = sdir.string();
       const std::string status_file = (sdir / "status.json").string();
       const std::string eval_file = (sdir / "eval.json").string();

@@ -2,6 +2,7 @@
 // A results tree <DIR>/<config>/<sequence>/{eval.json, status.json, stats.json}, gathered into
 // typed records. Every missing or malformed file becomes a warning (and is counted): nothing is
 // dropped silently.
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -19,7 +20,8 @@ constexpr const char* kTablesMarker = ".vti-tables";
 
 /// One run as the tables see it.
 struct RunRecord {
-  std::string config, sequence, dir;
+  std::string config, sequence, dir;  ///< sequence: without the seed suffix (eval/seeds.hpp)
+  uint64_t seed = 1;                  ///< the seed the sequence was generated with
   RunStatus status = RunStatus::kNotAvailable;
   std::string method, group, label;
   bool has_metrics = false;
@@ -39,7 +41,10 @@ struct RunRecord {
 struct ResultsSet {
   std::vector<RunRecord> runs;
   std::vector<std::string> warnings;  ///< one per missing/malformed file or unusable run
+  /// The first run of (config, sequence), any seed; nullptr when none.
   const RunRecord* find(const std::string& config, const std::string& sequence) const;
+  /// Every seed's run of (config, sequence), in seed order.
+  std::vector<const RunRecord*> find_all(const std::string& config, const std::string& sequence) const;
   std::vector<std::string> sequences() const;  ///< paper order first
 };
 

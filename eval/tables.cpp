@@ -1,5 +1,7 @@
 #include "eval/tables.hpp"
 
+#include "eval/cells.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -19,13 +21,17 @@ const std::vector<MetricRow>& metric_rows() {
   return rows;
 }
 
-/// Columns for the configs present, grouped (group order, then registry order, then name).
+/// Columns for the configs present and the layout's fixed ones, grouped (group order, then
+/// registry order, then name).
 static std::vector<TableColumn> ordered_columns(const ResultsSet& results, const GroupRegistry& registry,
                                                 bool main_table_only) {
   std::map<std::string, TableColumn> cols;
   for (const auto& r : results.runs)
     if (!cols.count(r.config) && (!main_table_only || registry.lookup(r.config).main_table))
       cols[r.config] = {r.config, r.group, r.label};
+  if (main_table_only)
+    for (const auto& e : registry.entries())
+      if (e.always && e.main_table && !cols.count(e.config)) cols[e.config] = {e.config, e.group, e.label};
   std::vector<TableColumn> out;
   for (const auto& [k, c] : cols) out.push_back(c);
   std::stable_sort(out.begin(), out.end(), [&](const TableColumn& a, const TableColumn& b) {
@@ -55,16 +61,12 @@ MetricTable build_main_table(const ResultsSet& results, const GroupRegistry& reg
 MetricTable build_ablation_table(const ResultsSet& results) {
   MetricTable t;
   t.title = "SRW ablation";
-  std::set<std::string> present;
-  for (const auto& r : results.runs) present.insert(r.config);
-  for (const auto& e : ablation_entries())
-    if (present.count(e.config)) t.columns.push_back({e.config, e.group, e.label});
-  std::set<std::string> seqs;
-  for (const auto& r : results.runs)
-    for (const auto& c : t.columns)
-      if (r.config == c.config) seqs.insert(r.sequence);
-  for (const auto& s : results.sequences())
-    if (seqs.count(s)) t.sequences.push_back(s);
+  for (const auto& e : ablation_entries()) t.columns.push_back({e.config, e.group, e.label});
+  // Every sequence of the run, so a variant not run yet shows as such; Table V's pair first.
+  t.sequences = results.sequences();
+  std::stable_sort(t.sequences.begin(), t.sequences.end(), [](const std::string& a, const std::string& b) {
+    return ablation_sequence_rank(a) < ablation_sequence_rank(b);
+  });
   return t;
 }
 
@@ -97,23 +99,18 @@ struct Cell {
   int rank = 0;
 };
 
-/// Cells of one (sequence, metric) row across the table's columns.
+/// Cells of one (sequence, metric) row across the table's columns; over seeds, only cells with
+/// a number for every seed are ranked.
 std::vector<Cell> row_cells(const MetricTable& t, const ResultsSet& results, const std::string& seq,
-                            const MetricRow& m, int precision) {
+                            const MetricRow& m, int precision, CellMarkup markup) {
   std::vector<double> v(t.columns.size(), 0.0);
   std::vector<bool> has(t.columns.size(), false);
   std::vector<Cell> cells(t.columns.size());
   for (size_t c = 0; c < t.columns.size(); ++c) {
-    const RunRecord* r = results.find(t.columns[c].config, seq);
-    if (!r) {
-      cells[c].text = "-";
-    } else if (r->has_metrics) {
-      v[c] = r->*(m.field);
-      has[c] = std::isfinite(v[c]);
-      cells[c].text = has[c] ? fmt::format("{:.{}f}", v[c], precision) : "n/a";
-    } else {
-      cells[c].text = r->status_cell();
-    }
+    const CellStats s = cell_stats(results, t.columns[c].config, seq, m.field);
+    cells[c].text = cell_text(s, precision, markup);
+    has[c] = s.complete();
+    v[c] = s.mean;
   }
   const auto ranks = rank_row(v, has, precision);
   for (size_t c = 0; c < cells.size(); ++c) cells[c].rank = ranks[c];
@@ -139,9 +136,18 @@ std::string md_escape(const std::string& s) {
   return out;
 }
 
-std::string status_legend() {
-  return "TF: tracking failure; IF: initialisation failure; crash: the run crashed; timeout: the run timed out; "
-         "n/a: no result (see warnings); -: not run.";
+std::string status_legend(bool latex) {
+  return std::string("TF: tracking failure; IF: initialisation failure; crash: the run crashed; timeout: the run "
+                     "timed out; n/a: no result (e.g. a baseline not installed; see warnings); not run: no run "
+                     "folder. Several seeds: mean ") +
+         (latex ? "$\\pm$" : "±") +
+         " sample standard deviation; (k/n; TF): k of n seeds have a number, their mean is shown and not ranked.";
+}
+
+int seed_count(const ResultsSet& results) {
+  std::set<uint64_t> seeds;
+  for (const auto& r : results.runs) seeds.insert(r.seed);
+  return static_cast<int>(seeds.size());
 }
 
 std::string protocol_note(const ResultsSet& results) {
@@ -168,7 +174,7 @@ std::string render_markdown(const MetricTable& t, const ResultsSet& results, con
     for (const auto& m : metric_rows()) {
       out += "| " + (first ? "**" + md_escape(seq) + "**" : std::string()) + " | " + m.name + " |";
       first = false;
-      for (const auto& cell : row_cells(t, results, seq, m, o.precision)) {
+      for (const auto& cell : row_cells(t, results, seq, m, o.precision, CellMarkup::kMarkdown)) {
         std::string s = cell.text;
         if (cell.rank == 1) s = "**" + s + "**";
         if (cell.rank == 2) s = "<u>" + s + "</u>";
@@ -177,8 +183,9 @@ std::string render_markdown(const MetricTable& t, const ResultsSet& results, con
       out += "\n";
     }
   }
-  out += "\nRMSE over the sequence; per row best in **bold**, second <u>underlined</u>. " + status_legend() +
-         " Protocol: " + protocol_note(results) + ".\n";
+  out += "\nRMSE over the sequence; per row best in **bold**, second <u>underlined</u>. " + status_legend(false) +
+         " Seeds in this tree: " + std::to_string(seed_count(results)) + ". Protocol: " + protocol_note(results) +
+         ".\n";
   return out;
 }
 
@@ -229,8 +236,8 @@ std::string render_latex(const MetricTable& t, const ResultsSet& results, const 
       out += first ? "\\multirow{4}{*}{" + latex_escape(seq) + "}" : std::string();
       first = false;
       out += " & " + latex_escape(m.name);
-      for (const auto& cell : row_cells(t, results, seq, m, o.precision)) {
-        std::string s = latex_escape(cell.text);
+      for (const auto& cell : row_cells(t, results, seq, m, o.precision, CellMarkup::kLatex)) {
+        std::string s = cell.text;  // numbers, status words and $\pm$: nothing to escape
         if (cell.rank == 1) s = "\\textbf{" + s + "}";
         if (cell.rank == 2) s = "\\underline{" + s + "}";
         out += " & " + s;
@@ -239,8 +246,9 @@ std::string render_latex(const MetricTable& t, const ResultsSet& results, const 
     }
     out += si + 1 < t.sequences.size() ? "\\midrule\n" : "\\bottomrule\n";
   }
-  out += "\\end{tabular}\n\\\\[2pt]{\\footnotesize " + latex_escape(status_legend()) + " Protocol: " +
-         latex_escape(protocol_note(results)) + ".}\n\\end{table*}\n";
+  out += "\\end{tabular}\n\\\\[2pt]{\\footnotesize " + status_legend(true) + " Seeds in this tree: " +
+         std::to_string(seed_count(results)) + ". Protocol: " + latex_escape(protocol_note(results)) +
+         ".}\n\\end{table*}\n";
   return out;
 }
 
@@ -270,14 +278,30 @@ struct RuntimeAgg {
   double p95() const { return p95_sum / count; }
 };
 
-/// config -> module -> aggregate, in table column order.
-std::vector<std::pair<std::string, std::map<std::string, RuntimeAgg>>> runtime_by_config(
-    const ResultsSet& results, const GroupRegistry& registry) {
-  std::vector<std::pair<std::string, std::map<std::string, RuntimeAgg>>> out;
+std::string run_mode(const RunRecord& r) {
+  if (!r.stats || !r.stats->contains("mode") || !(*r.stats)["mode"].is_string()) return "unknown mode";
+  return (*r.stats)["mode"].get<std::string>();
+}
+
+/// One runtime block: a configuration's runs of one mode (real-time first).
+struct RuntimeBlock {
+  std::string label, mode;
+  std::map<std::string, RuntimeAgg> mods;
+};
+
+/// (config, mode) -> module -> aggregate, in table column order.
+std::vector<RuntimeBlock> runtime_by_config(const ResultsSet& results, const GroupRegistry& registry) {
+  std::vector<RuntimeBlock> out;
   for (const auto& c : ordered_columns(results, registry, false)) {
+    std::set<std::string> modes;
+    for (const auto& r : results.runs)
+      if (r.config == c.config) modes.insert(run_mode(r));
+    std::vector<std::string> ordered(modes.begin(), modes.end());
+    std::stable_partition(ordered.begin(), ordered.end(), [](const std::string& m) { return m == "realtime"; });
+    for (const auto& mode : ordered) {
     std::map<std::string, RuntimeAgg> mods;
     for (const auto& r : results.runs) {
-      if (r.config != c.config || !r.stats || !r.stats->contains("latency")) continue;
+      if (r.config != c.config || run_mode(r) != mode || !r.stats || !r.stats->contains("latency")) continue;
       for (const auto& [key, label] : runtime_modules()) {
         const auto& lat = (*r.stats)["latency"];
         if (!lat.contains(key)) continue;
@@ -292,9 +316,35 @@ std::vector<std::pair<std::string, std::map<std::string, RuntimeAgg>>> runtime_b
         ++a.runs;
       }
     }
-    if (!mods.empty()) out.push_back({c.label, mods});
+    if (!mods.empty()) out.push_back({c.label, mode, mods});
+    }
   }
   return out;
+}
+
+std::string mode_note(const std::string& mode) {
+  if (mode == "realtime") return "real-time runs (frames replayed at camera rate, matching asynchronous)";
+  if (mode == "blocking") return "blocking runs (every stage waits for the previous one; not the paper's timing)";
+  return mode + " runs";
+}
+
+/// The paper's Table VI (DAY-OUT, Core i9 2.5 GHz + RTX 4080), for reference beside ours.
+struct PaperRuntime {
+  const char* key;
+  double mean, median, p95;
+};
+const std::vector<PaperRuntime>& paper_runtime() {
+  static const std::vector<PaperRuntime> t = {{"preprocess", 11.29, 10.26, 16.63},
+                                              {"frontend_tracking", 7.19, 6.69, 10.43},
+                                              {"window_optimisation", 72.87, 75.24, 98.04},
+                                              {"async_matching", 107.64, 106.48, 118.06},
+                                              {"pose_output_period", 40.00, 40.00, 40.56}};
+  return t;
+}
+const PaperRuntime* paper_runtime_of(const std::string& key) {
+  for (const auto& p : paper_runtime())
+    if (key == p.key) return &p;
+  return nullptr;
 }
 
 const char* kRuntimeNote =
@@ -307,21 +357,27 @@ std::string render_runtime_markdown(const ResultsSet& results, const GroupRegist
   std::string out = "## Runtime per module (ms)\n\n";
   const auto data = runtime_by_config(results, registry);
   if (data.empty()) return out + "(no stats.json with latency found)\n";
-  for (const auto& [label, mods] : data) {
-    out += "### " + md_escape(label) + "\n\n| Module | Mean | Median | P95 | Samples | Runs |\n|---|---:|---:|---:|---:|---:|\n";
+  for (const auto& [label, mode, mods] : data) {
+    out += "### " + md_escape(label) + ": " + mode_note(mode) +
+           "\n\n| Module | Mean | Median | P95 | Samples | Runs | Paper (mean / median / P95) |\n"
+           "|---|---:|---:|---:|---:|---:|---:|\n";
     for (const auto& [key, name] : runtime_modules()) {
+      const PaperRuntime* p = paper_runtime_of(key);
+      const std::string paper = p ? fmt::format("{:.2f} / {:.2f} / {:.2f}", p->mean, p->median, p->p95) : "-";
       auto it = mods.find(key);
       if (it == mods.end() || !it->second.any()) {
-        out += "| " + name + " | n/a | n/a | n/a | 0 | 0 |\n";
+        out += "| " + name + " | n/a | n/a | n/a | 0 | 0 | " + paper + " |\n";
         continue;
       }
       const auto& a = it->second;
-      out += fmt::format("| {} | {:.2f} | {:.2f} | {:.2f} | {:.0f} | {} |\n", name, a.mean(), a.median(), a.p95(),
-                         a.count, a.runs);
+      out += fmt::format("| {} | {:.2f} | {:.2f} | {:.2f} | {:.0f} | {} | {} |\n", name, a.mean(), a.median(), a.p95(),
+                         a.count, a.runs, paper);
     }
     out += "\n";
   }
-  out += std::string(kRuntimeNote) + "\n";
+  out += std::string(kRuntimeNote) +
+         " Paper: Table VI, on DAY-OUT (Core i9 2.5 GHz, RTX 4080, MINIMA matcher on the GPU); ours on this "
+         "machine, all sequences of the run.\n";
   return out;
 }
 
@@ -335,8 +391,8 @@ std::string render_runtime_latex(const ResultsSet& results, const GroupRegistry&
   out += "\\begin{tabular}{" + colspec + "}\n\\toprule\n";
   int col = 2;
   std::string rules;
-  for (const auto& [label, mods] : data) {
-    out += fmt::format(" & \\multicolumn{{3}}{{c}}{{{}}}", latex_escape(label));
+  for (const auto& [label, mode, mods] : data) {
+    out += fmt::format(" & \\multicolumn{{3}}{{c}}{{{} ({})}}", latex_escape(label), latex_escape(mode));
     rules += fmt::format("\\cmidrule(lr){{{}-{}}}", col, col + 2);
     col += 3;
   }
@@ -345,7 +401,7 @@ std::string render_runtime_latex(const ResultsSet& results, const GroupRegistry&
   out += " \\\\\n\\midrule\n";
   for (const auto& [key, name] : runtime_modules()) {
     out += latex_escape(name);
-    for (const auto& [label, mods] : data) {
+    for (const auto& [label, mode, mods] : data) {
       auto it = mods.find(key);
       if (it == mods.end() || !it->second.any()) {
         out += " & n/a & n/a & n/a";
@@ -367,14 +423,14 @@ std::string render_csv(const ResultsSet& results) {
     return out + "\"";
   };
   std::string out =
-      "config,method,group,sequence,status,cell,ate_rot_rmse_deg,ate_trans_rmse_m,rte_rot_rmse_deg,rte_trans_rmse_m,"
+      "config,method,group,sequence,seed,status,cell,ate_rot_rmse_deg,ate_trans_rmse_m,rte_rot_rmse_deg,rte_trans_rmse_m,"
       "n_matched_poses,n_rte_pairs,delta,delta_unit,align";
   for (const auto& [key, name] : runtime_modules())
     out += "," + key + "_count," + key + "_mean_ms," + key + "_median_ms," + key + "_p95_ms";
   out += ",fps,peak_rss_mb,wall_s,mode,note\n";
   auto num = [](double v) { return fmt::format("{:.9g}", v); };
   for (const auto& r : results.runs) {
-    out += q(r.config) + "," + q(r.label) + "," + q(r.group) + "," + q(r.sequence) + "," + q(to_string(r.status)) + ",";
+    out += q(r.config) + "," + q(r.label) + "," + q(r.group) + "," + q(r.sequence) + "," + std::to_string(r.seed) + "," + q(to_string(r.status)) + ",";
     out += (r.has_metrics ? std::string("value") : r.status_cell());
     if (r.has_metrics) {
       out += "," + num(r.ate_rot_deg) + "," + num(r.ate_trans_m) + "," + num(r.rte_rot_deg) + "," + num(r.rte_trans_m) +

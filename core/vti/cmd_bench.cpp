@@ -29,15 +29,18 @@ std::vector<std::string> split_list(const std::string& s) {
 void add_bench_command(CLI::App& app, Action* action) {
   auto* cmd = app.add_subcommand("bench", "Run every (sequence, configuration) job, evaluate it and build the tables");
   struct Args {
-    std::string profile = "quick", sequences = "all", configs = "all", baselines, out, seq_root, config_dir;
+    std::string profile = "quick", sequences = "all", configs = "all", baselines, out, seq_root, config_dir, seeds;
     int jobs = 0;
     double timeout = 0;
-    bool force = false, list_jobs = false, no_tables = false;
+    bool force = false, list_jobs = false, no_tables = false, no_landscapes = false;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("--profile", args->profile, "smoke | quick | full")->check(CLI::IsMember({"smoke", "quick", "full"}));
   cmd->add_option("--sequences", args->sequences, "all, or a comma list (DAY-OUT,NIGHT-OUT,...)");
   cmd->add_option("--configs", args->configs, "all (every config in configs/ that exists), none, or a comma list");
+  cmd->add_option("--seeds", args->seeds,
+                  "comma list of generator seeds (default 1): each sequence is generated and run per seed, the "
+                  "tables give mean and spread");
   cmd->add_option("--baselines", args->baselines, "comma list of baseline systems (name or name:setup), or all");
   cmd->add_option("--jobs", args->jobs, "jobs run in parallel (default: number of cores)")->check(CLI::Range(1, 256));
   cmd->add_option("--out", args->out, "results root (default <repo>/results); runs go to <out>/<profile>/...");
@@ -47,6 +50,7 @@ void add_bench_command(CLI::App& app, Action* action) {
   cmd->add_flag("--force", args->force, "rerun jobs that already finished");
   cmd->add_flag("--list-jobs", args->list_jobs, "print one self-contained shell command per job and exit");
   cmd->add_flag("--no-tables", args->no_tables, "do not build tables (for distributed jobs)");
+  cmd->add_flag("--no-landscapes", args->no_landscapes, "do not compute the residual landscapes");
   cmd->callback([action, args] {
     *action = [args]() -> int {
       bench::BenchOptions o;
@@ -61,6 +65,18 @@ void add_bench_command(CLI::App& app, Action* action) {
       o.force = args->force;
       o.job_timeout_s = args->timeout;
       o.tables = !args->no_tables;
+      o.landscapes = !args->no_landscapes;
+      for (const auto& s : split_list(args->seeds)) {
+        size_t used = 0;
+        unsigned long long v = 0;
+        try {
+          v = std::stoull(s, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != s.size() || s[0] == '-') throw Error("expected a comma list of seeds, got '" + s + "'", {"", 0, "--seeds"});
+        o.seeds.push_back(v);
+      }
       Logger log(LogLevel::kInfo);
       if (args->list_jobs) {
         for (const auto& line : bench::list_job_commands(o, bench::plan_jobs(o))) std::cout << line << "\n";

@@ -30,7 +30,7 @@ int run_eval(const EvalArgs& a) {
     const auto j = r.to_json();
     if (a.json) std::printf("%s\n", j.dump(2).c_str());
     else if (r.evaluated) std::printf("%s", r.result->summary().c_str());
-    else std::printf("run %s: status %s, not evaluated%s%s\n", a.run.c_str(), r.status.status.c_str(),
+    else std::printf("run %s: status %s, not evaluated%s%s\n", a.run.c_str(), to_string(r.status.status),
                      r.error.empty() ? "" : ": ", r.error.c_str());
     std::fprintf(stderr, "wrote %s/eval.json\n", a.run.c_str());
     if (!a.out.empty()) config::write_json_file(a.out, j);

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <map>
 
+#include "eval/bench/landscapes.hpp"
 #include "eval/bench/process.hpp"
 #include "eval/bench/sequence_cache.hpp"
 
@@ -20,11 +21,18 @@ BenchSummary run_benchmark(const BenchOptions& o, Logger& log) {
   if (jobs.empty()) {
     log.warn("bench: no jobs (no configs or baselines selected)");
   }
-  // Only sequences that some unfinished job needs are generated.
-  std::vector<std::string> needed;
-  for (const auto& j : jobs)
-    if ((o.force || !job_finished(j)) && std::find(needed.begin(), needed.end(), j.sequence) == needed.end())
-      needed.push_back(j.sequence);
+  // Only sequences that some unfinished job or missing landscape needs are generated.
+  std::vector<SequenceRequest> needed, benchmarked;
+  auto add = [](std::vector<SequenceRequest>& v, const SequenceRequest& r) {
+    if (std::find(v.begin(), v.end(), r) == v.end()) v.push_back(r);
+  };
+  for (const auto& j : jobs) {
+    add(benchmarked, j.request());
+    if (o.force || !job_finished(j)) add(needed, j.request());
+  }
+  if (o.landscapes)
+    for (const auto& r : benchmarked)
+      if (o.force || !fs::exists(fs::path(landscapes_dir(o)) / r.folder() / "landscape.json")) add(needed, r);
   ensure_sequences(vti, o.sequences_root, o.profile, needed, o.jobs, log);
 
   RunnerOptions ro;
@@ -38,6 +46,12 @@ BenchSummary run_benchmark(const BenchOptions& o, Logger& log) {
   std::string line;
   for (const auto& [status, n] : counts) line += fmt::format("{}{}: {}", line.empty() ? "" : ", ", status, n);
   log.info("bench: job statuses: {}", line.empty() ? "none" : line);
+
+  if (o.landscapes && !benchmarked.empty()) {
+    const LandscapeRunSummary ls = run_landscapes(vti, o, benchmarked, log);
+    log.info("bench: landscapes: {} computed ({:.1f} s of child time), {} cached, {} failed", ls.computed, ls.wall_s,
+             ls.cached, ls.failed);
+  }
 
   if (!o.tables) return summary;
   const fs::path results = fs::absolute(fs::path(o.results_root) / o.profile);
@@ -59,6 +73,11 @@ BenchSummary run_benchmark(const BenchOptions& o, Logger& log) {
     summary.main_table = main_table.string();
     std::ifstream in(main_table);
     std::cout << in.rdbuf() << std::flush;
+  }
+  const fs::path claims = fs::path(summary.tables_dir) / "claims_summary.md";
+  if (fs::exists(claims)) {
+    std::ifstream in(claims);
+    std::cout << "\n" << in.rdbuf() << std::flush;
   }
   log.info("bench: tables written to {}", summary.tables_dir);
   return summary;

@@ -6,6 +6,7 @@
 #include "core/common/error.hpp"
 #include "core/config/config.hpp"
 #include "eval/bench/process.hpp"
+#include "eval/seeds.hpp"
 
 namespace fs = std::filesystem;
 
@@ -79,6 +80,16 @@ std::vector<std::pair<std::string, std::string>> resolve_baselines(const std::ve
   return out;
 }
 
+std::string SequenceRequest::folder() const { return eval::seeded_sequence_name(name, seed); }
+
+std::vector<uint64_t> bench_seeds(const BenchOptions& o) {
+  if (o.seeds.empty()) return {eval::kDefaultSeed};
+  std::vector<uint64_t> s = o.seeds;
+  std::sort(s.begin(), s.end());
+  s.erase(std::unique(s.begin(), s.end()), s.end());
+  return s;
+}
+
 std::vector<Job> plan_jobs(const BenchOptions& o) {
   validate_profile(o.profile);
   require(o.jobs >= 1, "must be at least 1", {"", 0, "--jobs"});
@@ -107,31 +118,36 @@ std::vector<Job> plan_jobs(const BenchOptions& o) {
   const std::string vti = o.vti_binary.empty() ? self_executable() : o.vti_binary;
   const fs::path seq_root = fs::absolute(fs::path(o.sequences_root) / o.profile);
   const fs::path res_root = fs::absolute(fs::path(o.results_root) / o.profile);
+  const std::vector<uint64_t> seeds = bench_seeds(o);
   std::vector<Job> jobs;
   for (const auto& c : configs)
-    for (const auto& s : sequences) {
-      Job j;
-      j.kind = "estimator";
-      j.config = c;
-      j.sequence = s;
-      j.sequence_dir = (seq_root / s).string();
-      j.run_dir = (res_root / c / s).string();
-      j.argv = {vti, "run", "--sequence", j.sequence_dir, "--config",
-                (fs::path(o.configs_dir) / (c + ".json")).string(), "--out", j.run_dir, "--mode", o.run_mode};
-      jobs.push_back(j);
-    }
+    for (const auto& s : sequences)
+      for (const uint64_t seed : seeds) {
+        Job j;
+        j.kind = "estimator";
+        j.config = c;
+        j.sequence = s;
+        j.seed = seed;
+        j.sequence_dir = (seq_root / j.request().folder()).string();
+        j.run_dir = (res_root / c / j.request().folder()).string();
+        j.argv = {vti, "run", "--sequence", j.sequence_dir, "--config",
+                  (fs::path(o.configs_dir) / (c + ".json")).string(), "--out", j.run_dir, "--mode", o.run_mode};
+        jobs.push_back(j);
+      }
   for (const auto& [name, setup] : resolve_baselines(o.baselines, o.configs_dir))
-    for (const auto& s : sequences) {
-      Job j;
-      j.kind = "baseline";
-      j.config = name + "-" + setup;
-      j.sequence = s;
-      j.sequence_dir = (seq_root / s).string();
-      j.run_dir = (res_root / j.config / s).string();
-      j.argv = {vti,           "baseline", "--name", name, "--setup", setup, "--sequence", j.sequence_dir,
-                "--out",       j.run_dir,  "--config", (fs::path(o.configs_dir) / "baselines.json").string()};
-      jobs.push_back(j);
-    }
+    for (const auto& s : sequences)
+      for (const uint64_t seed : seeds) {
+        Job j;
+        j.kind = "baseline";
+        j.config = name + "-" + setup;
+        j.sequence = s;
+        j.seed = seed;
+        j.sequence_dir = (seq_root / j.request().folder()).string();
+        j.run_dir = (res_root / j.config / j.request().folder()).string();
+        j.argv = {vti,           "baseline", "--name", name, "--setup", setup, "--sequence", j.sequence_dir,
+                  "--out",       j.run_dir,  "--config", (fs::path(o.configs_dir) / "baselines.json").string()};
+        jobs.push_back(j);
+      }
   return jobs;
 }
 
@@ -152,6 +168,8 @@ std::vector<std::string> list_job_commands(const BenchOptions& o, const std::vec
       const std::string name = j.argv[3];
       argv.insert(argv.end(), {"--configs", "none", "--baselines", name + ":" + setup});
     }
+    if (j.seed != eval::kDefaultSeed) argv.insert(argv.end(), {"--seeds", std::to_string(j.seed)});
+    argv.push_back("--no-landscapes");
     if (o.force) argv.push_back("--force");
     if (o.job_timeout_s > 0) argv.insert(argv.end(), {"--timeout", std::to_string(o.job_timeout_s)});
     out.push_back(shell_join(argv));

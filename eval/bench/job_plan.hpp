@@ -17,6 +17,7 @@ void validate_profile(const std::string& profile);
 struct BenchOptions {
   std::string profile = "quick";        ///< smoke | quick | full
   std::vector<std::string> sequences;   ///< empty: all five
+  std::vector<uint64_t> seeds;          ///< generator seeds; empty: the default seed only
   std::vector<std::string> configs;     ///< empty: every known config that exists; {"none"}: none
   std::vector<std::string> baselines;   ///< "name" (all its setups) or "name:setup"; empty: none
   int jobs = 1;                         ///< concurrent jobs
@@ -28,16 +29,30 @@ struct BenchOptions {
   std::string vti_binary;               ///< the program the jobs run; default: this executable
   std::string run_mode = "blocking";    ///< estimator mode for benchmark runs (deterministic)
   bool tables = true;                   ///< build tables when the jobs are done
+  bool landscapes = true;               ///< residual landscape per sequence and seed (cached)
 };
+
+/// One generated sequence: the name and the seed it is generated with.
+struct SequenceRequest {
+  std::string name;
+  uint64_t seed = 1;
+  std::string folder() const;  ///< "DAY-OUT", "DAY-OUT.seed2" (eval/seeds.hpp)
+  bool operator==(const SequenceRequest& o) const { return name == o.name && seed == o.seed; }
+};
+
+/// The seeds to run: `options.seeds`, or the default seed alone.
+std::vector<uint64_t> bench_seeds(const BenchOptions& options);
 
 struct Job {
   std::string kind;          ///< "estimator" or "baseline"
   std::string config;        ///< column name: config name, or "<baseline>-<setup>"
-  std::string sequence;
+  std::string sequence;      ///< "DAY-OUT" (without the seed)
+  uint64_t seed = 1;
   std::string sequence_dir;
   std::string run_dir;
   std::vector<std::string> argv;  ///< the job's command
-  std::string id() const { return config + "/" + sequence; }
+  SequenceRequest request() const { return {sequence, seed}; }
+  std::string id() const { return config + "/" + request().folder(); }
 };
 
 /// Expands the options into jobs (resolving "all", checking names). Errors name the unknown item.

@@ -6,15 +6,17 @@
 #include <vector>
 
 #include "core/common/log.hpp"
+#include "eval/bench/job_plan.hpp"
 
 namespace vti::bench {
 
 /// A cached sequence is complete when its sequence.json and imu0/data.csv exist.
 bool sequence_complete(const std::string& dir);
 
-/// Generates every missing sequence of `names` with `vti generate`. Errors name the sequence and
-/// its generation log when one fails.
+/// Generates every missing sequence of `requests` with `vti generate --seed`, each into
+/// <cache_root>/<profile>/<request.folder()>. Errors name the sequence and its generation log
+/// when one fails.
 void ensure_sequences(const std::string& vti_binary, const std::string& cache_root, const std::string& profile,
-                      const std::vector<std::string>& names, int jobs, Logger& log);
+                      const std::vector<SequenceRequest>& requests, int jobs, Logger& log);
 
 }  // namespace vti::bench

@@ -77,5 +77,25 @@ TEST(BenchPlan, ListedJobsAreSelfContainedCommands) {
   EXPECT_NE(lines[1].find("NIGHT-OUT"), std::string::npos);
 }
 
+TEST(BenchPlan, SeedsGiveOneJobPerSequenceAndSeedInTheirOwnFolders) {
+  const auto dir = test::temp_dir("bench_plan_seeds");
+  auto o = options_with_configs(dir, {"stereo-rgb"});
+  o.sequences = {"DAY-OUT"};
+  o.seeds = {3, 1, 2, 3};
+  EXPECT_EQ(bench_seeds(o), (std::vector<uint64_t>{1, 2, 3}));
+  const auto jobs = plan_jobs(o);
+  ASSERT_EQ(jobs.size(), 3u);
+  EXPECT_EQ(jobs[0].id(), "stereo-rgb/DAY-OUT");  // the default seed keeps the plain name
+  EXPECT_EQ(jobs[1].id(), "stereo-rgb/DAY-OUT.seed2");
+  EXPECT_EQ(jobs[2].seed, 3u);
+  EXPECT_NE(jobs[2].sequence_dir.find("sequences/smoke/DAY-OUT.seed3"), std::string::npos) << jobs[2].sequence_dir;
+  EXPECT_NE(jobs[2].run_dir.find("results/smoke/stereo-rgb/DAY-OUT.seed3"), std::string::npos) << jobs[2].run_dir;
+  EXPECT_EQ(jobs[2].sequence, "DAY-OUT");
+  const auto lines = list_job_commands(o, jobs);
+  EXPECT_EQ(lines[0].find("--seeds"), std::string::npos) << lines[0];
+  EXPECT_NE(lines[2].find("--sequences DAY-OUT --"), std::string::npos) << lines[2];
+  EXPECT_NE(lines[2].find("--seeds 3"), std::string::npos) << lines[2];
+}
+
 }  // namespace
 }  // namespace vti::bench

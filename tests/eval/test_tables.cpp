@@ -5,6 +5,7 @@
 #include "eval/report.hpp"
 #include "eval/results.hpp"
 #include "eval/tables.hpp"
+#include "tests/eval/results_tree.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -13,25 +14,7 @@ namespace vti::eval {
 
 namespace {
 
-void make_run(const std::string& root, const std::string& config, const std::string& seq, const std::string& status,
-              double ate_rot, double ate_trans, double rte_rot, double rte_trans, nlohmann::json extra_status = {}) {
-  const fs::path dir = fs::path(root) / config / seq;
-  fs::create_directories(dir);
-  nlohmann::json st = {{"status", status}, {"initialised", status != "IF"}, {"tracking_lost", status == "TF"},
-                       {"sequence", seq},  {"config", config},             {"message", ""}};
-  for (auto& [k, v] : extra_status.items()) st[k] = v;
-  config::write_json_file((dir / "status.json").string(), st);
-  nlohmann::json ev = {{"status", status}, {"evaluated", status == "ok"}};
-  if (status == "ok") {
-    ev.update({{"ate_rot_rmse_deg", ate_rot}, {"ate_trans_rmse_m", ate_trans}, {"rte_rot_rmse_deg", rte_rot},
-               {"rte_trans_rmse_m", rte_trans}, {"n_matched_poses", 500}, {"n_rte_pairs", 90}, {"delta", 1.0},
-               {"delta_unit", "m"}, {"align", "se3"}});
-  }
-  config::write_json_file((dir / "eval.json").string(), ev);
-  nlohmann::json lat = {{"count", 100}, {"mean_ms", 10.0}, {"median_ms", 9.0}, {"p95_ms", 20.0}, {"max_ms", 30.0}, {"min_ms", 1.0}};
-  nlohmann::json stats = {{"latency", {{"preprocess", lat}, {"frontend_tracking", lat}}}, {"fps", 25.0}, {"wall_s", 10.0}};
-  config::write_json_file((dir / "stats.json").string(), stats);
-}
+using test_tree::make_run;
 
 std::string read(const std::string& path) {
   std::ifstream in(path);
@@ -127,7 +110,9 @@ TEST(EvalTables, MarkdownAndLatexLayout) {
             std::string::npos)
       << md;
   // NIGHT-OUT: IF for mono, "-" for configs without a run, n/a for the empty stereo-rgb folder.
-  EXPECT_NE(md.find("| **NIGHT-OUT** | ATE Rot (deg) | IF | n/a | - | - | **0.800** | - |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| **NIGHT-OUT** | ATE Rot (deg) | IF | n/a | not run | not run | **0.800** | not run |"),
+            std::string::npos)
+      << md;
   const std::string tex = render_latex(t, rs, {});
   EXPECT_NE(tex.find("\\multicolumn{2}{c}{Stereo RGB}"), std::string::npos) << tex;
   EXPECT_NE(tex.find("\\textbf{0.100}"), std::string::npos);
@@ -151,13 +136,22 @@ TEST(EvalTables, ReportWritesAllFilesWithAblationRuntimeAndCsv) {
   const std::string ab = read(out + "/ablation.md");
   EXPECT_NE(ab.find("Full"), std::string::npos);
   EXPECT_NE(ab.find("w/o SRW"), std::string::npos);
-  EXPECT_EQ(ab.find("w/o priors"), std::string::npos);  // that ablation did not run
+  // All four variants, run or not; Table V's DAY-OUT and GLARE-OUT first.
+  EXPECT_NE(ab.find("w/o priors"), std::string::npos);
+  EXPECT_NE(ab.find("| **DAY-OUT** | ATE Rot (deg) | **0.500** | <u>0.700</u> | not run | not run |"),
+            std::string::npos)
+      << ab;
+  EXPECT_LT(ab.find("**GLARE-OUT**"), ab.find("**NIGHT-OUT**")) << ab;
   const std::string rt = read(out + "/runtime.md");
-  EXPECT_NE(rt.find("| Frontend tracking | 10.00 | 9.00 | 20.00 | 100 | 1 |"), std::string::npos) << rt;
+  EXPECT_NE(rt.find("| Frontend tracking | 10.00 | 9.00 | 20.00 | 100 | 1 | 7.19 / 6.69 / 10.43 |"),
+            std::string::npos)
+      << rt;
   EXPECT_NE(rt.find("| Async RGB-TIR matching | n/a |"), std::string::npos) << rt;
   const std::string csv = read(out + "/results.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 12);  // header + 11 runs
-  EXPECT_NE(csv.find("stereo-tir,Ours (stereo TIR),Stereo TIR,DAY-OUT,TF,TF,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("stereo-tir,Ours (stereo TIR),Stereo TIR,DAY-OUT,1,TF,TF,"), std::string::npos) << csv;
+  for (const char* f : {"claims.md", "claims_summary.md", "landscapes.md"})
+    EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
   const std::string md = read(out + "/results.md");
   EXPECT_NE(md.find(std::to_string(s.warnings.size()) + " input problem(s)"), std::string::npos);
   EXPECT_GE(s.warnings.size(), 2u);

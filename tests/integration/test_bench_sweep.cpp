@@ -154,6 +154,19 @@ TEST_F(BenchSweep, TablesNameEverySequenceAndConfiguration) {
   EXPECT_TRUE(fs::exists(*root_ + "/results/smoke/tables/runtime.md"));
 }
 
+TEST_F(BenchSweep, LandscapesClaimsAndTheFigureAreWritten) {
+  ASSERT_EQ(rc_, 0);
+  for (const auto& s : kSequences)
+    EXPECT_TRUE(fs::exists(*root_ + "/results/smoke/landscapes/" + s + "/landscape.json")) << s;
+  for (const char* f : {"ablation.md", "runtime.md", "landscapes.md", "landscapes.png", "claims.md", "claims_summary.md"})
+    EXPECT_TRUE(fs::exists(*root_ + "/results/smoke/tables/" + f)) << f;
+  const std::string landscapes = slurp(*root_ + "/results/smoke/tables/landscapes.md");
+  for (const auto& s : kSequences) EXPECT_NE(landscapes.find(s), std::string::npos) << s;
+  // The landscapes folder is never read as a configuration.
+  const std::string csv = slurp(*root_ + "/results/smoke/tables/results.csv");
+  EXPECT_EQ(csv.find("\nlandscapes,"), std::string::npos);
+}
+
 TEST_F(BenchSweep, ListedJobReproducesTheSweepsResult) {
   ASSERT_EQ(rc_, 0);
   const auto configs = existing_configs();
