@@ -97,4 +97,27 @@ std::optional<PaperCell> paper_cell(const std::string& config, const std::string
   return std::nullopt;
 }
 
+ResultsSet paper_results_set(const GroupRegistry& registry) {
+  ResultsSet set;
+  for (const auto& row : rows()) {
+    RunRecord r;
+    r.config = row.config;
+    r.sequence = row.sequence;
+    r.dir = "paper";
+    const PaperCell c = *paper_cell(row.config, row.sequence);
+    r.has_metrics = c.has_value;
+    r.status = c.has_value ? RunStatus::kOk
+                           : (c.status == "IF" ? RunStatus::kInitFailure : RunStatus::kTrackingFailure);
+    r.ate_trans_m = c.ate_trans_m;
+    r.ate_rot_deg = c.ate_rot_deg;
+    r.rte_trans_m = c.rte_trans_m;
+    r.rte_rot_deg = c.rte_rot_deg;
+    const ConfigEntry e = registry.lookup(r.config);
+    r.group = e.group;
+    r.label = e.label;
+    set.runs.push_back(std::move(r));
+  }
+  return set;
+}
+
 }  // namespace vti::eval

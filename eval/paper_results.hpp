@@ -4,6 +4,9 @@
 #include <optional>
 #include <string>
 
+#include "eval/groups.hpp"
+#include "eval/results.hpp"
+
 namespace vti::eval {
 
 struct PaperCell {
@@ -18,5 +21,9 @@ struct PaperCell {
 /// The paper's cell for (config, sequence): "cross" is the paper's "Ours", "cross-no-srw" its
 /// Table V ablation, baselines as `vti bench` names them ("vins-fusion-stereo-rgb", ...).
 std::optional<PaperCell> paper_cell(const std::string& config, const std::string& sequence);
+
+/// The paper's numbers as a results set (one record per cell, TF/IF as statuses), so the tables'
+/// own code renders them in the same layout as a run's.
+ResultsSet paper_results_set(const GroupRegistry& registry);
 
 }  // namespace vti::eval

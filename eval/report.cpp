@@ -1,5 +1,6 @@
 #include "eval/report.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -9,6 +10,7 @@
 #include "eval/claims.hpp"
 #include "eval/figures.hpp"
 #include "eval/landscape_results.hpp"
+#include "eval/paper_results.hpp"
 #include "eval/plot.hpp"
 #include "eval/results.hpp"
 
@@ -98,6 +100,23 @@ ReportSummary write_report(const std::string& results_dir, const std::string& ou
   const auto claims = evaluate_claims(paper_claims(), inputs);
   emit("claims.md", render_claims_markdown(claims, inputs));
   emit("claims_summary.md", render_claims_summary(claims));
+  const ResultsSet paper = paper_results_set(registry);
+  MetricTable paper_main = build_main_table(paper, registry);
+  // Only the columns the paper has (our single-modality configurations are not in it).
+  paper_main.columns.erase(std::remove_if(paper_main.columns.begin(), paper_main.columns.end(),
+                                          [&](const TableColumn& c) { return !paper.find(c.config, "DAY-OUT"); }),
+                           paper_main.columns.end());
+  paper_main.title = "The paper's results (real data, Tables II-IV), in this layout";
+  paper_main.protocol = "evo, SE(3) alignment without scale, as the paper reports";
+  MetricTable paper_ablation = build_ablation_table(paper);
+  paper_ablation.title = "The paper's SRW ablation (Table V)";
+  paper_ablation.protocol = paper_main.protocol;
+  paper_ablation.columns.resize(2);  // Table V: with and without SRW
+  paper_ablation.sequences = {"DAY-OUT", "GLARE-OUT"};
+  emit("paper.md", render_markdown(paper_main, paper, options.table) + "\n" +
+                       render_markdown(paper_ablation, paper, options.table));
+  emit("paper.tex", render_latex(paper_main, paper, options.table) + "\n" +
+                        render_latex(paper_ablation, paper, options.table));
   emit("runtime.md", render_runtime_markdown(results, registry));
   emit("runtime.tex", render_runtime_latex(results, registry));
   emit("results.csv", render_csv(results));

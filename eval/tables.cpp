@@ -184,7 +184,8 @@ std::string render_markdown(const MetricTable& t, const ResultsSet& results, con
     }
   }
   out += "\nRMSE over the sequence; per row best in **bold**, second <u>underlined</u>. " + status_legend(false) +
-         " Seeds in this tree: " + std::to_string(seed_count(results)) + ". Protocol: " + protocol_note(results) +
+         " Seeds in this tree: " + std::to_string(seed_count(results)) + ". Protocol: " +
+         (t.protocol.empty() ? protocol_note(results) : t.protocol) +
          ".\n";
   return out;
 }
@@ -247,7 +248,7 @@ std::string render_latex(const MetricTable& t, const ResultsSet& results, const 
     out += si + 1 < t.sequences.size() ? "\\midrule\n" : "\\bottomrule\n";
   }
   out += "\\end{tabular}\n\\\\[2pt]{\\footnotesize " + status_legend(true) + " Seeds in this tree: " +
-         std::to_string(seed_count(results)) + ". Protocol: " + latex_escape(protocol_note(results)) +
+         std::to_string(seed_count(results)) + ". Protocol: " + latex_escape(t.protocol.empty() ? protocol_note(results) : t.protocol) +
          ".}\n\\end{table*}\n";
   return out;
 }

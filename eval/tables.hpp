@@ -23,6 +23,7 @@ struct MetricTable {
   std::string title;
   std::vector<TableColumn> columns;  ///< sorted by group, then registry order, then name
   std::vector<std::string> sequences;
+  std::string protocol;  ///< printed under the table; "" = the evaluation settings of the runs
   bool empty() const { return columns.empty() || sequences.empty(); }
 };
 

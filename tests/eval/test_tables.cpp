@@ -150,8 +150,15 @@ TEST(EvalTables, ReportWritesAllFilesWithAblationRuntimeAndCsv) {
   const std::string csv = read(out + "/results.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 12);  // header + 11 runs
   EXPECT_NE(csv.find("stereo-tir,Ours (stereo TIR),Stereo TIR,DAY-OUT,1,TF,TF,"), std::string::npos) << csv;
-  for (const char* f : {"claims.md", "claims_summary.md", "landscapes.md"})
+  for (const char* f : {"claims.md", "claims_summary.md", "landscapes.md", "paper.md", "paper.tex"})
     EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
+  // The paper's own numbers, in the same layout and marking (FACTS.md J).
+  const std::string paper = read(out + "/paper.md");
+  EXPECT_NE(paper.find("| **DAY-OUT** | ATE Rot (deg) | 6.758 | 2.440 | <u>2.432</u> | 2.647 | 5.719 | 7.343 | 3.027 | "
+                       "TF | **2.269** |"),
+            std::string::npos)
+      << paper;
+  EXPECT_NE(paper.find("| **GLARE-OUT** | ATE Rot (deg) | **2.058** | <u>2.991</u> |"), std::string::npos) << paper;
   const std::string md = read(out + "/results.md");
   EXPECT_NE(md.find(std::to_string(s.warnings.size()) + " input problem(s)"), std::string::npos);
   EXPECT_GE(s.warnings.size(), 2u);
