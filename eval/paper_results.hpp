@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 
+#include "core/common/run_status.hpp"
 #include "eval/groups.hpp"
 #include "eval/results.hpp"
 
@@ -11,7 +12,7 @@ namespace vti::eval {
 
 struct PaperCell {
   bool has_value = false;    ///< false: the paper prints a status instead
-  std::string status;        ///< "TF" or "IF" when has_value is false
+  RunStatus status = RunStatus::kOk;  ///< TF or IF when has_value is false
   double ate_trans_m = 0, ate_rot_deg = 0, rte_trans_m = 0, rte_rot_deg = 0;
   /// The value of a metric key (ate_trans_rmse_m, ate_rot_rmse_deg, rte_trans_rmse_m,
   /// rte_rot_rmse_deg) or the status word; "" for another key.

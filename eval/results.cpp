@@ -7,6 +7,7 @@
 #include "core/common/error.hpp"
 #include "core/config/config.hpp"
 #include "eval/run_status.hpp"
+#include "eval/cells.hpp"
 #include "eval/landscape_results.hpp"
 #include "eval/seeds.hpp"
 
@@ -14,17 +15,7 @@ namespace fs = std::filesystem;
 
 namespace vti::eval {
 
-std::string RunRecord::status_cell() const {
-  switch (status) {
-    case RunStatus::kTrackingFailure: return "TF";
-    case RunStatus::kInitFailure: return "IF";
-    case RunStatus::kCrashed: return "crash";
-    case RunStatus::kTimeout: return "timeout";
-    case RunStatus::kOk:
-    case RunStatus::kNotAvailable: break;
-  }
-  return "n/a";
-}
+std::string RunRecord::status_cell() const { return failure_text(status); }
 
 const RunRecord* ResultsSet::find(const std::string& config, const std::string& sequence) const {
   for (const auto& r : runs)
