@@ -117,8 +117,17 @@ ReportSummary write_report(const std::string& results_dir, const std::string& ou
                        render_markdown(paper_ablation, paper, options.table));
   emit("paper.tex", render_latex(paper_main, paper, options.table) + "\n" +
                         render_latex(paper_ablation, paper, options.table));
-  emit("runtime.md", render_runtime_markdown(results, registry));
-  emit("runtime.tex", render_runtime_latex(results, registry));
+  // The runtime table: the real-time runs of <results>/runtime first, then the benchmark's own.
+  ResultsSet timing = results;
+  const fs::path runtime_dir = fs::path(results_dir) / "runtime";
+  if (fs::is_directory(runtime_dir)) {
+    GroupRegistry timing_registry = registry;
+    ResultsSet rt = gather_results(runtime_dir.string(), timing_registry);
+    for (const auto& w : rt.warnings) summary.warnings.push_back("runtime: " + w);
+    timing.runs.insert(timing.runs.begin(), rt.runs.begin(), rt.runs.end());
+  }
+  emit("runtime.md", render_runtime_markdown(timing, registry));
+  emit("runtime.tex", render_runtime_latex(timing, registry));
   emit("results.csv", render_csv(results));
   if (options.plots) write_plots(results, out, summary);
   std::string w;

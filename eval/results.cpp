@@ -91,7 +91,7 @@ ResultsSet gather_results(const std::string& dir, GroupRegistry& registry) {
   // Hidden folders (the sequence cache's temporaries) and table output folders are not configs.
   for (const auto& e : fs::directory_iterator(dir))
     if (e.is_directory() && e.path().filename().string()[0] != '.' && !fs::exists(e.path() / kTablesMarker) &&
-        !fs::exists(e.path() / kLandscapesMarker))
+        !fs::exists(e.path() / kLandscapesMarker) && !fs::exists(e.path() / kRuntimeMarker))
       configs.push_back(e.path());
   std::sort(configs.begin(), configs.end());
   for (const auto& cdir : configs) {

@@ -16,6 +16,9 @@ namespace vti::eval {
 /// File that write_report leaves in its output folder; gather_results skips folders holding it,
 /// so results/<profile>/tables is never mistaken for a configuration.
 constexpr const char* kTablesMarker = ".vti-tables";
+/// File that marks results/<profile>/runtime (the real-time runs of the runtime table): not a
+/// configuration; `vti tables` reads it for the runtime table only.
+constexpr const char* kRuntimeMarker = ".vti-runtime";
 
 
 /// One run as the tables see it.

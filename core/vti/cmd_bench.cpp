@@ -32,7 +32,7 @@ void add_bench_command(CLI::App& app, Action* action) {
     std::string profile = "quick", sequences = "all", configs = "all", baselines, out, seq_root, config_dir, seeds;
     int jobs = 0;
     double timeout = 0;
-    bool force = false, list_jobs = false, no_tables = false, no_landscapes = false;
+    bool force = false, list_jobs = false, no_tables = false, no_landscapes = false, no_runtime = false;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("--profile", args->profile, "smoke | quick | full")->check(CLI::IsMember({"smoke", "quick", "full"}));
@@ -51,6 +51,7 @@ void add_bench_command(CLI::App& app, Action* action) {
   cmd->add_flag("--list-jobs", args->list_jobs, "print one self-contained shell command per job and exit");
   cmd->add_flag("--no-tables", args->no_tables, "do not build tables (for distributed jobs)");
   cmd->add_flag("--no-landscapes", args->no_landscapes, "do not compute the residual landscapes");
+  cmd->add_flag("--no-runtime", args->no_runtime, "no real-time runs for the runtime table");
   cmd->callback([action, args] {
     *action = [args]() -> int {
       bench::BenchOptions o;
@@ -66,6 +67,7 @@ void add_bench_command(CLI::App& app, Action* action) {
       o.job_timeout_s = args->timeout;
       o.tables = !args->no_tables;
       o.landscapes = !args->no_landscapes;
+      o.runtime_runs = !args->no_runtime;
       for (const auto& s : split_list(args->seeds)) {
         size_t used = 0;
         unsigned long long v = 0;

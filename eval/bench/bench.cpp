@@ -8,6 +8,7 @@
 
 #include "eval/bench/landscapes.hpp"
 #include "eval/bench/process.hpp"
+#include "eval/results.hpp"
 #include "eval/bench/sequence_cache.hpp"
 
 namespace fs = std::filesystem;
@@ -30,6 +31,9 @@ BenchSummary run_benchmark(const BenchOptions& o, Logger& log) {
     add(benchmarked, j.request());
     if (o.force || !job_finished(j)) add(needed, j.request());
   }
+  const std::vector<Job> runtime_jobs = plan_runtime_jobs(o);
+  for (const auto& j : runtime_jobs)
+    if (o.force || !job_finished(j)) add(needed, j.request());
   if (o.landscapes)
     for (const auto& r : benchmarked)
       if (o.force || !fs::exists(fs::path(landscapes_dir(o)) / r.folder() / "landscape.json")) add(needed, r);
@@ -46,6 +50,17 @@ BenchSummary run_benchmark(const BenchOptions& o, Logger& log) {
   std::string line;
   for (const auto& [status, n] : counts) line += fmt::format("{}{}: {}", line.empty() ? "" : ", ", status, n);
   log.info("bench: job statuses: {}", line.empty() ? "none" : line);
+
+  if (!runtime_jobs.empty()) {
+    // One at a time, after the others: real-time figures need the machine to themselves.
+    const fs::path dir = fs::path(o.results_root) / o.profile / kRuntimeFolder;
+    fs::create_directories(dir);
+    std::ofstream(dir / eval::kRuntimeMarker) << "written by vti bench\n";
+    RunnerOptions rt = ro;
+    rt.jobs = 1;
+    const auto outcomes = run_jobs(runtime_jobs, rt, evaluate_job, log);
+    log.info("bench: {} real-time run(s) for the runtime table in {}", outcomes.size(), dir.string());
+  }
 
   if (o.landscapes && !benchmarked.empty()) {
     const LandscapeRunSummary ls = run_landscapes(vti, o, benchmarked, log);

@@ -151,6 +151,25 @@ std::vector<Job> plan_jobs(const BenchOptions& o) {
   return jobs;
 }
 
+std::vector<Job> plan_runtime_jobs(const BenchOptions& o) {
+  std::vector<Job> out;
+  if (!o.runtime_runs) return out;
+  const std::vector<Job> all = plan_jobs(o);
+  std::string sequence;
+  for (const auto& j : all)
+    if (j.kind == "estimator" && (sequence.empty() || j.sequence == "DAY-OUT")) sequence = j.sequence;
+  const fs::path root = fs::absolute(fs::path(o.results_root) / o.profile / kRuntimeFolder);
+  for (const auto& j : all) {
+    if (j.kind != "estimator" || j.sequence != sequence || j.seed != eval::kDefaultSeed) continue;
+    Job r = j;
+    r.run_dir = (root / j.config / j.sequence).string();
+    r.argv = {j.argv[0], "run", "--sequence", j.sequence_dir, "--config", j.argv[5], "--out", r.run_dir,
+              "--mode", "realtime"};
+    out.push_back(r);
+  }
+  return out;
+}
+
 std::vector<std::string> list_job_commands(const BenchOptions& o, const std::vector<Job>& jobs) {
   const std::string vti = o.vti_binary.empty() ? self_executable() : o.vti_binary;
   std::vector<std::string> out;
@@ -169,7 +188,7 @@ std::vector<std::string> list_job_commands(const BenchOptions& o, const std::vec
       argv.insert(argv.end(), {"--configs", "none", "--baselines", name + ":" + setup});
     }
     if (j.seed != eval::kDefaultSeed) argv.insert(argv.end(), {"--seeds", std::to_string(j.seed)});
-    argv.push_back("--no-landscapes");
+    argv.insert(argv.end(), {"--no-landscapes", "--no-runtime"});
     if (o.force) argv.push_back("--force");
     if (o.job_timeout_s > 0) argv.insert(argv.end(), {"--timeout", std::to_string(o.job_timeout_s)});
     out.push_back(shell_join(argv));

@@ -30,6 +30,7 @@ struct BenchOptions {
   std::string run_mode = "blocking";    ///< estimator mode for benchmark runs (deterministic)
   bool tables = true;                   ///< build tables when the jobs are done
   bool landscapes = true;               ///< residual landscape per sequence and seed (cached)
+  bool runtime_runs = true;             ///< one real-time run per estimator config for the runtime table
 };
 
 /// One generated sequence: the name and the seed it is generated with.
@@ -57,6 +58,14 @@ struct Job {
 
 /// Expands the options into jobs (resolving "all", checking names). Errors name the unknown item.
 std::vector<Job> plan_jobs(const BenchOptions& options);
+
+/// Folder of the real-time runs under results/<profile>/ (marked so it is not a configuration).
+constexpr const char* kRuntimeFolder = "runtime";
+
+/// The runtime table's jobs (Table VI is measured on DAY-OUT): each estimator configuration once
+/// in real-time mode on DAY-OUT (or the first selected sequence), default seed, into
+/// <results>/<profile>/runtime/<config>/<SEQ>.
+std::vector<Job> plan_runtime_jobs(const BenchOptions& options);
 
 /// Baseline (name, setup) pairs from configs/baselines.json for the given selectors.
 std::vector<std::pair<std::string, std::string>> resolve_baselines(const std::vector<std::string>& selectors,

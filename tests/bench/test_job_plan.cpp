@@ -97,5 +97,24 @@ TEST(BenchPlan, SeedsGiveOneJobPerSequenceAndSeedInTheirOwnFolders) {
   EXPECT_NE(lines[2].find("--seeds 3"), std::string::npos) << lines[2];
 }
 
+TEST(BenchPlan, RuntimeJobsRunEachConfigInRealTimeOnDayOut) {
+  const auto dir = test::temp_dir("bench_plan_runtime");
+  auto o = options_with_configs(dir, {"stereo-rgb", "mono-rgb"});
+  o.seeds = {1, 2};
+  const auto jobs = plan_runtime_jobs(o);
+  ASSERT_EQ(jobs.size(), 2u);
+  for (const auto& j : jobs) {
+    EXPECT_EQ(j.sequence, "DAY-OUT");
+    EXPECT_EQ(j.seed, 1u);
+    EXPECT_NE(j.run_dir.find("results/smoke/runtime/" + j.config + "/DAY-OUT"), std::string::npos) << j.run_dir;
+    EXPECT_EQ(j.argv.back(), "realtime");
+  }
+  o.sequences = {"NIGHT-OUT"};
+  ASSERT_EQ(plan_runtime_jobs(o).size(), 2u);
+  EXPECT_EQ(plan_runtime_jobs(o)[0].sequence, "NIGHT-OUT");
+  o.runtime_runs = false;
+  EXPECT_TRUE(plan_runtime_jobs(o).empty());
+}
+
 }  // namespace
 }  // namespace vti::bench

@@ -172,6 +172,22 @@ TEST(PaperLayout, RuntimeTableSaysWhichModeEachFigureComesFrom) {
   EXPECT_NE(tex.find("Ours (stereo RGB) (realtime)"), std::string::npos) << tex;
 }
 
+TEST(PaperLayout, RuntimeFolderFeedsTheRuntimeTableOnly) {
+  const std::string root = vti::test::temp_dir("paper_layout_runtime_folder");
+  make_run(root, "stereo-rgb", "DAY-OUT", "ok", 1, 0.1, 1, 0.01, {}, "blocking");
+  make_run(root + "/runtime", "stereo-rgb", "DAY-OUT", "ok", 1, 0.1, 1, 0.01, {}, "realtime");
+  std::ofstream(root + "/runtime/" + kRuntimeMarker) << "x\n";
+  const std::string out = vti::test::temp_dir("paper_layout_runtime_folder_out");
+  ReportOptions o;
+  o.plots = false;
+  const ReportSummary s = write_report(root, out, o);
+  EXPECT_EQ(s.n_runs, 1u);  // the real-time run is not a table cell
+  std::ifstream in(out + "/runtime.md");
+  const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(md.find("### Ours (stereo RGB): real-time runs"), std::string::npos) << md;
+  EXPECT_NE(md.find("### Ours (stereo RGB): blocking runs"), std::string::npos) << md;
+}
+
 namespace {
 void write_landscape(const std::string& dir, double srw_width, double rgb_width, double srw_argmin = 0.0) {
   fs::create_directories(dir);

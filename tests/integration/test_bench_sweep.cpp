@@ -154,7 +154,7 @@ TEST_F(BenchSweep, TablesNameEverySequenceAndConfiguration) {
   EXPECT_TRUE(fs::exists(*root_ + "/results/smoke/tables/runtime.md"));
 }
 
-TEST_F(BenchSweep, LandscapesClaimsAndTheFigureAreWritten) {
+TEST_F(BenchSweep, LandscapesRuntimeRunsClaimsAndTheFigureAreWritten) {
   ASSERT_EQ(rc_, 0);
   for (const auto& s : kSequences)
     EXPECT_TRUE(fs::exists(*root_ + "/results/smoke/landscapes/" + s + "/landscape.json")) << s;
@@ -162,9 +162,16 @@ TEST_F(BenchSweep, LandscapesClaimsAndTheFigureAreWritten) {
     EXPECT_TRUE(fs::exists(*root_ + "/results/smoke/tables/" + f)) << f;
   const std::string landscapes = slurp(*root_ + "/results/smoke/tables/landscapes.md");
   for (const auto& s : kSequences) EXPECT_NE(landscapes.find(s), std::string::npos) << s;
-  // The landscapes folder is never read as a configuration.
+  // The landscapes and runtime folders are never read as configurations.
   const std::string csv = slurp(*root_ + "/results/smoke/tables/results.csv");
   EXPECT_EQ(csv.find("\nlandscapes,"), std::string::npos);
+  EXPECT_EQ(csv.find("\nruntime,"), std::string::npos);
+  // The runtime table has the real-time runs (one per configuration, on DAY-OUT) first.
+  const std::string runtime = slurp(*root_ + "/results/smoke/tables/runtime.md");
+  for (const auto& c : existing_configs())
+    EXPECT_TRUE(fs::exists(*root_ + "/results/smoke/runtime/" + c + "/DAY-OUT/stats.json")) << c;
+  EXPECT_NE(runtime.find("real-time runs"), std::string::npos) << runtime;
+  EXPECT_LT(runtime.find("real-time runs"), runtime.find("blocking runs")) << runtime;
 }
 
 TEST_F(BenchSweep, ListedJobReproducesTheSweepsResult) {
