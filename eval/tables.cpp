@@ -290,7 +290,30 @@ struct RuntimeBlock {
   std::map<std::string, RuntimeAgg> mods;
 };
 
-/// (config, mode) -> module -> aggregate, in table column order.
+/// Module aggregates of one configuration's runs in one mode.
+std::map<std::string, RuntimeAgg> aggregate_modules(const ResultsSet& results, const std::string& config,
+                                                    const std::string& mode) {
+  std::map<std::string, RuntimeAgg> mods;
+  for (const auto& r : results.runs) {
+    if (r.config != config || run_mode(r) != mode || !r.stats || !r.stats->contains("latency")) continue;
+    const auto& lat = (*r.stats)["latency"];
+    for (const auto& [key, label] : runtime_modules()) {
+      if (!lat.contains(key)) continue;
+      const auto& s = lat[key];
+      const double n = s["count"].get<double>();
+      if (n <= 0) continue;
+      auto& a = mods[key];
+      a.count += n;
+      a.mean_sum += n * s["mean_ms"].get<double>();
+      a.median_sum += n * s["median_ms"].get<double>();
+      a.p95_sum += n * s["p95_ms"].get<double>();
+      ++a.runs;
+    }
+  }
+  return mods;
+}
+
+/// (config, mode) -> module -> aggregate, in table column order, real-time before other modes.
 std::vector<RuntimeBlock> runtime_by_config(const ResultsSet& results, const GroupRegistry& registry) {
   std::vector<RuntimeBlock> out;
   for (const auto& c : ordered_columns(results, registry, false)) {
@@ -300,24 +323,8 @@ std::vector<RuntimeBlock> runtime_by_config(const ResultsSet& results, const Gro
     std::vector<std::string> ordered(modes.begin(), modes.end());
     std::stable_partition(ordered.begin(), ordered.end(), [](const std::string& m) { return m == "realtime"; });
     for (const auto& mode : ordered) {
-    std::map<std::string, RuntimeAgg> mods;
-    for (const auto& r : results.runs) {
-      if (r.config != c.config || run_mode(r) != mode || !r.stats || !r.stats->contains("latency")) continue;
-      for (const auto& [key, label] : runtime_modules()) {
-        const auto& lat = (*r.stats)["latency"];
-        if (!lat.contains(key)) continue;
-        const auto& s = lat[key];
-        const double n = s["count"].get<double>();
-        if (n <= 0) continue;
-        auto& a = mods[key];
-        a.count += n;
-        a.mean_sum += n * s["mean_ms"].get<double>();
-        a.median_sum += n * s["median_ms"].get<double>();
-        a.p95_sum += n * s["p95_ms"].get<double>();
-        ++a.runs;
-      }
-    }
-    if (!mods.empty()) out.push_back({c.label, mode, mods});
+      auto mods = aggregate_modules(results, c.config, mode);
+      if (!mods.empty()) out.push_back({c.label, mode, std::move(mods)});
     }
   }
   return out;
