@@ -214,9 +214,17 @@ std::vector<ClaimResult> evaluate_claims(const std::vector<Claim>& claims, const
 namespace {
 
 std::string cell_name(const CellRef& ref) {
-  if (ref.source == CellSource::kLandscape) return ref.name + " curve " + ref.quantity;
+  if (ref.source == CellSource::kLandscape) {
+    const char* q = ref.quantity == "half_width_deg" ? "basin width (deg)"
+                    : ref.quantity == "curvature"    ? "curvature (1/deg^2)"
+                                                     : ref.quantity.c_str();
+    return ref.name + " curve, " + q;
+  }
   const ConfigEntry e = GroupRegistry::defaults().lookup(ref.name);
-  return e.label + " [" + e.group + "] " + ref.quantity;
+  std::string metric = ref.quantity;
+  for (const auto& m : metric_rows())
+    if (ref.quantity == m.key) metric = m.name;
+  return e.label + " [" + e.group + "], " + metric;
 }
 
 const char* relation_symbol(Relation r) {
