@@ -13,6 +13,7 @@
 #include "eval/paper_results.hpp"
 #include "eval/plot.hpp"
 #include "eval/results.hpp"
+#include "eval/seeds.hpp"
 
 namespace fs = std::filesystem;
 
@@ -34,7 +35,8 @@ void write_plots(const ResultsSet& results, const fs::path& out_dir, ReportSumma
     std::vector<MethodTrack> tracks;
     std::string gt_path;
     for (const auto& r : results.runs) {
-      if (r.sequence != seq || !r.has_metrics) continue;
+      // One trajectory per method: the default seed's (other seeds have other ground truths).
+      if (r.sequence != seq || !r.has_metrics || r.seed != kDefaultSeed) continue;
       if (r.gt_path.empty() || r.est_path.empty() || !fs::exists(r.gt_path) || !fs::exists(r.est_path)) {
         summary.warnings.push_back("plot " + seq + ": " + r.config + " skipped, eval.json's gt/est files are missing (" +
                                    r.gt_path + ", " + r.est_path + ")");
