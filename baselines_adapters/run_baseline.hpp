@@ -5,13 +5,14 @@
 //
 //   auto opts = baselines::load_options(baselines::default_options_path());
 //   auto r = baselines::run_baseline("vins-fusion", baselines::Setup::kStereoTir, seq, run_dir, opts, {}, log);
-//   // r.status: "ok" | "TF" | "IF" | "crashed" | "timeout" | "n/a"
+//   // r.status: a vti::RunStatus
 #include <string>
 #include <vector>
 
 #include "baselines_adapters/baseline.hpp"
 #include "baselines_adapters/options.hpp"
 #include "core/common/log.hpp"
+#include "core/common/run_status.hpp"
 
 namespace vti::baselines {
 
@@ -38,7 +39,7 @@ struct RunOverrides {
 };
 
 struct BaselineResult {
-  std::string status;   ///< status.json "status"
+  RunStatus status = RunStatus::kNotAvailable;  ///< status.json "status"
   std::string message;
   std::string method, group;
   int frames_processed = 0;

@@ -1,14 +1,19 @@
 #include "eval/report.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 
 #include "core/common/error.hpp"
 #include "core/config/config.hpp"
+#include "eval/claims.hpp"
 #include "eval/figures.hpp"
+#include "eval/landscape_results.hpp"
+#include "eval/paper_results.hpp"
 #include "eval/plot.hpp"
 #include "eval/results.hpp"
+#include "eval/seeds.hpp"
 
 namespace fs = std::filesystem;
 
@@ -30,7 +35,8 @@ void write_plots(const ResultsSet& results, const fs::path& out_dir, ReportSumma
     std::vector<MethodTrack> tracks;
     std::string gt_path;
     for (const auto& r : results.runs) {
-      if (r.sequence != seq || !r.has_metrics) continue;
+      // One trajectory per method: the default seed's (other seeds have other ground truths).
+      if (r.sequence != seq || !r.has_metrics || r.seed != kDefaultSeed) continue;
       if (r.gt_path.empty() || r.est_path.empty() || !fs::exists(r.gt_path) || !fs::exists(r.est_path)) {
         summary.warnings.push_back("plot " + seq + ": " + r.config + " skipped, eval.json's gt/est files are missing (" +
                                    r.gt_path + ", " + r.est_path + ")");
@@ -86,12 +92,44 @@ ReportSummary write_report(const std::string& results_dir, const std::string& ou
   emit("results.md", render_markdown(main_table, results, options.table) + problems);
   emit("results.tex", render_latex(main_table, results, options.table));
   const MetricTable ablation = build_ablation_table(results);
-  if (!ablation.empty()) {
-    emit("ablation.md", render_markdown(ablation, results, options.table));
-    emit("ablation.tex", render_latex(ablation, results, options.table));
+  emit("ablation.md", render_markdown(ablation, results, options.table));
+  emit("ablation.tex", render_latex(ablation, results, options.table));
+  const LandscapeSet landscapes = gather_landscapes((fs::path(results_dir) / "landscapes").string());
+  for (const auto& w : landscapes.warnings) summary.warnings.push_back(w);
+  emit("landscapes.md", render_landscape_markdown(landscapes, options.table.precision));
+  if (write_landscape_figure(landscapes, (out / "landscapes.png").string())) summary.files.push_back("landscapes.png");
+  const ClaimInputs inputs{results, landscapes};
+  const auto claims = evaluate_claims(paper_claims(), inputs);
+  emit("claims.md", render_claims_markdown(claims, inputs));
+  emit("claims_summary.md", render_claims_summary(claims));
+  const ResultsSet paper = paper_results_set(registry);
+  MetricTable paper_main = build_main_table(paper, registry);
+  // Only the columns the paper has (our single-modality configurations are not in it).
+  paper_main.columns.erase(std::remove_if(paper_main.columns.begin(), paper_main.columns.end(),
+                                          [&](const TableColumn& c) { return !paper.find(c.config, "DAY-OUT"); }),
+                           paper_main.columns.end());
+  paper_main.title = "The paper's results (real data, Tables II-IV), in this layout";
+  paper_main.protocol = "evo, SE(3) alignment without scale, as the paper reports";
+  MetricTable paper_ablation = build_ablation_table(paper);
+  paper_ablation.title = "The paper's SRW ablation (Table V)";
+  paper_ablation.protocol = paper_main.protocol;
+  paper_ablation.columns.resize(2);  // Table V: with and without SRW
+  paper_ablation.sequences = {"DAY-OUT", "GLARE-OUT"};
+  emit("paper.md", render_markdown(paper_main, paper, options.table) + "\n" +
+                       render_markdown(paper_ablation, paper, options.table));
+  emit("paper.tex", render_latex(paper_main, paper, options.table) + "\n" +
+                        render_latex(paper_ablation, paper, options.table));
+  // The runtime table: the real-time runs of <results>/runtime first, then the benchmark's own.
+  ResultsSet timing = results;
+  const fs::path runtime_dir = fs::path(results_dir) / "runtime";
+  if (fs::is_directory(runtime_dir)) {
+    GroupRegistry timing_registry = registry;
+    ResultsSet rt = gather_results(runtime_dir.string(), timing_registry);
+    for (const auto& w : rt.warnings) summary.warnings.push_back("runtime: " + w);
+    timing.runs.insert(timing.runs.begin(), rt.runs.begin(), rt.runs.end());
   }
-  emit("runtime.md", render_runtime_markdown(results, registry));
-  emit("runtime.tex", render_runtime_latex(results, registry));
+  emit("runtime.md", render_runtime_markdown(timing, registry));
+  emit("runtime.tex", render_runtime_latex(timing, registry));
   emit("results.csv", render_csv(results));
   if (options.plots) write_plots(results, out, summary);
   std::string w;

@@ -2,11 +2,13 @@
 // A results tree <DIR>/<config>/<sequence>/{eval.json, status.json, stats.json}, gathered into
 // typed records. Every missing or malformed file becomes a warning (and is counted): nothing is
 // dropped silently.
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "core/common/run_status.hpp"
 #include "eval/groups.hpp"
 
 namespace vti::eval {
@@ -14,12 +16,16 @@ namespace vti::eval {
 /// File that write_report leaves in its output folder; gather_results skips folders holding it,
 /// so results/<profile>/tables is never mistaken for a configuration.
 constexpr const char* kTablesMarker = ".vti-tables";
+/// File that marks results/<profile>/runtime (the real-time runs of the runtime table): not a
+/// configuration; `vti tables` reads it for the runtime table only.
+constexpr const char* kRuntimeMarker = ".vti-runtime";
 
 
 /// One run as the tables see it.
 struct RunRecord {
-  std::string config, sequence, dir;
-  std::string status = "n/a";  ///< ok | TF | IF | crashed | timeout | n/a
+  std::string config, sequence, dir;  ///< sequence: without the seed suffix (eval/seeds.hpp)
+  uint64_t seed = 1;                  ///< the seed the sequence was generated with
+  RunStatus status = RunStatus::kNotAvailable;
   std::string method, group, label;
   bool has_metrics = false;
   double ate_rot_deg = 0, ate_trans_m = 0, rte_rot_deg = 0, rte_trans_m = 0;
@@ -38,7 +44,10 @@ struct RunRecord {
 struct ResultsSet {
   std::vector<RunRecord> runs;
   std::vector<std::string> warnings;  ///< one per missing/malformed file or unusable run
+  /// The first run of (config, sequence), any seed; nullptr when none.
   const RunRecord* find(const std::string& config, const std::string& sequence) const;
+  /// Every seed's run of (config, sequence), in seed order.
+  std::vector<const RunRecord*> find_all(const std::string& config, const std::string& sequence) const;
   std::vector<std::string> sequences() const;  ///< paper order first
 };
 

@@ -9,6 +9,7 @@
 
 #include "core/common/error.hpp"
 #include "core/common/progress.hpp"
+#include "core/common/run_status.hpp"
 #include "core/common/thread_priority.hpp"
 #include "core/config/config.hpp"
 #include "core/estimator/frame_prefetcher.hpp"
@@ -144,23 +145,23 @@ Replay replay(const io::Dataset& ds, const FrameIndex& idx, const EstimatorOptio
 
 void classify(const Replay& r, RunSummary* sum) {
   if (!r.crash.empty()) {
-    sum->status = "crashed";
+    sum->status = RunStatus::kCrashed;
     sum->message = r.crash;
   } else if (!r.status.initialised) {
-    sum->status = "IF";
+    sum->status = RunStatus::kInitFailure;
     sum->message = r.status.message.empty() ? "never initialised" : r.status.message;
   } else if (r.status.tracking_lost) {
-    sum->status = "TF";
+    sum->status = RunStatus::kTrackingFailure;
     sum->message = r.status.message;
   } else {
-    sum->status = "ok";
+    sum->status = RunStatus::kOk;
     sum->message = r.status.message;
   }
 }
 
 config::json status_json(const RunSummary& sum, const EstimatorStatus& st, const std::string& seq_name,
                          const std::string& config_name) {
-  return {{"status", sum.status},
+  return {{"status", to_string(sum.status)},
           {"initialised", st.initialised},
           {"init_time_s", st.init_time_s ? config::json(*st.init_time_s) : config::json(nullptr)},
           {"tracking_lost", st.tracking_lost},
@@ -231,7 +232,7 @@ RunSummary run_sequence(const RunOptions& ro) {
   fs::create_directories(out / "calibration");
   io::write_kalibr((out / "calibration" / "camchain-imucam.yaml").string(), (out / "calibration" / "imu.yaml").string(),
                    ds.calibration());
-  log.info("finished: status {} frames {} poses {} keyframes {} wall {:.1f} s ({:.1f} fps)", sum.status, sum.frames,
+  log.info("finished: status {} frames {} poses {} keyframes {} wall {:.1f} s ({:.1f} fps)", to_string(sum.status), sum.frames,
            sum.poses, sum.keyframes, sum.wall_s, sum.fps);
   return sum;
 }

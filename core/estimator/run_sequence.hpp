@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/common/log.hpp"
+#include "core/common/run_status.hpp"
 #include "core/estimator/estimator.hpp"
 #include "core/common/source_dir.hpp"
 
@@ -22,7 +23,7 @@ struct RunOptions {
 };
 
 struct RunSummary {
-  std::string status;        ///< ok | TF | IF | crashed
+  RunStatus status = RunStatus::kOk;  ///< ok, TF, IF or crashed
   int frames = 0;
   int poses = 0;
   int keyframes = 0;

@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "core/common/error.hpp"
+#include "core/common/run_status.hpp"
 #include "core/estimator/run_sequence.hpp"
 #include "core/vti/commands.hpp"
 
@@ -28,7 +29,7 @@ void add_run_command(CLI::App& app, Action* action) {
       opts->console_level = parse_log_level(*level);
       opts->progress = !*quiet;
       const auto s = estimator::run_sequence(*opts);
-      std::printf("%s: %d frames, %d poses, %d keyframes, %.1f s (%.1f fps)%s%s\n", s.status.c_str(), s.frames,
+      std::printf("%s: %d frames, %d poses, %d keyframes, %.1f s (%.1f fps)%s%s\n", to_string(s.status), s.frames,
                   s.poses, s.keyframes, s.wall_s, s.fps, s.message.empty() ? "" : ": ", s.message.c_str());
       // Benchmark figures (the same numbers as stats.json), one line per module.
       for (const char* k : {"preprocess", "frontend_tracking", "keyframe_preprocess", "window_optimisation",
@@ -41,7 +42,7 @@ void add_run_command(CLI::App& app, Action* action) {
       }
       std::printf("  fps %.2f  peak_rss_mb %.1f  mode %s\n", s.stats.value("fps", 0.0), s.stats.value("peak_rss_mb", 0.0),
                   s.stats.value("mode", "").c_str());
-      return s.status == "crashed" ? 1 : 0;
+      return s.status == RunStatus::kCrashed ? 1 : 0;
     };
   });
 }

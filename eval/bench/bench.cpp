@@ -6,7 +6,9 @@
 #include <iostream>
 #include <map>
 
+#include "eval/bench/landscapes.hpp"
 #include "eval/bench/process.hpp"
+#include "eval/results.hpp"
 #include "eval/bench/sequence_cache.hpp"
 
 namespace fs = std::filesystem;
@@ -20,11 +22,21 @@ BenchSummary run_benchmark(const BenchOptions& o, Logger& log) {
   if (jobs.empty()) {
     log.warn("bench: no jobs (no configs or baselines selected)");
   }
-  // Only sequences that some unfinished job needs are generated.
-  std::vector<std::string> needed;
-  for (const auto& j : jobs)
-    if ((o.force || !job_finished(j)) && std::find(needed.begin(), needed.end(), j.sequence) == needed.end())
-      needed.push_back(j.sequence);
+  // Only sequences that some unfinished job or missing landscape needs are generated.
+  std::vector<SequenceRequest> needed, benchmarked;
+  auto add = [](std::vector<SequenceRequest>& v, const SequenceRequest& r) {
+    if (std::find(v.begin(), v.end(), r) == v.end()) v.push_back(r);
+  };
+  for (const auto& j : jobs) {
+    add(benchmarked, j.request());
+    if (o.force || !job_finished(j)) add(needed, j.request());
+  }
+  const std::vector<Job> runtime_jobs = plan_runtime_jobs(o);
+  for (const auto& j : runtime_jobs)
+    if (o.force || !job_finished(j)) add(needed, j.request());
+  if (o.landscapes)
+    for (const auto& r : benchmarked)
+      if (o.force || !fs::exists(fs::path(landscapes_dir(o)) / r.folder() / "landscape.json")) add(needed, r);
   ensure_sequences(vti, o.sequences_root, o.profile, needed, o.jobs, log);
 
   RunnerOptions ro;
@@ -34,10 +46,27 @@ BenchSummary run_benchmark(const BenchOptions& o, Logger& log) {
   summary.outcomes = run_jobs(jobs, ro, evaluate_job, log);
 
   std::map<std::string, int> counts;
-  for (const auto& out : summary.outcomes) ++counts[out.status];
+  for (const auto& out : summary.outcomes) ++counts[to_string(out.status)];
   std::string line;
   for (const auto& [status, n] : counts) line += fmt::format("{}{}: {}", line.empty() ? "" : ", ", status, n);
   log.info("bench: job statuses: {}", line.empty() ? "none" : line);
+
+  if (!runtime_jobs.empty()) {
+    // One at a time, after the others: real-time figures need the machine to themselves.
+    const fs::path dir = fs::path(o.results_root) / o.profile / kRuntimeFolder;
+    fs::create_directories(dir);
+    std::ofstream(dir / eval::kRuntimeMarker) << "written by vti bench\n";
+    RunnerOptions rt = ro;
+    rt.jobs = 1;
+    const auto outcomes = run_jobs(runtime_jobs, rt, evaluate_job, log);
+    log.info("bench: {} real-time run(s) for the runtime table in {}", outcomes.size(), dir.string());
+  }
+
+  if (o.landscapes && !benchmarked.empty()) {
+    const LandscapeRunSummary ls = run_landscapes(vti, o, benchmarked, log);
+    log.info("bench: landscapes: {} computed ({:.1f} s of child time), {} cached, {} failed", ls.computed, ls.wall_s,
+             ls.cached, ls.failed);
+  }
 
   if (!o.tables) return summary;
   const fs::path results = fs::absolute(fs::path(o.results_root) / o.profile);
@@ -45,7 +74,8 @@ BenchSummary run_benchmark(const BenchOptions& o, Logger& log) {
   fs::create_directories(summary.tables_dir);
   const std::string tables_log = (results / "tables.log").string();
   fs::remove(tables_log);
-  const auto r = run_process({vti, "tables", "--results", results.string(), "--out", summary.tables_dir}, tables_log, 600);
+  const auto r = run_process({vti, "tables", "--results", results.string(), "--out", summary.tables_dir}, tables_log,
+                             ProcessOptions{"", 600, 0});
   std::ifstream tl(tables_log);
   std::cerr << tl.rdbuf();
   if (!r.ok()) {
@@ -58,6 +88,11 @@ BenchSummary run_benchmark(const BenchOptions& o, Logger& log) {
     summary.main_table = main_table.string();
     std::ifstream in(main_table);
     std::cout << in.rdbuf() << std::flush;
+  }
+  const fs::path claims = fs::path(summary.tables_dir) / "claims_summary.md";
+  if (fs::exists(claims)) {
+    std::ifstream in(claims);
+    std::cout << "\n" << in.rdbuf() << std::flush;
   }
   log.info("bench: tables written to {}", summary.tables_dir);
   return summary;

@@ -77,7 +77,7 @@ TEST_F(EndToEnd, StereoRgbBlockingIsDeterministicAndAccurate) {
   const auto a = run_sequence(o);
   o.out_dir = root_ + "/run_b";
   const auto b = run_sequence(o);
-  EXPECT_EQ(a.status, "ok") << a.message;
+  EXPECT_EQ(a.status, RunStatus::kOk) << a.message;
   EXPECT_EQ(slurp(root_ + "/run_a/trajectory.tum"), slurp(root_ + "/run_b/trajectory.tum"));
   EXPECT_EQ(slurp(root_ + "/run_a/keyframes.tum"), slurp(root_ + "/run_b/keyframes.tum"));
   const auto ds = io::Dataset::open(seq_);
@@ -110,7 +110,7 @@ TEST_F(EndToEnd, RealtimeModeTracksWhileTheWindowWorks) {
   o.mode = Mode::kRealtime;
   o.out_dir = root_ + "/run_rt";
   const auto s = run_sequence(o);
-  ASSERT_TRUE(s.status == "ok" || s.status == "TF") << s.status << " " << s.message;
+  ASSERT_TRUE(s.status == RunStatus::kOk || s.status == RunStatus::kTrackingFailure) << to_string(s.status) << " " << s.message;
   const auto status = config::json::parse(slurp(root_ + "/run_rt/status.json"));
   EXPECT_TRUE(status.at("initialised").get<bool>());
   EXPECT_GT(status.at("frames_tracked_while_window_busy").get<int>(), 0);
@@ -125,7 +125,7 @@ TEST_F(EndToEnd, RealtimeModeTracksWhileTheWindowWorks) {
   int matched = 0;
   const double ate = ate_rmse(traj, ds.groundtruth(), &matched);
   std::printf("stereo-rgb smoke real time: %s, ATE %.4f m over %d poses, %d frames tracked while the window worked\n",
-              s.status.c_str(), ate, matched, status.at("frames_tracked_while_window_busy").get<int>());
+              to_string(s.status), ate, matched, status.at("frames_tracked_while_window_busy").get<int>());
   EXPECT_LT(ate, 0.5);
 }
 
@@ -146,7 +146,7 @@ TEST_F(EndToEnd, SchurLmAndCeresWindowsGiveTheSameTrajectory) {
     o.progress = false;
     o.out_dir = root_ + "/run_solver_" + solver;
     const auto r = run_sequence(o);
-    ASSERT_EQ(r.status, "ok") << solver << ": " << r.message;
+    ASSERT_EQ(r.status, RunStatus::kOk) << solver << ": " << r.message;
     runs[solver] = io::read_tum(o.out_dir + "/trajectory.tum");
   }
   const auto& a = runs["schur-lm"];
@@ -173,7 +173,7 @@ TEST_F(EndToEnd, StereoTirRunsWithoutCrashAndReportsHonestly) {
   o.out_dir = root_ + "/run_tir";
   o.max_frames = 40;
   const auto s = run_sequence(o);
-  EXPECT_TRUE(s.status == "ok" || s.status == "TF" || s.status == "IF") << s.status << " " << s.message;
+  EXPECT_TRUE(s.status == RunStatus::kOk || s.status == RunStatus::kTrackingFailure || s.status == RunStatus::kInitFailure) << to_string(s.status) << " " << s.message;
   const auto traj = io::read_tum(root_ + "/run_tir/trajectory.tum", {true, true});
   for (const auto& p : traj) ASSERT_TRUE(p.T_w_b.translation().allFinite());
 }
@@ -193,14 +193,14 @@ TEST_F(EndToEnd, MonoRgbIsHonestAndDeterministic) {
   const auto b = run_sequence(o);
   EXPECT_EQ(a.status, b.status);
   EXPECT_EQ(slurp(root_ + "/run_mono_a/trajectory.tum"), slurp(root_ + "/run_mono_b/trajectory.tum"));
-  ASSERT_TRUE(a.status == "ok" || a.status == "TF" || a.status == "IF") << a.status << " " << a.message;
+  ASSERT_TRUE(a.status == RunStatus::kOk || a.status == RunStatus::kTrackingFailure || a.status == RunStatus::kInitFailure) << to_string(a.status) << " " << a.message;
   const auto traj = io::read_tum(root_ + "/run_mono_a/trajectory.tum", {true, true});
   const std::string log = slurp(root_ + "/run_mono_a/log.txt");
   // The bootstrap ran (the state machine entered the mono path, not the stereo one).
   EXPECT_NE(log.find("visual_bootstrap"), std::string::npos);
   EXPECT_EQ(log.find("stereo_bootstrap"), std::string::npos);
-  std::printf("mono-rgb smoke: %s (%s), %zu poses\n", a.status.c_str(), a.message.c_str(), traj.size());
-  if (a.status == "IF") {
+  std::printf("mono-rgb smoke: %s (%s), %zu poses\n", to_string(a.status), a.message.c_str(), traj.size());
+  if (a.status == RunStatus::kInitFailure) {
     EXPECT_FALSE(a.message.empty());
     EXPECT_TRUE(traj.empty()) << "up-to-scale poses were written before the IMU initialisation";
     return;
