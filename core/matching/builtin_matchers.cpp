@@ -6,14 +6,11 @@ namespace vti::matching {
 
 MatcherRegistry builtin_matchers() {
   MatcherRegistry reg;
-  for (const std::string& kind : descriptor_kind_names()) {
-    reg.add("cpu-" + kind, [kind](const nlohmann::json& j) {
-      CpuMatcherOptions o;
-      o.descriptor = kind;
-      if (!j.is_null() && !j.empty()) config::apply_json(o, j, "<matcher options>");
-      return std::make_unique<CpuMatcher>(o);
-    });
-  }
+  reg.add("cpu-ngf2", [](const nlohmann::json& j) {
+    CpuMatcherOptions o;
+    if (!j.is_null() && !j.empty()) config::apply_json(o, j, "<matcher options>");
+    return std::make_unique<CpuMatcher>(o);
+  });
   return reg;
 }
 

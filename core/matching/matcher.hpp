@@ -20,9 +20,6 @@ struct PairGeometry {
   PairGeometry(const CameraCalibration& rgb, const CameraCalibration& tir, const RectifyOptions& rectify = {})
       : rectifier(rgb, tir, rectify) {}
   StereoRectifier rectifier;  ///< left = cam0 (RGB), right = cam3 (TIR)
-  /// left = cam0, right = the second view's camera (cam2, the other TIR camera, or cam1):
-  /// optional, for a matcher's second view.
-  std::shared_ptr<const StereoRectifier> second;
   double min_depth_m = 0.5;   ///< search range, from the configured depth range
   double max_depth_m = 80.0;
 };
@@ -52,7 +49,7 @@ class MatcherRegistry {
   std::map<std::string, Factory> factories_;
 };
 
-/// A registry holding the built-in matchers ("cpu-goh", "cpu-ngf", "cpu-ngf2", "cpu-lss", "cpu-dasc").
+/// A registry holding the built-in matchers ("cpu-ngf2").
 MatcherRegistry builtin_matchers();
 
 }  // namespace vti::matching

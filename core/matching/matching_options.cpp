@@ -7,9 +7,7 @@ namespace vti::matching {
 
 std::unique_ptr<Matcher> make_matcher(const MatcherRegistry& registry, const MatchingOptions& options) {
   if (options.matcher.rfind("cpu-", 0) == 0) {
-    nlohmann::json j = config::to_json(options.cpu);
-    j.erase("descriptor");  // the registry name decides it
-    return registry.create(options.matcher, j);
+    return registry.create(options.matcher, config::to_json(options.cpu));
   }
   return registry.create(options.matcher);
 }
@@ -20,10 +18,7 @@ PairGeometry make_pair_geometry(const Calibration& calib, const MatchingOptions&
   };
   require_camera("cam0", "cam0");  // the RGB host camera
   require_camera(options.tir_camera, "tir_camera");
-  if (options.cpu.uses_second_view()) require_camera(options.second_view_camera, "second_view_camera");
   PairGeometry g(calib.camera("cam0"), calib.camera(options.tir_camera), options.rectify);
-  if (options.cpu.uses_second_view())
-    g.second = std::make_shared<const StereoRectifier>(calib.camera("cam0"), calib.camera(options.second_view_camera), options.rectify);
   g.min_depth_m = options.triangulation.min_depth_m;
   g.max_depth_m = options.triangulation.max_depth_m;
   return g;

@@ -20,7 +20,6 @@ struct MatchRequest {
   Timestamp t_ns = 0;
   cv::Mat rgb_grey;  ///< cam0, CV_8UC1 grey
   cv::Mat tir_8u;    ///< cam3, CV_8UC1 Fieldscale-enhanced thermal
-  cv::Mat second_8u;  ///< the second view's camera (optional; CPU matcher's second_view): cam2 as tir_8u, or cam1 grey
 };
 
 /// A correspondence in raw pixel coordinates of both cameras.

@@ -1,12 +1,12 @@
 // vti match-eval: the cross-spectral matcher against ground-truth depth (issue 7). Parsing
-// only; the work is in core/matching/match_eval.cpp.
+// only; the work is in eval/matching/match_eval.cpp.
 #include <cstdio>
 #include <memory>
 #include <string>
 
 #include "core/common/log.hpp"
 #include "core/config/config.hpp"
-#include "core/matching/match_eval.hpp"
+#include "eval/matching/match_eval.hpp"
 #include "core/vti/commands.hpp"
 
 namespace vti::cli {

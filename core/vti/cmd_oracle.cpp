@@ -1,11 +1,11 @@
 // vti oracle: the estimator's measurement models (IMU factor, static stereo, direct alignment)
-// evaluated at the sequence's ground truth (estimator/oracle.hpp). A diagnostic, not a run.
+// evaluated at the sequence's ground truth (eval/oracle/oracle.hpp). A diagnostic, not a run.
 #include <cstdio>
 
 #include "core/common/error.hpp"
 #include "core/common/source_dir.hpp"
 #include "core/config/config.hpp"
-#include "core/estimator/oracle.hpp"
+#include "eval/oracle/oracle.hpp"
 #include "core/vti/commands.hpp"
 
 namespace vti::cli {

@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "core/config/config.hpp"
-#include "core/estimator/oracle.hpp"
+#include "eval/oracle/oracle.hpp"
 #include "core/estimator/run_sequence.hpp"
 #include "core/io/image_io.hpp"
 #include "core/common/source_dir.hpp"

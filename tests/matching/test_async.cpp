@@ -141,12 +141,13 @@ TEST(AsyncMatcher, ShutdownDropsQueuedWorkAndJoins) {
 TEST(MatcherRegistry, CreatesByNameAndRejectsUnknownNames) {
   MatcherRegistry reg = builtin_matchers();
   const auto names = reg.names();
-  EXPECT_NE(std::find(names.begin(), names.end(), "cpu-goh"), names.end());
-  EXPECT_NE(std::find(names.begin(), names.end(), "cpu-lss"), names.end());
-  EXPECT_EQ(reg.create("cpu-lss")->name(), "cpu-lss");
+  EXPECT_NE(std::find(names.begin(), names.end(), "cpu-ngf2"), names.end());
+  EXPECT_EQ(reg.create("cpu-ngf2")->name(), "cpu-ngf2");
   EXPECT_THROW(reg.create("minima"), Error);
-  EXPECT_THROW(reg.create("cpu-goh", {{"grid_cell_px", 1}}), Error);     // out of range
-  EXPECT_THROW(reg.create("cpu-goh", {{"no_such_key", 1}}), Error);      // unknown key
+  EXPECT_THROW(reg.create("cpu-goh"), Error);                             // a dropped descriptor
+  EXPECT_THROW(reg.create("cpu-ngf2", {{"grid_cell_px", 1}}), Error);     // out of range
+  EXPECT_THROW(reg.create("cpu-ngf2", {{"no_such_key", 1}}), Error);      // unknown key
+  EXPECT_THROW(reg.create("cpu-ngf2", {{"second_view", "agree"}}), Error);  // a dropped option
   reg.add("gate", [](const nlohmann::json&) { return std::make_unique<GateMatcher>(); });
   EXPECT_EQ(reg.create("gate")->name(), "gate");
   EXPECT_THROW(reg.add("gate", nullptr), Error);

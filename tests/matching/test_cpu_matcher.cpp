@@ -8,7 +8,7 @@
 #include <random>
 
 #include "core/matching/async_matcher.hpp"
-#include "core/matching/registered_pair_eval.hpp"
+#include "eval/matching/registered_pair_eval.hpp"
 #include "synthetic_rig.hpp"
 #include "tests/support/test_support.hpp"
 
@@ -49,32 +49,32 @@ TEST(DenseDescriptor, InvariantToContrastPolarityFlip) {
   cv::Mat a, b;
   tex.convertTo(a, CV_8U);
   b = 255 - a;
-  for (const std::string& name : descriptor_kind_names()) {
-    const DenseDescriptor da(a, parse_descriptor_kind(name)), db(b, parse_descriptor_kind(name));
-    std::vector<float> va(da.size()), vb(db.size());
-    double min_sim = 1.0;
-    for (int y = 30; y < 90; y += 7)
-      for (int x = 30; x < 130; x += 7) {
-        if (da.extract(x, y, va.data()) <= 0) continue;
-        ASSERT_GT(db.extract(x, y, vb.data()), 0);
-        double s = 0;
-        for (int i = 0; i < da.size(); ++i) s += va[i] * vb[i];
-        min_sim = std::min(min_sim, s);
-      }
-    EXPECT_GT(min_sim, 0.99) << name;
-  }
-  EXPECT_THROW(parse_descriptor_kind("census"), Error);
+  const DenseDescriptor da(a), db(b);
+  std::vector<float> va(da.size()), vb(db.size());
+  double min_sim = 1.0;
+  int compared = 0;
+  for (int y = 30; y < 90; y += 7)
+    for (int x = 30; x < 130; x += 7) {
+      if (da.extract(x, y, va.data()) <= 0) continue;
+      ASSERT_GT(db.extract(x, y, vb.data()), 0);
+      double s = 0;
+      for (int i = 0; i < da.size(); ++i) s += va[i] * vb[i];
+      min_sim = std::min(min_sim, s);
+      ++compared;
+    }
+  EXPECT_GT(compared, 50);
+  EXPECT_GT(min_sim, 0.99);
 }
 
 TEST(DenseDescriptor, RowExtractionEqualsPixelExtractionBitForBit) {
   // The matcher reads whole rows (extract_row) and its candidates' own descriptors as single
-  // pixels (extract). Both must give the same descriptor, bit for bit,
-  // for every kind (GOH's clipping and the zero-mean kinds included), and zeros off the border.
+  // pixels (extract). Both must give the same descriptor, bit for bit, and zeros off the border.
   cv::Mat img;
   blob_texture(140, 64, 3).convertTo(img, CV_8U);
   img.colRange(40, 100).setTo(90);  // a flat band wider than any window: featureless descriptors (energy 0)
-  for (const std::string& name : descriptor_kind_names()) {
-    const DenseDescriptor d(img, parse_descriptor_kind(name));
+  const char* const name = "ngf2";  // in the failure messages
+  {
+    const DenseDescriptor d(img);
     const int n = d.size(), W = d.width();
     std::vector<float> row(static_cast<size_t>(n) * W), energy(W), one(n);
     int compared = 0, featureless = 0;
@@ -111,18 +111,17 @@ TEST(DenseDescriptor, RowExtractionEqualsPixelExtractionBitForBit) {
 
 TEST(DenseDescriptor, MirroredEqualsTheDescriptorOfTheMirroredImage) {
   // The TIR-side search works on the mirrored pair and takes its descriptors from mirrored()
-  // instead of recomputing them: for every kind, each pixel's descriptor must equal (up to float
-  // rounding) the one computed on the mirrored image. A wrong channel map (GOH's bins, the
-  // self-similarity offsets) or NGF's sine sign gives whole elements of the wrong value.
-  // Smooth random texture: no flat patches, where DASC's variance (a difference of box means in
-  // float) is rounding noise in either image, mirrored or not.
+  // instead of recomputing them: each pixel's descriptor must equal (up to float rounding) the
+  // one computed on the mirrored image. A wrong sign of the doubled angle's sine gives whole
+  // elements of the wrong value.
   cv::Mat img(70, 150, CV_8U), flipped;
   cv::RNG(5).fill(img, cv::RNG::UNIFORM, 0, 255);
   cv::GaussianBlur(img, img, cv::Size(0, 0), 2.0);
   cv::flip(img, flipped, 1);
-  for (const std::string& name : descriptor_kind_names()) {
-    const DenseDescriptor direct(flipped, parse_descriptor_kind(name), 4.f, 0.8f);
-    const DenseDescriptor mirrored = DenseDescriptor(img, parse_descriptor_kind(name), 4.f, 0.8f).mirrored();
+  const char* const name = "ngf2";  // in the failure messages
+  {
+    const DenseDescriptor direct(flipped, 4.f, 0.8f);
+    const DenseDescriptor mirrored = DenseDescriptor(img, 4.f, 0.8f).mirrored();
     ASSERT_EQ(mirrored.size(), direct.size());
     ASSERT_EQ(mirrored.radius(), direct.radius());
     const int n = direct.size();
@@ -148,16 +147,12 @@ TEST(CpuMatcher, RecoversDisparityOnASyntheticCrossModalPair) {
   cv::Mat left;
   tex(cv::Rect(0, 0, W, H)).convertTo(left, CV_8U);  // left(x) = tex(x)
   const cv::Mat right = thermalise(tex(cv::Rect(d_true, 0, W, H)).clone(), 3);  // right(x - d) = left(x)
-  for (const std::string& name : descriptor_kind_names()) {
-    CpuMatcherOptions o;
-    o.descriptor = name;
-    int candidates = 0;
-    const auto m = match_rectified(left, right, 2, 60, o, &candidates);
-    ASSERT_GT(m.size(), 80u) << name;
-    int good = 0;
-    for (const auto& x : m) good += std::abs(x.disparity - d_true) <= 1.0;
-    EXPECT_GT(good / double(m.size()), 0.95) << name << ": " << good << " of " << m.size();
-  }
+  int candidates = 0;
+  const auto m = match_rectified(left, right, 2, 60, CpuMatcherOptions{}, &candidates);
+  ASSERT_GT(m.size(), 80u);
+  int good = 0;
+  for (const auto& x : m) good += std::abs(x.disparity - d_true) <= 1.0;
+  EXPECT_GT(good / double(m.size()), 0.95) << good << " of " << m.size();
 }
 
 TEST(CpuMatcher, NoMatchTouchesTheInvalidRectificationFill) {
@@ -173,8 +168,7 @@ TEST(CpuMatcher, NoMatchTouchesTheInvalidRectificationFill) {
   cv::Mat valid_l(H, W, CV_8U, cv::Scalar(255)), valid_r(H, W, CV_8U, cv::Scalar(255));
   valid_l.colRange(edge, W).setTo(0);
   valid_r.colRange(edge - 30, W).setTo(0);
-  CpuMatcherOptions o;  // the other gates off: the mask alone must keep the fill edge out
-  o.descriptor = "ngf";  // the window and grid this 320 px pair was laid out for
+  CpuMatcherOptions o;  // the other gates off or open: the mask alone must keep the fill edge out
   o.grid_cell_px = 12;
   o.split_tolerance_px = 0;
   o.coarse_tolerance_px = 0;
@@ -184,9 +178,12 @@ TEST(CpuMatcher, NoMatchTouchesTheInvalidRectificationFill) {
   o.max_clipped_fraction = 1.0;
   o.min_curvature = 0;
   o.lr_tolerance_px = 1.0;
+  o.uniqueness_ratio = 1.0;
+  o.min_score = 0.3;
+  o.grow_rounds = 0;
   const auto masked = match_rectified(left, right, 2, 60, o, nullptr, valid_l, valid_r);
   ASSERT_GT(masked.size(), 20u);
-  const int reach = DenseDescriptor(left, parse_descriptor_kind(o.descriptor)).radius();
+  const int reach = DenseDescriptor(left).radius();
   int good = 0;
   for (const auto& m : masked) {
     EXPECT_LT(m.left.x() + reach, edge);
@@ -213,11 +210,19 @@ TEST(CpuMatcher, HalfWindowCheckRejectsWindowsOverADepthEdge) {
   auto correct = [&](const RectifiedMatch& m) {
     return std::abs(m.disparity - (m.left.x() >= edge ? 20.0 : 10.0)) <= 1.0;
   };
-  auto near_edge = [&](const RectifiedMatch& m) { return std::abs(m.left.x() - edge) < 8; };
-  // NGF's 16-px window: ngf2's wider one loses the matches near this edge to other checks even
-  // without the half-window check, so it could not show what this check does.
-  CpuMatcherOptions on, off;
-  on.descriptor = off.descriptor = "ngf";
+  auto near_edge = [&](const RectifiedMatch& m) { return std::abs(m.left.x() - edge) < 12; };
+  // The other gates off (the left-right check and the uniqueness ratio too), so that windows
+  // over the edge reach the half-window check (measured: 15 of 662 wrong without it, none with it).
+  CpuMatcherOptions on;
+  on.coarse_tolerance_px = 0;
+  on.min_support = 0;
+  on.min_curvature = 0;
+  on.min_tir_gradient = 0;
+  on.grow_rounds = 0;
+  on.tir_candidates = false;
+  on.lr_tolerance_px = 10;
+  on.uniqueness_ratio = 1.0;
+  CpuMatcherOptions off = on;
   off.split_tolerance_px = 0;
   int wrong_on = 0, wrong_off = 0, near_on = 0, near_off = 0;
   const auto a = match_rectified(left, right, 2, 40, on), b = match_rectified(left, right, 2, 40, off);
@@ -251,7 +256,7 @@ TEST(CpuMatcher, FullPipelineGivesPriorsAtTheTrueDepth) {
 
 TEST(CpuMatcher, RegisteredLlvipPairsAreMatchedNearTheIdentity) {
   VTI_REQUIRE_SHARED_DATA(dir, "rgb_thermal_pairs/llvip_registered");
-  // The four real registered pairs (true warp: the identity), pooled as README.md reports them.
+  // The four real registered pairs (true warp: the identity), pooled as docs/matching.md reports them.
   // A uniform guess over +-16 px lands within 2 px 15% of the time; the target is 80%.
   auto pooled = [&](const CpuMatcherOptions& o, double* within_2px) {
     int matches = 0;
@@ -282,8 +287,7 @@ TEST(CpuMatcher, RegisteredLlvipPairsAreMatchedNearTheIdentity) {
   };
   double w = 0;
   // The defaults (measured: 5 matches, all within 2 px; most candidates end at the uniqueness
-  // ratio, README: ngf2's broad cost minima on these smooth real pairs). With the TIR centre
-  // floor at 8, as before the twelfth session, they kept none.
+  // ratio: the descriptor's cost minima are broad on these smooth real pairs).
   ASSERT_GE(pooled(CpuMatcherOptions{}, &w), 5);
   EXPECT_GE(w, 0.8);
   // ngf2 with its coarse half at 0.7 (measured: 7 matches, all within 1 px).
@@ -291,15 +295,6 @@ TEST(CpuMatcher, RegisteredLlvipPairsAreMatchedNearTheIdentity) {
   light.ngf2_coarse_weight = 0.7;
   ASSERT_GE(pooled(light, &w), 5);
   EXPECT_GE(w, 0.8);
-  // The previous defaults (ngf, 12 px cells, support 2, RGB-side candidates; measured: 16 matches,
-  // 11 within 2 px).
-  CpuMatcherOptions ngf;
-  ngf.descriptor = "ngf";
-  ngf.grid_cell_px = 12;
-  ngf.min_support = 2;
-  ngf.tir_candidates = false;
-  ASSERT_GE(pooled(ngf, &w), 10);
-  EXPECT_GT(w, 0.6);
 }
 
 }  // namespace

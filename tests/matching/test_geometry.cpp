@@ -47,39 +47,6 @@ TEST(StereoRectifier, PointsShareARowAndDisparityIsFbOverDepth) {
   EXPECT_GT(tested, 50);
 }
 
-// The second view's map: a point seen by cam0 at a rectified pixel of the first pair and a
-// depth lands, in the second pair's frame, at the mapped pixel with scale * d_a as its disparity,
-// where the second camera sees it. The second camera sits on another baseline, of another length
-// and direction (as the generated rig's cam2 against its cam3).
-TEST(SecondView, MapsAPixelAndDisparityIntoTheSecondPair) {
-  CameraCalibration third = make_tir_cam();
-  third.label = "cam2";
-  third.T_b_c = SE3(so3::exp(Vec3(0.002, -0.003, 0.004)), Vec3(0.55, -0.2, 0.01));
-  const StereoRectifier a(make_rgb_cam(), make_tir_cam()), b(make_rgb_cam(), third);
-  const SecondView v = SecondView::between(a, b);
-  EXPECT_GT(b.fb() / a.fb(), 1.5);  // a longer baseline: d_b differs from d_a
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> ux(40, 680), uy(40, 500), uz(1.5, 40);
-  int tested = 0;
-  for (int i = 0; i < 300; ++i) {
-    const Vec2 pa(ux(rng), uy(rng));
-    const double z = uz(rng);  // depth along the first rectified frame's axis
-    Vec3 ray;
-    ASSERT_TRUE(a.rectified().unproject(pa, &ray));
-    const Vec3 X_c0 = a.R_rl_l().transpose() * (ray * (z / ray.z()));
-    Vec2 uv2, pb_right, pb;
-    double scale = 0;
-    if (!b.right().model.project(b.T_l_r().inverse() * X_c0, &uv2) || !b.right().model.in_image(uv2)) continue;
-    ASSERT_TRUE(b.right_to_rect(uv2, &pb_right));
-    ASSERT_TRUE(v.map(pa.x(), pa.y(), &pb, &scale));
-    const double d_a = a.fb() / z;
-    EXPECT_NEAR(pb.y(), pb_right.y(), 1e-6);
-    EXPECT_NEAR(pb.x() - scale * d_a, pb_right.x(), 1e-6);
-    ++tested;
-  }
-  EXPECT_GT(tested, 100);
-}
-
 TEST(StereoRectifier, RectifiedImagesAreRowAligned) {
   // A bright dot seen by both cameras lands on the same rectified row after remapping.
   const StereoRectifier rect(make_rgb_cam(), make_tir_cam());

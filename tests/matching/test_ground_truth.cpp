@@ -18,11 +18,11 @@
 #include "core/common/log.hpp"
 #include "core/io/dataset.hpp"
 #include "core/io/image_io.hpp"
-#include "core/matching/match_eval.hpp"
+#include "eval/matching/match_eval.hpp"
 #include "core/matching/matching_options.hpp"
 #include "core/matching/cpu_matcher.hpp"
 #include "core/matching/matcher.hpp"
-#include "core/matching/prior_scoring.hpp"
+#include "eval/matching/prior_scoring.hpp"
 #include "core/matching/request_images.hpp"
 #include "core/matching/triangulation.hpp"
 #include "sequences/generate.hpp"
@@ -110,73 +110,22 @@ TEST(MatchGroundTruth, DepthMapsAreZDepthOfOneConsistentRig) {
   EXPECT_GT(agree, 0.97 * tested) << agree << " of " << tested;
 }
 
-// The matcher's cameras come from the options: the second TIR pair of the generated rig is a
-// second 0.30 m baseline (as long as cam0/cam3's) whose direction differs by 60 degrees (what the
-// matching README's "A second TIR view" states), and a camera the calibration lacks is an error
-// naming the field.
+// The matcher's cameras come from the options: cam0/cam3 of the generated rig is a 0.30 m
+// baseline, and a camera the calibration lacks is an error naming the field.
 TEST(MatchGroundTruth, TheMatchersCamerasAreConfigured) {
   const Calibration rig = sequences::make_rig(1.0);
-  MatchingOptions mo;
-  mo.cpu.second_view = "agree";
+  const MatchingOptions mo;
   const PairGeometry g = make_pair_geometry(rig, mo);
-  ASSERT_TRUE(g.second);
   EXPECT_NEAR(g.rectifier.baseline_m(), 0.30, 0.005);
-  EXPECT_NEAR(g.second->baseline_m(), 0.30, 0.005);
-  const Vec3 b3 = g.rectifier.T_l_r().translation(), b2 = g.second->T_l_r().translation();
-  EXPECT_NEAR(std::acos(b3.dot(b2) / (b3.norm() * b2.norm())) * 180.0 / M_PI, 60.0, 1.0);
-  EXPECT_FALSE(make_pair_geometry(rig, MatchingOptions{}).second) << "off: no second pair";
-  for (const char* field : {"tir_camera", "second_view_camera"}) {
-    MatchingOptions bad = mo;
-    (std::string(field) == "tir_camera" ? bad.tir_camera : bad.second_view_camera) = "cam9";
-    try {
-      make_pair_geometry(rig, bad);
-      ADD_FAILURE() << field << ": no error";
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find("cam9"), std::string::npos) << e.what();
-    }
+  MatchingOptions bad = mo;
+  bad.tir_camera = "cam9";
+  try {
+    make_pair_geometry(rig, bad);
+    ADD_FAILURE() << "tir_camera: no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("tir_camera"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cam9"), std::string::npos) << e.what();
   }
-}
-
-// The second view can be the other RGB camera (cam1): the generated rig's cam0/cam1 pair is a
-// third 0.30 m baseline, 60 degrees from cam0/cam3's, and its image is the grey frame as it is,
-// while a thermal second camera's column pattern is removed as cam3's is.
-TEST(MatchGroundTruth, TheSecondViewCanBeTheOtherRgbCamera) {
-  const Calibration rig = sequences::make_rig(1.0);
-  MatchingOptions mo;
-  mo.cpu.second_view = "agree";
-  EXPECT_EQ(make_pair_geometry(rig, mo).second->right().modality, Modality::kThermal) << "cam2";
-  mo.second_view_camera = "cam1";
-  const PairGeometry g = make_pair_geometry(rig, mo);
-  ASSERT_TRUE(g.second);
-  EXPECT_EQ(g.second->right().modality, Modality::kRgb);
-  EXPECT_NEAR(g.second->baseline_m(), 0.30, 0.005);
-  const Vec3 b3 = g.rectifier.T_l_r().translation(), b1 = g.second->T_l_r().translation();
-  EXPECT_NEAR(std::acos(b3.dot(b1) / (b3.norm() * b1.norm())) * 180.0 / M_PI, 60.0, 1.0);
-
-  // A column pattern (every 8th column 40 counts up) in the second image: kept for cam1,
-  // removed for cam2.
-  auto striped = [](const CameraModel& m) {
-    cv::Mat img(m.height, m.width, CV_8U);
-    cv::randu(img, 60, 160);
-    for (int x = 0; x < img.cols; x += 8) img.col(x) += 40;
-    return img;
-  };
-  const CpuMatcher matcher(mo.cpu);
-  MatchRequest req;
-  req.rgb_grey = striped(rig.camera("cam0").model);
-  req.tir_8u = striped(rig.camera("cam3").model);
-  req.second_8u = striped(rig.camera("cam1").model);
-  const auto rgb_view = matcher.prepare(req, g).second;
-  ASSERT_TRUE(rgb_view);
-  EXPECT_EQ(cv::norm(rgb_view->right->image, g.second->rectify_right(req.second_8u), cv::NORM_INF), 0.0);
-
-  mo.second_view_camera = "cam2";
-  const PairGeometry g2 = make_pair_geometry(rig, mo);
-  req.second_8u = striped(rig.camera("cam2").model);
-  const auto tir_view = matcher.prepare(req, g2).second;
-  ASSERT_TRUE(tir_view);
-  EXPECT_GT(cv::norm(tir_view->right->image, g2.second->rectify_right(req.second_8u), cv::NORM_INF), 10.0) << "destriped";
 }
 
 // match-eval and bench_matcher read each camera's frame into the matcher's 8-bit input alike:

@@ -8,11 +8,10 @@
 
 #include "core/matching/async_matcher.hpp"
 #include "core/matching/cpu_matcher.hpp"
-#include "core/matching/mutual_information.hpp"
-#include "core/matching/prior_scoring.hpp"
-#include "core/matching/rectified_gt.hpp"
-#include "core/matching/sgm_guide.hpp"
-#include "core/matching/shared_region.hpp"
+#include "eval/matching/mutual_information.hpp"
+#include "eval/matching/prior_scoring.hpp"
+#include "eval/matching/rectified_gt.hpp"
+#include "eval/matching/shared_region.hpp"
 #include "synthetic_rig.hpp"
 
 namespace vti::matching {
@@ -275,18 +274,14 @@ TEST(MutualInformation, APolarityFlipIsStillOneToOneAndTheTrueShiftWins) {
   EXPECT_TRUE(std::isnan(WindowMutualInformation(flat, p.right).similarity(100, 100, 100)));
 }
 
-TEST(CpuMatcherGates, RelativeSplitToleranceOnlyAddsMatchesAndCoarseLevelsOnlyRemove) {
+TEST(CpuMatcherGates, CoarseLevelsOnlyRemoveMatches) {
   const Pair p = shifted_pair(30, 21);
   CpuMatcherOptions base;
   const auto m0 = match_rectified(p.left, p.right, 2, 60, base);
-  CpuMatcherOptions rel = base;
-  rel.split_rel = 0.05;  // 1.5 px at d = 30 instead of 0.5 px
-  const auto m1 = match_rectified(p.left, p.right, 2, 60, rel);
   CpuMatcherOptions lv = base;
   lv.coarse_levels = 2;
   const auto m2 = match_rectified(p.left, p.right, 2, 60, lv);
   ASSERT_GT(m0.size(), 30u);
-  EXPECT_GE(m1.size(), m0.size());
   EXPECT_LE(m2.size(), m0.size());
   // On one fronto-parallel plane the coarser level agrees away from the border its window
   // (4x the fine one) cannot reach: many matches survive, all correct.
@@ -299,26 +294,6 @@ TEST(CpuMatcherGates, RelativeSplitToleranceOnlyAddsMatchesAndCoarseLevelsOnlyRe
 
 namespace vti::matching {
 namespace {
-
-TEST(SgmGuide, RecoversAConstantDisparity) {
-  const Pair p = shifted_pair(16, 31);
-  cv::Mat l4, r4, a, b;
-  cv::pyrDown(p.left, a);
-  cv::pyrDown(p.right, b);
-  cv::pyrDown(a, l4);
-  cv::pyrDown(b, r4);
-  const cv::Mat d = sgm_disparity(l4, r4, cv::Mat(), cv::Mat(), DescriptorKind::kNgf, 0, 15, SgmGuideOptions{});
-  int n = 0, good = 0;
-  for (int y = 0; y < d.rows; ++y)
-    for (int x = 0; x < d.cols; ++x) {
-      const float v = d.at<float>(y, x);
-      if (!std::isfinite(v)) continue;
-      ++n;
-      good += std::abs(v - 4.0) <= 0.5;
-    }
-  ASSERT_GT(n, d.rows * d.cols / 4);
-  EXPECT_GT(good, 0.95 * n) << good << " of " << n;
-}
 
 // Top half: blobs; bottom half: vertical bars with a period of 24 px (a facade's window
 // columns), the right image the polarity-flipped, noisy copy shifted by d = 20. The bars also
@@ -347,17 +322,6 @@ struct BarsScene {
     }
     return n;
   }
-  /// A second TIR camera's view at 1.5 times the baseline (d = 30): the bars' period is the same
-  /// 24 px there, so the rival minima at d_a = 44 meet none of its own. The texture ends
-  /// disparity - 20 columns short of the image's right border (replicated: no left pixel sees
-  /// them).
-  cv::Mat second_right(int disparity = kSecondDisparity) const {
-    cv::Mat shifted;
-    cv::copyMakeBorder(texture(cv::Rect(disparity, 0, kW - (disparity - kDisparity), kH)), shifted, 0, 0, 0, disparity - kDisparity,
-                       cv::BORDER_REPLICATE);
-    return invert_noisy(shifted.clone(), 43);
-  }
-  static constexpr int kSecondDisparity = 30;
   /// The full-range search alone: the bars are the test, not the gates or growing.
   static CpuMatcherOptions plain() {
     CpuMatcherOptions o;
@@ -366,83 +330,6 @@ struct BarsScene {
     return o;
   }
 };
-
-TEST(SecondView, ASecondBaselineResolvesARepeatedPattern) {
-  // Three identical pinholes in a row: cam0, cam3 0.3 m and cam2 0.45 m to its right (d = 20
-  // and 30 at the scene's depth). The bars' rival minimum at d = 44 (cam3) has no partner at
-  // d = 66 for cam2, so the two pairs' averaged cost leaves one minimum where each alone has two.
-  const BarsScene scene;
-  PairGeometry geometry(test::make_pinhole("cam0", BarsScene::kW, BarsScene::kH, 300, 0.0),
-                        test::make_pinhole("cam3", BarsScene::kW, BarsScene::kH, 300, 0.3));
-  geometry.second = std::make_shared<const StereoRectifier>(test::make_pinhole("cam0", BarsScene::kW, BarsScene::kH, 300, 0.0),
-                                                            test::make_pinhole("cam2", BarsScene::kW, BarsScene::kH, 300, 0.45));
-  MatchRequest req;
-  req.rgb_grey = scene.left;
-  req.tir_8u = scene.right;
-  req.second_8u = scene.second_right();
-  CpuMatcherOptions plain = BarsScene::plain();
-  plain.tir_candidates = false;  // the second view serves the RGB-side candidates
-  plain.min_depth_m = 300 * 0.3 / 60.0;  // the other bars tests' range, d <= 60
-  plain.destripe_px = 0;
-  CpuMatcherOptions both = plain;
-  both.second_view = "average";
-  auto bars = [&](const CpuMatcherOptions& o, int* wrong) {
-    CpuMatcher m(o);
-    std::vector<RectifiedMatch> rect;
-    for (const auto& c : m.match(req, geometry).matches) {
-      RectifiedMatch r;
-      r.left = c.uv_rgb;
-      r.disparity = c.uv_rgb.x() - c.uv_tir.x();
-      rect.push_back(r);
-    }
-    return BarsScene::in_bars(rect, 40, wrong);
-  };
-  int wrong_plain = 0, wrong_both = 0;
-  const int bars_plain = bars(plain, &wrong_plain), bars_both = bars(both, &wrong_both);
-  EXPECT_GT(bars_both, 10) << bars_both << " vs " << bars_plain;
-  EXPECT_GT(bars_both, 2 * bars_plain) << bars_both << " vs " << bars_plain << " (wrong " << wrong_plain << ")";
-  EXPECT_EQ(wrong_both, 0);
-  // "agree": cam2's own best must lie at the depth of cam3's. In the blobs (unambiguous) it
-  // keeps nearly every match; with cam2's image from another depth than the geometry's (d = 36,
-  // 4 px off in cam3's disparity) it keeps none.
-  CpuMatcherOptions agree = plain;
-  agree.second_view = "agree";
-  auto blobs_matched = [&](const CpuMatcherOptions& o) {
-    CpuMatcher m(o);
-    int n = 0;
-    for (const auto& c : m.match(req, geometry).matches) n += c.uv_rgb.y() < BarsScene::kH / 2 - 16;
-    return n;
-  };
-  const int blobs_plain = blobs_matched(plain), blobs_agree = blobs_matched(agree);
-  req.second_8u = scene.second_right(36);
-  const int blobs_off = blobs_matched(agree);
-  EXPECT_GT(blobs_plain, 50);
-  EXPECT_GE(blobs_agree, 0.8 * blobs_plain) << blobs_agree << " of " << blobs_plain;
-  EXPECT_LE(blobs_off, 0.05 * blobs_plain) << blobs_off << " of " << blobs_plain;
-  // Without cam2's image the request is matched as before.
-  req.second_8u = cv::Mat();
-  int wrong_none = 0;
-  EXPECT_EQ(bars(both, &wrong_none), bars_plain);
-  EXPECT_EQ(blobs_matched(agree), blobs_plain);
-}
-
-TEST(SgmGuide, GuidedSearchResolvesARepeatedPattern) {
-  // Top half: blobs; bottom half: vertical bars with a period of 24 px (a facade's window
-  // columns). At d = 20 the bars also match at d = 44 inside the search range [2, 60]; the
-  // full-range search can only reject them as ambiguous, the guide carries the blobs' disparity
-  // down the columns into the bars.
-  const BarsScene scene;
-  const CpuMatcherOptions plain = BarsScene::plain();
-  CpuMatcherOptions guided = plain;
-  guided.guide_level = 2;
-  guided.guide.uniqueness = 1.0;
-  int wrong_guided = 0, wrong_plain = 0;
-  const int bars_plain = BarsScene::in_bars(match_rectified(scene.left, scene.right, 2, 60, plain), 40, &wrong_plain);
-  const int bars_guided = BarsScene::in_bars(match_rectified(scene.left, scene.right, 2, 60, guided), 40, &wrong_guided);
-  EXPECT_GT(bars_guided, 10);
-  EXPECT_GT(bars_guided, 2 * bars_plain) << bars_guided << " vs " << bars_plain << " (wrong " << wrong_plain << ")";
-  EXPECT_EQ(wrong_guided, 0);
-}
 
 }  // namespace
 }  // namespace vti::matching
@@ -462,7 +349,7 @@ TEST(DenseDescriptor, LargerNgfEdgeScaleDiscountsWeakTexture) {
     cv::GaussianBlur(noise, noise, cv::Size(0, 0), 1.0);  // texture gradients of a few grey levels
     const cv::Mat b = a + noise;
     auto similarity = [&](float eps) {
-      const DenseDescriptor da(a, DescriptorKind::kNgf, eps), db(b, DescriptorKind::kNgf, eps);
+      const DenseDescriptor da(a, eps), db(b, eps);
       std::vector<float> va(da.size()), vb(db.size());
       EXPECT_GT(da.extract(32, 32, va.data()), 0);
       EXPECT_GT(db.extract(32, 32, vb.data()), 0);
@@ -474,7 +361,7 @@ TEST(DenseDescriptor, LargerNgfEdgeScaleDiscountsWeakTexture) {
     EXPECT_LT(1.0 - s16, 0.5 * (1.0 - s4)) << "seed " << seed << ": " << s4 << " -> " << s16;
   }
   // Still polarity-free at any scale.
-  const DenseDescriptor p(a, DescriptorKind::kNgf, 16.f), q(255.0 - a, DescriptorKind::kNgf, 16.f);
+  const DenseDescriptor p(a, 16.f), q(255.0 - a, 16.f);
   std::vector<float> vp(p.size()), vq(q.size());
   p.extract(32, 32, vp.data());
   q.extract(32, 32, vq.data());
@@ -531,7 +418,7 @@ namespace vti::matching {
 namespace {
 
 TEST(CpuMatcherGrow, GrowingCarriesTheSeedsDisparityIntoARepeatedPattern) {
-  // The guide test's scene: blobs over vertical bars of period 24 px, which also match at
+  // Blobs over vertical bars of period 24 px (BarsScene), which also match at
   // d = 44 inside the search range. The full-range search rejects the bars as ambiguous; growing
   // from the blobs' accepted matches searches them only within 2 px of d = 20.
   const BarsScene scene;

@@ -1,9 +1,9 @@
-#include "core/matching/rectified_gt.hpp"
+#include "eval/matching/rectified_gt.hpp"
 
 #include <cmath>
 #include <vector>
 
-#include "core/matching/prior_scoring.hpp"
+#include "eval/matching/prior_scoring.hpp"
 
 namespace vti::matching {
 

@@ -5,9 +5,9 @@
 
 #include "core/common/latency_stats.hpp"
 #include "core/io/image_io.hpp"
-#include "core/matching/bench_support.hpp"
+#include "tests/matching/bench_support.hpp"
 #include "core/matching/cpu_matcher.hpp"
-#include "core/matching/rectified_gt.hpp"
+#include "eval/matching/rectified_gt.hpp"
 
 namespace vti::matching::bench {
 
@@ -19,7 +19,7 @@ class GtWalk {
  public:
   GtWalk(const std::string& seq, const MatchingOptions& mo, bool tir_candidates)
       : ds_(io::Dataset::open(seq)), pairs_(gt_pairs(ds_, mo)), g_(make_pair_geometry(ds_.calibration(), mo)),
-        T_r_l_(g_.rectifier.T_l_r().inverse()), co_(matcher_options(mo, tir_candidates)), matcher_(co_), fs_(mo.fieldscale), fs2_(mo.fieldscale),
+        T_r_l_(g_.rectifier.T_l_r().inverse()), co_(matcher_options(mo, tir_candidates)), matcher_(co_), fs_(mo.fieldscale),
         min_d_(mo.triangulation.sigma_disparity_px / std::max(mo.triangulation.max_rel_sigma, 1e-9)) {}
 
   /// One pair as the matcher saw it, with its GT depth and the prepared rectified images (kept
@@ -32,7 +32,7 @@ class GtWalk {
   Pair load(size_t k) {
     Pair p;
     p.depth = io::read_exr_depth(pairs_[k].depth.path);
-    p.prepared = matcher_.prepare(read_request(pairs_[k], fs_, &fs2_), g_);
+    p.prepared = matcher_.prepare(read_request(pairs_[k], fs_), g_);
     matcher_.match_traced(p.prepared, g_, &p.trace, co_.tir_candidates ? &p.tir_trace : nullptr);
     return p;
   }
@@ -54,7 +54,6 @@ class GtWalk {
  private:
   static CpuMatcherOptions matcher_options(const MatchingOptions& mo, bool tir_candidates) {
     CpuMatcherOptions co = mo.cpu;
-    co.descriptor = mo.matcher.substr(4);
     co.tir_candidates = co.tir_candidates && tir_candidates;
     return co;
   }
@@ -64,7 +63,7 @@ class GtWalk {
   SE3 T_r_l_;
   CpuMatcherOptions co_;
   CpuMatcher matcher_;
-  thermal::Fieldscale fs_, fs2_;  // the TIR camera's stream and the second view's (when thermal)
+  thermal::Fieldscale fs_;  // the TIR camera's stream
   double min_d_;
 };
 
@@ -94,7 +93,7 @@ int run_gates(const std::string& seq, int every, const MatchingOptions& mo, cons
   const int nf = static_cast<int>(CandidateFate::kCount);
   GateCounts rgb_side(nf), tir_side(nf);
   FILE* csv = csv_path.empty() ? nullptr : std::fopen(csv_path.c_str(), "w");
-  if (csv) std::fprintf(csv, "pair,x,y,fate,d,d_gt,score,uniqueness,split_dev,lr_diff,coarse_diff,gradient,support,guide,tir_grad,rgb_grad,curv,fine_cost,noise_l,noise_r,rgb_sat,tir_sat,rgb_dark,tir_dark,side,score_gt,m1,s1,m2,s2,m3,s3,m4,s4\n");
+  if (csv) std::fprintf(csv, "pair,x,y,fate,d,d_gt,score,uniqueness,split_dev,lr_diff,coarse_diff,gradient,support,window_centre,tir_grad,rgb_grad,curv,fine_cost,noise_l,noise_r,rgb_sat,tir_sat,rgb_dark,tir_dark,side,score_gt,m1,s1,m2,s2,m3,s3,m4,s4\n");
   const double min_d = walk.min_disparity();
   // Per pair, both sides: candidates whose best is right at a disparity the precision gate keeps
   // (what a perfect filter could keep), and the accepted ones there.
@@ -132,7 +131,7 @@ int run_gates(const std::string& seq, int every, const MatchingOptions& mo, cons
         if (csv && std::isfinite(t.score)) {
           std::fprintf(csv, "%zu,%.1f,%.1f,%d,%.3f,%.3f,%.4f,%.3f,%.3f,%.3f,%.3f,%.2f,%d,%.3f,%.2f,%.2f,%.4f,%.4f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%d,%.4f",
                        k, t.left.x(), t.left.y(), f, t.disparity, dgt, t.score, t.uniqueness, t.split_dev, t.lr_diff,
-                       t.coarse_diff, t.gradient, t.support, t.guide, t.tir_gradient, t.rgb_gradient, t.curvature, t.fine_cost,
+                       t.coarse_diff, t.gradient, t.support, t.window_centre, t.tir_gradient, t.rgb_gradient, t.curvature, t.fine_cost,
                        t.noise_left, t.noise_right, t.rgb_sat, t.tir_sat, t.rgb_dark, t.tir_dark, side, score_gt);
           for (int m = 0; m < CandidateTrace::kTraceMinima; ++m) std::fprintf(csv, ",%.0f,%.4f", t.minima_d[m], t.minima_score[m]);
           std::fprintf(csv, "\n");
@@ -244,12 +243,12 @@ int run_costs(const std::string& seq, int every, const MatchingOptions& mo, cons
   std::printf("costs %s every %d (%zu pairs): RGB-side candidates with GT d >= %.1f px: %ld\n", seq.c_str(), every, pairs,
               min_d, n);
   std::printf("  best over the range right (within max(1 px, 5%%) of GT): %s %.3f, MI (r %d, %d bins) %.3f\n",
-              co.descriptor.c_str(), n ? double(right_desc) / n : 0.0, mio.radius, mio.bins, n ? double(right_mi) / n : 0.0);
+              "ngf2", n ? double(right_desc) / n : 0.0, mio.radius, mio.bins, n ? double(right_mi) / n : 0.0);
   std::printf("  the matcher's accepted ones: %ld, right %.3f; of those where MI's best agrees within 1 px: %ld, right %.3f\n",
               accepted, accepted ? double(accepted_right) / accepted : 0.0, accepted_agree,
               accepted_agree ? double(accepted_agree_right) / accepted_agree : 0.0);
   std::printf("  the N most unique (each cost's own uniqueness ratio): right rate %s | MI | %s where MI agrees (%zu)\n",
-              co.descriptor.c_str(), co.descriptor.c_str(), agreeing.size());
+              "ngf2", "ngf2", agreeing.size());
   auto by_ratio = [](const auto& a, const auto& b) { return a.first > b.first; };
   for (auto& r : ranked) std::stable_sort(r.begin(), r.end(), by_ratio);
   std::stable_sort(agreeing.begin(), agreeing.end(), by_ratio);

@@ -1,4 +1,4 @@
-#include "core/matching/shared_region.hpp"
+#include "eval/matching/shared_region.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -8,25 +8,22 @@
 
 #include "core/io/dataset.hpp"
 #include "core/matching/matching_options.hpp"
-#include "core/matching/mutual_information.hpp"
+#include "eval/matching/mutual_information.hpp"
 #include "core/matching/types.hpp"
 #include "core/thermal/fieldscale.hpp"
 
 namespace vti::matching::bench {
 
 /// The generated pairs with ground truth: cam0 depth frames that have both a cam0 and a
-/// `tir_camera` image (and, with cpu.second_view, the second view camera's where it has one).
+/// `tir_camera` image.
 struct GtPair {
   ImageRecord depth;
   std::string rgb_path, tir_path;
-  std::string second_path;  ///< the second view camera's image at the same time (empty: none)
-  Modality second_modality = Modality::kThermal;
 };
 std::vector<GtPair> gt_pairs(const io::Dataset& ds, const MatchingOptions& mo);
 
-/// The matcher's input for one generated pair: RGB grey and the Fieldscale 8-bit TIR (`fs2`,
-/// when given and the pair has a second view image: that one too, through `fs2` if thermal).
-MatchRequest read_request(const GtPair& pair, thermal::Fieldscale& fs, thermal::Fieldscale* fs2 = nullptr);
+/// The matcher's input for one generated pair: RGB grey and the Fieldscale 8-bit TIR.
+MatchRequest read_request(const GtPair& pair, thermal::Fieldscale& fs);
 
 /// `gates`: every candidate's fate (both sides) against the GT disparity, the similarity at the
 /// truth, and (csv_path) one CSV row per candidate past the search.

@@ -1,4 +1,4 @@
-#include "core/matching/match_eval.hpp"
+#include "eval/matching/match_eval.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -14,9 +14,9 @@
 #include "core/config/config.hpp"
 #include "core/io/dataset.hpp"
 #include "core/io/image_io.hpp"
-#include "core/matching/prior_scoring.hpp"
+#include "eval/matching/prior_scoring.hpp"
 #include "core/matching/request_images.hpp"
-#include "core/matching/shared_region.hpp"
+#include "eval/matching/shared_region.hpp"
 #include "eval/figures.hpp"
 #include "eval/plot.hpp"
 
@@ -94,14 +94,6 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
   for (const auto& r : ds.frames("cam0")) rgb[r.t_ns] = r.path;
   for (const auto& r : ds.frames(tir_cam)) tir[r.t_ns] = r.path;
   const std::set<int64_t> frozen = read_frozen(sequence_dir + "/mav0/" + tir_cam + "/frozen.csv");
-  // The second view (cpu.second_view): the second camera's frames, where it has one that is not
-  // frozen (a thermal camera's NUC).
-  std::map<int64_t, std::string> second;
-  std::set<int64_t> second_frozen;
-  if (options.cpu.uses_second_view() && calib.has_camera(options.second_view_camera)) {
-    for (const auto& r : ds.frames(options.second_view_camera)) second[r.t_ns] = r.path;
-    second_frozen = read_frozen(sequence_dir + "/mav0/" + options.second_view_camera + "/frozen.csv");
-  }
 
   // Keyframe-rate pairs: frames with depth, a TIR image (none during a NUC) that is not a repeat.
   std::vector<ImageRecord> pairs;
@@ -127,7 +119,7 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
   const auto geometry = std::make_shared<PairGeometry>(make_pair_geometry(calib, options));
   const MatcherRegistry registry = builtin_matchers();
   std::unique_ptr<Matcher> matcher = make_matcher(registry, options);
-  thermal::Fieldscale fieldscale(options.fieldscale), second_fieldscale(options.fieldscale);
+  thermal::Fieldscale fieldscale(options.fieldscale);
   log.info("match-eval: {} pairs of {} (every {}), matcher {}, rectified {}x{} f={:.1f} B={:.3f} m", chosen.size(),
            sequence_dir, eval.every, matcher->name(), geometry->rectifier.rectified().width,
            geometry->rectifier.rectified().height, geometry->rectifier.focal_px(), geometry->rectifier.baseline_m());
@@ -176,8 +168,6 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
     const double t_fs = now_ms();
     req.tir_8u = fieldscale.process(io::read_image(tir[t]));
     fs_ms.push_back(now_ms() - t_fs);
-    if (second.count(t) && !second_frozen.count(t))
-      req.second_8u = read_matcher_image(second[t], geometry->second->right().modality, second_fieldscale);
     const cv::Mat depth_gt = io::read_exr_depth(chosen[k].path);
     require(depth_gt.cols == cam0.width && depth_gt.rows == cam0.height, "depth map size differs from cam0",
             {chosen[k].path, 0, "resolution"});

@@ -1,4 +1,4 @@
-#include "core/matching/registered_pair_eval.hpp"
+#include "eval/matching/registered_pair_eval.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,12 +1,12 @@
-// bench_matcher: the figures behind core/matching/README.md.
-//   bench_matcher llvip   [--data DIR] [--descriptor goh|ngf|lss|all] [--scale S] [--search PX]
-//   bench_matcher latency [--descriptor ...] [--runs N]   (one 640x512 pair, one core)
+// bench_matcher: the matcher's figures (docs/matching.md).
+//   bench_matcher llvip   [--data DIR] [--scale S] [--search PX]
+//   bench_matcher latency [--runs N]   (one 640x512 pair, one core)
 //   bench_matcher latency --sequence DIR [--config F] [--every N]   (its keyframe pairs, one core)
 //   bench_matcher gates   --sequence DIR [--every N] [--config F] [--csv F]  (each candidate's fate vs GT, both sides)
 //   bench_matcher costs   --sequence DIR [--every N] [--mi-radius R] [--mi-bins B]  (windowed MI against the descriptor, same candidates)
 //   bench_matcher reach   --sequence DIR [--pair K]   (GT disparity histogram of the shared pixels)
 //   bench_matcher align   --sequence DIR [--pair K]   (GT-warped TIR against RGB: residual shifts)
-// gates and costs live in bench_gates.cpp. Prints one line per pair / descriptor; nothing here is
+// gates and costs live in bench_gates.cpp. Prints one line per pair; nothing here is
 // a test assertion.
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -21,14 +21,14 @@
 #include "core/common/latency_stats.hpp"
 #include "core/matching/async_matcher.hpp"
 #include "core/matching/request_images.hpp"
-#include "core/matching/registered_pair_eval.hpp"
+#include "eval/matching/registered_pair_eval.hpp"
 #include "core/common/source_dir.hpp"
 #include "core/io/dataset.hpp"
 #include "core/io/image_io.hpp"
 #include "core/config/config.hpp"
 #include "core/matching/matching_options.hpp"
-#include "core/matching/bench_support.hpp"
-#include "core/matching/rectified_gt.hpp"
+#include "tests/matching/bench_support.hpp"
+#include "eval/matching/rectified_gt.hpp"
 #include "core/thermal/fieldscale.hpp"
 
 using namespace vti;
@@ -37,19 +37,13 @@ using namespace vti::matching::bench;
 
 namespace {
 
-std::vector<std::string> kinds_of(const std::string& d) {
-  if (d == "all") return descriptor_kind_names();
-  return {d};
-}
-
-int run_llvip(const std::string& dir, const std::string& desc, double scale, int search, const CpuMatcherOptions& base) {
+int run_llvip(const std::string& dir, double scale, int search, const CpuMatcherOptions& o) {
   std::vector<std::string> names;
   for (const auto& e : std::filesystem::directory_iterator(dir + "/vi")) names.push_back(e.path().filename().string());
   std::sort(names.begin(), names.end());
   if (names.empty()) { std::fprintf(stderr, "no pairs under %s\n", dir.c_str()); return 1; }
-  for (const auto& kind : kinds_of(desc)) {
-    CpuMatcherOptions o = base;
-    o.descriptor = kind;
+  {
+    const std::string kind = "ngf2";  // the descriptor, as the lines name it
     int total = 0;
     double w1 = 0, w2 = 0, ms = 0;
     std::map<std::string, int> fates, fates_right;
@@ -84,7 +78,7 @@ int run_llvip(const std::string& dir, const std::string& desc, double scale, int
 }
 
 // A textured 640x512 scene seen by a 0.3 m rig; TIR is polarity-flipped. Only the time matters.
-int run_latency(const std::string& desc, int runs, const CpuMatcherOptions& base) {
+int run_latency(int runs, const CpuMatcherOptions& o) {
   CameraCalibration l, r;
   for (auto* c : {&l, &r}) {
     c->model.width = 640;
@@ -111,9 +105,8 @@ int run_latency(const std::string& desc, int runs, const CpuMatcherOptions& base
   MatchRequest req;
   req.rgb_grey = left8;
   req.tir_8u = right8;
-  for (const auto& kind : kinds_of(desc)) {
-    CpuMatcherOptions o = base;
-    o.descriptor = kind;
+  {
+    const std::string kind = "ngf2";  // the descriptor, as the line names it
     CpuMatcher m(o);
     LatencyRegistry reg;
     size_t priors = 0;
@@ -267,11 +260,11 @@ int run_sequence_latency(const std::string& seq, int every, const MatchingOption
   const std::vector<GtPair> pairs = gt_pairs(ds, mo);
   const PairGeometry g = make_pair_geometry(ds.calibration(), mo);
   const std::unique_ptr<Matcher> matcher = make_matcher(builtin_matchers(), mo);
-  thermal::Fieldscale fs(mo.fieldscale), fs2(mo.fieldscale);
+  thermal::Fieldscale fs(mo.fieldscale);
   LatencyRegistry reg;
   size_t priors = 0, n = 0;
   for (size_t k = 0; k < pairs.size(); k += std::max(1, every), ++n) {
-    const MatchRequest req = read_request(pairs[k], fs, &fs2);
+    const MatchRequest req = read_request(pairs[k], fs);
     ScopedTimer t(reg, "pair");
     priors += run_match_pipeline(*matcher, g, mo.triangulation, req).priors.size();
   }
@@ -293,7 +286,6 @@ int main(int argc, char** argv) {
   CLI::App app{"bench_matcher: cross-spectral matcher figures"};
   app.require_subcommand(1);
   std::string data = vti::source_dir() + "/../shared/data/rgb_thermal_pairs/llvip_registered";
-  std::string desc = "all";
   double scale = 0.5;
   int search = 16, runs = 10;
   CpuMatcherOptions opt;
@@ -310,12 +302,10 @@ int main(int argc, char** argv) {
   lat->add_option("--config", lat_config, "matching config for --sequence (JSON); default: in-code defaults");
   lat->add_option("--every", lat_every, "with --sequence: every Nth pair with depth and TIR");
   for (auto* s : {llvip, lat}) {
-    s->add_option("--descriptor", desc, "goh|ngf|ngf2|lss|dasc|all (default all)");
     s->add_flag("--tir-candidates,!--no-tir-candidates", opt.tir_candidates, "also pick candidates in the TIR image (default on)");
     s->add_option("--tir-cell", opt.tir_grid_cell_px, "TIR-side candidate grid cell [px] (0 = --cell)");
     s->add_option("--cell", opt.grid_cell_px, "candidate grid cell [px]");
     s->add_option("--uniqueness", opt.uniqueness_ratio, "uniqueness ratio");
-    s->add_flag("--uniqueness-basin", opt.uniqueness_basin, "runner-up from outside the best's basin");
     s->add_option("--min-score", opt.min_score, "minimum similarity");
     s->add_option("--split", opt.split_tolerance_px, "half-window agreement tolerance [px] (0 = off)");
     s->add_option("--tir-gradient", opt.min_tir_gradient, "TIR centre gradient floor (0 = off)");
@@ -324,7 +314,6 @@ int main(int argc, char** argv) {
     s->add_option("--subpixel-step", opt.subpixel_step, "fine sub-pixel search step (0 = parabola)");
     s->add_option("--coarse", opt.coarse_tolerance_px, "half-resolution agreement tolerance [px] (0 = off)");
     s->add_option("--support", opt.min_support, "neighbour support count (0 = off)");
-    s->add_option("--guide-level", opt.guide_level, "SGM disparity guide pyramid level (0 = off)");
     s->add_option("--grow-rounds", opt.grow_rounds, "rounds of growing from the accepted matches (0 = off)");
     s->add_option("--grow-uniqueness", opt.grow_uniqueness, "uniqueness ratio inside the growing window");
   }
@@ -367,10 +356,10 @@ int main(int argc, char** argv) {
     if (align->parsed()) return run_align(seq, pair);
     if (reach->parsed()) return run_reach(seq, pair);
     cv::setNumThreads(1);  // the latency target is per core
-    if (llvip->parsed()) return run_llvip(data, desc, scale, search, opt);
+    if (llvip->parsed()) return run_llvip(data, scale, search, opt);
     if (!lat_seq.empty())
       return run_sequence_latency(lat_seq, lat_every,
                                   lat_config.empty() ? MatchingOptions{} : config::load_file<MatchingOptions>(lat_config));
-    return run_latency(desc, runs, opt);
+    return run_latency(runs, opt);
   });
 }

@@ -1,4 +1,4 @@
-#include "core/estimator/oracle.hpp"
+#include "eval/oracle/oracle.hpp"
 
 #include <algorithm>
 #include <cmath>

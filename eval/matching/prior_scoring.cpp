@@ -1,9 +1,9 @@
-#include "core/matching/prior_scoring.hpp"
+#include "eval/matching/prior_scoring.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "core/matching/shared_region.hpp"
+#include "eval/matching/shared_region.hpp"
 
 namespace vti::matching {
 

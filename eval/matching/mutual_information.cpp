@@ -1,4 +1,4 @@
-#include "core/matching/mutual_information.hpp"
+#include "eval/matching/mutual_information.hpp"
 
 #include <cmath>
 #include <opencv2/imgproc.hpp>
