@@ -45,22 +45,27 @@ CandidateSearch::CandidateSearch(const PreparedImage& left, const PreparedImage&
   }
 }
 
-double CandidateSearch::box_fraction(const cv::Mat& ii, int x, int y) const {
+VTI_INLINE_INTO_CLONES double CandidateSearch::box_fraction(const cv::Mat& ii, int x, int y) const {
   const int x0 = std::max(0, x - r_), y0 = std::max(0, y - r_), x1 = std::min(W_, x + r_ + 1), y1 = std::min(H_, y + r_ + 1);
   const int s = ii.at<int>(y1, x1) - ii.at<int>(y0, x1) - ii.at<int>(y1, x0) + ii.at<int>(y0, x0);
   return s / double(std::max(1, (x1 - x0) * (y1 - y0)));
 }
 
-CandidateFate CandidateSearch::run(const cv::Point& p, RectifiedMatch* match, CandidateTrace* trace) {
-  static constexpr Gate kGates[] = {
-      &CandidateSearch::gate_descriptor, &CandidateSearch::gate_range,           &CandidateSearch::gate_score,
-      &CandidateSearch::gate_best_inside, &CandidateSearch::gate_uniqueness,     &CandidateSearch::gate_clipped,
-      &CandidateSearch::gate_curvature,  &CandidateSearch::gate_match_descriptor, &CandidateSearch::gate_tir_centre,
-      &CandidateSearch::gate_split,      &CandidateSearch::gate_left_right};
+// The gates in order; the first that does not pass decides the fate. Direct calls, so that
+// every gate inlines into match_prepared's SIMD clones.
+VTI_INLINE_INTO_CLONES CandidateFate CandidateSearch::run(const cv::Point& p, RectifiedMatch* match, CandidateTrace* trace) {
   begin(p);
-  CandidateFate fate = CandidateFate::kAccepted;
-  for (Gate gate : kGates)
-    if ((fate = (this->*gate)()) != CandidateFate::kAccepted) break;
+  CandidateFate fate = gate_descriptor();
+  if (fate == CandidateFate::kAccepted) fate = gate_range();
+  if (fate == CandidateFate::kAccepted) fate = gate_score();
+  if (fate == CandidateFate::kAccepted) fate = gate_best_inside();
+  if (fate == CandidateFate::kAccepted) fate = gate_uniqueness();
+  if (fate == CandidateFate::kAccepted) fate = gate_clipped();
+  if (fate == CandidateFate::kAccepted) fate = gate_curvature();
+  if (fate == CandidateFate::kAccepted) fate = gate_match_descriptor();
+  if (fate == CandidateFate::kAccepted) fate = gate_tir_centre();
+  if (fate == CandidateFate::kAccepted) fate = gate_split();
+  if (fate == CandidateFate::kAccepted) fate = gate_left_right();
   if (fate == CandidateFate::kAccepted) {
     match->disparity = disparity_;
     match->left = Vec2(p.x, p.y);
@@ -77,7 +82,7 @@ CandidateFate CandidateSearch::run(const cv::Point& p, RectifiedMatch* match, Ca
   return fate;
 }
 
-void CandidateSearch::begin(const cv::Point& p) {
+VTI_INLINE_INTO_CLONES void CandidateSearch::begin(const cv::Point& p) {
   p_ = p;
   cur_ = CandidateTrace{};
   centre_ = disparity_ = trace_d_ = NAN;
@@ -94,7 +99,7 @@ void CandidateSearch::begin(const cv::Point& p) {
 
 // The candidate's own descriptor (the left row is loaded only for the left-right check, which
 // few candidates reach: extract() equals extract_row()).
-CandidateFate CandidateSearch::gate_descriptor() {
+VTI_INLINE_INTO_CLONES CandidateFate CandidateSearch::gate_descriptor() {
   if (!windowed_) right_row_.load(p_.y);
   const DenseDescriptor& L = *left_.descriptor;
   energy_left_ = L.valid(p_.x, p_.y) ? L.extract(p_.x, p_.y, dl_.data()) : 0.f;
@@ -102,7 +107,7 @@ CandidateFate CandidateSearch::gate_descriptor() {
 }
 
 // The disparities whose right pixel has a full descriptor, within the window when there is one.
-CandidateFate CandidateSearch::gate_range() {
+VTI_INLINE_INTO_CLONES CandidateFate CandidateSearch::gate_range() {
   dlo_ = std::max(dlo_all_, p_.x - (W_ - 1 - r_));
   dhi_ = std::min(dhi_all_, p_.x - r_);
   if (windowed_) {
@@ -116,7 +121,7 @@ CandidateFate CandidateSearch::gate_range() {
 }
 
 // The row search (cost_[0][i] belongs to d = dlo + i) and its best's similarity.
-CandidateFate CandidateSearch::gate_score() {
+VTI_INLINE_INTO_CLONES CandidateFate CandidateSearch::gate_score() {
   if (windowed_) right_row_.load_span(p_.y, p_.x - dhi_, p_.x - dlo_);
   nd_ = dhi_ - dlo_ + 1;
   cost_[0].resize(nd_);
@@ -127,12 +132,12 @@ CandidateFate CandidateSearch::gate_score() {
   return 1.0 - best_.cost < opt_.min_score ? CandidateFate::kScore : CandidateFate::kAccepted;
 }
 
-CandidateFate CandidateSearch::gate_best_inside() {
+VTI_INLINE_INTO_CLONES CandidateFate CandidateSearch::gate_best_inside() {
   if (details_) record_minima(cost_[0].data(), nd_, dlo_, &cur_);
   return best_.best == 0 || best_.best == nd_ - 1 ? CandidateFate::kRangeEdge : CandidateFate::kAccepted;
 }
 
-CandidateFate CandidateSearch::gate_uniqueness() {
+VTI_INLINE_INTO_CLONES CandidateFate CandidateSearch::gate_uniqueness() {
   const double uniq = best_.second / std::max(best_.cost, 1e-6);
   cur_.score = 1.0 - best_.cost;
   cur_.uniqueness = uniq;
@@ -142,7 +147,7 @@ CandidateFate CandidateSearch::gate_uniqueness() {
 // A clipped (saturated) region has no structure of its own: its outline is where the sensor ran
 // out of range (glare, lamps, hot reflections), which the other modality does not share. Such
 // windows match on the outline at the wrong place.
-CandidateFate CandidateSearch::gate_clipped() {
+VTI_INLINE_INTO_CLONES CandidateFate CandidateSearch::gate_clipped() {
   d1_ = dlo_ + best_.best;
   if (!clip_check_) return CandidateFate::kAccepted;
   const double cl = box_fraction(sat_l_, p_.x, p_.y), cr = box_fraction(sat_r_, p_.x - d1_, p_.y);
@@ -151,7 +156,7 @@ CandidateFate CandidateSearch::gate_clipped() {
 
 // Sub-pixel disparity: a parabola on the integer costs, or the fine search on interpolated
 // descriptors; the fine cost's curvature at its minimum.
-void CandidateSearch::refine() {
+VTI_INLINE_INTO_CLONES void CandidateSearch::refine() {
   const float* c = cost_[0].data();
   disparity_ = d1_ + subpixel(c, nd_, best_.best);
   if (opt_.subpixel_step > 0) {
@@ -168,14 +173,14 @@ void CandidateSearch::refine() {
 
 // A flat cost minimum fixes the disparity poorly (its sub-pixel position moves with small cost
 // changes): the cost must rise at least this fast around it.
-CandidateFate CandidateSearch::gate_curvature() {
+VTI_INLINE_INTO_CLONES CandidateFate CandidateSearch::gate_curvature() {
   refine();
   return opt_.min_curvature > 0 && !(cur_.curvature >= opt_.min_curvature) ? CandidateFate::kCurvature : CandidateFate::kAccepted;
 }
 
 // The matched pixel must carry structure of its own: Fieldscale + CLAHE turns flat TIR into
 // noise, which a normalised descriptor turns into full-strength random vectors.
-CandidateFate CandidateSearch::gate_match_descriptor() {
+VTI_INLINE_INTO_CLONES CandidateFate CandidateSearch::gate_match_descriptor() {
   if (details_) {
     const int xi = std::clamp(static_cast<int>(std::lround(p_.x - disparity_)), 0, W_ - 1);
     cur_.tir_gradient = std::hypot(right_.gx.at<float>(p_.y, xi), right_.gy.at<float>(p_.y, xi));
@@ -191,7 +196,7 @@ CandidateFate CandidateSearch::gate_match_descriptor() {
 // The edge the candidate sits on must exist in the other image at the match, with the same
 // orientation modulo pi (a window can match on its surroundings while its centre edge is one
 // modality's paint; such matches are imprecise).
-CandidateFate CandidateSearch::gate_tir_centre() {
+VTI_INLINE_INTO_CLONES CandidateFate CandidateSearch::gate_tir_centre() {
   if (!(floors_.centre_gradient > 0)) return CandidateFate::kAccepted;
   const int xi = static_cast<int>(std::lround(p_.x - disparity_));
   const float ax = left_.gx.at<float>(p_.y, p_.x), ay = left_.gy.at<float>(p_.y, p_.x);
@@ -206,7 +211,7 @@ CandidateFate CandidateSearch::gate_tir_centre() {
 // Depth-edge / mixed-window check: each half of the window must find the same disparity (a
 // window straddling a depth edge sees two). The halves' costs are computed only for the few
 // candidates that get this far.
-CandidateFate CandidateSearch::gate_split() {
+VTI_INLINE_INTO_CLONES CandidateFate CandidateSearch::gate_split() {
   if (!(opt_.split_tolerance_px > 0)) return CandidateFate::kAccepted;
   half_dots_along_row(dl_.data(), right_row_, layout_, p_.x - dhi_, nd_, dots_.data());
   float half_norm2_left[kParts];
@@ -237,7 +242,7 @@ CandidateFate CandidateSearch::gate_split() {
 
 // Left-right consistency: the right pixel's best match along the left row, refined to sub-pixel
 // like the forward match, must come back to the candidate.
-CandidateFate CandidateSearch::gate_left_right() {
+VTI_INLINE_INTO_CLONES CandidateFate CandidateSearch::gate_left_right() {
   const int xr = p_.x - d1_;
   int elo = std::max(dlo_all_, r_ - xr), ehi = std::min(dhi_all_, W_ - 1 - r_ - xr);
   if (std::isfinite(centre_)) {

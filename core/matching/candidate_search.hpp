@@ -31,7 +31,6 @@ class CandidateSearch {
   double window_centre() const { return centre_; }
 
  private:
-  using Gate = CandidateFate (CandidateSearch::*)();
   void begin(const cv::Point& p);
   CandidateFate gate_descriptor();
   CandidateFate gate_range();
@@ -76,7 +75,7 @@ struct AcceptedMatch {
   size_t trace_index = 0;      ///< its entry in the trace (when traced)
 };
 
-/// The coarse-scale gate (coarse_tolerance_px, coarse_levels): drops the matches whose best
+/// The coarse-scale gate (coarse_tolerance_px, coarse_levels), compiled for AVX2 too: drops the matches whose best
 /// disparity on a coarser pyramid level disagrees, marking their trace entries kCoarse.
 void coarse_gate(const PreparedImage& left, const PreparedImage& right, double d_min, double d_max, const CpuMatcherOptions& opt,
                  double window_radius, std::vector<AcceptedMatch>* accepted, std::vector<CandidateTrace>* trace);

@@ -12,7 +12,7 @@ namespace {
 
 // The best disparity of the coarse descriptor `a` (pixel (xc, yc) of the level, `sc` full-image
 // pixels per coarse pixel) over [lo, hi], in full-image pixels.
-double coarse_best(const float* a, DescriptorRow& right_c, int n, const cv::Mat& ok_r, int xc, int yc, int lo, int hi, double sc,
+VTI_INLINE_INTO_CLONES double coarse_best(const float* a, DescriptorRow& right_c, int n, const cv::Mat& ok_r, int xc, int yc, int lo, int hi, double sc,
                    std::vector<float>& b, std::vector<float>& cc) {
   const int W = ok_r.cols, H = ok_r.rows;
   cc.assign(hi - lo + 1, 1.f);
@@ -28,7 +28,7 @@ double coarse_best(const float* a, DescriptorRow& right_c, int n, const cv::Mat&
 }
 
 // One level of the coarse gate: keeps the matches whose best disparity there lies within `tol`.
-void coarse_level(const PreparedImage& left, const PreparedImage& right, double d_min, double d_max, int level, double tol,
+VTI_INLINE_INTO_CLONES void coarse_level(const PreparedImage& left, const PreparedImage& right, double d_min, double d_max, int level, double tol,
                   double window_radius, std::vector<AcceptedMatch>* accepted, std::vector<CandidateTrace>* trace) {
   const double sc = std::ldexp(1.0, level);  // pixels of the full image per coarse pixel
   const DenseDescriptor &Lc = *left.coarse[level - 1], &Rc = *right.coarse[level - 1];
@@ -69,7 +69,7 @@ void coarse_level(const PreparedImage& left, const PreparedImage& right, double 
 // Coarse-scale confirmation: the same descriptor at half resolution sees twice the context,
 // which repeated facades and blotchy thermal ground rarely fool twice. Further levels double
 // the context again, and the tolerance with it.
-void coarse_gate(const PreparedImage& left, const PreparedImage& right, double d_min, double d_max, const CpuMatcherOptions& opt,
+VTI_SIMD_CLONES void coarse_gate(const PreparedImage& left, const PreparedImage& right, double d_min, double d_max, const CpuMatcherOptions& opt,
                  double window_radius, std::vector<AcceptedMatch>* accepted, std::vector<CandidateTrace>* trace) {
   const int levels = std::max(1, opt.coarse_levels);
   require(static_cast<int>(left.coarse.size()) >= levels && static_cast<int>(right.coarse.size()) >= levels,
