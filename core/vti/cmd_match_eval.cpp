@@ -30,7 +30,7 @@ void add_match_eval_command(CLI::App& app, Action* action) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--max-pairs", args->eval.max_pairs, "stop after this many pairs (0 = all)")->capture_default_str();
   cmd->add_option("--config", args->config, "matching config (JSON, may extend another); default: in-code defaults");
-  cmd->add_option("--matcher", args->matcher, "override the configured matcher name (cpu-goh, cpu-ngf, cpu-ngf2, cpu-lss, cpu-dasc)");
+  cmd->add_option("--matcher", args->matcher, "override the configured matcher name (a registry name: cpu-ngf2)");
   cmd->add_option("--log-level", args->log_level, "debug|info|warn|error|off")->capture_default_str();
   cmd->add_flag("--quiet", args->eval.quiet, "no progress bar");
   cmd->callback([action, args] {
