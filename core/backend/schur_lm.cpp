@@ -322,8 +322,8 @@ bool SchurLmProblem::evaluate_part(size_t part_index, double* cost_out, Linearis
     }
   };
   // How many residuals ahead the next image reads are announced (TangentJacobianCost::Prefetch).
-  // Two ahead: quick DAY-OUT stereo-rgb blocking, window solve mean 121-135 ms without, 99-112 ms
-  // with it (three interleaved runs each; four ahead gave 103-105 ms), trajectories byte-identical.
+  // Two ahead is early enough for the rows to arrive and measured no worse than four
+  // (docs/experiments.md); the prefetch changes no value.
   constexpr size_t kPrefetchAhead = 2;
   // The cost objects themselves are scattered on the heap: their own data is requested further
   // ahead, since the image prefetch (above) must read it.

@@ -5,8 +5,7 @@
 // with a fresh mmap, and returns the top of the heap to the kernel past its trim threshold. Every
 // 640x512 float image is such a block, so each frame's pyramids cost mmap/munmap calls and a page
 // fault per 4 KiB on first touch, and those serialise with the window thread's own on the process's
-// memory-map lock. Measured on the 2-core VM (quick DAY-OUT, stereo-rgb, real-time): preprocess P95
-// 46 ms and pose period P95 71.5 ms with glibc's defaults, 8.6 ms and 44.4 ms with this tuning.
+// memory-map lock, which on two cores stalls real-time preprocessing by tens of milliseconds.
 // Freed memory stays in the process (the peak RSS is unchanged: the working set is recycled).
 
 namespace vti {

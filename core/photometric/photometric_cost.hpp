@@ -87,7 +87,7 @@ int evaluate_pattern(const HostPatch& patch, const CameraModel& K_host, const Ca
 
 /// What every PhotometricCost between one host camera and one target camera shares. Held once per
 /// camera pairing rather than in each residual: the window evaluates ~10k residuals per pass and
-/// each one's own data then stays within four cache lines (it was nine).
+/// each one's own data then stays within four cache lines.
 struct PhotometricCameraPair {
   CameraModel K_host, K_target;
   SE3 T_b_ch;  ///< host camera in its body frame

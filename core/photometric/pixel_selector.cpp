@@ -53,7 +53,7 @@ std::vector<float> block_thresholds(const GradientImage& g, int bs, double offse
 namespace {
 
 /// The smoothed block thresholds with each level-0 column's and row's block, looked up: two
-/// integer divisions per visited pixel were most of a selection pass.
+/// integer divisions per visited pixel would dominate a selection pass.
 struct BlockThresholds {
   std::vector<float> th;
   int nbx = 0, nby = 0;
