@@ -44,6 +44,41 @@ Challenges SequenceSpec::challenges() const {
   return c;
 }
 
+Effects Effects::none() {
+  Effects e;
+  e.switch_off("all");
+  return e;
+}
+
+std::vector<std::string> Effects::names() {
+  return {"rgb_motion_blur", "tir_thermal_lag", "sun_veil", "flare_ghosts", "column_smear", "mains_flicker",
+          "lamp_spectra"};
+}
+
+void Effects::switch_off(const std::string& list) {
+  bool* flags[] = {&rgb_motion_blur, &tir_thermal_lag, &sun_veil, &flare_ghosts, &column_smear, &mains_flicker,
+                   &lamp_spectra};
+  const std::vector<std::string> all = names();
+  size_t start = 0;
+  while (start <= list.size()) {
+    const size_t end = std::min(list.find(',', start), list.size());
+    const std::string name = list.substr(start, end - start);
+    start = end + 1;
+    if (name.empty()) continue;
+    bool found = false;
+    for (size_t i = 0; i < all.size(); ++i)
+      if (name == all[i] || name == "all") *flags[i] = false, found = true;
+    require(found, "unknown effect '" + name + "' (all, rgb_motion_blur, tir_thermal_lag, sun_veil, flare_ghosts, "
+                   "column_smear, mains_flicker, lamp_spectra)", {"", 0, "effects"});
+  }
+}
+
+nlohmann::json Effects::to_json() const {
+  return {{"rgb_motion_blur", rgb_motion_blur}, {"tir_thermal_lag", tir_thermal_lag}, {"sun_veil", sun_veil},
+          {"flare_ghosts", flare_ghosts},       {"column_smear", column_smear},       {"mains_flicker", mains_flicker},
+          {"lamp_spectra", lamp_spectra},       {"mains_hz", mains_hz}};
+}
+
 std::vector<std::string> sequence_names() {
   return {"DAY-OUT", "NIGHT-OUT", "GLARE-OUT", "TIR-NOISE-IN", "INOUT-TRANS"};
 }

@@ -26,6 +26,25 @@ struct Challenges {
   nlohmann::json to_json() const;
 };
 
+/// Sensor and optics effects on top of the base camera models (docs/sequences.md gives the physics
+/// and the source of each constant). Each can be switched off, for tests and ablations.
+struct Effects {
+  bool rgb_motion_blur = true;  ///< RGB integrates over its exposure along the true trajectory
+  bool tir_thermal_lag = true;  ///< TIR: the microbolometer's exponential response (time constant)
+  bool sun_veil = true;         ///< wide-angle lens scatter of the sun, in view or just outside it
+  bool flare_ghosts = true;     ///< lens-flare ghosts of bright sources, mirrored through the centre
+  bool column_smear = true;     ///< vertical smear columns through very bright regions
+  bool mains_flicker = true;    ///< artificial light modulated at twice the mains frequency
+  bool lamp_spectra = true;     ///< sodium street lamps and 4000 K LED fixtures, daylight white balance
+  double mains_hz = 50.0;
+  /// Every effect off: the base camera models only.
+  static Effects none();
+  /// Switches off the comma-separated effects named as in names(); throws vti::Error on others.
+  void switch_off(const std::string& comma_separated);
+  static std::vector<std::string> names();
+  nlohmann::json to_json() const;
+};
+
 struct SequenceSpec {
   std::string name;
   double table_length_m = 0;  ///< Table I length (the full profile's target)
@@ -37,6 +56,7 @@ struct SequenceSpec {
   int sun_ahead_segment = -1;
   bool fpn = false;           ///< strong fixed-pattern noise and fast offset drift in the TIR cameras
   std::vector<Segment> segments;
+  Effects effects;
   Challenges challenges() const;
 };
 

@@ -15,7 +15,7 @@ namespace vti::cli {
 void add_generate_command(CLI::App& app, Action* action) {
   auto* cmd = app.add_subcommand("generate", "Synthesise the cross-spectral sequences (extended ASL layout)");
   struct Args {
-    std::string sequence = "all", profile = "quick", out = "sequences/quick", log_level = "info";
+    std::string sequence = "all", profile = "quick", out = "sequences/quick", log_level = "info", effects_off;
     uint64_t seed = 1;
     bool quiet = false;
   };
@@ -28,6 +28,9 @@ void add_generate_command(CLI::App& app, Action* action) {
   cmd->add_option("--seed", args->seed, "random seed: the same seed gives the same bytes")->capture_default_str();
   cmd->add_option("--log-level", args->log_level, "debug|info|warn|error|off")->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "no progress bar");
+  cmd->add_option("--effects-off", args->effects_off,
+                  "comma-separated sensor effects to switch off (all, rgb_motion_blur, tir_thermal_lag, sun_veil, "
+                  "flare_ghosts, column_smear, mains_flicker, lamp_spectra)");
   cmd->callback([action, args, out] {
     *action = [args, out]() -> int {
       if (out->count() == 0) args->out = "sequences/" + args->profile;
@@ -36,12 +39,16 @@ void add_generate_command(CLI::App& app, Action* action) {
       if (args->sequence == "all") names = sequences::sequence_names();
       else names = {args->sequence};
       double total = 0;
+      std::vector<sequences::SequenceSpec> specs;
       for (const auto& n : names) {
-        sequences::sequence_spec(n);  // validates the name before any work
+        specs.push_back(sequences::sequence_spec(n));  // validates the name before any work
+        specs.back().effects.switch_off(args->effects_off);
         sequences::profile_by_name(args->profile, n);
       }
-      for (const auto& n : names) {
-        const auto r = sequences::generate(n, args->profile, args->out, args->seed, log, args->quiet);
+      for (const auto& spec : specs) {
+        const std::string& n = spec.name;
+        const auto r = sequences::generate(spec, sequences::profile_by_name(args->profile, n), args->out, args->seed,
+                                           log, args->quiet);
         total += r.wall_s;
         std::printf("%-13s %5d frames  %6.1f m  %5.1f s  -> %s  (%.1f s wall)\n  figures: %s\n", n.c_str(), r.frames,
                     r.length_m, r.duration_s, r.path.c_str(), r.wall_s, r.figures.dump().c_str());
