@@ -140,7 +140,7 @@ Surface surface_rgb(const Scene& scene, const Primitive* pr, const Hit& h, doubl
     case Material::kMetalPole: s.albedo = Vec3::Constant(0.35); break;
     case Material::kLampHead:
       s.albedo = Vec3::Constant(0.25);
-      if (scene.night && h.face == 5) s.emission = v3(2.0, 1.7, 1.2);
+      if (scene.night && h.face == 5) s.emission = v3(2.0, 1.7, 1.2).cwiseProduct(scene.street_lamp_tint);
       break;
     case Material::kTrunk:
       s.albedo = v3(0.22, 0.15, 0.09) * (1.0 + 0.4 * fbm(ps, h.u * 3, h.v, 0.6, 5, fp));
@@ -191,7 +191,8 @@ Surface surface_rgb(const Scene& scene, const Primitive* pr, const Hit& h, doubl
       break;
     case Material::kCeilingLight:
       s.albedo = Vec3::Constant(0.6);
-      if (h.face == 5) s.emission = pr->dark ? v3(1.2, 1.25, 1.3) : v3(4.0, 4.1, 4.3);
+      if (h.face == 5)
+        s.emission = (pr->dark ? v3(1.2, 1.25, 1.3) : v3(4.0, 4.1, 4.3)).cwiseProduct(scene.indoor_lamp_tint);
       break;
     case Material::kLightPanel:
       s.albedo = Vec3::Constant(0.8);
@@ -231,6 +232,14 @@ LightingContext make_lighting(const Scene& scene, const Vec3& p_w, uint64_t seed
   return ctx;
 }
 
+// The disc carries the sun's irradiance: the shading's unit (a white surface facing the sun has
+// radiance kSunIrradiance) means an irradiance of pi * kSunIrradiance at normal incidence.
+double sun_lens_irradiance() { return M_PI * kSunIrradiance; }
+double sun_disc_radiance() {
+  const double omega = 2.0 * M_PI * (1.0 - std::cos(kSunDiscRadiusDeg * M_PI / 180.0));
+  return sun_lens_irradiance() / omega;
+}
+
 Vec3 sky_rgb(const Scene& scene, const Vec3& d) {
   const double el = std::asin(std::clamp(d.z(), -1.0, 1.0));
   if (scene.night) {
@@ -242,7 +251,7 @@ Vec3 sky_rgb(const Scene& scene, const Vec3& d) {
   Vec3 c = (1 - horizon) * v3(0.15, 0.27, 0.58) + horizon * v3(0.5, 0.55, 0.62);
   const double gamma = std::acos(std::clamp(d.dot(scene.sun_dir_w), -1.0, 1.0));
   // Sun disc (drawn at 0.5 deg radius so one sample per pixel always meets it) and aureole.
-  if (gamma < 0.5 * M_PI / 180.0) return Vec3::Constant(1500.0);
+  if (gamma < kSunDiscRadiusDeg * M_PI / 180.0) return Vec3::Constant(sun_disc_radiance());
   c += v3(1.0, 0.95, 0.85) * (4.0 * std::exp(-gamma / 0.04) + 0.8 * std::exp(-gamma / 0.2));
   return c;
 }

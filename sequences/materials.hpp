@@ -33,6 +33,12 @@ LightingContext make_lighting(const Scene& scene, const Vec3& p_w, uint64_t seed
 
 /// Linear RGB radiance leaving the surface towards the camera; `footprint` = metres per pixel.
 Vec3 shade_rgb(const LightingContext& ctx, const Hit& hit, const Vec3& ray_dir_w, double footprint);
+/// Angular radius at which the sun's disc is drawn (twice the real one, so that every pixel
+/// sample meets it); its radiance is scaled to carry the sun's real irradiance.
+constexpr double kSunDiscRadiusDeg = 0.5;
+/// Irradiance of the unobstructed sun on a surface facing it, in scene units (radiance * sr).
+double sun_lens_irradiance();
+double sun_disc_radiance();
 /// Linear RGB radiance of the sky (and sun) along a unit direction.
 Vec3 sky_rgb(const Scene& scene, const Vec3& dir_w);
 

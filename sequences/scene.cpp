@@ -24,6 +24,20 @@ void Primitive::finalise() {
 
 namespace {
 
+// Lamp colours: the design (white-balanced) colours the scene was drawn with, and the linear sRGB
+// of the lamps' spectra under a daylight (D65) white balance: a 2000 K Planckian source for
+// high-pressure sodium, 4000 K for LED fixtures (M. Charity, "What color is a blackbody?",
+// CIE 1931 2 deg, sRGB primaries; linearised).
+const Vec3 kStreetLampDesign(1.00, 0.80, 0.55), kIndoorLampDesign(0.95, 1.0, 1.0);
+const Vec3 kSodiumRgb(1.0, 0.250, 0.006), kLed4000Rgb(1.0, 0.638, 0.366);
+
+// Channel factors that turn `design` into the colour of `spectrum` at the same luminance (Rec. 709 Y).
+Vec3 lamp_tint(const Vec3& design, const Vec3& spectrum) {
+  const Vec3 y(0.2126, 0.7152, 0.0722);
+  const Vec3 target = spectrum * (y.dot(design) / y.dot(spectrum));
+  return target.cwiseQuotient(design);
+}
+
 constexpr double kDeg = M_PI / 180.0;
 
 // Builds primitives in the local frame of a route point: x along the route, y to the left.
@@ -119,6 +133,7 @@ class Builder {
   static double chunk(double step, double kappa, double lat) { return step * (1 + std::abs(kappa * lat)) + 0.3; }
 
   SeqRng& rng() { return rng_; }
+  const Scene& scene() const { return scene_; }
 
  private:
   Scene& scene_;
@@ -163,7 +178,7 @@ void build_street(Builder& b, const Segment& seg, bool night, double s0, double 
     const auto f = b.frame(s);
     if (b.cylinder(f, 0, -3.9, 0.08, 0.0, 5.2, Material::kMetalPole, 1.5)) {
       b.box(f, 0, -3.35, 0.35, 1.1, 5.05, 5.25, Material::kLampHead, 1.2);
-      if (night) b.light(f, 0, -3.2, 4.95, Vec3(1.00, 0.80, 0.55) * 0.16);
+      if (night) b.light(f, 0, -3.2, 4.95, kStreetLampDesign.cwiseProduct(b.scene().street_lamp_tint) * 0.16);
     }
   }
   for (double s = s0 + rng.uniform(1, 5); s < s1; s += rng.uniform(5.5, 11)) {
@@ -215,7 +230,7 @@ void build_indoor(Builder& b, const Segment& seg, double s0, double s1, bool las
       if (corridor && lat != 0.0) continue;
       b.box(f, 0, lat, 1.2, 0.25, z - 0.06, z, Material::kCeilingLight, 0.3);
       const double power = seg.dark ? 0.004 : (seg.glare ? 0.05 : 0.03);
-      b.light(f, 0, lat, z - 0.1, Vec3(0.95, 1.0, 1.0) * power);
+      b.light(f, 0, lat, z - 0.1, kIndoorLampDesign.cwiseProduct(b.scene().indoor_lamp_tint) * power);
     }
   }
   if (!corridor) {
@@ -252,6 +267,10 @@ void build_indoor(Builder& b, const Segment& seg, double s0, double s1, bool las
 Scene build_scene(const SequenceSpec& spec, const Route& route, uint64_t seed) {
   Scene scene;
   scene.night = spec.night;
+  if (spec.effects.lamp_spectra) {
+    scene.street_lamp_tint = lamp_tint(kStreetLampDesign, kSodiumRgb);
+    scene.indoor_lamp_tint = lamp_tint(kIndoorLampDesign, kLed4000Rgb);
+  }
   Builder b(scene, route, hash_combine(seed, 0x5CE4E));
   const int n = static_cast<int>(spec.segments.size());
   for (int i = 0; i < n; ++i) {

@@ -65,6 +65,9 @@ struct Scene {
   std::vector<PointLight> lights;
   bool night = false;
   Vec3 sun_dir_w = Vec3(0, 0, 1);  ///< unit vector towards the sun
+  /// Channel factors on street-lamp and indoor-fixture light (emission and illumination): their
+  /// spectra seen through a daylight white balance, at unchanged luminance; ones when switched off.
+  Vec3 street_lamp_tint = Vec3::Ones(), indoor_lamp_tint = Vec3::Ones();
   double ground_height = 0.0;
 };
 
