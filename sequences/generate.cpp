@@ -23,8 +23,10 @@
 #include "core/io/kalibr.hpp"
 #include "core/io/tum.hpp"
 #include "sequences/figures.hpp"
+#include "sequences/frame_light.hpp"
 #include "sequences/imu_sim.hpp"
 #include "sequences/materials.hpp"
+#include "sequences/motion_blur.hpp"
 #include "sequences/noise.hpp"
 #include "sequences/nuc.hpp"
 #include "sequences/render.hpp"
@@ -48,6 +50,14 @@ std::ofstream open_text(const std::string& path) {
   std::ofstream f(path);
   require(f.good(), "cannot open file for writing", {path});
   return f;
+}
+
+// Value at quantile q of a list, 0 when empty.
+double quantile_of(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  const size_t k = static_cast<size_t>(std::clamp(q, 0.0, 1.0) * (v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
 }
 
 // Mean of a list, 0 when empty.
@@ -96,6 +106,14 @@ struct SegmentFigures {
   std::vector<double> saturated, dark_mean, low_texture_grad, textured_grad, stripe, all_grad;
 };
 
+// Camera poses at the kernel's knots, relative to the camera at the stamp t (T_c_ck).
+std::vector<SE3> knot_poses(const PlatformTrajectory& traj, const SE3& T_b_c, double t, const TimeKernel& kernel) {
+  const SE3 T_c_w = (traj.state(t).T_w_b * T_b_c).inverse();
+  std::vector<SE3> out;
+  for (double dt : MotionBlur::knot_times(kernel)) out.push_back(T_c_w * (traj.state(t + dt).T_w_b * T_b_c));
+  return out;
+}
+
 // Frames the pipeline works on at once: enough to keep two cores busy around the in-order
 // sensor stage, few enough to bound memory (about 25 MB each at 640x512).
 constexpr int kFramesInFlight = 4;
@@ -135,7 +153,41 @@ std::vector<FramePlan> plan_frames(int n_frames, const std::vector<NucEvent>& nu
 struct FrameFigures {
   std::optional<double> saturated, dark_mean, grad, stripe;
   std::optional<ThermalStats> tstats;
+  double saturated_all = 0, contrast_loss = 0, snr = 0, exposure_ms = 0, gain = 1;
+  double rgb_blur_px = 0, tir_blur_px = 0, angular_rate_dps = 0;
 };
+
+// Calibration figures of a group of frames (docs/sequences.md, the per-challenge table).
+nlohmann::json group_figures(const std::vector<const FrameFigures*>& frames) {
+  std::vector<double> sat, loss, snr, exp_ms, gain, blur, tblur, rate;
+  for (const FrameFigures* f : frames) {
+    sat.push_back(f->saturated_all), loss.push_back(f->contrast_loss), snr.push_back(f->snr);
+    exp_ms.push_back(f->exposure_ms), gain.push_back(f->gain), blur.push_back(f->rgb_blur_px);
+    rate.push_back(f->angular_rate_dps);
+    if (f->tir_blur_px >= 0) tblur.push_back(f->tir_blur_px);
+  }
+  // Blur at the median angular rate: the frames whose rate lies between its 40th and 60th percentiles.
+  const double r40 = quantile_of(rate, 0.4), r60 = quantile_of(rate, 0.6);
+  std::vector<double> blur_mid, tblur_mid;
+  for (const FrameFigures* f : frames)
+    if (f->angular_rate_dps >= r40 && f->angular_rate_dps <= r60) {
+      blur_mid.push_back(f->rgb_blur_px);
+      if (f->tir_blur_px >= 0) tblur_mid.push_back(f->tir_blur_px);
+    }
+  return {{"frames", frames.size()},
+          {"saturated_fraction_mean", mean_of(sat)},
+          {"saturated_fraction_p90", quantile_of(sat, 0.9)},
+          {"contrast_loss_median", quantile_of(loss, 0.5)},
+          {"snr_median", quantile_of(snr, 0.5)},
+          {"exposure_ms_median", quantile_of(exp_ms, 0.5)},
+          {"exposure_ms_p90", quantile_of(exp_ms, 0.9)},
+          {"gain_db_median", 20.0 * std::log10(std::max(1.0, quantile_of(gain, 0.5)))},
+          {"angular_rate_dps_median", quantile_of(rate, 0.5)},
+          {"rgb_blur_px_at_median_rate", quantile_of(blur_mid, 0.5)},
+          {"rgb_blur_px_p90", quantile_of(blur, 0.9)},
+          {"tir_blur_px_at_median_rate", quantile_of(tblur_mid, 0.5)},
+          {"tir_blur_px_p90", quantile_of(tblur, 0.9)}};
+}
 
 // One frame set in flight. Reused through the pool so the big buffers are not reallocated.
 struct FrameJob {
@@ -144,8 +196,13 @@ struct FrameJob {
   bool rendered[4] = {false, false, false, false};
   bool depth_frame = false;
   cv::Mat images[4];
+  cv::Mat blurred[4];           ///< exposure-integrated radiance (motion blur, thermal lag)
+  BlurStats blur[4];
+  double sun_visible[2] = {0, 0};  ///< share of the sun's disc the RGB cameras see unobstructed
   std::string name, depth_name;
   double mean_rgb = 0;
+  CaptureStats capture0;
+  Exposure exposure;
 };
 
 class JobPool {
@@ -221,6 +278,10 @@ GenerateResult generate(const SequenceSpec& spec_full, const Profile& profile, c
   TirSensor tir2(calib.cameras[2].model, tir_opts, profile.image_scale, hash_combine(seed, 2));
   TirSensor tir3(calib.cameras[3].model, tir_opts, profile.image_scale, hash_combine(seed, 3));
   int tir_epoch = 0;
+  const Effects& fx = spec.effects;
+  std::vector<MotionBlur> blurs;
+  for (const auto& c : calib.cameras) blurs.emplace_back(c);
+  const double mains_phase = 2.0 * M_PI * hash_to_unit(hash_combine(seed, 0xF11C));
 
   const int n_frames = static_cast<int>(std::floor(traj.duration_s() / 0.04 + 1e-9)) + 1;
   const std::vector<FramePlan> plan = plan_frames(n_frames, nucs, traj, route, spec);
@@ -273,6 +334,15 @@ GenerateResult generate(const SequenceSpec& spec_full, const Profile& profile, c
       if (!job->rendered[c] && !depth_only) continue;
       const SE3 T_w_c = st.T_w_b * calib.cameras[c].T_b_c;
       renderers[c].render(scene, lighting, T_w_c, job->rendered[c] && profile.supersample, &job->ro[c]);
+      if (c < 2) job->sun_visible[c] = fx.sun_veil ? sun_visibility(scene, T_w_c.translation()) : 0.0;
+      job->blur[c] = BlurStats();
+      if (c >= 2 && job->rendered[c] && fx.tir_thermal_lag) {
+        // The microbolometer integrates the past with its thermal time constant.
+        const TimeKernel kernel = TimeKernel::exponential(tir_opts.time_constant_s);
+        blurs[c].apply(job->ro[c].radiance, job->ro[c].depth, knot_poses(traj, calib.cameras[c].T_b_c, fp.t, kernel),
+                       kernel, &job->blurred[c], &job->blur[c]);
+        std::swap(job->ro[c].radiance, job->blurred[c]);
+      }
     }
     render_us += static_cast<int64_t>(1000 * (now_ms() - t0));
     return job;
@@ -295,8 +365,30 @@ GenerateResult generate(const SequenceSpec& spec_full, const Profile& profile, c
     }
     for (int c = 0; c < 4; ++c) supersampled += job->rendered[c] && c < 2 ? job->ro[c].supersampled_pixels : 0;
     const uint64_t key = hash3(seed, 0xF7A3E, static_cast<uint64_t>(k));
-    job->images[0] = rgb0.capture(job->ro[0].radiance, exposure, hash_combine(key, 0));
-    job->images[1] = rgb1.capture(job->ro[1].radiance, exposure, hash_combine(key, 1));
+    const BodyState st = traj.state(fp.t);
+    const bool artificial = scene.night || fp.segment->indoor;  // lamps are (nearly) all the light
+    const cv::Mat* radiance[2] = {&job->ro[0].radiance, &job->ro[1].radiance};
+    OpticsInput optics[2];
+    for (int c = 0; c < 2; ++c) {
+      const SE3 T_w_c = st.T_w_b * calib.cameras[c].T_b_c;
+      if (fx.rgb_motion_blur) {
+        // The exposure, centred on the stamp as the driver reports it, integrates along the trajectory.
+        const TimeKernel kernel = TimeKernel::box(exposure.exposure_s);
+        blurs[c].apply(job->ro[c].radiance, job->ro[c].depth, knot_poses(traj, calib.cameras[c].T_b_c, fp.t, kernel),
+                       kernel, &job->blurred[c], &job->blur[c]);
+        radiance[c] = &job->blurred[c];
+      }
+      optics[c].ghosts = fx.flare_ghosts;
+      optics[c].smear = fx.column_smear;
+      optics[c].sun_dir_c = T_w_c.rotation().transpose() * scene.sun_dir_w;
+      optics[c].sun_irradiance = sun_lens_irradiance() * job->sun_visible[c];
+      optics[c].light_scale =
+          artificial && fx.mains_flicker ? flicker_scale(fp.t, exposure.exposure_s, fx.mains_hz, mains_phase) : 1.0;
+    }
+    job->exposure = exposure;
+    job->images[0] = rgb0.capture(*radiance[0], exposure, hash_combine(key, 0), optics[0], &job->capture0);
+    job->images[1] = rgb1.capture(*radiance[1], exposure, hash_combine(key, 1), optics[1]);
+    frame_figures[k].angular_rate_dps = st.omega_b.norm() * 180.0 / M_PI;
     for (int c = 2; c < 4; ++c) {
       job->images[c].release();
       if (fp.in_nuc) continue;
@@ -353,7 +445,14 @@ GenerateResult generate(const SequenceSpec& spec_full, const Profile& profile, c
       }
     // Challenge figures, per segment kind (aggregated in frame order after the pipeline).
     FrameFigures& f = frame_figures[k];
-    if (seg.glare) f.saturated = saturated_fraction(job->images[0]);
+    f.saturated_all = saturated_fraction(job->images[0]);
+    if (seg.glare) f.saturated = f.saturated_all;
+    f.contrast_loss = job->capture0.contrast_loss;
+    f.snr = job->capture0.snr;
+    f.exposure_ms = job->exposure.exposure_s * 1e3;
+    f.gain = job->exposure.gain;
+    f.rgb_blur_px = job->blur[0].median_path_px;
+    f.tir_blur_px = job->rendered[2] ? job->blur[2].median_path_px : -1.0;
     if (seg.dark) f.dark_mean = job->mean_rgb;
     if (k % 5 == 0) f.grad = gradient_density(job->images[0]);
     if (k % 10 == 0 && !job->images[2].empty()) {
@@ -388,6 +487,25 @@ GenerateResult generate(const SequenceSpec& spec_full, const Profile& profile, c
     if (f.tstats) tstats.push_back(*f.tstats);
   }
 
+  {
+    // Per-frame challenge figures of cam0 (and the cam2 blur), in frame order.
+    auto f = open_text((root / "frame_figures.csv").string());
+    f << "#timestamp [ns],saturated_fraction,contrast_loss,snr,exposure_us,gain_db,rgb_blur_px,tir_blur_px,"
+         "angular_rate_dps\n";
+    for (int k = 0; k < n_frames; ++k) {
+      const FrameFigures& r = frame_figures[k];
+      f << kEpochNs + k * kFrameNs << ',' << fmt::format("{:.5f},{:.4f},{:.2f},{:.3f},{:.2f},{:.3f},{:.3f},{:.3f}", r.saturated_all,
+                                                       r.contrast_loss, r.snr, r.exposure_ms * 1e3,
+                                                       20.0 * std::log10(std::max(1.0, r.gain)), r.rgb_blur_px,
+                                                       r.tir_blur_px, r.angular_rate_dps)
+        << '\n';
+    }
+  }
+  std::vector<const FrameFigures*> by_kind[3];  // glare, dark, nominal
+  for (int k = 0; k < n_frames; ++k) {
+    const Segment& seg = *plan[k].segment;
+    by_kind[seg.glare ? 0 : (seg.dark ? 1 : 2)].push_back(&frame_figures[k]);
+  }
   for (int c = 0; c < 4; ++c)
     io::write_camera_csv((root / "mav0" / calib.cameras[c].label / "data.csv").string(), rec[c]);
   for (int i = 0; i < 2; ++i)
@@ -414,6 +532,9 @@ GenerateResult generate(const SequenceSpec& spec_full, const Profile& profile, c
     figures["textured_gradient_density"] = mean_of(fig.textured_grad);  // the rest of the same sequence
   }
   figures["gradient_density"] = mean_of(fig.all_grad);
+  const char* kinds[3] = {"glare", "dark", "nominal"};
+  for (int i = 0; i < 3; ++i)
+    if (!by_kind[i].empty()) figures["calibration"][kinds[i]] = group_figures(by_kind[i]);
   figures["tir_column_stripe_amplitude"] = mean_of(fig.stripe);
   if (!tstats.empty()) {
     ThermalStats m;
@@ -445,6 +566,7 @@ GenerateResult generate(const SequenceSpec& spec_full, const Profile& profile, c
   info["platform"] = platform_name(spec.platform);
   info["speed_mps"] = spec.speed_mps;
   info["challenges"] = ch.to_json();
+  info["effects"] = spec.effects.to_json();
   info["nuc_events"] = nlohmann::json::array();
   for (const auto& e : nucs)
     info["nuc_events"].push_back({{"start_ns", kEpochNs + std::llround(e.start_s * 1e9)},

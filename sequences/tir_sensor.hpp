@@ -38,6 +38,9 @@ struct TirSensorOptions {
   double drift_rate = 0.4;          ///< global offset drift [counts/s since NUC]
   double drift_column_rate = 0.06;  ///< growth of the column-stripe amplitude [counts/s]
   double drift_radial_rate = 0.3;   ///< housing-induced radial offset growth [counts/s at the corners]
+  /// Thermal time constant of the microbolometer pixels (uncooled VOx: 8-12 ms): each frame is
+  /// the exponentially weighted past, which smears and delays a moving scene.
+  double time_constant_s = 0.010;
   /// The strong-FPN variant (sequences with the FPN factor).
   static TirSensorOptions strong_fpn();
 };
