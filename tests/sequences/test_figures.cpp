@@ -54,7 +54,13 @@ TEST(Figures, ChallengeFactorsShowInTheImages) {
   ASSERT_TRUE(tir.contains("glare_saturated_fraction"));
   EXPECT_GT(tir["glare_saturated_fraction"].get<double>(), 0.02);
   ASSERT_TRUE(night.contains("dark_mean_intensity"));
-  EXPECT_LT(night["dark_mean_intensity"].get<double>(), 60.0);
+  // Night: the auto-exposure runs into its ceiling (30 ms, gain near 48 dB) and reaches its target
+  // brightness with an image at the sensor's noise floor: SNR far below the day's, not a dark image.
+  const auto& nc = night["calibration"]["dark"];
+  const auto& dc = day["calibration"]["nominal"];
+  EXPECT_GT(nc["exposure_ms_median"].get<double>(), 25.0);
+  EXPECT_GT(nc["gain_db_median"].get<double>(), 20.0);
+  EXPECT_LT(nc["snr_median"].get<double>(), 0.2 * dc["snr_median"].get<double>());
   // FPN: column stripes well above the normal camera's.
   EXPECT_GT(tir["tir_column_stripe_amplitude"].get<double>(), 2.0 * day["tir_column_stripe_amplitude"].get<double>());
   EXPECT_GT(night["tir_column_stripe_amplitude"].get<double>(), 2.0 * day["tir_column_stripe_amplitude"].get<double>());
@@ -65,7 +71,9 @@ TEST(Figures, ChallengeFactorsShowInTheImages) {
   EXPECT_LT(tir["low_texture_gradient_density"].get<double>(), 0.6 * day["gradient_density"].get<double>());
   // ... and not featureless: edges of the room and the lamps remain to track.
   EXPECT_GT(tir["low_texture_gradient_density"].get<double>(), 0.05 * day["gradient_density"].get<double>());
-  EXPECT_LT(night["gradient_density"].get<double>(), 0.5 * day["gradient_density"].get<double>());
+  // Glare: the sun's scatter takes a large share of the light of the frames facing it.
+  EXPECT_GT(glare["calibration"]["glare"]["contrast_loss_median"].get<double>(),
+            3.0 * dc["contrast_loss_median"].get<double>());
 }
 
 TEST(Figures, SyntheticThermalResemblesRealRawFrames) {
