@@ -88,11 +88,15 @@ ResultsSet gather_results(const std::string& dir, GroupRegistry& registry) {
   require(fs::is_directory(dir), "results folder does not exist", {dir});
   ResultsSet out;
   std::vector<fs::path> configs;
-  // Hidden folders (the sequence cache's temporaries) and table output folders are not configs.
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_directory() && e.path().filename().string()[0] != '.' && !fs::exists(e.path() / kTablesMarker) &&
-        !fs::exists(e.path() / kLandscapesMarker) && !fs::exists(e.path() / kRuntimeMarker))
+  // Hidden folders (the sequence cache's temporaries), table output folders and the folders the
+  // report reads by name (landscapes/, runtime/) are not configs.
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (e.is_directory() && name[0] != '.' && name != "landscapes" && name != "runtime" &&
+        !fs::exists(e.path() / kTablesMarker) && !fs::exists(e.path() / kLandscapesMarker) &&
+        !fs::exists(e.path() / kRuntimeMarker))
       configs.push_back(e.path());
+  }
   std::sort(configs.begin(), configs.end());
   for (const auto& cdir : configs) {
     std::vector<fs::path> seqs;

@@ -176,7 +176,7 @@ TEST(PaperLayout, RuntimeFolderFeedsTheRuntimeTableOnly) {
   const std::string root = vti::test::temp_dir("paper_layout_runtime_folder");
   make_run(root, "stereo-rgb", "DAY-OUT", "ok", 1, 0.1, 1, 0.01, {}, "blocking");
   make_run(root + "/runtime", "stereo-rgb", "DAY-OUT", "ok", 1, 0.1, 1, 0.01, {}, "realtime");
-  std::ofstream(root + "/runtime/" + kRuntimeMarker) << "x\n";
+  // No marker: the folder name alone keeps it out of the tables.
   const std::string out = vti::test::temp_dir("paper_layout_runtime_folder_out");
   ReportOptions o;
   o.plots = false;
