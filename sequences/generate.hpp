@@ -9,7 +9,7 @@
 
 namespace vti::sequences {
 
-constexpr const char* kGeneratorVersion = "vti-sequences 1.0";
+constexpr const char* kGeneratorVersion = "vti-sequences 1.1";
 
 struct GenerateResult {
   std::string path;        ///< <out_root>/<NAME>

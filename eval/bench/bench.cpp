@@ -29,14 +29,18 @@ BenchSummary run_benchmark(const BenchOptions& o, Logger& log) {
   };
   for (const auto& j : jobs) {
     add(benchmarked, j.request());
-    if (o.force || !job_finished(j)) add(needed, j.request());
+    // A stale sequence (another generator version) is generated again, and its runs with it.
+    const bool stale = sequence_complete(j.sequence_dir) && !sequence_current(j.sequence_dir);
+    if (o.force || stale || !job_finished(j)) add(needed, j.request());
   }
   const std::vector<Job> runtime_jobs = plan_runtime_jobs(o);
   for (const auto& j : runtime_jobs)
     if (o.force || !job_finished(j)) add(needed, j.request());
   if (o.landscapes)
     for (const auto& r : benchmarked)
-      if (o.force || !fs::exists(fs::path(landscapes_dir(o)) / r.folder() / "landscape.json")) add(needed, r);
+      if (o.force || !output_current((fs::path(landscapes_dir(o)) / r.folder() / "landscape.json").string(),
+                                     (fs::path(o.sequences_root) / o.profile / r.folder()).string()))
+        add(needed, r);
   ensure_sequences(vti, o.sequences_root, o.profile, needed, o.jobs, log);
 
   RunnerOptions ro;

@@ -1,5 +1,7 @@
 #include "eval/bench/landscapes.hpp"
 
+#include "eval/bench/sequence_cache.hpp"
+
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -25,7 +27,7 @@ LandscapeRunSummary run_landscapes(const std::string& vti, const BenchOptions& o
   const fs::path seq_root = fs::absolute(fs::path(o.sequences_root) / o.profile);
   std::vector<SequenceRequest> todo;
   for (const auto& s : sequences) {
-    if (!o.force && fs::exists(root / s.folder() / "landscape.json")) {
+    if (!o.force && output_current((root / s.folder() / "landscape.json").string(), (seq_root / s.folder()).string())) {
       ++summary.cached;
       continue;
     }

@@ -1,5 +1,7 @@
 #include "eval/bench/runner.hpp"
 
+#include "eval/bench/sequence_cache.hpp"
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -56,8 +58,9 @@ std::optional<RunStatus> status_of(const json& j) {
 }  // namespace
 
 bool job_finished(const Job& job) {
-  const json e = read_json_or_null((fs::path(job.run_dir) / "eval.json").string());
-  return status_of(e).has_value();
+  const std::string eval_path = (fs::path(job.run_dir) / "eval.json").string();
+  const json e = read_json_or_null(eval_path);
+  return status_of(e).has_value() && output_current(eval_path, job.sequence_dir);
 }
 
 RunStatus finalize_status(const Job& job, bool timed_out, bool crashed, const std::string& how) {

@@ -6,6 +6,8 @@
 
 #include "core/config/config.hpp"
 #include "eval/bench/runner.hpp"
+#include "eval/bench/sequence_cache.hpp"
+#include "sequences/generate.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -101,6 +103,35 @@ TEST(BenchRunner, MalformedEvalJsonCountsAsUnfinished) {
   EXPECT_TRUE(job_finished(j));
   std::ofstream(j.run_dir + "/eval.json") << "{ truncated";
   EXPECT_FALSE(job_finished(j));
+}
+
+/// A sequence folder that looks complete, written by generator `version`.
+void fake_sequence(const std::string& dir, const std::string& version) {
+  fs::create_directories(dir + "/mav0/imu0");
+  std::ofstream(dir + "/mav0/imu0/data.csv") << "#timestamp\n";
+  config::write_json_file(dir + "/sequence.json", {{"name", "S"}, {"generator_version", version}});
+}
+
+TEST(BenchRunner, OtherGeneratorVersionIsStaleAndSoAreRunsOlderThanTheirSequence) {
+  const std::string root = test::temp_dir("bench_runner_stale");
+  const std::string seq = root + "/seq/S";
+  fake_sequence(seq, sequences::kGeneratorVersion);
+  EXPECT_TRUE(sequence_current(seq));
+  fake_sequence(seq, "vti-sequences 0.9");
+  EXPECT_TRUE(sequence_complete(seq));
+  EXPECT_FALSE(sequence_current(seq));
+  Job j = shell_job(root, "s", "");
+  j.sequence_dir = seq;
+  j.argv[2] = ok_script(j.run_dir);
+  RunnerOptions o;
+  o.quiet = true;
+  run_jobs({j}, o, copy_status, Logger::silent());
+  EXPECT_TRUE(job_finished(j));
+  // The sequence is generated again after the run: the run no longer counts as finished.
+  fs::last_write_time(seq + "/sequence.json", fs::last_write_time(j.run_dir + "/eval.json") + std::chrono::seconds(5));
+  EXPECT_FALSE(job_finished(j));
+  EXPECT_FALSE(output_current(j.run_dir + "/eval.json", seq));
+  EXPECT_FALSE(output_current(root + "/no_such_file", seq));
 }
 
 }  // namespace
