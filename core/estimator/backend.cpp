@@ -14,19 +14,13 @@ namespace {
 bool finite(const SE3& T) { return T.translation().allFinite() && T.so3().coeffs().allFinite(); }
 }  // namespace
 
-Backend::Backend(const Rig& rig, const EstimatorOptions& options, Mode mode, const ImuBuffer& imu, Logger* log,
-                 LatencyRegistry* latency)
-    : rig_(rig),
-      o_(options),
-      mode_(mode),
-      imu_(imu),
-      log_(log),
-      lat_(latency),
-      window_(rig, options, log),
-      health_(options.health, options.window.first_state_prior, options.sensors.use_imu) {
+Backend::Backend(const StageContext& ctx)
+    : ctx_(ctx),
+      window_(ctx.rig, ctx.o, ctx.log),
+      health_(ctx.o.health, ctx.o.window.first_state_prior, ctx.o.sensors.use_imu) {
   // Mono: visual-only until the IMU initialisation gives scale and gravity.
-  if (!rig_.stereo()) window_.set_imu_enabled(false);
-  if (mode_ == Mode::kRealtime) thread_ = std::thread([this] { loop(); });
+  if (!ctx_.rig.stereo()) window_.set_imu_enabled(false);
+  if (ctx_.mode == Mode::kRealtime) thread_ = std::thread([this] { loop(); });
 }
 
 Backend::~Backend() {
@@ -37,7 +31,7 @@ Backend::~Backend() {
 void Backend::submit(KeyframeJob job) {
   last_submit_t_ = job.frame->t_ns;
   ++pending_;
-  if (mode_ == Mode::kBlocking) {
+  if (ctx_.mode == Mode::kBlocking) {
     process(job);
     --pending_;
     return;
@@ -47,15 +41,15 @@ void Backend::submit(KeyframeJob job) {
 
 void Backend::loop() {
   // The solver's worker threads start from this one and inherit its priority.
-  if (o_.window.backend_idle_policy && !set_this_thread_idle_policy())
-    log_->warn("window thread: SCHED_IDLE refused; using nice {}", o_.window.backend_nice);
-  if (o_.window.backend_nice > 0) set_this_thread_nice(o_.window.backend_nice);
+  if (ctx_.o.window.backend_idle_policy && !set_this_thread_idle_policy())
+    ctx_.log->warn("window thread: SCHED_IDLE refused; using nice {}", ctx_.o.window.backend_nice);
+  if (ctx_.o.window.backend_nice > 0) set_this_thread_nice(ctx_.o.window.backend_nice);
   while (auto job = queue_.pop()) {
     try {
       process(*job);
     } catch (const std::exception& e) {
       // The frontend sees the flag and reports TF; a thread must not take the process down.
-      log_->error("window thread: {}", e.what());
+      ctx_.log->error("window thread: {}", e.what());
       corrupt_ = true;
     }
     {
@@ -97,38 +91,38 @@ std::vector<StampedPose> Backend::keyframe_poses() const {
 void Backend::process(const KeyframeJob& job) {
   if (job.frame->cams.size() > 1) {
     std::optional<ScopedTimer> timer;
-    if (lat_) timer.emplace(*lat_, "keyframe_preprocess");
+    if (ctx_.lat) timer.emplace(*ctx_.lat, "keyframe_preprocess");
     // The tracking thread may still read camera 0 of this frame: only the other cameras change.
     for (size_t c = 1; c < job.frame->cams.size(); ++c) {
       auto& pc = job.frame->cams[c];
       if (!pc.pyramid_pending()) continue;
-      pc.pyramid = rig_.cams[c].pyramid(pc.raw);
+      pc.pyramid = ctx_.rig.cams[c].pyramid(pc.raw);
       pc.raw.release();
     }
   }
   std::optional<ScopedTimer> timer;
-  if (lat_) timer.emplace(*lat_, "window_optimisation");
+  if (ctx_.lat) timer.emplace(*ctx_.lat, "window_optimisation");
   std::optional<ScopedThreadCpuTimer> cpu_timer;
-  if (lat_) cpu_timer.emplace(*lat_, "window_optimisation_cpu");
+  if (ctx_.lat) cpu_timer.emplace(*ctx_.lat, "window_optimisation_cpu");
   std::unique_ptr<Keyframe> kf = make_keyframe(job);
   std::vector<std::pair<int, MapPoint>> activated = job.activated;
   if (job.epoch < metric_epoch_)  // real time: a job made before the IMU initialisation
     for (auto& a : activated) a.second.rho /= metric_scale_;
 
   std::optional<ScopedTimer> points_timer;
-  if (lat_) points_timer.emplace(*lat_, "window_new_points");
+  if (ctx_.lat) points_timer.emplace(*ctx_.lat, "window_new_points");
   std::vector<MapPoint> pts;
   if (job.has_points) pts = job.points;
   std::shared_ptr<std::vector<frontend::ImmaturePoint>> new_immature;
-  if (!rig_.stereo())
+  if (!ctx_.rig.stereo())
     new_immature = std::make_shared<std::vector<frontend::ImmaturePoint>>(new_immature_points(*job.frame));
   size_t candidates = 0;
-  if (rig_.stereo() && job.frame->stereo_usable()) {
+  if (ctx_.rig.stereo() && job.frame->stereo_usable()) {
     auto found = stereo_points(*job.frame, *kf, &candidates);
     for (auto& p : found) pts.push_back(std::move(p));
   }
-  if (job.bootstrap && static_cast<int>(pts.size()) < o_.init.min_stereo_points) {
-    log_->info("bootstrap at t={}: only {} stereo points of {} candidates", format_seconds(kf->t_ns), pts.size(),
+  if (job.bootstrap && static_cast<int>(pts.size()) < ctx_.o.init.min_stereo_points) {
+    ctx_.log->info("bootstrap at t={}: only {} stereo points of {} candidates", format_seconds(kf->t_ns), pts.size(),
                candidates);
     bootstrap_result_ = BootstrapResult::kRejected;
     return;
@@ -142,9 +136,9 @@ void Backend::process(const KeyframeJob& job) {
   npts += add_activated(std::move(activated));
 
   std::optional<ScopedTimer> solve_timer;
-  if (lat_) solve_timer.emplace(*lat_, "window_solve");
+  if (ctx_.lat) solve_timer.emplace(*ctx_.lat, "window_solve");
   auto st = window_.optimize();
-  if (!rig_.stereo() && o_.sensors.use_imu && metric_epoch_ == 0) {
+  if (!ctx_.rig.stereo() && ctx_.o.sensors.use_imu && metric_epoch_ == 0) {
     try_imu_init();
     if (metric_epoch_ > 0) st = window_.optimize();  // the first visual-inertial solve
   }
@@ -158,7 +152,7 @@ void Backend::process(const KeyframeJob& job) {
     if (inconsistent_.empty()) inconsistent_ = why;
   }
   std::optional<ScopedTimer> marg_timer;
-  if (lat_) marg_timer.emplace(*lat_, "window_marginalisation");
+  if (ctx_.lat) marg_timer.emplace(*ctx_.lat, "window_marginalisation");
   auto gone = window_.marginalize();
   marg_timer.reset();
   marginalised_.insert(marginalised_.end(), gone.begin(), gone.end());
@@ -173,7 +167,7 @@ std::unique_ptr<Keyframe> Backend::make_keyframe(const KeyframeJob& job) const {
   kf->frame = job.frame;
   SE3 T_w_b = job.T_w_b;
   if (job.epoch < metric_epoch_)  // real time: a job made before the IMU initialisation
-    T_w_b = imu::metric_body_pose(T_w_b, rig_.cams[0].T_b_c, metric_R_w_v_, metric_scale_);
+    T_w_b = imu::metric_body_pose(T_w_b, ctx_.rig.cams[0].T_b_c, metric_R_w_v_, metric_scale_);
   kf->pose = backend::se3_to_block(T_w_b);
   kf->speed_bias.setZero();
   kf->speed_bias.head<3>() = job.v_w;
@@ -181,11 +175,11 @@ std::unique_ptr<Keyframe> Backend::make_keyframe(const KeyframeJob& job) const {
   if (window_.empty()) return kf;
   const Keyframe& prev = window_.newest();
   kf->speed_bias = prev.speed_bias;
-  if (o_.sensors.use_imu) {
-    const auto slice = imu_.slice(prev.t_ns, kf->t_ns);
+  if (ctx_.o.sensors.use_imu) {
+    const auto slice = ctx_.imu.slice(prev.t_ns, kf->t_ns);
     if (imu::covers(slice, prev.t_ns, kf->t_ns)) {
       kf->preint = std::make_shared<imu::Preintegration>(
-          imu::preintegrate(slice, prev.t_ns, kf->t_ns, prev.gyro_bias(), prev.accel_bias(), rig_.noise));
+          imu::preintegrate(slice, prev.t_ns, kf->t_ns, prev.gyro_bias(), prev.accel_bias(), ctx_.rig.noise));
       SE3 T_pred;
       Vec3 v_pred;
       kf->preint->predict(prev.T_w_b(), prev.velocity(), prev.gyro_bias(), prev.accel_bias(), &T_pred, &v_pred);
@@ -211,20 +205,20 @@ size_t Backend::add_activated(std::vector<std::pair<int, MapPoint>> activated) {
     std::vector<MapPoint> mine;
     for (auto& a : activated)
       if (a.first == id) mine.push_back(std::move(a.second));
-    added += window_.add_points(id, std::move(mine), o_.window.max_points_per_keyframe);
+    added += window_.add_points(id, std::move(mine), ctx_.o.window.max_points_per_keyframe);
   }
   return added;
 }
 
 void Backend::log_solve(const WindowSolveStats& st, size_t new_points) const {
-  log_->debug(
+  ctx_.log->debug(
       "kf {} t={} new_pts={} window={} residuals={} iters={} cost {:.1f}->{:.1f} outliers={} inliers={}/{} rms={:.2f} "
       "imu: rot {:.3f} deg pos {:.3f} m chi2 {:.1f} |bg| {:.4f} |ba| {:.3f}",
       window_.newest().id, format_seconds(window_.newest().t_ns), new_points, window_.size(), st.residual_blocks,
       st.iterations, st.initial_cost, st.final_cost, st.outliers_removed, st.inlier_residuals, st.photometric_residuals,
       st.inlier_rms, st.imu_rotation_error_deg, st.imu_position_error_m, st.imu_chi2,
       window_.newest().gyro_bias().norm(), window_.newest().accel_bias().norm());
-  if (!o_.sensors.use_imu) return;
+  if (!ctx_.o.sensors.use_imu) return;
   // Every IMU factor of the window at the solution: where vision and the IMU disagree.
   std::string line;
   for (size_t i = 1; i < window_.size(); ++i) {
@@ -237,11 +231,11 @@ void Backend::log_solve(const WindowSolveStats& st, size_t new_points) const {
     line += fmt::format(" [{}-{}: rot {:.3f} deg pos {:.3f} m chi2 {:.0f}]", a.id, b.id, e.rotation_deg, e.position_m,
                         e.chi2);
   }
-  log_->debug("window imu factors:{}", line);
+  ctx_.log->debug("window imu factors:{}", line);
 }
 
 void Backend::publish(std::shared_ptr<std::vector<frontend::ImmaturePoint>> new_immature) {
-  const auto& cam0 = rig_.cams[0];
+  const auto& cam0 = ctx_.rig.cams[0];
   auto ref = std::make_shared<Reference>();
   const Keyframe& nw = window_.newest();
   ref->kf_id = nw.id;
@@ -252,15 +246,15 @@ void Backend::publish(std::shared_ptr<std::vector<frontend::ImmaturePoint>> new_
   ref->ba = nw.accel_bias();
   ref->affine0 = nw.affine[0];
   ref->frame = nw.frame;
-  ref->metric = rig_.stereo() || metric_epoch_ > 0;
+  ref->metric = ctx_.rig.stereo() || metric_epoch_ > 0;
   ref->epoch = metric_epoch_;
   ref->epoch_scale = metric_scale_;
   ref->new_immature = new_immature;
   for (size_t i = 0; i < window_.size(); ++i)
     ref->hosts.push_back({window_.at(i).id, window_.at(i).T_w_b(), window_.at(i).affine[0]});
   ref->tracking = std::make_shared<frontend::TrackingReference>(
-      nw.frame->cams[0].pyramid, cam0.K, window_.depth_points_in_newest(o_.tracking.reference_max_points),
-      o_.tracking.coarse.max_levels);
+      nw.frame->cams[0].pyramid, cam0.K, window_.depth_points_in_newest(ctx_.o.tracking.reference_max_points),
+      ctx_.o.tracking.coarse.max_levels);
   std::lock_guard<std::mutex> lk(ref_mutex_);
   ref_ = ref;
 }

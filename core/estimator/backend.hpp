@@ -18,6 +18,7 @@
 #include "core/estimator/health.hpp"
 #include "core/estimator/imu_buffer.hpp"
 #include "core/estimator/options.hpp"
+#include "core/estimator/stage_context.hpp"
 #include "core/estimator/stage_data.hpp"
 #include "core/estimator/window.hpp"
 
@@ -46,8 +47,7 @@ class Backend final : public KeyframeSink {
   /// (the monocular bootstrap submits its two keyframes at once), so push() never waits.
   static constexpr size_t kQueueCapacity = 4;
 
-  Backend(const Rig& rig, const EstimatorOptions& options, Mode mode, const ImuBuffer& imu, Logger* log,
-          LatencyRegistry* latency);
+  explicit Backend(const StageContext& ctx);
   ~Backend() override;
   Backend(const Backend&) = delete;
   Backend& operator=(const Backend&) = delete;
@@ -89,12 +89,8 @@ class Backend final : public KeyframeSink {
   void try_imu_init();
   void publish(std::shared_ptr<std::vector<frontend::ImmaturePoint>> new_immature);
 
-  const Rig& rig_;
-  const EstimatorOptions& o_;
-  const Mode mode_;
-  const ImuBuffer& imu_;
-  Logger* log_;
-  LatencyRegistry* lat_;
+
+  const StageContext ctx_;
 
   // Window-thread state (the caller's thread in blocking mode).
   SlidingWindow window_;

@@ -13,21 +13,21 @@
 namespace vti::estimator {
 
 std::vector<MapPoint> Backend::stereo_points(const PreparedFrame& frame, const Keyframe& kf, size_t* candidates) const {
-  const auto& cam0 = rig_.cams[0];
+  const auto& cam0 = ctx_.rig.cams[0];
   const auto& L0 = frame.cams[0].pyramid.level(0);
   const auto& L1 = frame.cams[1].pyramid.level(0);
-  const auto selected = photometric::select_pixels(frame.cams[0].pyramid, o_.selector, 8);
+  const auto selected = photometric::select_pixels(frame.cams[0].pyramid, ctx_.o.selector, 8);
   *candidates = selected.size();
   const auto aff = photometric::relative_affine(kf.affine[0].data(), kf.affine[1].data());
-  const SE3 T_c1_c0 = rig_.T_c1_c0();
+  const SE3 T_c1_c0 = ctx_.rig.T_c1_c0();
   // Only max_points_per_keyframe points are kept, so search the candidates in strided passes
   // (each pass spread over the whole image) and stop once enough depths are found, instead
   // of searching every candidate and discarding most of them.
-  const size_t cap = static_cast<size_t>(o_.window.max_points_per_keyframe);
+  const size_t cap = static_cast<size_t>(ctx_.o.window.max_points_per_keyframe);
   const size_t stride = std::max<size_t>(1, selected.size() / std::max<size_t>(1, cap));
   // Each pass's candidates are searched in solver_threads contiguous parts, concatenated in
   // order: the same points as one thread would find.
-  const int parts = o_.window.solver_threads;
+  const int parts = ctx_.o.window.solver_threads;
   std::vector<MapPoint> pts;
   for (size_t pass = 0; pass < stride && pts.size() < cap; ++pass) {
     std::vector<size_t> idx;
@@ -38,9 +38,9 @@ std::vector<MapPoint> Backend::stereo_points(const PreparedFrame& frame, const K
       for (size_t j = b; j < e; ++j) {
         const auto& s = selected[idx[j]];
         MapPoint p;
-        p.patch = photometric::make_host_patch(L0, Vec2(s.x, s.y), o_.photometric.gradient_c);
-        const auto r = frontend::epipolar_search(p.patch, cam0.K, rig_.cams[1].K, L1, T_c1_c0, o_.stereo.min_rho,
-                                                 o_.stereo.max_rho, aff.a, aff.b, o_.stereo);
+        p.patch = photometric::make_host_patch(L0, Vec2(s.x, s.y), ctx_.o.photometric.gradient_c);
+        const auto r = frontend::epipolar_search(p.patch, cam0.K, ctx_.rig.cams[1].K, L1, T_c1_c0, ctx_.o.stereo.min_rho,
+                                                 ctx_.o.stereo.max_rho, aff.a, aff.b, ctx_.o.stereo);
         if (!r.ok) continue;
         p.rho = r.rho;
         p.from_stereo = true;
@@ -63,22 +63,22 @@ std::vector<MapPoint> Backend::stereo_points(const PreparedFrame& frame, const K
 
 std::vector<frontend::ImmaturePoint> Backend::new_immature_points(const PreparedFrame& frame) const {
   std::vector<frontend::ImmaturePoint> out;
-  const auto selected = photometric::select_pixels(frame.cams[0].pyramid, o_.selector, 8);
-  const size_t cap = static_cast<size_t>(o_.tracking.max_immature_per_keyframe);
+  const auto selected = photometric::select_pixels(frame.cams[0].pyramid, ctx_.o.selector, 8);
+  const size_t cap = static_cast<size_t>(ctx_.o.tracking.max_immature_per_keyframe);
   if (cap == 0 || selected.empty()) return out;
   const double step = std::max(1.0, static_cast<double>(selected.size()) / cap);
   const auto& L0 = frame.cams[0].pyramid.level(0);
   for (double k = 0; static_cast<size_t>(k) < selected.size() && out.size() < cap; k += step) {
     const auto& s = selected[static_cast<size_t>(k)];
-    out.push_back(frontend::make_immature_point(L0, Vec2(s.x, s.y), o_.photometric.gradient_c, o_.stereo.min_rho,
-                                                o_.stereo.max_rho));
+    out.push_back(frontend::make_immature_point(L0, Vec2(s.x, s.y), ctx_.o.photometric.gradient_c, ctx_.o.stereo.min_rho,
+                                                ctx_.o.stereo.max_rho));
   }
   return out;
 }
 
 void Backend::try_imu_init() {
-  if (static_cast<int>(window_.size()) < o_.init.mono_imu.min_keyframes) return;
-  const SE3& T_b_c = rig_.cams[0].T_b_c;
+  if (static_cast<int>(window_.size()) < ctx_.o.init.mono_imu.min_keyframes) return;
+  const SE3& T_b_c = ctx_.rig.cams[0].T_b_c;
   std::vector<imu::VisualKeyframe> vk;
   std::vector<imu::Preintegration> pre;
   for (size_t i = 0; i < window_.size(); ++i) {
@@ -88,7 +88,7 @@ void Backend::try_imu_init() {
     if (!kf.preint) return;
     pre.push_back(*kf.preint);
   }
-  const auto r = imu::initialize_imu(vk, pre, T_b_c, o_.init.mono_imu);
+  const auto r = imu::initialize_imu(vk, pre, T_b_c, ctx_.o.init.mono_imu);
   ++imu_init_attempts_;
   {
     std::lock_guard<std::mutex> lk(message_mutex_);
@@ -96,7 +96,7 @@ void Backend::try_imu_init() {
   }
   const double span_s = ns_to_sec(vk.back().t_ns - vk.front().t_ns);
   if (!r.success) {
-    log_->info("IMU initialisation attempt {} over {} keyframes ({:.2f} s): {}", imu_init_attempts_, vk.size(), span_s,
+    ctx_.log->info("IMU initialisation attempt {} over {} keyframes ({:.2f} s): {}", imu_init_attempts_, vk.size(), span_s,
                r.message);
     return;
   }
@@ -107,7 +107,7 @@ void Backend::try_imu_init() {
   metric_scale_ = r.scale;
   metric_R_w_v_ = r.R_w_v;
   metric_epoch_ = 1;
-  log_->info("IMU initialised after {} attempts over {} keyframes ({:.2f} s): {}", imu_init_attempts_, vk.size(), span_s,
+  ctx_.log->info("IMU initialised after {} attempts over {} keyframes ({:.2f} s): {}", imu_init_attempts_, vk.size(), span_s,
              r.message);
 }
 

@@ -16,9 +16,10 @@ Estimator::Estimator(const Calibration& calib, const EstimatorOptions& options, 
       mode_(mode),
       log_(log ? log : &Logger::silent()),
       rig_(make_rig(calib, o_.sensors, o_.intensity, o_.preintegration.noise_scale)),
-      init_(rig_, o_, mode_, imu_, log_, &status_),
-      frontend_(rig_, o_, mode_, imu_, log_, latency, &status_),
-      backend_(std::make_unique<Backend>(rig_, o_, mode_, imu_, log_, latency)) {}
+      ctx_{rig_, o_, mode_, imu_, log_, latency},
+      init_(ctx_, &status_),
+      frontend_(ctx_, &status_),
+      backend_(std::make_unique<Backend>(ctx_)) {}
 
 Estimator::~Estimator() { backend_.reset(); }
 

@@ -48,6 +48,7 @@ class Estimator {
   Logger* log_;
   const Rig rig_;
   ImuBuffer imu_;
+  const StageContext ctx_;  ///< the above, as the stages see them
   EstimatorStatus status_;  ///< frontend and initializer counters and verdicts (caller's thread)
   Initializer init_;
   Frontend frontend_;

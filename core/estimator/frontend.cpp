@@ -15,27 +15,21 @@ double angle_deg(const SE3& a, const SE3& b) {
 }
 }  // namespace
 
-Frontend::Frontend(const Rig& rig, const EstimatorOptions& options, Mode mode, const ImuBuffer& imu, Logger* log,
-                   LatencyRegistry* latency, EstimatorStatus* status)
-    : rig_(rig),
-      o_(options),
-      mode_(mode),
-      imu_(imu),
-      log_(log),
-      lat_(latency),
+Frontend::Frontend(const StageContext& ctx, EstimatorStatus* status)
+    : ctx_(ctx),
       status_(status),
-      repeats_(rig.cams.size(), RepeatDetector(options.tracking.freeze_threshold)),
-      tracer_(rig.cams[0], options) {}
+      repeats_(ctx.rig.cams.size(), RepeatDetector(ctx.o.tracking.freeze_threshold)),
+      tracer_(ctx.rig.cams[0], ctx.o) {}
 
 PendingFramePtr Frontend::preprocess(const FrameSet& fs) {
   if (first_frame_t_ < 0) first_frame_t_ = fs.t_ns;
   std::optional<ScopedTimer> timer;
-  if (lat_) timer.emplace(*lat_, "preprocess");
+  if (ctx_.lat) timer.emplace(*ctx_.lat, "preprocess");
   auto pf = std::make_shared<PreparedFrame>();
   pf->t_ns = fs.t_ns;
-  pf->cams.resize(rig_.cams.size());
+  pf->cams.resize(ctx_.rig.cams.size());
   bool frozen_any = false;
-  for (size_t c = 0; c < rig_.cams.size(); ++c) {
+  for (size_t c = 0; c < ctx_.rig.cams.size(); ++c) {
     if (c >= fs.images.size() || fs.images[c].empty()) continue;
     const cv::Mat& raw = fs.images[c];
     auto& pc = pf->cams[c];
@@ -48,7 +42,7 @@ PendingFramePtr Frontend::preprocess(const FrameSet& fs) {
     // Tracking needs the host camera only; the others are for keyframes (half the work per
     // stereo frame).
     if (c == 0)
-      pc.pyramid = rig_.cams[0].pyramid(raw);
+      pc.pyramid = ctx_.rig.cams[0].pyramid(raw);
     else
       pc.raw = raw;
   }
@@ -62,11 +56,11 @@ void Frontend::mark_lost(Timestamp t, const std::string& why) {
   status_->tracking_lost = true;
   status_->lost_time_s = sec(t - first_frame_t_);
   status_->message = "tracking lost at t=" + format_seconds(t) + ": " + why;
-  log_->warn("{}", status_->message);
+  ctx_.log->warn("{}", status_->message);
 }
 
 void Frontend::on_new_reference(const Reference& ref) {
-  if (!rig_.stereo() && tracer_.update_hosts(ref)) {
+  if (!ctx_.rig.stereo() && tracer_.update_hosts(ref)) {
     // Earlier poses live in the visual frame: no constant-velocity guess across the change.
     last_pose_.reset();
     prev_pose_.reset();
@@ -82,16 +76,16 @@ bool Frontend::imu_predict(const Reference& ref, Timestamp t, SE3* T_w_b) const 
     *T_w_b = ref.T_w_b;
     return true;
   }
-  const auto slice = imu_.slice(ref.t_ns, t);
+  const auto slice = ctx_.imu.slice(ref.t_ns, t);
   if (!imu::covers(slice, ref.t_ns, t)) return false;
-  const auto p = imu::preintegrate(slice, ref.t_ns, t, ref.bg, ref.ba, rig_.noise);
+  const auto p = imu::preintegrate(slice, ref.t_ns, t, ref.bg, ref.ba, ctx_.rig.noise);
   Vec3 v;
   p.predict(ref.T_w_b, ref.v_w, ref.bg, ref.ba, T_w_b, &v);
   return finite(*T_w_b);
 }
 
 std::vector<SE3> Frontend::hypotheses(const Reference& ref, const SE3* T_pred) const {
-  const SE3& T_b_c = rig_.cams[0].T_b_c;
+  const SE3& T_b_c = ctx_.rig.cams[0].T_b_c;
   const SE3 T_c_b = T_b_c.inverse();
   auto to_rel = [&](const SE3& T_w_b) { return T_c_b * T_w_b.inverse() * ref.T_w_b * T_b_c; };
   std::vector<SE3> hyp;
@@ -102,7 +96,7 @@ std::vector<SE3> Frontend::hypotheses(const Reference& ref, const SE3* T_pred) c
   hyp.push_back(SE3());
   // DSO's small-rotation alternatives around the best motion guess.
   const SE3 base = hyp.front();
-  for (int k = 0; k < 26 && static_cast<int>(hyp.size()) < o_.tracking.max_hypotheses; ++k) {
+  for (int k = 0; k < 26 && static_cast<int>(hyp.size()) < ctx_.o.tracking.max_hypotheses; ++k) {
     const int a = k % 3, sgn = (k / 3) % 2 ? 1 : -1;
     Vec3 w = Vec3::Zero();
     w[a] = sgn * 0.02;
@@ -114,24 +108,24 @@ std::vector<SE3> Frontend::hypotheses(const Reference& ref, const SE3* T_pred) c
 frontend::TrackingResult Frontend::align(const PreparedFrame& pf, const Reference& ref, const SE3* T_pred,
                                          int* tried) const {
   std::optional<ScopedTimer> timer;
-  if (lat_) timer.emplace(*lat_, "frontend_tracking");
-  const SE3& T_b_c = rig_.cams[0].T_b_c;
+  if (ctx_.lat) timer.emplace(*ctx_.lat, "frontend_tracking");
+  const SE3& T_b_c = ctx_.rig.cams[0].T_b_c;
   const SE3 T_c_b = T_b_c.inverse();
   const std::vector<SE3> hyp = hypotheses(ref, T_pred);
-  frontend::CoarseTracker tracker(o_.tracking.coarse);
+  frontend::CoarseTracker tracker(ctx_.o.tracking.coarse);
   frontend::TrackingResult best;
-  for (size_t i = 0; i < hyp.size() && static_cast<int>(i) < o_.tracking.max_hypotheses; ++i) {
+  for (size_t i = 0; i < hyp.size() && static_cast<int>(i) < ctx_.o.tracking.max_hypotheses; ++i) {
     const double abort = best.success ? best.coarsest_rmse * 1.5 : -1;
     auto r = tracker.track(*ref.tracking, pf.cams[0].pyramid, hyp[i], alpha_, b_, abort);
     ++*tried;
     if (r.success && T_pred) {
       const SE3 T = ref.T_w_b * T_b_c * r.T_new_ref.inverse() * T_c_b;
       const double dt_m = (T.translation() - T_pred->translation()).norm();
-      if (dt_m > o_.tracking.max_imu_disagreement_m || angle_deg(*T_pred, T) > o_.tracking.max_imu_disagreement_deg)
+      if (dt_m > ctx_.o.tracking.max_imu_disagreement_m || angle_deg(*T_pred, T) > ctx_.o.tracking.max_imu_disagreement_deg)
         r.success = false;
     }
     if (r.success && (!best.success || r.rmse < best.rmse)) best = r;
-    if (best.success && (last_good_rmse_ < 0 || best.rmse < o_.tracking.hypothesis_accept_factor * last_good_rmse_))
+    if (best.success && (last_good_rmse_ < 0 || best.rmse < ctx_.o.tracking.hypothesis_accept_factor * last_good_rmse_))
       break;
   }
   return best;
@@ -145,15 +139,15 @@ bool Frontend::too_many_failures(Timestamp t, bool failed) {
   // such frame would turn one slow re-anchor (after a thermal NUC gap) into intermittent failures.
   if (!(failed && awaiting_reanchor_)) recent_alignments_.push_back({t, failed});
   if (failed) awaiting_reanchor_ = true;
-  while (!recent_alignments_.empty() && sec(t - recent_alignments_.front().first) > o_.tracking.failure_window_s)
+  while (!recent_alignments_.empty() && sec(t - recent_alignments_.front().first) > ctx_.o.tracking.failure_window_s)
     recent_alignments_.pop_front();
   int n_failed = 0;
   for (const auto& a : recent_alignments_) n_failed += a.second;
   const bool spans = !recent_alignments_.empty() &&
-                     sec(t - recent_alignments_.front().first) >= 0.9 * o_.tracking.failure_window_s;
-  if (!spans || n_failed <= o_.tracking.max_failed_fraction * recent_alignments_.size()) return false;
+                     sec(t - recent_alignments_.front().first) >= 0.9 * ctx_.o.tracking.failure_window_s;
+  if (!spans || n_failed <= ctx_.o.tracking.max_failed_fraction * recent_alignments_.size()) return false;
   mark_lost(t, fmt::format("image alignment failed on {} of the last {} frames ({:.1f} s)", n_failed,
-                           recent_alignments_.size(), o_.tracking.failure_window_s));
+                           recent_alignments_.size(), ctx_.o.tracking.failure_window_s));
   return true;
 }
 
@@ -163,7 +157,7 @@ bool Frontend::coast(Timestamp t, bool have_pred, const SE3& T_pred, FrameEstima
     return false;
   }
   if (coast_start_t_ < 0) coast_start_t_ = t;
-  if (sec(t - coast_start_t_) > o_.tracking.max_coast_s) {
+  if (sec(t - coast_start_t_) > ctx_.o.tracking.max_coast_s) {
     mark_lost(t, fmt::format("no image alignment for {:.2f} s (IMU coasting limit)", sec(t - coast_start_t_)));
     return false;
   }
@@ -179,7 +173,7 @@ FrameEstimate Frontend::track(const PendingFramePtr& pf, const Reference& ref, K
   est.t_ns = t;
   if (ref.kf_id != tracked_ref_id_) on_new_reference(ref);
   SE3 T_pred;
-  const bool have_pred = o_.sensors.use_imu && ref.metric && imu_predict(ref, t, &T_pred);
+  const bool have_pred = ctx_.o.sensors.use_imu && ref.metric && imu_predict(ref, t, &T_pred);
   // The reference keyframe itself (bootstrap, or a keyframe in blocking mode) is not aligned.
   const bool is_reference = ref.t_ns == t;
   const bool alignable = pf->usable() && !is_reference;
@@ -191,7 +185,7 @@ FrameEstimate Frontend::track(const PendingFramePtr& pf, const Reference& ref, K
     est.tracked = true;
     est.T_w_b = ref.T_w_b;
   } else if (best.success) {
-    const SE3& T_b_c = rig_.cams[0].T_b_c;
+    const SE3& T_b_c = ctx_.rig.cams[0].T_b_c;
     const SE3 T_w_b = ref.T_w_b * T_b_c * best.T_new_ref.inverse() * T_b_c.inverse();
     if (finite(T_w_b)) {
       est.valid = true;
@@ -214,16 +208,16 @@ FrameEstimate Frontend::track(const PendingFramePtr& pf, const Reference& ref, K
     if (alignable) ++status_->tracking_failures;
     if (!coast(t, have_pred, T_pred, &est)) return est;
   }
-  if (mode_ == Mode::kRealtime && est.tracked && !backend.idle()) ++status_->frames_tracked_while_window_busy;
+  if (ctx_.mode == Mode::kRealtime && est.tracked && !backend.idle()) ++status_->frames_tracked_while_window_busy;
   if (have_pred && est.tracked && !is_reference)
-    log_->debug("frame t={} rmse {:.2f} inl {:.2f} vs imu: {:.3f} m {:.2f} deg; hypotheses {}, reference {:.2f} s old",
+    ctx_.log->debug("frame t={} rmse {:.2f} inl {:.2f} vs imu: {:.3f} m {:.2f} deg; hypotheses {}, reference {:.2f} s old",
                 format_seconds(t), best.rmse, best.inlier_fraction, (est.T_w_b.translation() - T_pred.translation()).norm(),
                 angle_deg(T_pred, est.T_w_b), tried, sec(t - ref.t_ns));
   else if (!is_reference)
-    log_->debug("frame t={} not tracked (usable={})", format_seconds(t), pf->usable());
-  if (!rig_.stereo() && est.tracked && !is_reference) {
+    ctx_.log->debug("frame t={} not tracked (usable={})", format_seconds(t), pf->usable());
+  if (!ctx_.rig.stereo() && est.tracked && !is_reference) {
     std::optional<ScopedTimer> timer;
-    if (lat_) timer.emplace(*lat_, "immature_tracing");
+    if (ctx_.lat) timer.emplace(*ctx_.lat, "immature_tracing");
     tracer_.trace(ref, *pf, est.T_w_b, alpha_, b_);
   }
   maybe_submit_keyframe(pf, ref, best, have_pred, backend, &est);
@@ -239,13 +233,13 @@ void Frontend::maybe_submit_keyframe(const PendingFramePtr& pf, const Reference&
                                      FrameEstimate* est) {
   const Timestamp t = pf->t_ns;
   const bool pending = backend.last_submit_t() > ref.t_ns;  // submitted but not yet the reference
-  const bool stereo_ok = !rig_.stereo() || pf->stereo_usable();
+  const bool stereo_ok = !ctx_.rig.stereo() || pf->stereo_usable();
   if (!backend.idle() || pending || !stereo_ok || !pf->usable() || ref.t_ns == t) return;
-  const auto& K = rig_.cams[0].K;
+  const auto& K = ctx_.rig.cams[0].K;
   // Tracking failed but the pair is fine: re-anchor with fresh stereo depth at the IMU pose.
   const bool reanchor = !est->tracked && have_pred;
   const bool due = est->tracked && frontend::needs_keyframe(best, K.width, K.height, first_rmse_, sec(t - ref.t_ns),
-                                                            o_.keyframes);
+                                                            ctx_.o.keyframes);
   if (!reanchor && !due) return;
   KeyframeJob job;
   job.frame = pf;
@@ -254,7 +248,7 @@ void Frontend::maybe_submit_keyframe(const PendingFramePtr& pf, const Reference&
   job.b = est->tracked ? b_ : 0;
   job.ref_kf_id = ref.kf_id;
   job.epoch = ref.epoch;
-  if (!rig_.stereo()) job.activated = tracer_.collect_activated();
+  if (!ctx_.rig.stereo()) job.activated = tracer_.collect_activated();
   backend.submit(std::move(job));
   est->keyframe = true;
 }

@@ -16,6 +16,7 @@
 #include "core/estimator/imu_buffer.hpp"
 #include "core/estimator/immature_tracer.hpp"
 #include "core/estimator/options.hpp"
+#include "core/estimator/stage_context.hpp"
 #include "core/estimator/stage_data.hpp"
 
 namespace vti::estimator {
@@ -23,8 +24,7 @@ namespace vti::estimator {
 class Frontend {
  public:
   /// `status` (the facade's) receives the frontend's counters and the TF verdict.
-  Frontend(const Rig& rig, const EstimatorOptions& options, Mode mode, const ImuBuffer& imu, Logger* log,
-           LatencyRegistry* latency, EstimatorStatus* status);
+  Frontend(const StageContext& ctx, EstimatorStatus* status);
 
   /// Repetition check per stream, then the host camera's tracking pyramid; the other cameras'
   /// pyramids are left to the backend (only keyframes use them).
@@ -56,12 +56,7 @@ class Frontend {
   void maybe_submit_keyframe(const PendingFramePtr& pf, const Reference& ref, const frontend::TrackingResult& best,
                              bool have_pred, KeyframeSink& backend, FrameEstimate* est);
 
-  const Rig& rig_;
-  const EstimatorOptions& o_;
-  const Mode mode_;
-  const ImuBuffer& imu_;
-  Logger* log_;
-  LatencyRegistry* lat_;
+  const StageContext ctx_;
   EstimatorStatus* status_;
   std::vector<RepeatDetector> repeats_;
   ImmatureTracer tracer_;  ///< mono only

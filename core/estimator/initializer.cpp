@@ -10,9 +10,8 @@ namespace {
 double sec(Timestamp dt) { return ns_to_sec(dt); }
 }  // namespace
 
-Initializer::Initializer(const Rig& rig, const EstimatorOptions& options, Mode mode, const ImuBuffer& imu,
-                         Logger* log, EstimatorStatus* status)
-    : rig_(rig), o_(options), mode_(mode), imu_(imu), log_(log), status_(status), machine_(log) {}
+Initializer::Initializer(const StageContext& ctx, EstimatorStatus* status)
+    : ctx_(ctx), status_(status), machine_(ctx.log) {}
 
 void Initializer::fail(Timestamp t, const std::string& reason, const std::string& message) {
   machine_.transition(InitState::kFailed, t, reason);
@@ -34,15 +33,15 @@ ReferencePtr Initializer::start(const PendingFramePtr& pf, Timestamp t, Timestam
     if (backend.bootstrap_result() != BootstrapResult::kRejected) return nullptr;  // real time: still building
     retry_stereo_start(t, backend);
   }
-  if (sec(t - first_frame_t) > o_.init.max_wait_s) {
-    std::string message = fmt::format("initialisation failed: no usable start within {} s", o_.init.max_wait_s);
-    if (!rig_.stereo())
+  if (sec(t - first_frame_t) > ctx_.o.init.max_wait_s) {
+    std::string message = fmt::format("initialisation failed: no usable start within {} s", ctx_.o.init.max_wait_s);
+    if (!ctx_.rig.stereo())
       message += " (visual bootstrap: " + (bootstrap_note_.empty() ? std::string("never started") : bootstrap_note_) + ")";
     fail(t, "not initialised within init.max_wait_s", message);
     return nullptr;
   }
-  if (rig_.stereo()) return stereo_start(pf, t, backend);
-  if (!o_.sensors.use_imu) {
+  if (ctx_.rig.stereo()) return stereo_start(pf, t, backend);
+  if (!ctx_.o.sensors.use_imu) {
     // Without an IMU a monocular map has no metric scale to report.
     fail(t, "monocular without IMU is not supported",
          "monocular configuration without IMU: no metric scale (not supported)");
@@ -64,9 +63,9 @@ ReferencePtr Initializer::stereo_start(const PendingFramePtr& pf, Timestamp t, K
   SE3 T_w_b0;
   Vec3 bg0 = Vec3::Zero();
   std::string why = "no IMU: identity start";
-  if (o_.sensors.use_imu) {
-    const Timestamp t0 = t - static_cast<Timestamp>(o_.init.gravity_window_s * 1e9);
-    const auto g = imu::estimate_gravity_alignment(imu_.slice(t0, t), t0, t, o_.init.gravity);
+  if (ctx_.o.sensors.use_imu) {
+    const Timestamp t0 = t - static_cast<Timestamp>(ctx_.o.init.gravity_window_s * 1e9);
+    const auto g = imu::estimate_gravity_alignment(ctx_.imu.slice(t0, t), t0, t, ctx_.o.init.gravity);
     if (!g.valid) return nullptr;
     T_w_b0 = SE3(g.R_w_b, Vec3::Zero());
     if (g.is_static) bg0 = g.gyro_mean;
@@ -82,7 +81,7 @@ ReferencePtr Initializer::stereo_start(const PendingFramePtr& pf, Timestamp t, K
   bootstrap_pending_ = true;
   backend.clear_bootstrap_result();
   backend.submit(std::move(job));
-  if (mode_ != Mode::kBlocking) return nullptr;  // real time: the window thread builds it
+  if (ctx_.mode != Mode::kBlocking) return nullptr;  // real time: the window thread builds it
   if (backend.bootstrap_result() != BootstrapResult::kAccepted) {
     retry_stereo_start(t, backend);
     return nullptr;
@@ -97,8 +96,8 @@ bool Initializer::follow_reference(const Reference& ref, Timestamp t, Timestamp 
     machine_.transition(InitState::kVisualInertialRefinement, t,
                         fmt::format("first keyframe with metric stereo depth ({} points)", ref.tracking->num_points()));
   }
-  const int refinement = o_.init.refinement_keyframes;
-  if (rig_.stereo()) {
+  const int refinement = ctx_.o.init.refinement_keyframes;
+  if (ctx_.rig.stereo()) {
     if (machine_.state() == InitState::kVisualInertialRefinement && ref.kf_id + 1 >= refinement)
       machine_.transition(InitState::kRunning, t, fmt::format("{} keyframes of visual-inertial refinement", ref.kf_id + 1));
     return true;
@@ -110,12 +109,12 @@ bool Initializer::follow_reference(const Reference& ref, Timestamp t, Timestamp 
   if (machine_.state() == InitState::kVisualInertialRefinement && ref.kf_id - init_kf_id_ >= refinement)
     machine_.transition(InitState::kRunning, t,
                         fmt::format("{} keyframes of visual-inertial refinement", ref.kf_id - init_kf_id_));
-  if (!machine_.initialised() && sec(t - first_frame_t) > o_.init.max_wait_s) {
+  if (!machine_.initialised() && sec(t - first_frame_t) > ctx_.o.init.max_wait_s) {
     std::string last = backend.imu_init_message();
     if (last.empty()) last = "no attempt (too few keyframes)";
     fail(t, "IMU initialisation did not succeed within init.max_wait_s",
          fmt::format("initialisation failed: the IMU initialisation did not succeed within {} s (last: {})",
-                     o_.init.max_wait_s, last));
+                     ctx_.o.init.max_wait_s, last));
     return false;
   }
   return true;

@@ -19,6 +19,7 @@
 #include "core/estimator/camera_stream.hpp"
 #include "core/estimator/imu_buffer.hpp"
 #include "core/estimator/options.hpp"
+#include "core/estimator/stage_context.hpp"
 #include "core/estimator/stage_data.hpp"
 #include "core/init/init_state_machine.hpp"
 #include "core/init/visual_bootstrap.hpp"
@@ -28,8 +29,7 @@ namespace vti::estimator {
 class Initializer {
  public:
   /// `status` (the facade's) receives the IF verdict and its message.
-  Initializer(const Rig& rig, const EstimatorOptions& options, Mode mode, const ImuBuffer& imu, Logger* log,
-              EstimatorStatus* status);
+  Initializer(const StageContext& ctx, EstimatorStatus* status);
 
   /// Drives the start with one frame (`first_frame_t`: the first frame's stamp). Returns the
   /// reference to track this frame against, or null when the frame gets no pose.
@@ -55,11 +55,7 @@ class Initializer {
   bool follow_reference(const Reference& ref, Timestamp t, Timestamp first_frame_t, const KeyframeSink& backend);
   void fail(Timestamp t, const std::string& reason, const std::string& message);
 
-  const Rig& rig_;
-  const EstimatorOptions& o_;
-  const Mode mode_;
-  const ImuBuffer& imu_;
-  Logger* log_;
+  const StageContext ctx_;
   EstimatorStatus* status_;
   init::InitStateMachine machine_;
 

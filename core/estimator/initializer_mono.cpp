@@ -47,17 +47,17 @@ std::vector<MapPoint> trace_first_view(const PreparedFrame& first, const Prepare
 
 void Initializer::mono_bootstrap(const PendingFramePtr& pf, Timestamp t, KeyframeSink& backend) {
   if (!pf->usable()) return;
-  const auto& cam = rig_.cams[0];
-  const auto& bo = o_.init.visual_bootstrap;
+  const auto& cam = ctx_.rig.cams[0];
+  const auto& bo = ctx_.o.init.visual_bootstrap;
   if (!vbs_) vbs_ = std::make_unique<init::VisualBootstrap>(cam.K, bo);
   if (!vbs_->started() || sec(t - vbs_->start_t()) > bo.max_duration_s) {
-    const Timestamp t0 = t - static_cast<Timestamp>(o_.init.gravity_window_s * 1e9);
-    const auto g = imu::estimate_gravity_alignment(imu_.slice(t0, t), t0, t, o_.init.gravity);
+    const Timestamp t0 = t - static_cast<Timestamp>(ctx_.o.init.gravity_window_s * 1e9);
+    const auto g = imu::estimate_gravity_alignment(ctx_.imu.slice(t0, t), t0, t, ctx_.o.init.gravity);
     if (!g.valid) {
       bootstrap_note_ = "no gravity estimate from the accelerometer";
       return;
     }
-    if (vbs_->started()) log_->info("visual bootstrap: no two-view pose within {:.1f} s, restarting", bo.max_duration_s);
+    if (vbs_->started()) ctx_.log->info("visual bootstrap: no two-view pose within {:.1f} s, restarting", bo.max_duration_s);
     vbs_->start(pf->cams[0].pyramid.image(0), t);
     if (!vbs_->started()) {
       bootstrap_note_ = fmt::format("too few corners in the first frame (need {})", bo.min_tracked);
@@ -73,15 +73,15 @@ void Initializer::mono_bootstrap(const PendingFramePtr& pf, Timestamp t, Keyfram
   }
   // The gyro gives the rotation between the two views (camera 0 frames).
   const Timestamp t0 = vbs_->start_t();
-  const auto slice = imu_.slice(t0, t);
+  const auto slice = ctx_.imu.slice(t0, t);
   if (!imu::covers(slice, t0, t)) return;
-  const auto pre = imu::preintegrate(slice, t0, t, vbs_bg_, Vec3::Zero(), rig_.noise);
+  const auto pre = imu::preintegrate(slice, t0, t, vbs_bg_, Vec3::Zero(), ctx_.rig.noise);
   const Mat3 R_b_c = cam.T_b_c.rotation();
   const Mat3 R_1_0 = R_b_c.transpose() * pre.dR().transpose() * R_b_c;
   const auto r = vbs_->add_frame(pf->cams[0].pyramid.image(0), R_1_0);
   if (r.state == init::VisualBootstrap::State::kIdle) {
     bootstrap_note_ = r.message;
-    log_->info("visual bootstrap at t={}: {}; restarting", format_seconds(t), r.message);
+    ctx_.log->info("visual bootstrap at t={}: {}; restarting", format_seconds(t), r.message);
     return;
   }
   if (r.state != init::VisualBootstrap::State::kReady || r.rho.size() < 10) {
@@ -94,15 +94,15 @@ void Initializer::mono_bootstrap(const PendingFramePtr& pf, Timestamp t, Keyfram
   // two-view pose, over the inverse-depth range the corners span.
   const double lo = 0.5 * percentile(r.rho, 0.05), hi = 2.0 * percentile(r.rho, 0.95);
   size_t searched = 0;
-  std::vector<MapPoint> found = trace_first_view(*vbs_first_, *pf, cam.K, r.T_1_0, lo, hi, o_, &searched);
-  if (static_cast<int>(found.size()) < o_.init.mono_min_points) {
-    bootstrap_note_ = fmt::format("only {} pixels traced from the two views (need {})", found.size(), o_.init.mono_min_points);
-    log_->info("visual bootstrap at t={}: {}, but only {} of {} pixels traced; restarting", format_seconds(t), r.message,
+  std::vector<MapPoint> found = trace_first_view(*vbs_first_, *pf, cam.K, r.T_1_0, lo, hi, ctx_.o, &searched);
+  if (static_cast<int>(found.size()) < ctx_.o.init.mono_min_points) {
+    bootstrap_note_ = fmt::format("only {} pixels traced from the two views (need {})", found.size(), ctx_.o.init.mono_min_points);
+    ctx_.log->info("visual bootstrap at t={}: {}, but only {} of {} pixels traced; restarting", format_seconds(t), r.message,
                found.size(), searched);
     vbs_->stop();
     return;
   }
-  const size_t cap = static_cast<size_t>(o_.window.max_points_per_keyframe);
+  const size_t cap = static_cast<size_t>(ctx_.o.window.max_points_per_keyframe);
   std::vector<MapPoint> pts;
   const double step = std::max(1.0, static_cast<double>(found.size()) / cap);
   for (double k = 0; static_cast<size_t>(k) < found.size() && pts.size() < cap; k += step)
@@ -110,11 +110,11 @@ void Initializer::mono_bootstrap(const PendingFramePtr& pf, Timestamp t, Keyfram
   // Up to scale: give the map the median inverse depth mono_initial_rho, and hold it there softly.
   std::vector<double> rhos;
   for (const auto& p : pts) rhos.push_back(p.rho);
-  const double k = o_.init.mono_initial_rho / percentile(rhos, 0.5);
+  const double k = ctx_.o.init.mono_initial_rho / percentile(rhos, 0.5);
   for (auto& p : pts) {
     p.rho *= k;
     p.rho_prior = p.rho;
-    p.prior_sigma = o_.init.mono_depth_prior_rel * p.rho;
+    p.prior_sigma = ctx_.o.init.mono_depth_prior_rel * p.rho;
   }
   const SE3 T_1_0(r.T_1_0.rotation(), r.T_1_0.translation() / k);
   const size_t npts = pts.size();

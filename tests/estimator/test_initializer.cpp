@@ -18,7 +18,7 @@ struct Start {
     o.sensors.cameras = std::move(cams);
     o.sensors.use_imu = use_imu;
     rig = make_rig(test::test_calibration(), o.sensors, o.intensity);
-    init = std::make_unique<Initializer>(rig, o, mode, imu, &Logger::silent(), &status);
+    init = std::make_unique<Initializer>(StageContext{rig, o, mode, imu, &Logger::silent(), nullptr}, &status);
   }
   ReferencePtr step(Timestamp t, size_t valid = 2, const cv::Mat& host = {}) {
     return init->step(test::frame_at(t, rig.cams.size(), valid, host), 0, backend);
