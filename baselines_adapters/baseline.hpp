@@ -1,5 +1,5 @@
 #pragma once
-// The adapter interface for external VIO systems (issue 9). An adapter knows three things about
+// The adapter interface for external VIO systems. An adapter knows three things about
 // one system: how to write a sequence in its native input layout and configuration format
 // (export), which file it writes its trajectory to and in which frame/unit (import), and which
 // sensor set-ups it supports. Starting the process, the timeout and the run folder are shared

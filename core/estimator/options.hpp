@@ -40,14 +40,12 @@ struct PhotometricOptions {
   /// 1 / sigma^2 per pixel. The inlier RMS of window residuals is 4-5 grey levels on RGB and TIR
   /// alike (sigma^2 ~ 25), and the 8 pixels of a pattern, a few pixels apart on blurred images,
   /// are far from independent (taken as ~2 independent pixels per pattern, a factor 4): 1/100.
-  /// At 1 (each pixel an independent 1-grey-level measurement) vision claimed ~100x its
-  /// information; the IMU factors ended at chi2 500-12000 (15 dof) and the window rotated roll /
-  /// pitch and moved the accel bias to absorb vision's systematic errors (quick DAY-OUT stereo-tir:
-  /// roll -5.5 deg, |b_a| 0.92 = g sin 5.5 deg, TF; `vti oracle` and issue 6 note).
+  /// Weighted as independent 1-grey-level pixels, vision would claim ~100x its information and
+  /// the window would bend roll, pitch and the accel bias to absorb its systematic errors.
   double window_weight = 0.01;
   /// RGB only: window pattern pixels at or above this grey level (host or target) are dropped.
-  /// A clipped pixel stays at 255 whatever the scene does; next to a bright opening (INOUT-TRANS's
-  /// garage exit) such pixels pulled the window's accel bias to 0.54 m/s^2 and a TF. 0 = off.
+  /// A clipped pixel stays at 255 whatever the scene does, so its residual pulls the states
+  /// (next to a bright opening, the accel bias) instead of measuring them. 0 = off.
   double saturation_level = 250.0;
   template <class V>
   void visit(V& v) {
@@ -63,7 +61,6 @@ struct PhotometricOptions {
 struct WindowOptions {
   int max_keyframes = 7;            ///< window size (DSO/DM-VIO 5-7)
   /// Active points hosted per keyframe: 7 x 200 = 1400 in the window, within DM-VIO's 800-2000.
-  /// (250 cost 37% more window CPU on quick DAY-OUT and was less accurate there: 0.040 vs 0.026 m.)
   int max_points_per_keyframe = 200;
   /// "schur-lm": the window's own LM with the points Schur-eliminated (backend/schur_lm.hpp);
   /// "ceres": Ceres' DENSE_SCHUR LM on the same residuals, the reference it is tested against.
@@ -74,7 +71,7 @@ struct WindowOptions {
   int solver_threads = 2;
   int max_iterations = 6;           ///< LM iterations per window solve
   /// Converged once an iteration lowers the cost by less than this fraction: most solves then
-  /// stop after 2-4 iterations instead of running into max_iterations for 0.1% gains.
+  /// stop after a few iterations instead of running into max_iterations for tiny gains.
   double function_tolerance = 1e-3;
   /// Time cap per solve, real-time mode: an iteration that would end past it (at the length of
   /// the longest one so far) is left out. 0.08 s keeps the backend near the camera rate.
@@ -84,11 +81,9 @@ struct WindowOptions {
   /// scheduler give tracking a core as soon as a frame arrives, instead of sharing it evenly.
   int backend_nice = 10;
   /// Real-time mode: run the window thread under SCHED_IDLE (Linux), so that any normal thread
-  /// preempts it at once on wake-up. Off by default: on quick DAY-OUT (2-core VM, 6.18 kernel) it
-  /// cut the tracking P95 from 5.9 to 2.5 ms but not the pose period P95 (44.5-45.3 ms against
-  /// 44.1-44.7 with nice alone) and slowed the window (the OpenCV/TBB workers it starts inherit
-  /// the idle policy and then starve preprocessing's parallel loops). On a machine shared with
-  /// other work an idle-policy window gets only what is left.
+  /// preempts it at once on wake-up. Off by default: the OpenCV/TBB workers the window starts
+  /// inherit the idle policy and starve preprocessing's parallel loops, and on a machine shared
+  /// with other work an idle-policy window gets only what is left (docs/experiments.md).
   bool backend_idle_policy = false;
   double affine_prior_sigma_a = 1.0;  ///< weak prior on each (a, b): fixes the brightness gauge
   double affine_prior_sigma_b = 50.0;
@@ -137,9 +132,8 @@ struct TrackingOptions {
   int max_immature_per_keyframe = 600;
   /// Real-time mode: the thread that feeds frames (and tracks them) runs under SCHED_FIFO at this
   /// priority, 0 = normal scheduling. Under the normal scheduler a waking tracker can wait for
-  /// the window's slice: quick DAY-OUT stereo-rgb real time, three interleaved pairs, pose period
-  /// P95 44.6 / 44.2 / 44.2 ms at 0 against 41.0 / 40.9 / 40.6 ms at 1. Falls back to normal
-  /// scheduling, with a warning, where the process may not use SCHED_FIFO.
+  /// the window's time slice (docs/performance.md). Falls back to normal scheduling, with a
+  /// warning, where the process may not use SCHED_FIFO.
   int fifo_priority = 1;
   frontend::ImmaturePointOptions immature;
   template <class V>

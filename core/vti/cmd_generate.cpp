@@ -1,4 +1,4 @@
-// vti generate: writes the synthetic sequences (issue 3). Parsing only; the work is in sequences/.
+// vti generate: writes the synthetic sequences. Parsing only; the work is in sequences/.
 #include <cstdio>
 #include <memory>
 #include <string>

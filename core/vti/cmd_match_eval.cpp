@@ -1,4 +1,4 @@
-// vti match-eval: the cross-spectral matcher against ground-truth depth (issue 7). Parsing
+// vti match-eval: the cross-spectral matcher against ground-truth depth. Parsing
 // only; the work is in eval/matching/match_eval.cpp.
 #include <cstdio>
 #include <memory>

@@ -11,15 +11,15 @@ using Action = std::function<int()>;
 
 /// Adds the subcommand to `app`; `*action` is set to its body when the subcommand is chosen.
 void add_version_command(CLI::App& app, Action* action);
-void add_generate_command(CLI::App& app, Action* action);    // sequences (issue 3)
-void add_eval_command(CLI::App& app, Action* action);        // eval (issue 4)
-void add_tables_command(CLI::App& app, Action* action);      // eval (issue 4)
-void add_srw_map_command(CLI::App& app, Action* action);     // srw (issue 5)
-void add_landscape_command(CLI::App& app, Action* action);   // srw (issue 5)
-void add_run_command(CLI::App& app, Action* action);         // estimator (issue 6)
-void add_match_eval_command(CLI::App& app, Action* action);  // matching (issue 7)
-void add_bench_command(CLI::App& app, Action* action);       // benchmark harness (issue 8)
-void add_baseline_command(CLI::App& app, Action* action);    // baseline adapters (issue 9)
-void add_oracle_command(CLI::App& app, Action* action);      // estimator diagnostics (issue 6)
+void add_generate_command(CLI::App& app, Action* action);    // sequences
+void add_eval_command(CLI::App& app, Action* action);        // eval
+void add_tables_command(CLI::App& app, Action* action);      // eval
+void add_srw_map_command(CLI::App& app, Action* action);     // srw
+void add_landscape_command(CLI::App& app, Action* action);   // srw
+void add_run_command(CLI::App& app, Action* action);         // estimator
+void add_match_eval_command(CLI::App& app, Action* action);  // matching
+void add_bench_command(CLI::App& app, Action* action);       // benchmark harness
+void add_baseline_command(CLI::App& app, Action* action);    // baseline adapters
+void add_oracle_command(CLI::App& app, Action* action);      // estimator diagnostics
 
 }  // namespace vti::cli
