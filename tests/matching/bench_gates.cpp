@@ -191,7 +191,6 @@ CurveBest best_of_curve(const std::vector<double>& sim, int dlo) {
 // disparity over the whole range is right, and how the uniqueness ratio sorts them.
 int run_costs(const std::string& seq, int every, const MatchingOptions& mo, const MutualInformationOptions& mio) {
   GtWalk walk(seq, mo, false);
-  const CpuMatcherOptions& co = walk.options();
   const double min_d = walk.min_disparity();
   long n = 0, right_desc = 0, right_mi = 0;
   long accepted = 0, accepted_right = 0, accepted_agree = 0, accepted_agree_right = 0;
