@@ -10,10 +10,6 @@
 
 namespace vti::estimator {
 
-namespace {
-bool finite(const SE3& T) { return T.translation().allFinite() && T.so3().coeffs().allFinite(); }
-}  // namespace
-
 Backend::Backend(const StageContext& ctx)
     : ctx_(ctx),
       window_(ctx.rig, ctx.o, ctx.log),
@@ -144,7 +140,7 @@ void Backend::process(const KeyframeJob& job) {
   }
   solve_timer.reset();
   for (size_t i = 0; i < window_.size(); ++i)
-    if (!finite(window_.at(i).T_w_b()) || !window_.at(i).speed_bias.allFinite()) corrupt_ = true;
+    if (!window_.at(i).T_w_b().all_finite() || !window_.at(i).speed_bias.allFinite()) corrupt_ = true;
   log_solve(st, npts);
   const std::string why = health_.update(st, window_.newest().gyro_bias(), window_.newest().accel_bias());
   if (!why.empty()) {

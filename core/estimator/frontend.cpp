@@ -8,8 +8,6 @@
 namespace vti::estimator {
 
 namespace {
-bool finite(const SE3& T) { return T.translation().allFinite() && T.so3().coeffs().allFinite(); }
-double sec(Timestamp dt) { return ns_to_sec(dt); }
 double angle_deg(const SE3& a, const SE3& b) {
   return so3::angle(a.rotation().transpose() * b.rotation()) * 180.0 / M_PI;
 }
@@ -54,7 +52,7 @@ PendingFramePtr Frontend::preprocess(const FrameSet& fs) {
 void Frontend::mark_lost(Timestamp t, const std::string& why) {
   if (status_->tracking_lost) return;
   status_->tracking_lost = true;
-  status_->lost_time_s = sec(t - first_frame_t_);
+  status_->lost_time_s = ns_to_sec(t - first_frame_t_);
   status_->message = "tracking lost at t=" + format_seconds(t) + ": " + why;
   ctx_.log->warn("{}", status_->message);
 }
@@ -81,7 +79,7 @@ bool Frontend::imu_predict(const Reference& ref, Timestamp t, SE3* T_w_b) const 
   const auto p = imu::preintegrate(slice, ref.t_ns, t, ref.bg, ref.ba, ctx_.rig.noise);
   Vec3 v;
   p.predict(ref.T_w_b, ref.v_w, ref.bg, ref.ba, T_w_b, &v);
-  return finite(*T_w_b);
+  return T_w_b->all_finite();
 }
 
 std::vector<SE3> Frontend::hypotheses(const Reference& ref, const SE3* T_pred) const {
@@ -139,12 +137,12 @@ bool Frontend::too_many_failures(Timestamp t, bool failed) {
   // such frame would turn one slow re-anchor (after a thermal NUC gap) into intermittent failures.
   if (!(failed && awaiting_reanchor_)) recent_alignments_.push_back({t, failed});
   if (failed) awaiting_reanchor_ = true;
-  while (!recent_alignments_.empty() && sec(t - recent_alignments_.front().first) > ctx_.o.tracking.failure_window_s)
+  while (!recent_alignments_.empty() && ns_to_sec(t - recent_alignments_.front().first) > ctx_.o.tracking.failure_window_s)
     recent_alignments_.pop_front();
   int n_failed = 0;
   for (const auto& a : recent_alignments_) n_failed += a.second;
   const bool spans = !recent_alignments_.empty() &&
-                     sec(t - recent_alignments_.front().first) >= 0.9 * ctx_.o.tracking.failure_window_s;
+                     ns_to_sec(t - recent_alignments_.front().first) >= 0.9 * ctx_.o.tracking.failure_window_s;
   if (!spans || n_failed <= ctx_.o.tracking.max_failed_fraction * recent_alignments_.size()) return false;
   mark_lost(t, fmt::format("image alignment failed on {} of the last {} frames ({:.1f} s)", n_failed,
                            recent_alignments_.size(), ctx_.o.tracking.failure_window_s));
@@ -157,8 +155,8 @@ bool Frontend::coast(Timestamp t, bool have_pred, const SE3& T_pred, FrameEstima
     return false;
   }
   if (coast_start_t_ < 0) coast_start_t_ = t;
-  if (sec(t - coast_start_t_) > ctx_.o.tracking.max_coast_s) {
-    mark_lost(t, fmt::format("no image alignment for {:.2f} s (IMU coasting limit)", sec(t - coast_start_t_)));
+  if (ns_to_sec(t - coast_start_t_) > ctx_.o.tracking.max_coast_s) {
+    mark_lost(t, fmt::format("no image alignment for {:.2f} s (IMU coasting limit)", ns_to_sec(t - coast_start_t_)));
     return false;
   }
   est->valid = true;
@@ -187,7 +185,7 @@ FrameEstimate Frontend::track(const PendingFramePtr& pf, const Reference& ref, K
   } else if (best.success) {
     const SE3& T_b_c = ctx_.rig.cams[0].T_b_c;
     const SE3 T_w_b = ref.T_w_b * T_b_c * best.T_new_ref.inverse() * T_b_c.inverse();
-    if (finite(T_w_b)) {
+    if (T_w_b.all_finite()) {
       est.valid = true;
       est.tracked = true;
       est.T_w_b = T_w_b;
@@ -212,7 +210,7 @@ FrameEstimate Frontend::track(const PendingFramePtr& pf, const Reference& ref, K
   if (have_pred && est.tracked && !is_reference)
     ctx_.log->debug("frame t={} rmse {:.2f} inl {:.2f} vs imu: {:.3f} m {:.2f} deg; hypotheses {}, reference {:.2f} s old",
                 format_seconds(t), best.rmse, best.inlier_fraction, (est.T_w_b.translation() - T_pred.translation()).norm(),
-                angle_deg(T_pred, est.T_w_b), tried, sec(t - ref.t_ns));
+                angle_deg(T_pred, est.T_w_b), tried, ns_to_sec(t - ref.t_ns));
   else if (!is_reference)
     ctx_.log->debug("frame t={} not tracked (usable={})", format_seconds(t), pf->usable());
   if (!ctx_.rig.stereo() && est.tracked && !is_reference) {
@@ -238,7 +236,7 @@ void Frontend::maybe_submit_keyframe(const PendingFramePtr& pf, const Reference&
   const auto& K = ctx_.rig.cams[0].K;
   // Tracking failed but the pair is fine: re-anchor with fresh stereo depth at the IMU pose.
   const bool reanchor = !est->tracked && have_pred;
-  const bool due = est->tracked && frontend::needs_keyframe(best, K.width, K.height, first_rmse_, sec(t - ref.t_ns),
+  const bool due = est->tracked && frontend::needs_keyframe(best, K.width, K.height, first_rmse_, ns_to_sec(t - ref.t_ns),
                                                             ctx_.o.keyframes);
   if (!reanchor && !due) return;
   KeyframeJob job;

@@ -6,10 +6,6 @@ namespace vti::estimator {
 
 using init::InitState;
 
-namespace {
-double sec(Timestamp dt) { return ns_to_sec(dt); }
-}  // namespace
-
 Initializer::Initializer(const StageContext& ctx, EstimatorStatus* status)
     : ctx_(ctx), status_(status), machine_(ctx.log) {}
 
@@ -33,7 +29,7 @@ ReferencePtr Initializer::start(const PendingFramePtr& pf, Timestamp t, Timestam
     if (backend.bootstrap_result() != BootstrapResult::kRejected) return nullptr;  // real time: still building
     retry_stereo_start(t, backend);
   }
-  if (sec(t - first_frame_t) > ctx_.o.init.max_wait_s) {
+  if (ns_to_sec(t - first_frame_t) > ctx_.o.init.max_wait_s) {
     std::string message = fmt::format("initialisation failed: no usable start within {} s", ctx_.o.init.max_wait_s);
     if (!ctx_.rig.stereo())
       message += " (visual bootstrap: " + (bootstrap_note_.empty() ? std::string("never started") : bootstrap_note_) + ")";
@@ -109,7 +105,7 @@ bool Initializer::follow_reference(const Reference& ref, Timestamp t, Timestamp 
   if (machine_.state() == InitState::kVisualInertialRefinement && ref.kf_id - init_kf_id_ >= refinement)
     machine_.transition(InitState::kRunning, t,
                         fmt::format("{} keyframes of visual-inertial refinement", ref.kf_id - init_kf_id_));
-  if (!machine_.initialised() && sec(t - first_frame_t) > ctx_.o.init.max_wait_s) {
+  if (!machine_.initialised() && ns_to_sec(t - first_frame_t) > ctx_.o.init.max_wait_s) {
     std::string last = backend.imu_init_message();
     if (last.empty()) last = "no attempt (too few keyframes)";
     fail(t, "IMU initialisation did not succeed within init.max_wait_s",

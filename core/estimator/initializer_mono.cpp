@@ -15,7 +15,6 @@ namespace vti::estimator {
 using init::InitState;
 
 namespace {
-double sec(Timestamp dt) { return ns_to_sec(dt); }
 double percentile(std::vector<double> v, double q) {
   const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * v.size()));
   std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
@@ -50,7 +49,7 @@ void Initializer::mono_bootstrap(const PendingFramePtr& pf, Timestamp t, Keyfram
   const auto& cam = ctx_.rig.cams[0];
   const auto& bo = ctx_.o.init.visual_bootstrap;
   if (!vbs_) vbs_ = std::make_unique<init::VisualBootstrap>(cam.K, bo);
-  if (!vbs_->started() || sec(t - vbs_->start_t()) > bo.max_duration_s) {
+  if (!vbs_->started() || ns_to_sec(t - vbs_->start_t()) > bo.max_duration_s) {
     const Timestamp t0 = t - static_cast<Timestamp>(ctx_.o.init.gravity_window_s * 1e9);
     const auto g = imu::estimate_gravity_alignment(ctx_.imu.slice(t0, t), t0, t, ctx_.o.init.gravity);
     if (!g.valid) {
@@ -129,7 +128,7 @@ void Initializer::mono_bootstrap(const PendingFramePtr& pf, Timestamp t, Keyfram
   j1.T_w_b = vbs_T_w_b0_ * cam.T_b_c * T_1_0.inverse() * cam.T_b_c.inverse();
   j1.bg = vbs_bg_;
   machine_.transition(InitState::kImuInitialisation, t,
-                      fmt::format("two-view bootstrap over {:.2f} s: {}; {} points traced", sec(t - t0), r.message, npts));
+                      fmt::format("two-view bootstrap over {:.2f} s: {}; {} points traced", ns_to_sec(t - t0), r.message, npts));
   vbs_.reset();
   backend.submit(std::move(j0));
   backend.submit(std::move(j1));

@@ -67,6 +67,8 @@ class SE3 {
   Vec6 log() const;
   /// Adjoint: T * Exp(xi) * T^-1 = Exp(Adj(T) xi).
   Mat6 adjoint() const;
+  /// No NaN or infinity in the rotation or the translation (a diverged solve produces them).
+  bool all_finite() const { return t_.allFinite() && q_.coeffs().allFinite(); }
 
  private:
   Quat q_;
