@@ -96,7 +96,6 @@ class Backend final : public KeyframeSink {
   SlidingWindow window_;
   HealthMonitor health_;
   std::vector<StampedPose> marginalised_;
-  int next_kf_id_ = 0;
   double metric_scale_ = 1.0;
   Mat3 metric_R_w_v_ = Mat3::Identity();
   int imu_init_attempts_ = 0;
@@ -106,6 +105,7 @@ class Backend final : public KeyframeSink {
   ReferencePtr ref_;
   std::atomic<BootstrapResult> bootstrap_result_{BootstrapResult::kNone};
   std::atomic<bool> corrupt_{false};
+  std::atomic<int> next_kf_id_{0};  ///< also the count of keyframes inserted (status())
   std::atomic<int> metric_epoch_{0};
   mutable std::mutex message_mutex_;
   std::string imu_init_message_;
