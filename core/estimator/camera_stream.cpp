@@ -46,11 +46,6 @@ bool RepeatDetector::repeats(const cv::Mat& raw) {
 
 namespace {
 ErrorContext cameras_key() { return {"", 0, "sensors.cameras"}; }
-
-CameraRole role_of(size_t index, Modality host, Modality mine) {
-  if (index == 0) return CameraRole::kHost;
-  return mine == host ? CameraRole::kStereoPartner : CameraRole::kCrossModalPartner;
-}
 }  // namespace
 
 Rig make_rig(const Calibration& calib, const SensorOptions& sensors, const photometric::IntensityOptions& intensity,
@@ -66,7 +61,9 @@ Rig make_rig(const Calibration& calib, const SensorOptions& sensors, const photo
     const auto& c = calib.camera(label);
     CameraStream s;
     s.label = label;
-    s.role = role_of(i, i == 0 ? c.modality : rig.cams[0].modality, c.modality);
+    s.role = i == 0                               ? CameraRole::kHost
+             : c.modality == rig.cams[0].modality ? CameraRole::kStereoPartner
+                                                  : CameraRole::kCrossModalPartner;
     s.undistorter = photometric::Undistorter(c.model);
     s.K = s.undistorter.pinhole();
     s.T_b_c = c.T_b_c;
