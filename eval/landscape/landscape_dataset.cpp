@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <set>
 
 #include "core/common/error.hpp"
@@ -34,21 +33,6 @@ int find_stamp(const std::vector<ImageRecord>& recs, int64_t t) {
     }
   }
   return best_dt <= kMatchTolNs ? best : -1;
-}
-
-std::set<int64_t> read_frozen(const std::string& path) {
-  std::set<int64_t> out;
-  std::ifstream f(path);
-  std::string line;
-  while (std::getline(f, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    try {
-      out.insert(std::stoll(line.substr(0, line.find(','))));
-    } catch (const std::exception&) {
-      throw Error("malformed stamp", {path, 0, "timestamp"});
-    }
-  }
-  return out;
 }
 
 std::string label_of(const Calibration& calib, Modality m, const std::string& fallback) {
@@ -95,7 +79,8 @@ std::vector<PairInput> load_pairs(const io::Dataset& ds, const LandscapeOptions&
   const auto tir_depth = ds.depth_frames(tir);
   require(!rgb_depth.empty() && !tir_depth.empty(),
           "landscape needs ground-truth depth under mav0/depth/cam0 and mav0/depth/cam2", {ds.root(), 0, "depth"});
-  const std::set<int64_t> frozen = read_frozen((fs::path(ds.root()) / "mav0" / tir / "frozen.csv").string());
+  const auto frozen_stamps = ds.frozen_stamps(tir);
+  const std::set<int64_t> frozen(frozen_stamps.begin(), frozen_stamps.end());
   const auto& gt = ds.groundtruth();
   require(!gt.empty(), "landscape needs mav0/state_groundtruth_estimate0", {ds.root(), 0, ""});
   auto live_tir = [&](int64_t t) {

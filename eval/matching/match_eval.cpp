@@ -37,17 +37,6 @@ double median(std::vector<double> v) {
 
 nlohmann::json num_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
-std::set<int64_t> read_frozen(const std::string& path) {
-  std::set<int64_t> out;
-  std::ifstream f(path);
-  std::string line;
-  while (std::getline(f, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    out.insert(std::stoll(line));
-  }
-  return out;
-}
-
 cv::Scalar error_colour(double rel) {  // BGR
   if (!std::isfinite(rel)) return {255, 128, 0};  // no ground truth (sky): blue
   if (rel < 0.02) return {0, 200, 0};
@@ -93,7 +82,8 @@ nlohmann::json run_match_eval(const std::string& sequence_dir, const std::string
   std::map<int64_t, std::string> rgb, tir;
   for (const auto& r : ds.frames("cam0")) rgb[r.t_ns] = r.path;
   for (const auto& r : ds.frames(tir_cam)) tir[r.t_ns] = r.path;
-  const std::set<int64_t> frozen = read_frozen(sequence_dir + "/mav0/" + tir_cam + "/frozen.csv");
+  const auto frozen_stamps = ds.frozen_stamps(tir_cam);
+  const std::set<int64_t> frozen(frozen_stamps.begin(), frozen_stamps.end());
 
   // Keyframe-rate pairs: frames with depth, a TIR image (none during a NUC) that is not a repeat.
   std::vector<ImageRecord> pairs;
