@@ -16,12 +16,15 @@ Backend::Backend(const StageContext& ctx)
       health_(ctx.o.health, ctx.o.window.first_state_prior, ctx.o.sensors.use_imu) {
   // Mono: visual-only until the IMU initialisation gives scale and gravity.
   if (!ctx_.rig.stereo()) window_.set_imu_enabled(false);
+  if (ctx_.rig.cross() && ctx_.o.priors.enabled && ctx_.pair_geometry)
+    priors_ = std::make_unique<PriorService>(ctx_.rig, ctx_.o.priors, ctx_.pair_geometry, ctx_.mode, ctx_.lat);
   if (ctx_.mode == Mode::kRealtime) thread_ = std::thread([this] { loop(); });
 }
 
 Backend::~Backend() {
   queue_.close();
   if (thread_.joinable()) thread_.join();
+  if (priors_) priors_->shutdown();
 }
 
 void Backend::submit(KeyframeJob job) {
@@ -76,6 +79,13 @@ std::string Backend::inconsistency() const {
   return inconsistent_;
 }
 
+PriorCounters Backend::prior_counters() const {
+  std::lock_guard<std::mutex> lk(message_mutex_);
+  PriorCounters c = prior_counters_;
+  if (priors_) c.queue_dropped = priors_->queue_dropped();
+  return c;
+}
+
 std::vector<StampedPose> Backend::keyframe_poses() const {
   std::vector<StampedPose> all = marginalised_;
   const auto rest = window_.poses();
@@ -92,7 +102,10 @@ void Backend::process(const KeyframeJob& job) {
     for (size_t c = 1; c < job.frame->cams.size(); ++c) {
       auto& pc = job.frame->cams[c];
       if (!pc.pyramid_pending()) continue;
-      pc.pyramid = ctx_.rig.cams[c].pyramid(pc.raw);
+      // A camera that neither hosts points nor is a stereo target needs no pyramid (the
+      // cross-spectral TIR camera with its residuals off: only the matcher reads it).
+      if (ctx_.rig.cams[c].hosts_points || ctx_.rig.cams[c].role == CameraRole::kStereoPartner)
+        pc.pyramid = ctx_.rig.cams[c].pyramid(pc.raw);
       pc.raw.release();
     }
   }
@@ -109,14 +122,25 @@ void Backend::process(const KeyframeJob& job) {
   if (ctx_.lat) points_timer.emplace(*ctx_.lat, "window_new_points");
   std::vector<MapPoint> pts;
   if (job.has_points) pts = job.points;
-  std::shared_ptr<std::vector<frontend::ImmaturePoint>> new_immature;
-  if (!ctx_.rig.stereo())
-    new_immature = std::make_shared<std::vector<frontend::ImmaturePoint>>(new_immature_points(*job.frame));
+  const size_t ncam = ctx_.rig.cams.size();
+  std::vector<std::vector<frontend::ImmaturePoint>> immature(ncam);
+  // Traced rigs: every hosting camera's new immature points. A cross-modal camera's only once the
+  // window is metric: its metric lever arm does not fit an up-to-scale trajectory.
+  if (ctx_.rig.traced())
+    for (size_t c = 0; c < ncam; ++c)
+      if (ctx_.rig.cams[c].hosts_points && job.frame->valid(c) && (c == 0 || metric_epoch_ > 0))
+        immature[c] = new_immature_points(*job.frame, c);
   size_t candidates = 0;
   if (ctx_.rig.stereo() && job.frame->stereo_usable()) {
     auto found = stereo_points(*job.frame, *kf, &candidates);
     for (auto& p : found) pts.push_back(std::move(p));
   }
+  weight_new_points(kf.get(), &pts, &immature);
+  std::vector<std::shared_ptr<const std::vector<frontend::ImmaturePoint>>> new_immature(ncam);
+  if (ctx_.rig.traced())
+    for (size_t c = 0; c < ncam; ++c)
+      if (ctx_.rig.cams[c].hosts_points)
+        new_immature[c] = std::make_shared<const std::vector<frontend::ImmaturePoint>>(std::move(immature[c]));
   if (job.bootstrap && static_cast<int>(pts.size()) < ctx_.o.init.min_stereo_points) {
     ctx_.log->info("bootstrap at t={}: only {} stereo points of {} candidates", format_seconds(kf->t_ns), pts.size(),
                candidates);
@@ -128,8 +152,16 @@ void Backend::process(const KeyframeJob& job) {
   if (window_.empty()) health_.set_bias_prior(kf->gyro_bias(), kf->accel_bias());
   kf->points = std::move(pts);
   size_t npts = kf->points.size();
+  const int kf_id = kf->id;
   window_.add_keyframe(std::move(kf));
   npts += add_activated(std::move(activated));
+  // Blocking mode: what was matched at the previous keyframes joins before this one is sent.
+  if (priors_) {
+    inject_priors();
+    std::lock_guard<std::mutex> lk(message_mutex_);
+    if (priors_->submit(kf_id, *window_.newest().frame)) ++prior_counters_.pairs_submitted;
+    else ++prior_counters_.pairs_skipped;
+  }
 
   std::optional<ScopedTimer> solve_timer;
   if (ctx_.lat) solve_timer.emplace(*ctx_.lat, "window_solve");
@@ -139,6 +171,11 @@ void Backend::process(const KeyframeJob& job) {
     if (metric_epoch_ > 0) st = window_.optimize();  // the first visual-inertial solve
   }
   solve_timer.reset();
+  if (priors_) {
+    const int removed = window_.check_metric_priors(ctx_.o.priors.max_disagreement_sigmas);
+    std::lock_guard<std::mutex> lk(message_mutex_);
+    prior_counters_.rejected_after_solve += removed;
+  }
   for (size_t i = 0; i < window_.size(); ++i)
     if (!window_.at(i).T_w_b().all_finite() || !window_.at(i).speed_bias.allFinite()) corrupt_ = true;
   log_solve(st, npts);
@@ -150,6 +187,7 @@ void Backend::process(const KeyframeJob& job) {
   std::optional<ScopedTimer> marg_timer;
   if (ctx_.lat) marg_timer.emplace(*ctx_.lat, "window_marginalisation");
   auto gone = window_.marginalize();
+  out_of_order_ = window_.kept_for_priors();
   marg_timer.reset();
   marginalised_.insert(marginalised_.end(), gone.begin(), gone.end());
   publish(new_immature);
@@ -187,8 +225,11 @@ std::unique_ptr<Keyframe> Backend::make_keyframe(const KeyframeJob& job) const {
   for (size_t i = 0; i < window_.size(); ++i)
     if (window_.at(i).id == job.ref_kf_id) ref = &window_.at(i);
   kf->affine[0] = {ref->affine[0][0] + job.alpha, job.b + std::exp(job.alpha) * ref->affine[0][1]};
-  kf->affine[1] = {kf->affine[0][0] + ref->affine[1][0] - ref->affine[0][0],
-                   kf->affine[0][1] + ref->affine[1][1] - ref->affine[0][1]};
+  if (ctx_.rig.cross())  // the TIR camera is not tracked: its brightness carries over
+    kf->affine[1] = ref->affine[1];
+  else
+    kf->affine[1] = {kf->affine[0][0] + ref->affine[1][0] - ref->affine[0][0],
+                     kf->affine[0][1] + ref->affine[1][1] - ref->affine[0][1]};
   return kf;
 }
 
@@ -230,7 +271,7 @@ void Backend::log_solve(const WindowSolveStats& st, size_t new_points) const {
   ctx_.log->debug("window imu factors:{}", line);
 }
 
-void Backend::publish(std::shared_ptr<std::vector<frontend::ImmaturePoint>> new_immature) {
+void Backend::publish(std::vector<std::shared_ptr<const std::vector<frontend::ImmaturePoint>>> new_immature) {
   const auto& cam0 = ctx_.rig.cams[0];
   auto ref = std::make_shared<Reference>();
   const Keyframe& nw = window_.newest();
@@ -240,14 +281,14 @@ void Backend::publish(std::shared_ptr<std::vector<frontend::ImmaturePoint>> new_
   ref->v_w = nw.velocity();
   ref->bg = nw.gyro_bias();
   ref->ba = nw.accel_bias();
-  ref->affine0 = nw.affine[0];
+  ref->affine = nw.affine;
   ref->frame = nw.frame;
   ref->metric = ctx_.rig.stereo() || metric_epoch_ > 0;
   ref->epoch = metric_epoch_;
   ref->epoch_scale = metric_scale_;
-  ref->new_immature = new_immature;
+  ref->new_immature = std::move(new_immature);
   for (size_t i = 0; i < window_.size(); ++i)
-    ref->hosts.push_back({window_.at(i).id, window_.at(i).T_w_b(), window_.at(i).affine[0]});
+    ref->hosts.push_back({window_.at(i).id, window_.at(i).T_w_b(), window_.at(i).affine});
   ref->tracking = std::make_shared<frontend::TrackingReference>(
       nw.frame->cams[0].pyramid, cam0.K, window_.depth_points_in_newest(ctx_.o.tracking.reference_max_points),
       ctx_.o.tracking.coarse.max_levels);

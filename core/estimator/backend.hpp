@@ -18,6 +18,7 @@
 #include "core/estimator/health.hpp"
 #include "core/estimator/imu_buffer.hpp"
 #include "core/estimator/options.hpp"
+#include "core/estimator/prior_service.hpp"
 #include "core/estimator/stage_context.hpp"
 #include "core/estimator/stage_data.hpp"
 #include "core/estimator/window.hpp"
@@ -71,6 +72,10 @@ class Backend final : public KeyframeSink {
   int keyframes() const { return next_kf_id_; }
   /// After wait_idle(): every keyframe pose, marginalised ones included, in time order.
   std::vector<StampedPose> keyframe_poses() const;
+  /// Cross-spectral: what became of the priors so far.
+  PriorCounters prior_counters() const;
+  /// Keyframes marginalised out of order to keep prior hosts (window.min_prior_landmarks).
+  int marginalised_out_of_order() const { return out_of_order_; }
 
  private:
   void loop();
@@ -80,14 +85,22 @@ class Backend final : public KeyframeSink {
   std::unique_ptr<Keyframe> make_keyframe(const KeyframeJob& job) const;
   /// New points: DSO pixel selection on the host camera, depth from the static stereo pair.
   std::vector<MapPoint> stereo_points(const PreparedFrame& frame, const Keyframe& kf, size_t* candidates) const;
-  /// Mono: the immature points a new keyframe hosts (traced by the frontend).
-  std::vector<frontend::ImmaturePoint> new_immature_points(const PreparedFrame& frame) const;
+  /// Traced rigs: the immature points camera c of a new keyframe hosts (traced by the frontend).
+  std::vector<frontend::ImmaturePoint> new_immature_points(const PreparedFrame& frame, size_t c) const;
+  /// The keyframe's SRW weighting per hosting camera (normalised over its new points and
+  /// immature points), applied to the new points.
+  void weight_new_points(Keyframe* kf, std::vector<MapPoint>* pts,
+                         std::vector<std::vector<frontend::ImmaturePoint>>* immature) const;
+  /// Cross-spectral: the priors of finished matches join their keyframes' RGB points
+  /// (backend_priors.cpp).
+  void inject_priors();
+  void inject_prior_result(const matching::MatchOutput& r);
   /// Traced immature points join their hosts (grouped per host, in order); returns how many.
   size_t add_activated(std::vector<std::pair<int, MapPoint>> activated);
   void log_solve(const WindowSolveStats& st, size_t new_points) const;
   /// Mono: tries the IMU initialisation on the window's visual keyframes.
   void try_imu_init();
-  void publish(std::shared_ptr<std::vector<frontend::ImmaturePoint>> new_immature);
+  void publish(std::vector<std::shared_ptr<const std::vector<frontend::ImmaturePoint>>> new_immature);
 
 
   const StageContext ctx_;
@@ -99,6 +112,7 @@ class Backend final : public KeyframeSink {
   double metric_scale_ = 1.0;
   Mat3 metric_R_w_v_ = Mat3::Identity();
   int imu_init_attempts_ = 0;
+  std::unique_ptr<PriorService> priors_;  ///< cross-spectral with priors.enabled
 
   // Read by the frontend.
   mutable std::mutex ref_mutex_;
@@ -110,6 +124,8 @@ class Backend final : public KeyframeSink {
   mutable std::mutex message_mutex_;
   std::string imu_init_message_;
   std::string inconsistent_;
+  PriorCounters prior_counters_;  ///< under message_mutex_
+  std::atomic<int> out_of_order_{0};
 
   // Real-time hand-off.
   BoundedQueue<KeyframeJob> queue_{kQueueCapacity};

@@ -61,19 +61,39 @@ std::vector<MapPoint> Backend::stereo_points(const PreparedFrame& frame, const K
   return pts;
 }
 
-std::vector<frontend::ImmaturePoint> Backend::new_immature_points(const PreparedFrame& frame) const {
+std::vector<frontend::ImmaturePoint> Backend::new_immature_points(const PreparedFrame& frame, size_t c) const {
   std::vector<frontend::ImmaturePoint> out;
-  const auto selected = photometric::select_pixels(frame.cams[0].pyramid, ctx_.o.selector, 8);
+  const auto selected = photometric::select_pixels(frame.cams[c].pyramid, ctx_.o.selector, 8);
   const size_t cap = static_cast<size_t>(ctx_.o.tracking.max_immature_per_keyframe);
   if (cap == 0 || selected.empty()) return out;
   const double step = std::max(1.0, static_cast<double>(selected.size()) / cap);
-  const auto& L0 = frame.cams[0].pyramid.level(0);
+  const auto& L0 = frame.cams[c].pyramid.level(0);
   for (double k = 0; static_cast<size_t>(k) < selected.size() && out.size() < cap; k += step) {
     const auto& s = selected[static_cast<size_t>(k)];
     out.push_back(frontend::make_immature_point(L0, Vec2(s.x, s.y), ctx_.o.photometric.gradient_c, ctx_.o.stereo.min_rho,
                                                 ctx_.o.stereo.max_rho));
   }
   return out;
+}
+
+void Backend::weight_new_points(Keyframe* kf, std::vector<MapPoint>* pts,
+                                std::vector<std::vector<frontend::ImmaturePoint>>* immature) const {
+  if (!ctx_.o.srw.enabled) return;
+  const double max_w = ctx_.o.srw.max_point_weight;
+  for (size_t c = 0; c < ctx_.rig.cams.size(); ++c) {
+    if (!ctx_.rig.cams[c].hosts_points || !kf->frame->valid(c)) continue;
+    PatchWeighting& w = kf->weighting[c];
+    w = make_patch_weighting(ctx_.rig.cams[c], kf->frame->cams[c].source, ctx_.o.srw);
+    std::vector<const photometric::HostPatch*> patches;
+    for (const auto& p : *pts)
+      if (static_cast<size_t>(p.cam) == c) patches.push_back(&p.patch);
+    for (const auto& p : (*immature)[c]) patches.push_back(&p.patch);
+    w.normalise(patches);
+    for (auto& p : *pts)
+      if (static_cast<size_t>(p.cam) == c) w.apply(&p.patch, max_w);
+    // Immature points keep unweighted patches (their trace energies are gated in grey levels);
+    // the window weights them when they join (SlidingWindow::add_points).
+  }
 }
 
 void Backend::try_imu_init() {

@@ -49,7 +49,7 @@ ErrorContext cameras_key() { return {"", 0, "sensors.cameras"}; }
 }  // namespace
 
 Rig make_rig(const Calibration& calib, const SensorOptions& sensors, const photometric::IntensityOptions& intensity,
-             double noise_scale) {
+             double noise_scale, bool partner_residuals) {
   const auto& labels = sensors.cameras;
   require(!labels.empty() && labels.size() <= 4, "sensors.cameras must list 1 to 4 camera labels", cameras_key());
   Rig rig;
@@ -64,6 +64,7 @@ Rig make_rig(const Calibration& calib, const SensorOptions& sensors, const photo
     s.role = i == 0                               ? CameraRole::kHost
              : c.modality == rig.cams[0].modality ? CameraRole::kStereoPartner
                                                   : CameraRole::kCrossModalPartner;
+    s.hosts_points = s.role == CameraRole::kHost || (s.role == CameraRole::kCrossModalPartner && partner_residuals);
     s.undistorter = photometric::Undistorter(c.model);
     s.K = s.undistorter.pinhole();
     s.T_b_c = c.T_b_c;
@@ -72,13 +73,14 @@ Rig make_rig(const Calibration& calib, const SensorOptions& sensors, const photo
     s.intensity = intensity;
     rig.cams.push_back(std::move(s));
   }
-  // What the estimator runs today: a host alone (mono) or with its same-modality stereo partner.
-  require(rig.cams.size() <= 2, "this estimator runs one camera (mono) or a same-modality stereo pair; " +
+  // What the estimator runs: a host alone (mono), with its same-modality stereo partner, or an
+  // RGB host with a TIR partner (cross-spectral).
+  require(rig.cams.size() <= 2, "this estimator runs one camera, a same-modality stereo pair or an RGB-TIR pair; " +
                                     std::to_string(rig.cams.size()) + " cameras are listed",
           cameras_key());
-  require(rig.cams.size() == 1 || rig.cams[1].role == CameraRole::kStereoPartner,
-          "camera '" + rig.cams.back().label + "' is a cross-modal partner of '" + rig.cams[0].label +
-              "': the estimator has no cross-spectral configuration yet",
+  require(rig.cams.size() == 1 || rig.cams[1].role == CameraRole::kStereoPartner ||
+              rig.cams[0].modality == Modality::kRgb,
+          "camera '" + rig.cams[0].label + "' is thermal: a cross-spectral pair lists the RGB camera first (it hosts the tracking)",
           cameras_key());
   rig.noise = imu::ImuNoise::from_calibration(calib.imu);
   rig.noise.gyro_noise_density *= noise_scale;

@@ -26,6 +26,9 @@ const char* to_string(CameraRole r);
 struct CameraStream {
   std::string label;
   CameraRole role = CameraRole::kHost;
+  /// Hosts window points (photometric residuals in this camera): the host always, a cross-modal
+  /// partner unless its residuals are off; a stereo partner is only a static-stereo target.
+  bool hosts_points = true;
   CameraModel K;  ///< pinhole, level 0
   SE3 T_b_c;
   Modality modality = Modality::kRgb;
@@ -62,14 +65,21 @@ struct Rig {
   imu::ImuNoise noise;
   /// A same-modality stereo partner at index 1 (static stereo residuals, stereo start).
   bool stereo() const { return cams.size() > 1 && cams[1].role == CameraRole::kStereoPartner; }
+  /// A cross-modal partner at index 1 (RGB host + TIR): two photometric streams, metric priors.
+  bool cross() const { return cams.size() > 1 && cams[1].role == CameraRole::kCrossModalPartner; }
+  /// Monocular photometry: the window's new points are immature points traced over later frames
+  /// (no same-modality stereo partner), in every camera that hosts points.
+  bool traced() const { return !stereo(); }
   /// T_c1_c0: the second camera seen from the host camera.
   SE3 T_c1_c0() const { return cams[1].T_b_c.inverse() * cams[0].T_b_c; }
 };
 
 /// Builds the streams named by `sensors.cameras` (any of the calibration's cameras, 1 to 4) and
-/// gives each its role. Throws a vti::Error naming `sensors.cameras` for a missing camera or a
-/// configuration this estimator cannot run.
+/// gives each its role. Runs: one camera, a same-modality pair, or an RGB host with a TIR partner.
+/// Throws a vti::Error naming `sensors.cameras` for a missing camera or a configuration this
+/// estimator cannot run.
+/// `partner_residuals` off: a cross-modal partner hosts no points (cross.tir_residuals).
 Rig make_rig(const Calibration& calib, const SensorOptions& sensors, const photometric::IntensityOptions& intensity,
-             double noise_scale = 1.0);
+             double noise_scale = 1.0, bool partner_residuals = true);
 
 }  // namespace vti::estimator

@@ -8,6 +8,17 @@ EstimatorOptions effective_options(EstimatorOptions o, Mode mode) {
   if (mode == Mode::kBlocking) o.window.max_solver_time_s = 1e6;
   return o;
 }
+
+// Cross-spectral with priors: the host RGB camera and its TIR partner, rectified for the matcher.
+std::shared_ptr<const matching::PairGeometry> pair_geometry(const Calibration& calib, const Rig& rig,
+                                                            const PriorOptions& o) {
+  if (!rig.cross() || !o.enabled) return nullptr;
+  auto g = std::make_shared<matching::PairGeometry>(calib.camera(rig.cams[0].label), calib.camera(rig.cams[1].label),
+                                                    o.matching.rectify);
+  g->min_depth_m = o.matching.triangulation.min_depth_m;
+  g->max_depth_m = o.matching.triangulation.max_depth_m;
+  return g;
+}
 }  // namespace
 
 Estimator::Estimator(const Calibration& calib, const EstimatorOptions& options, Mode mode, Logger* log,
@@ -15,8 +26,8 @@ Estimator::Estimator(const Calibration& calib, const EstimatorOptions& options, 
     : o_(effective_options(options, mode)),
       mode_(mode),
       log_(log ? log : &Logger::silent()),
-      rig_(make_rig(calib, o_.sensors, o_.intensity, o_.preintegration.noise_scale)),
-      ctx_{rig_, o_, mode_, imu_, log_, latency},
+      rig_(make_rig(calib, o_.sensors, o_.intensity, o_.preintegration.noise_scale, o_.cross.tir_residuals)),
+      ctx_{rig_, o_, mode_, imu_, log_, latency, pair_geometry(calib, rig_, o_.priors)},
       init_(ctx_, &status_),
       frontend_(ctx_, &status_),
       backend_(std::make_unique<Backend>(ctx_)) {}
@@ -65,6 +76,8 @@ std::vector<StampedPose> Estimator::finish() {
 EstimatorStatus Estimator::status() const {
   EstimatorStatus s = status_;
   s.keyframes = backend_->keyframes();
+  s.priors = backend_->prior_counters();
+  s.marginalised_out_of_order = backend_->marginalised_out_of_order();
   s.initialised = init_.initialised();
   const Timestamp t_init = init_.machine().initialised_at();
   if (t_init >= 0) s.init_time_s = ns_to_sec(t_init - frontend_.first_frame_t());

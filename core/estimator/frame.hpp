@@ -26,6 +26,9 @@ struct PreparedCamera {
   /// a keyframe, on the window thread (only keyframes use them), from `raw`.
   photometric::ImagePyramid pyramid;
   cv::Mat raw;  ///< the raw image while its pyramid is still to be built
+  /// The raw image itself, kept for what a keyframe derives from it besides the pyramid (SRW
+  /// weights, the matcher's pair); it shares the decoder's buffer.
+  cv::Mat source;
   bool pyramid_pending() const { return valid && !raw.empty(); }
 };
 
@@ -34,6 +37,8 @@ struct PreparedFrame {
   std::vector<PreparedCamera> cams;
   bool usable() const { return !cams.empty() && cams[0].valid; }
   bool stereo_usable() const { return cams.size() > 1 && cams[0].valid && cams[1].valid; }
+  /// Camera c has a live image (not missing, not frozen).
+  bool valid(size_t c) const { return c < cams.size() && cams[c].valid; }
 };
 
 using PreparedFramePtr = std::shared_ptr<const PreparedFrame>;

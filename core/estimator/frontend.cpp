@@ -16,8 +16,11 @@ double angle_deg(const SE3& a, const SE3& b) {
 Frontend::Frontend(const StageContext& ctx, EstimatorStatus* status)
     : ctx_(ctx),
       status_(status),
-      repeats_(ctx.rig.cams.size(), RepeatDetector(ctx.o.tracking.freeze_threshold)),
-      tracer_(ctx.rig.cams[0], ctx.o) {}
+      repeats_(ctx.rig.cams.size(), RepeatDetector(ctx.o.tracking.freeze_threshold)) {
+  if (ctx.rig.traced())
+    for (size_t c = 0; c < ctx.rig.cams.size(); ++c)
+      if (ctx.rig.cams[c].hosts_points) tracers_.emplace_back(ctx.rig.cams[c], c, ctx.o);
+}
 
 PendingFramePtr Frontend::preprocess(const FrameSet& fs) {
   if (first_frame_t_ < 0) first_frame_t_ = fs.t_ns;
@@ -37,14 +40,17 @@ PendingFramePtr Frontend::preprocess(const FrameSet& fs) {
       continue;
     }
     pc.valid = true;
-    // Tracking needs the host camera only; the others are for keyframes (half the work per
-    // stereo frame).
-    if (c == 0)
-      pc.pyramid = ctx_.rig.cams[0].pyramid(raw);
+    pc.source = raw;
+    // Tracking needs the host camera, tracing every hosting camera; a stereo partner's pyramid is
+    // for keyframes only (half the work per stereo frame).
+    if (c == 0 || (ctx_.rig.traced() && ctx_.rig.cams[c].hosts_points))
+      pc.pyramid = ctx_.rig.cams[c].pyramid(raw);
     else
       pc.raw = raw;
   }
   if (frozen_any) ++status_->frozen_frames;
+  // Cross-spectral: a frame without a live TIR image is tracked and mapped on RGB + IMU alone.
+  if (ctx_.rig.cross() && !pf->valid(1)) ++status_->nuc_fallback_frames;
   frozen_run_ = frozen_any ? frozen_run_ + 1 : 0;
   return pf;
 }
@@ -58,7 +64,9 @@ void Frontend::mark_lost(Timestamp t, const std::string& why) {
 }
 
 void Frontend::on_new_reference(const Reference& ref) {
-  if (!ctx_.rig.stereo() && tracer_.update_hosts(ref)) {
+  bool new_epoch = false;
+  for (auto& tr : tracers_) new_epoch |= tr.update_hosts(ref);
+  if (new_epoch) {
     // Earlier poses live in the visual frame: no constant-velocity guess across the change.
     last_pose_.reset();
     prev_pose_.reset();
@@ -213,10 +221,14 @@ FrameEstimate Frontend::track(const PendingFramePtr& pf, const Reference& ref, K
                 angle_deg(T_pred, est.T_w_b), tried, ns_to_sec(t - ref.t_ns));
   else if (!is_reference)
     ctx_.log->debug("frame t={} not tracked (usable={})", format_seconds(t), pf->usable());
-  if (!ctx_.rig.stereo() && est.tracked && !is_reference) {
+  if (!tracers_.empty() && est.tracked && !is_reference) {
     std::optional<ScopedTimer> timer;
     if (ctx_.lat) timer.emplace(*ctx_.lat, "immature_tracing");
-    tracer_.trace(ref, *pf, est.T_w_b, alpha_, b_);
+    // The host camera's absolute affine from the tracked relative one (as for a new keyframe);
+    // other cameras are not tracked and keep the reference keyframe's.
+    Affines ab = ref.affine;
+    ab[0] = {ref.affine[0][0] + alpha_, b_ + std::exp(alpha_) * ref.affine[0][1]};
+    for (auto& tr : tracers_) tr.trace(*pf, est.T_w_b, ab[tr.camera_index()]);
   }
   maybe_submit_keyframe(pf, ref, best, have_pred, backend, &est);
   if (est.valid) {
@@ -246,7 +258,10 @@ void Frontend::maybe_submit_keyframe(const PendingFramePtr& pf, const Reference&
   job.b = est->tracked ? b_ : 0;
   job.ref_kf_id = ref.kf_id;
   job.epoch = ref.epoch;
-  if (!ctx_.rig.stereo()) job.activated = tracer_.collect_activated();
+  for (auto& tr : tracers_) {
+    auto act = tr.collect_activated();
+    job.activated.insert(job.activated.end(), std::make_move_iterator(act.begin()), std::make_move_iterator(act.end()));
+  }
   backend.submit(std::move(job));
   est->keyframe = true;
 }

@@ -26,8 +26,9 @@ class Frontend {
   /// `status` (the facade's) receives the frontend's counters and the TF verdict.
   Frontend(const StageContext& ctx, EstimatorStatus* status);
 
-  /// Repetition check per stream, then the host camera's tracking pyramid; the other cameras'
-  /// pyramids are left to the backend (only keyframes use them).
+  /// Repetition check per stream, then the tracking pyramids: the host camera's, and every
+  /// camera's whose immature points are traced in each frame; the other cameras' pyramids are
+  /// left to the backend (only keyframes use them).
   PendingFramePtr preprocess(const FrameSet& fs);
   /// Consecutive frame sets in which some camera repeated its image.
   int frozen_run() const { return frozen_run_; }
@@ -59,7 +60,7 @@ class Frontend {
   const StageContext ctx_;
   EstimatorStatus* status_;
   std::vector<RepeatDetector> repeats_;
-  ImmatureTracer tracer_;  ///< mono only
+  std::vector<ImmatureTracer> tracers_;  ///< traced rigs (mono, cross-spectral): one per hosting camera
 
   Timestamp first_frame_t_ = -1;
   Timestamp coast_start_t_ = -1;

@@ -1,7 +1,7 @@
 #pragma once
-// Monocular frontend: the immature points of the window's keyframes, traced along their
-// epipolar lines in every tracked frame (DSO) until their depth interval is narrow enough to
-// activate them as window points.
+// Traced points (mono, cross-spectral): the immature points one camera of the window's keyframes
+// hosts, traced along their epipolar lines in the same camera of every tracked frame (DSO) until
+// their depth interval is narrow enough to activate them as window points. One per hosting camera.
 #include <array>
 #include <utility>
 #include <vector>
@@ -14,28 +14,32 @@ namespace vti::estimator {
 
 class ImmatureTracer {
  public:
-  ImmatureTracer(const CameraStream& host_camera, const EstimatorOptions& options)
-      : cam_(host_camera), o_(options) {}
+  /// `cam_index`: the camera's index in the rig (frames' and keyframes' camera order).
+  ImmatureTracer(const CameraStream& camera, size_t cam_index, const EstimatorOptions& options)
+      : cam_(camera), c_(cam_index), o_(options) {}
 
   /// Follows a new reference: host states from the window, hosts that left dropped, the newest
   /// keyframe's immature points added. Returns true when the reference moved to a new frame
   /// (the IMU initialisation: depths rescaled), which invalidates earlier frame poses.
   bool update_hosts(const Reference& ref);
-  /// Traces every live immature point in a frame tracked at T_w_b with relative affine (alpha, b).
-  void trace(const Reference& ref, const PreparedFrame& frame, const SE3& T_w_b, double alpha, double b);
+  /// Traces every live immature point in a frame at T_w_b whose absolute affine brightness in
+  /// this camera is `ab_frame`. Nothing when the frame has no live image in this camera.
+  void trace(const PreparedFrame& frame, const SE3& T_w_b, const std::array<double, 2>& ab_frame);
   /// Removes the points ready for activation and returns them as (host keyframe id, point).
   std::vector<std::pair<int, MapPoint>> collect_activated();
   size_t hosts() const { return hosts_.size(); }
+  size_t camera_index() const { return c_; }
 
  private:
   struct Host {
     int kf_id = -1;
     SE3 T_w_b;
-    std::array<double, 2> affine0{0, 0};
+    std::array<double, 2> affine{0, 0};  ///< this camera's
     PreparedFramePtr frame;
     std::vector<frontend::ImmaturePoint> points;
   };
   const CameraStream& cam_;
+  size_t c_;
   const EstimatorOptions& o_;
   std::vector<Host> hosts_;
   int epoch_ = 0;

@@ -69,6 +69,7 @@ ReferencePtr Initializer::stereo_start(const PendingFramePtr& pf, Timestamp t, K
                       g.is_static, g.direction_std_rad * 180.0 / M_PI);
   }
   machine_.transition(InitState::kStereoBootstrap, t, why);
+  status_->start = StartKind::kStereo;
   KeyframeJob job;
   job.frame = pf;
   job.T_w_b = T_w_b0;

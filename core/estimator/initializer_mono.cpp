@@ -127,6 +127,7 @@ void Initializer::mono_bootstrap(const PendingFramePtr& pf, Timestamp t, Keyfram
   j1.frame = pf;
   j1.T_w_b = vbs_T_w_b0_ * cam.T_b_c * T_1_0.inverse() * cam.T_b_c.inverse();
   j1.bg = vbs_bg_;
+  status_->start = StartKind::kMonocular;
   machine_.transition(InitState::kImuInitialisation, t,
                       fmt::format("two-view bootstrap over {:.2f} s: {}; {} points traced", ns_to_sec(t - t0), r.message, npts));
   vbs_.reset();

@@ -15,18 +15,23 @@
 #include "core/imu/imu_initializer.hpp"
 #include "core/imu/preintegration.hpp"
 #include "core/init/visual_bootstrap.hpp"
+#include "core/matching/matching_options.hpp"
 #include "core/photometric/intensity.hpp"
 #include "core/photometric/pixel_selector.hpp"
+#include "core/srw/srw_options.hpp"
 
 namespace vti::estimator {
 
 /// Which cameras feed the estimator, chosen by label (ARCHITECTURE.md's rig table).
 struct SensorOptions {
-  std::vector<std::string> cameras{"cam0", "cam1"};  ///< 1 = mono, 2 = stereo (left, right)
+  /// 1 = mono, 2 of one modality = stereo (left, right), RGB + TIR = cross-spectral.
+  std::vector<std::string> cameras{"cam0", "cam1"};
   bool use_imu = true;
   template <class V>
   void visit(V& v) {
-    v.field("cameras", cameras, "camera labels: one (mono) or two (stereo: left, right)");
+    v.field("cameras", cameras,
+            "camera labels: one (mono), two of one modality (stereo: left, right) or RGB + TIR (cross-spectral: the "
+            "first hosts the tracking)");
     v.field("use_imu", use_imu, "fuse the IMU (prediction, factors, gravity)");
   }
 };
@@ -55,6 +60,61 @@ struct PhotometricOptions {
     v.field("outlier_th_factor", outlier_th_factor, "factor on the 70th-percentile energy", 0.0, 100.0);
     v.field("window_weight", window_weight, "weight of photometric residuals in the window vs the IMU factors", 1e-6, 1e6);
     v.field("saturation_level", saturation_level, "RGB: drop window pattern pixels at or above this grey level (0 = off)", 0.0, 1000.0);
+  }
+};
+
+/// The cross-spectral configuration: an RGB host camera and a TIR cross-modal partner, each with
+/// its own photometric stream in the window (points hosted in one camera are observed in the same
+/// camera of the other keyframes), shared body states.
+struct CrossOptions {
+  /// Photometric residuals of TIR-hosted points. Off: the window is RGB + IMU, and the TIR camera
+  /// only feeds the matcher's inverse-depth priors (the `cross-rgb-only` ablation).
+  bool tir_residuals = true;
+  template <class V>
+  void visit(V& v) {
+    v.field("tir_residuals", tir_residuals, "cross-spectral: photometric residuals of TIR-hosted points (off: TIR feeds only the priors)");
+  }
+};
+
+/// The Spectral Reliability Weight on every photometric residual of the window:
+/// w(u) = HNR(host frame) * xi(u) / median xi of the host keyframe's new points, clipped to
+/// [0, max_point_weight], entering as sqrt(w) * r inside the Huber loss (core/srw/README.md).
+struct SrwWeightOptions {
+  bool enabled = false;
+  /// HNR on RGB frames too. Off: RGB frames have frame weight 1. Noise raises the high-frequency
+  /// energy HNR measures, so on dark, noisy RGB it rises instead of falling.
+  bool rgb_hnr = false;
+  double max_point_weight = 4.0;  ///< clip of the normalised point weight: one strong edge must not dominate
+  srw::SrwOptions map;
+  template <class V>
+  void visit(V& v) {
+    v.field("enabled", enabled, "weight every photometric residual by SRW = HNR(frame) * normalised xi(u)");
+    v.field("rgb_hnr", rgb_hnr, "apply the frame weight HNR to RGB frames too (TIR always)");
+    v.field("max_point_weight", max_point_weight, "largest normalised point weight xi/median(xi)", 0.0, 1e6);
+    v.section("map", map, "SRW map options (core/srw/srw_options.hpp)");
+  }
+};
+
+/// Metric inverse-depth priors from asynchronous RGB-TIR matches of each keyframe pair.
+struct PriorOptions {
+  bool enabled = false;
+  /// Robust loss on r = (rho - rho_hat) / sigma_rho: Huber at this many sigmas, so one wrong
+  /// match cannot pull its point (and the scale) arbitrarily far.
+  double huber_sigmas = 2.0;
+  /// After a solve, a prior further than this many sigmas from its point's photometric depth is
+  /// removed (the point stays, without the prior).
+  double max_disagreement_sigmas = 4.0;
+  /// Floor on sigma_rho relative to rho_hat: the triangulation's disparity noise ignores the
+  /// calibration's own error.
+  double min_rel_sigma = 0.02;
+  matching::MatchingOptions matching;
+  template <class V>
+  void visit(V& v) {
+    v.field("enabled", enabled, "cross-spectral: match each keyframe's RGB/TIR pair and add inverse-depth priors");
+    v.field("huber_sigmas", huber_sigmas, "Huber threshold of the prior residual, in sigmas", 0.1, 1e6);
+    v.field("max_disagreement_sigmas", max_disagreement_sigmas, "drop a prior this many sigmas from its point's solved depth", 0.1, 1e6);
+    v.field("min_rel_sigma", min_rel_sigma, "floor of sigma_rho / rho_hat", 0.0, 10.0);
+    v.section("matching", matching, "the RGB-TIR matcher and triangulation (configs/matching.json)");
   }
 };
 
@@ -88,6 +148,11 @@ struct WindowOptions {
   double affine_prior_sigma_a = 1.0;  ///< weak prior on each (a, b): fixes the brightness gauge
   double affine_prior_sigma_b = 50.0;
   bool marginalize = true;          ///< keep a Schur-complement prior of what leaves the window
+  /// Scale-aware marginalisation: while the window holds fewer points with a metric inverse-depth
+  /// prior than this, the oldest keyframes hosting priors (at most max_extra_keyframes of them)
+  /// are kept and the oldest other keyframe leaves instead. 0 = off.
+  int min_prior_landmarks = 20;
+  int max_extra_keyframes = 2;
   backend::MarginalizationOptions marginalization;
   backend::StatePriorSigmas first_state_prior;
   template <class V>
@@ -104,6 +169,8 @@ struct WindowOptions {
     v.field("affine_prior_sigma_a", affine_prior_sigma_a, "std of the weak prior on a", 1e-6, 1e6);
     v.field("affine_prior_sigma_b", affine_prior_sigma_b, "std of the weak prior on b", 1e-6, 1e6);
     v.field("marginalize", marginalize, "keep the marginalisation prior (off: drop old keyframes)");
+    v.field("min_prior_landmarks", min_prior_landmarks, "keep prior-hosting keyframes while fewer prior points are in the window (0 = off)", 0, 100000);
+    v.field("max_extra_keyframes", max_extra_keyframes, "prior-hosting keyframes kept out of marginalisation order at most", 0, 20);
     v.section("marginalization", marginalization, "Schur-complement prior");
     v.section("first_state_prior", first_state_prior, "prior on the first keyframe (gauge, biases)");
   }
@@ -196,6 +263,9 @@ struct EstimatorOptions {
   imu::PreintegrationOptions preintegration;
   InitOptions init;
   HealthOptions health;
+  CrossOptions cross;
+  SrwWeightOptions srw;
+  PriorOptions priors;
   template <class V>
   void visit(V& v) {
     v.field("name", name, "configuration name");
@@ -210,6 +280,9 @@ struct EstimatorOptions {
     v.section("preintegration", preintegration, "IMU preintegration");
     v.section("init", init, "initialisation");
     v.section("health", health, "consistency checks that declare TF instead of emitting garbage");
+    v.section("cross", cross, "cross-spectral configuration (RGB host + TIR partner)");
+    v.section("srw", srw, "Spectral Reliability Weight on photometric residuals");
+    v.section("priors", priors, "metric inverse-depth priors from RGB-TIR matches");
   }
 };
 

@@ -159,6 +159,16 @@ void classify(const Replay& r, RunSummary* sum) {
   }
 }
 
+config::json priors_json(const PriorCounters& c) {
+  return {{"pairs_submitted", c.pairs_submitted},   {"pairs_skipped", c.pairs_skipped},
+          {"results", c.results},                   {"results_late", c.results_late},
+          {"queue_dropped", c.queue_dropped},       {"received", c.priors_received},
+          {"injected", c.injected},                 {"attached", c.attached},
+          {"dropped_marginalised", c.dropped_marginalised}, {"dropped_not_metric", c.dropped_not_metric},
+          {"rejected_outside", c.rejected_outside}, {"rejected_disagreeing", c.rejected_disagreeing},
+          {"rejected_after_solve", c.rejected_after_solve}};
+}
+
 config::json status_json(const RunSummary& sum, const EstimatorStatus& st, const std::string& seq_name,
                          const std::string& config_name) {
   return {{"status", to_string(sum.status)},
@@ -175,7 +185,11 @@ config::json status_json(const RunSummary& sum, const EstimatorStatus& st, const
           {"tracking_failures", st.tracking_failures},
           {"imu_coasted_frames", st.coasted_frames},
           {"frozen_frames", st.frozen_frames},
-          {"frames_tracked_while_window_busy", st.frames_tracked_while_window_busy}};
+          {"frames_tracked_while_window_busy", st.frames_tracked_while_window_busy},
+          {"start", to_string(st.start)},
+          {"nuc_fallback_frames", st.nuc_fallback_frames},
+          {"marginalised_out_of_order", st.marginalised_out_of_order},
+          {"priors", priors_json(st.priors)}};
 }
 
 config::json stats_json(const RunSummary& sum, const LatencyRegistry& lat, Mode mode) {
@@ -185,7 +199,8 @@ config::json stats_json(const RunSummary& sum, const LatencyRegistry& lat, Mode 
   // tracking does not use); the window_* entries after it are its parts.
   for (const char* k : {"preprocess", "frontend_tracking", "window_optimisation", "async_matching", "pose_output_period",
                         "pose_latency", "frame_arrival_delay", "image_io", "keyframe_preprocess", "window_new_points",
-                        "window_solve", "window_marginalisation", "window_optimisation_cpu", "immature_tracing"}) {
+                        "window_solve", "window_marginalisation", "window_optimisation_cpu", "immature_tracing",
+                        "matcher_compute", "prior_injection_lag"}) {
     auto it = summaries.find(k);
     latency[k] = it == summaries.end() ? LatencySummary{}.to_json() : it->second.to_json();
   }

@@ -7,6 +7,7 @@
 #include "core/estimator/imu_buffer.hpp"
 #include "core/estimator/options.hpp"
 #include "core/estimator/stage_data.hpp"
+#include "core/matching/matcher.hpp"
 
 namespace vti::estimator {
 
@@ -17,6 +18,8 @@ struct StageContext {
   const ImuBuffer& imu;
   Logger* log;
   LatencyRegistry* lat;  ///< null: no timing
+  /// Cross-spectral with priors: the rectified RGB-TIR pair the matcher works on (else null).
+  std::shared_ptr<const matching::PairGeometry> pair_geometry = nullptr;
 };
 
 }  // namespace vti::estimator

@@ -16,7 +16,22 @@
 
 namespace vti::estimator {
 
+/// Per-camera affine brightness (a, b) of one frame (Keyframe::affine).
+using Affines = std::array<std::array<double, 2>, 2>;
+
 enum class Mode { kBlocking, kRealtime };
+
+/// How the estimator started: metric depth from a stereo pair at once, or the monocular path
+/// (visual bootstrap, then the IMU initialisation).
+enum class StartKind { kNone, kStereo, kMonocular };
+inline const char* to_string(StartKind k) {
+  switch (k) {
+    case StartKind::kNone: return "none";
+    case StartKind::kStereo: return "stereo";
+    case StartKind::kMonocular: return "monocular";
+  }
+  return "?";
+}
 
 struct FrameEstimate {
   Timestamp t_ns = 0;
@@ -25,6 +40,23 @@ struct FrameEstimate {
   bool keyframe = false;
   bool tracked = false;    ///< from image alignment (false: IMU coasting)
   double rmse = 0;
+};
+
+/// What became of the priors (status.json "priors").
+struct PriorCounters {
+  int pairs_submitted = 0;     ///< keyframe pairs sent to the matcher
+  int pairs_skipped = 0;       ///< keyframes without a live TIR image (NUC, freeze): not sent
+  int results = 0;             ///< match results collected
+  int results_late = 0;        ///< results for keyframes already marginalised (dropped)
+  int queue_dropped = 0;       ///< requests the matcher's queue evicted
+  int priors_received = 0;     ///< priors in the collected results
+  int injected = 0;            ///< new RGB points created with their prior
+  int attached = 0;            ///< priors given to an existing point at the matched pixel
+  int dropped_marginalised = 0;  ///< priors of late results
+  int dropped_not_metric = 0;    ///< priors that arrived before the window was metric
+  int rejected_outside = 0;      ///< matched pixel outside the usable image
+  int rejected_disagreeing = 0;  ///< disagreed with an existing point's photometric depth
+  int rejected_after_solve = 0;  ///< removed after a solve put the point's depth far from the prior
 };
 
 struct EstimatorStatus {
@@ -37,6 +69,13 @@ struct EstimatorStatus {
   /// Real-time mode: frames tracked while the window thread had a keyframe job (queued or
   /// running), i.e. the evidence that tracking does not wait for the backend.
   int frames_tracked_while_window_busy = 0;
+  /// Cross-spectral: frames tracked on RGB + IMU alone because the TIR image was missing (NUC)
+  /// or frozen.
+  int nuc_fallback_frames = 0;
+  PriorCounters priors;
+  /// Scale-aware marginalisation: keyframes marginalised out of order to keep prior hosts.
+  int marginalised_out_of_order = 0;
+  StartKind start = StartKind::kNone;
   std::string message;
 };
 
@@ -46,19 +85,19 @@ struct Reference {
   Timestamp t_ns = 0;
   SE3 T_w_b;
   Vec3 v_w = Vec3::Zero(), bg = Vec3::Zero(), ba = Vec3::Zero();
-  std::array<double, 2> affine0{0, 0};
+  Affines affine{};  ///< per camera (a, b)
   std::shared_ptr<frontend::TrackingReference> tracking;
   PreparedFramePtr frame;
-  // Mono: the window's keyframe states (hosts of immature points) and the newest keyframe's
-  // new immature points; `epoch` counts frame changes (1 = metric after the IMU initialisation,
-  // inverse depths divided by `epoch_scale`).
+  // Traced points (mono, cross-spectral): the window's keyframe states (hosts of immature points)
+  // and the newest keyframe's new immature points per camera (null: none); `epoch` counts frame
+  // changes (1 = metric after the IMU initialisation, inverse depths divided by `epoch_scale`).
   struct Host {
     int kf_id;
     SE3 T_w_b;
-    std::array<double, 2> affine0;
+    Affines affine;
   };
   std::vector<Host> hosts;
-  std::shared_ptr<const std::vector<frontend::ImmaturePoint>> new_immature;
+  std::vector<std::shared_ptr<const std::vector<frontend::ImmaturePoint>>> new_immature;
   bool metric = true;  ///< states are metric and gravity-aligned (stereo: always)
   int epoch = 0;
   double epoch_scale = 1.0;
@@ -76,7 +115,7 @@ struct KeyframeJob {
   // Mono:
   bool has_points = false;             ///< `points` are this keyframe's (bootstrap keyframe)
   std::vector<MapPoint> points;
-  std::vector<std::pair<int, MapPoint>> activated;  ///< (host keyframe id, point) from tracing
+  std::vector<std::pair<int, MapPoint>> activated;  ///< (host keyframe id, point) from tracing, any camera
   int epoch = 0;                       ///< frame of T_w_b (see Reference::epoch)
 };
 

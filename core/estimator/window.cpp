@@ -21,13 +21,15 @@ SlidingWindow::SlidingWindow(const Rig& rig, const EstimatorOptions& options, Lo
     : rig_(rig), o_(options), log_(log) {
   if (o_.photometric.window_weight != 1.0)
     photo_loss_ = std::make_unique<ceres::ScaledLoss>(nullptr, o_.photometric.window_weight, ceres::DO_NOT_TAKE_OWNERSHIP);
+  // The prior residual is already whitened (units of sigma): Huber at huber_sigmas.
+  prior_loss_ = std::make_unique<ceres::HuberLoss>(o_.priors.huber_sigmas);
 }
 SlidingWindow::~SlidingWindow() = default;
 
 void SlidingWindow::add_keyframe(std::unique_ptr<Keyframe> kf) { kfs_.push_back(std::move(kf)); }
 
 bool SlidingWindow::projects_inside(const Keyframe& h, const MapPoint& p, const Keyframe& t) const {
-  const auto& cam = rig_.cams[0];
+  const auto& cam = rig_.cams[static_cast<size_t>(p.cam)];
   const Vec3 ray((p.patch.uv.x() - cam.K.cx) / cam.K.fx, (p.patch.uv.y() - cam.K.cy) / cam.K.fy, 1.0);
   const SE3 T_ct_ch = cam.T_b_c.inverse() * t.T_w_b().inverse() * h.T_w_b() * cam.T_b_c;
   const Vec3 q = T_ct_ch * (ray / p.rho);
@@ -37,11 +39,16 @@ bool SlidingWindow::projects_inside(const Keyframe& h, const MapPoint& p, const 
 }
 
 void SlidingWindow::build(backend::SchurLmProblem* problem, std::vector<std::unique_ptr<ceres::CostFunction>>* costs,
-                          std::vector<Residual>* residuals, bool only_oldest) {
+                          std::vector<Residual>* residuals, int only) {
+  const bool all = only < 0;
+  auto mine = [&](size_t i) { return all || static_cast<int>(i) == only; };
   const bool imu = imu_on();
-  photometric::PhotometricResidualSettings s;
-  s.huber = o_.photometric.huber;
-  if (rig_.cams[0].modality == Modality::kRgb) s.saturation = o_.photometric.saturation_level;
+  const size_t ncam = rig_.cams.size();
+  std::vector<photometric::PhotometricResidualSettings> settings(ncam);
+  for (size_t c = 0; c < ncam; ++c) {
+    settings[c].huber = o_.photometric.huber;
+    if (rig_.cams[c].modality == Modality::kRgb) settings[c].saturation = o_.photometric.saturation_level;
+  }
   auto add = [&](ceres::CostFunction* c, const std::vector<double*>& blocks, ceres::LossFunction* loss = nullptr) {
     costs->emplace_back(c);
     problem->add_residual(c, loss, blocks);
@@ -54,60 +61,67 @@ void SlidingWindow::build(backend::SchurLmProblem* problem, std::vector<std::uni
     if (imu) problem->add_frame_block(kf.speed_bias.data(), backend::kSpeedBiasSize);
     for (size_t c = 0; c < rig_.cams.size(); ++c) problem->add_frame_block(kf.affine[c].data(), 2);
   }
-  // Factors touching only the oldest keyframe (for marginalisation) or all (for the solve).
+  // Factors touching keyframe `only` (for its marginalisation) or all (for the solve).
   for (size_t i = 0; i < n; ++i) {
     Keyframe& kf = *kfs_[i];
-    if (only_oldest && i > 0) break;
+    if (!mine(i)) continue;
     for (size_t c = 0; c < rig_.cams.size(); ++c)
       add(new photometric::AffinePriorCost(0, 0, o_.window.affine_prior_sigma_a, o_.window.affine_prior_sigma_b),
           {kf.affine[c].data()});
   }
-  if (first_prior_active_) {
+  if (first_prior_active_ && mine(0)) {
     Keyframe& kf = *kfs_[0];
     if (imu) {
       const auto W = backend::state_prior_sqrt_information(o_.window.first_state_prior, kf.T_w_b());
       add(new backend::StatePriorFactor(kf.T_w_b(), kf.velocity(), kf.gyro_bias(), kf.accel_bias(), W),
           {kf.pose.data(), kf.speed_bias.data()});
-    } else if (!only_oldest) {
+    } else if (all) {
       problem->set_constant(kf.pose.data());
     }
   }
   if (imu)
     for (size_t i = 1; i < n; ++i) {
-      if (only_oldest && i > 1) break;
+      if (!mine(i) && !mine(i - 1)) continue;
       if (!kfs_[i]->preint) continue;
       add(new backend::ImuFactor(kfs_[i]->preint),
           {kfs_[i - 1]->pose.data(), kfs_[i - 1]->speed_bias.data(), kfs_[i]->pose.data(), kfs_[i]->speed_bias.data()});
     }
+  // Always: a marginalisation replaces this prior by the one it builds, which must contain it.
   if (marg_factor_) {
     problem->add_residual(marg_factor_.get(), nullptr, marg_blocks_);
   }
   const auto& cam0 = rig_.cams[0];
-  const SE3 T_c1_c0 = rig_.stereo() ? rig_.T_c1_c0() : SE3();
-  const auto temporal_pair = photometric::PhotometricCameraPair::make(cam0.K, cam0.K, cam0.T_b_c, cam0.T_b_c, s);
+  // Temporal residuals pair a camera with itself in another keyframe (a TIR-hosted point is seen
+  // in the TIR camera, an RGB-hosted one in the RGB camera).
+  std::vector<std::shared_ptr<const photometric::PhotometricCameraPair>> temporal_pair(ncam);
+  for (size_t c = 0; c < ncam; ++c)
+    if (rig_.cams[c].hosts_points)
+      temporal_pair[c] = photometric::PhotometricCameraPair::make(rig_.cams[c].K, rig_.cams[c].K, rig_.cams[c].T_b_c,
+                                                                 rig_.cams[c].T_b_c, settings[c]);
   const auto stereo_pair =
       rig_.stereo() ? std::make_shared<const photometric::StereoCameraPair>(
-                          photometric::StereoCameraPair{cam0.K, rig_.cams[1].K, T_c1_c0, s})
+                          photometric::StereoCameraPair{cam0.K, rig_.cams[1].K, rig_.T_c1_c0(), settings[0]})
                     : nullptr;
   // Per host: the point blocks with their stereo and prior residuals, then the temporal residuals
   // grouped by target keyframe, so that consecutive evaluations read one target image in the
   // order of the host's pixels (cache locality) rather than hopping between all of them.
   for (size_t h = 0; h < n; ++h) {
-    if (only_oldest && h > 0) break;
+    if (!mine(h)) continue;
     Keyframe& host = *kfs_[h];
     std::vector<std::vector<size_t>> points_of_target(n);
     for (size_t pi = 0; pi < host.points.size(); ++pi) {
       MapPoint& p = host.points[pi];
       if (p.dropped) continue;
+      const size_t c = static_cast<size_t>(p.cam);
       bool any = false;
       for (size_t t = 0; t < n; ++t) {
         if (t == h) continue;
         Keyframe& tg = *kfs_[t];
-        if (!tg.frame->cams[0].valid || p.is_outlier_for(tg.id) || !projects_inside(host, p, tg)) continue;
+        if (!tg.frame->valid(c) || p.is_outlier_for(tg.id) || !projects_inside(host, p, tg)) continue;
         points_of_target[t].push_back(pi);
         any = true;
       }
-      const bool stereo = rig_.stereo() && host.frame->stereo_usable() && !p.is_outlier_for(-1);
+      const bool stereo = rig_.stereo() && c == 0 && host.frame->stereo_usable() && !p.is_outlier_for(-1);
       if (!any && !stereo) continue;
       problem->add_point_block(&p.rho, kMinInverseDepth);
       if (stereo) {
@@ -115,14 +129,17 @@ void SlidingWindow::build(backend::SchurLmProblem* problem, std::vector<std::uni
             {&p.rho, host.affine[0].data(), host.affine[1].data()}, photo_loss_.get());
         residuals->push_back({Residual::Kind::kStereo, h, h, pi, problem->num_residual_blocks() - 1});
       }
-      if (p.prior_sigma > 0) add(new backend::InverseDepthPriorFactor(p.rho_prior, p.prior_sigma), {&p.rho});
+      if (p.prior_sigma > 0)
+        add(new backend::InverseDepthPriorFactor(p.rho_prior, p.prior_sigma), {&p.rho},
+            p.metric_prior ? prior_loss_.get() : nullptr);
     }
     for (size_t t = 0; t < n; ++t) {
       Keyframe& tg = *kfs_[t];
       for (size_t pi : points_of_target[t]) {
         MapPoint& p = host.points[pi];
-        add(new photometric::PhotometricCost(p.patch, temporal_pair, photometric::IntensityImage::of(tg.frame->cams[0].pyramid.image(0))),
-            {host.pose.data(), tg.pose.data(), &p.rho, host.affine[0].data(), tg.affine[0].data()}, photo_loss_.get());
+        const size_t c = static_cast<size_t>(p.cam);
+        add(new photometric::PhotometricCost(p.patch, temporal_pair[c], photometric::IntensityImage::of(tg.frame->cams[c].pyramid.image(0))),
+            {host.pose.data(), tg.pose.data(), &p.rho, host.affine[c].data(), tg.affine[c].data()}, photo_loss_.get());
         residuals->push_back({Residual::Kind::kPhoto, h, t, pi, problem->num_residual_blocks() - 1});
       }
     }
@@ -197,21 +214,29 @@ WindowSolveStats SlidingWindow::optimize() {
       if (pre && pre->needs_repropagation(prev.gyro_bias(), prev.accel_bias(), o_.preintegration))
         pre->repropagate(prev.gyro_bias(), prev.accel_bias());
     }
-  build(&problem, &costs, &residuals, false);
+  build(&problem, &costs, &residuals, -1);
   st.residual_blocks = problem.num_residual_blocks();
   if (o_.window.solver == "ceres") solve_with_ceres(problem, &st);
   else solve_with_schur_lm(problem, &st);
   // A solve that produced non-finite states is undone by the caller's NaN check; here we only
   // reject outliers: per target frame, TH = (0.5 base + 0.5 factor e)^2 with e = sqrt of the
   // 70th-percentile energy (FACTS.md A).
-  std::vector<std::vector<double>> energies(kfs_.size() + 1);
+  // One threshold per (target keyframe, camera): the modalities' residual levels differ.
+  const size_t ncam = rig_.cams.size();
+  const size_t stereo_key = kfs_.size() * ncam;
+  auto key_of = [&](const Residual& r) {
+    return r.kind == Residual::Kind::kStereo
+               ? stereo_key
+               : r.target * ncam + static_cast<size_t>(kfs_[r.host]->points[r.point].cam);
+  };
+  std::vector<std::vector<double>> energies(stereo_key + 1);
   std::vector<double> e_of(residuals.size());
   // schur-lm leaves every residual's |r|^2 at its final state; after Ceres they are evaluated.
   if (!st.ok || o_.window.solver != "schur-lm") problem.update_squared_norms();
   for (size_t i = 0; i < residuals.size(); ++i) {
     const auto& r = residuals[i];
     e_of[i] = problem.squared_norms()[r.problem_index];
-    energies[r.kind == Residual::Kind::kStereo ? kfs_.size() : r.target].push_back(e_of[i]);
+    energies[key_of(r)].push_back(e_of[i]);
   }
   std::vector<double> th(energies.size(), 1e30);
   for (size_t k = 0; k < energies.size(); ++k) {
@@ -229,8 +254,7 @@ WindowSolveStats SlidingWindow::optimize() {
   for (size_t i = 0; i < residuals.size(); ++i) {
     const auto& r = residuals[i];
     MapPoint& p = kfs_[r.host]->points[r.point];
-    const size_t k = r.kind == Residual::Kind::kStereo ? kfs_.size() : r.target;
-    if (e_of[i] > th[k]) {
+    if (e_of[i] > th[key_of(r)]) {
       p.outlier_targets.push_back(r.kind == Residual::Kind::kStereo ? -1 : kfs_[r.target]->id);
       ++st.outliers_removed;
     } else {
@@ -263,37 +287,74 @@ WindowSolveStats SlidingWindow::optimize() {
   return st;
 }
 
+namespace {
+bool has_metric_prior(const MapPoint& p) { return !p.dropped && p.metric_prior && p.prior_sigma > 0; }
+bool hosts_metric_priors(const Keyframe& kf) {
+  return std::any_of(kf.points.begin(), kf.points.end(), has_metric_prior);
+}
+}  // namespace
+
+int SlidingWindow::prior_landmarks() const {
+  int n = 0;
+  for (const auto& kf : kfs_)
+    for (const auto& p : kf->points) n += has_metric_prior(p);
+  return n;
+}
+
+size_t SlidingWindow::marginalisation_index() const {
+  const auto& w = o_.window;
+  // Without an IMU the oldest keyframe holds the gauge; without the prior, order does not matter.
+  if (w.min_prior_landmarks <= 0 || !imu_on() || !w.marginalize) return 0;
+  if (prior_landmarks() >= w.min_prior_landmarks) return 0;
+  // The oldest keyframes hosting priors are kept, at most max_extra_keyframes of them; the
+  // oldest other one goes (never the newest: it is the tracking reference).
+  int kept = 0;
+  for (size_t k = 0; k + 1 < kfs_.size(); ++k) {
+    if (!hosts_metric_priors(*kfs_[k]) || kept >= w.max_extra_keyframes) return k;
+    ++kept;
+  }
+  return 0;
+}
+
+void SlidingWindow::marginalize_keyframe(size_t k) {
+  Keyframe& old = *kfs_[k];
+  backend::SchurLmProblem problem;
+  std::vector<std::unique_ptr<ceres::CostFunction>> costs;
+  std::vector<Residual> residuals;
+  // Everything that touches keyframe k's own states: its IMU factors to both neighbours (the
+  // prior then links them: DM-VIO's marginalisation of a middle keyframe), its points' residuals,
+  // the previous prior. Residuals of other points targeting it are dropped, not marginalised
+  // (DSO), so the prior holds no point.
+  build(&problem, &costs, &residuals, static_cast<int>(k));
+  std::vector<double*> drop = {old.pose.data()};
+  if (imu_on()) drop.push_back(old.speed_bias.data());
+  for (size_t c = 0; c < rig_.cams.size(); ++c) drop.push_back(old.affine[c].data());
+  for (auto& p : old.points)
+    if (problem.has_block(&p.rho)) drop.push_back(&p.rho);
+  backend::MarginalizationInfo info(o_.window.marginalization);
+  info.add_from_problem(problem, drop);
+  std::unique_ptr<backend::MarginalizationFactor> next;
+  if (info.marginalize(drop)) {
+    next.reset(info.make_factor());
+    marg_blocks_ = info.kept_blocks();
+  } else {
+    marg_blocks_.clear();
+  }
+  marg_factor_ = std::move(next);
+}
+
 std::vector<StampedPose> SlidingWindow::marginalize() {
   std::vector<StampedPose> out;
   while (static_cast<int>(kfs_.size()) > o_.window.max_keyframes) {
-    Keyframe& old = *kfs_[0];
-    if (o_.window.marginalize && kfs_.size() > 1) {
-      backend::SchurLmProblem problem;
-      std::vector<std::unique_ptr<ceres::CostFunction>> costs;
-      std::vector<Residual> residuals;
-      // Everything that touches the oldest keyframe's own states. Residuals of other points
-      // targeting it are dropped, not marginalised (DSO), so the prior holds no point.
-      build(&problem, &costs, &residuals, true);
-      std::vector<double*> drop = {old.pose.data()};
-      if (imu_on()) drop.push_back(old.speed_bias.data());
-      for (size_t c = 0; c < rig_.cams.size(); ++c) drop.push_back(old.affine[c].data());
-      for (auto& p : old.points)
-        if (problem.has_block(&p.rho)) drop.push_back(&p.rho);
-      backend::MarginalizationInfo info(o_.window.marginalization);
-      info.add_from_problem(problem, drop);
-      std::unique_ptr<backend::MarginalizationFactor> next;
-      if (info.marginalize(drop)) {
-        next.reset(info.make_factor());
-        marg_blocks_ = info.kept_blocks();
-      } else {
-        marg_blocks_.clear();
-      }
-      marg_factor_ = std::move(next);
-    }
+    const size_t k = marginalisation_index();
+    if (k > 0) ++kept_for_priors_;
+    Keyframe& old = *kfs_[k];
+    if (o_.window.marginalize && kfs_.size() > 1) marginalize_keyframe(k);
     out.push_back({old.t_ns, old.T_w_b()});
-    kfs_.erase(kfs_.begin());
-    kfs_[0]->preint.reset();
-    first_prior_active_ = false;
+    kfs_.erase(kfs_.begin() + static_cast<long>(k));
+    // The IMU factor from the removed keyframe to its successor is in the prior now.
+    if (k < kfs_.size()) kfs_[k]->preint.reset();
+    if (k == 0) first_prior_active_ = false;
     if (!imu_on() && !o_.window.marginalize) first_prior_active_ = true;  // keeps a gauge
   }
   return out;
@@ -308,7 +369,7 @@ std::vector<frontend::DepthPoint> SlidingWindow::depth_points_in_newest(int max_
   for (const auto& kf : kfs_) {
     const SE3 T_cn_ch = T_c_w * kf->T_w_b() * cam.T_b_c;
     for (const auto& p : kf->points) {
-      if (p.dropped || !(p.rho > 0)) continue;
+      if (p.dropped || p.cam != 0 || !(p.rho > 0)) continue;
       const Vec3 ray((p.patch.uv.x() - cam.K.cx) / cam.K.fx, (p.patch.uv.y() - cam.K.cy) / cam.K.fy, 1.0);
       const Vec3 q = T_cn_ch * (ray / p.rho);
       if (q.z() <= 0.05) continue;

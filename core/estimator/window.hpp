@@ -46,11 +46,16 @@ class SlidingWindow {
   void add_keyframe(std::unique_ptr<Keyframe> kf);
   /// One window solve, then outlier rejection (DSO's per-frame energy threshold).
   WindowSolveStats optimize();
-  /// Marginalises (or, with window.marginalize off, drops) the oldest keyframe until the window
-  /// holds window.max_keyframes; returns their final poses. The oldest goes first because the
-  /// IMU factors chain consecutive keyframes: removing it keeps the chain connected, and the
-  /// prior it leaves touches only its successor (and the blocks of the previous prior).
+  /// Marginalises (or, with window.marginalize off, drops) keyframes until the window holds
+  /// window.max_keyframes; returns their final poses. The oldest goes first (its prior touches
+  /// only its successor), unless scale-aware marginalisation keeps it for its metric priors
+  /// (window.min_prior_landmarks): then the oldest keyframe without priors goes, and the prior
+  /// links its two neighbours.
   std::vector<StampedPose> marginalize();
+  /// Points in the window holding a metric inverse-depth prior.
+  int prior_landmarks() const;
+  /// Keyframes marginalised out of order so far, to keep prior-hosting ones.
+  int kept_for_priors() const { return kept_for_priors_; }
 
   bool empty() const { return kfs_.empty(); }
   size_t size() const { return kfs_.size(); }
@@ -66,8 +71,14 @@ class SlidingWindow {
   /// Off: the window is visual-only (no speed/bias blocks, no IMU factors; first pose fixed).
   void set_imu_enabled(bool on) { imu_enabled_ = on; }
   bool imu_on() const { return o_.sensors.use_imu && imu_enabled_; }
-  /// Appends activated points to keyframe `kf_id` (up to `cap` points); returns how many.
+  /// Appends points to keyframe `kf_id` (up to `cap` live points), weighted by the keyframe's SRW
+  /// in their camera; returns how many joined (0 when the keyframe left the window).
   int add_points(int kf_id, std::vector<MapPoint> points, int cap);
+  /// After a solve: removes each metric prior further than max_sigmas from its point's depth
+  /// (a wrong match must not hold a point the images disagree with); returns how many.
+  int check_metric_priors(double max_sigmas);
+  /// The keyframe with this id, or null when it left the window.
+  Keyframe* find(int kf_id);
   /// Moves the up-to-scale visual window into the metric, gravity-aligned world of a successful
   /// IMU initialisation (poses, velocities, biases, inverse depths), drops the visual-frame
   /// marginalisation prior and the depth priors, and switches the IMU factors on.
@@ -80,8 +91,12 @@ class SlidingWindow {
     size_t point;
     int problem_index;  // its position among the problem's residuals
   };
+  /// Adds every factor (only < 0) or those touching keyframe index `only` (its marginalisation).
   void build(backend::SchurLmProblem* problem, std::vector<std::unique_ptr<ceres::CostFunction>>* costs,
-             std::vector<Residual>* residuals, bool only_oldest);
+             std::vector<Residual>* residuals, int only);
+  /// Which keyframe leaves next (see marginalize()).
+  size_t marginalisation_index() const;
+  void marginalize_keyframe(size_t k);
   /// window.solver: "schur-lm" (backend/schur_lm.hpp) or "ceres" (DENSE_SCHUR, the reference);
   /// both fill the solve fields of `st` (ok, iterations, costs).
   void solve_with_schur_lm(backend::SchurLmProblem& problem, WindowSolveStats* st) const;
@@ -93,11 +108,13 @@ class SlidingWindow {
   Logger* log_;
   backend::PoseManifold pose_manifold_;
   std::unique_ptr<ceres::LossFunction> photo_loss_;  ///< photometric.window_weight, null when 1
+  std::unique_ptr<ceres::LossFunction> prior_loss_;  ///< metric inverse-depth priors (priors.huber_sigmas)
   std::vector<std::unique_ptr<Keyframe>> kfs_;
   bool first_prior_active_ = true;
   bool imu_enabled_ = true;
   std::unique_ptr<backend::MarginalizationFactor> marg_factor_;
   std::vector<double*> marg_blocks_;
+  int kept_for_priors_ = 0;
 };
 
 }  // namespace vti::estimator

@@ -1,6 +1,8 @@
-// The sliding window's monocular start: activated immature points join their host keyframe, and
-// a successful IMU initialisation moves the up-to-scale visual window into the metric world.
+// The sliding window's traced points: activated immature points (and cross-spectral priors) join
+// their host keyframe, weighted by its SRW; a successful IMU initialisation moves the up-to-scale
+// visual window into the metric world; metric priors are checked against the solved depths.
 #include <algorithm>
+#include <cmath>
 
 #include "core/common/error.hpp"
 
@@ -16,6 +18,7 @@ int SlidingWindow::add_points(int kf_id, std::vector<MapPoint> points, int cap) 
     int added = 0;
     for (auto& p : points) {
       if (live + added >= cap) break;
+      kf->weighting[static_cast<size_t>(p.cam)].apply(&p.patch, o_.srw.max_point_weight);
       kf->points.push_back(std::move(p));
       ++added;
     }
@@ -35,7 +38,7 @@ void SlidingWindow::apply_metric(const imu::ImuInitResult& r) {
     // Depth scales with the map: rho_metric = rho_visual / s.
     for (auto& p : kf.points) {
       p.rho /= r.scale;
-      p.prior_sigma = 0;  // the IMU holds the scale from now on
+      if (!p.metric_prior) p.prior_sigma = 0;  // the IMU holds the scale from now on
     }
     if (kf.preint) kf.preint->repropagate(r.gyro_bias, r.accel_bias);
   }
@@ -45,6 +48,25 @@ void SlidingWindow::apply_metric(const imu::ImuInitResult& r) {
   marg_blocks_.clear();
   first_prior_active_ = true;
   imu_enabled_ = true;
+}
+
+Keyframe* SlidingWindow::find(int kf_id) {
+  for (auto& kf : kfs_)
+    if (kf->id == kf_id) return kf.get();
+  return nullptr;
+}
+
+int SlidingWindow::check_metric_priors(double max_sigmas) {
+  int removed = 0;
+  for (auto& kf : kfs_)
+    for (auto& p : kf->points) {
+      if (p.dropped || !p.metric_prior || p.prior_sigma <= 0 || p.good_residuals == 0) continue;
+      if (std::abs(p.rho - p.rho_prior) <= max_sigmas * p.prior_sigma) continue;
+      p.prior_sigma = 0;  // the point stays, measured by its photometric residuals alone
+      p.metric_prior = false;
+      ++removed;
+    }
+  return removed;
 }
 
 }  // namespace vti::estimator

@@ -5,6 +5,7 @@
 namespace vti::photometric {
 
 Undistorter::Undistorter(const CameraModel& cam) {
+  distorted_ = cam;
   pinhole_ = cam;
   pinhole_.distortion = Distortion::kNone;
   pinhole_.coeffs = {0, 0, 0, 0};
@@ -19,6 +20,14 @@ Undistorter::Undistorter(const CameraModel& cam) {
       map_x_.at<float>(y, x) = static_cast<float>(cam.fx * xd.x() + cam.cx);
       map_y_.at<float>(y, x) = static_cast<float>(cam.fy * xd.y() + cam.cy);
     }
+}
+
+bool Undistorter::to_pinhole(const Vec2& raw_px, Vec2* out) const {
+  const Vec2 xd((raw_px.x() - pinhole_.cx) / pinhole_.fx, (raw_px.y() - pinhole_.cy) / pinhole_.fy);
+  Vec2 xn = xd;
+  if (!identity_ && !distorted_.undistort(xd, &xn)) return false;
+  *out = Vec2(pinhole_.fx * xn.x() + pinhole_.cx, pinhole_.fy * xn.y() + pinhole_.cy);
+  return true;
 }
 
 cv::Mat Undistorter::apply(const cv::Mat& img) const {

@@ -15,8 +15,12 @@ class Undistorter {
   cv::Mat apply(const cv::Mat& img_f32) const;
   /// The pinhole model of the output images.
   const CameraModel& pinhole() const { return pinhole_; }
+  /// A raw (distorted) pixel's position in the output image; false where the distortion model
+  /// does not invert.
+  bool to_pinhole(const Vec2& raw_px, Vec2* pinhole_px) const;
 
  private:
+  CameraModel distorted_;
   CameraModel pinhole_;
   cv::Mat map_x_, map_y_;
   bool identity_ = true;

@@ -36,13 +36,18 @@ TEST(CameraStream, RolesFollowTheCameraListAndModality) {
   EXPECT_EQ(tir.cams[1].role, CameraRole::kStereoPartner);
   EXPECT_TRUE(tir.stereo());
   EXPECT_NEAR(tir.T_c1_c0().translation().norm(), 0.3, 1e-12);
+  const Rig cross = rig_of({"cam0", "cam3"});
+  EXPECT_EQ(cross.cams[1].role, CameraRole::kCrossModalPartner);
+  EXPECT_TRUE(cross.cross());
+  EXPECT_FALSE(cross.stereo());
+  EXPECT_TRUE(cross.traced()) << "no same-modality partner: new points are traced";
 }
 
 TEST(CameraStream, ConfigurationsTheEstimatorCannotRunAreErrors) {
   EXPECT_NE(error_of({}).find("1 to 4"), std::string::npos);
   EXPECT_NE(error_of({"cam0", "cam7"}).find("no camera 'cam7'"), std::string::npos);
   EXPECT_NE(error_of({"cam0", "cam0"}).find("listed twice"), std::string::npos);
-  EXPECT_NE(error_of({"cam0", "cam3"}).find("cross-modal partner"), std::string::npos);
+  EXPECT_NE(error_of({"cam3", "cam0"}).find("RGB camera first"), std::string::npos);
   EXPECT_NE(error_of({"cam0", "cam1", "cam2"}).find("3 cameras"), std::string::npos);
 }
 

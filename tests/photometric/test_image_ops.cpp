@@ -146,6 +146,17 @@ TEST(Undistorter, InvertsRadtan) {
     for (int x = 40; x < 120; ++x, ++n) err += std::abs(out.at<float>(y, x) - ideal.at<float>(y, x));
   EXPECT_LT(err / n, 2.0);
   EXPECT_EQ(u.pinhole().distortion, Distortion::kNone);
+  // A raw pixel maps to where apply() puts its content: distorting the mapped point gives it back.
+  for (const Vec2 raw : {Vec2(20.0, 15.0), Vec2(79.5, 59.5), Vec2(150.0, 100.0)}) {
+    Vec2 pin;
+    ASSERT_TRUE(u.to_pinhole(raw, &pin));
+    const Vec2 xd = cam.distort(Vec2((pin.x() - cam.cx) / cam.fx, (pin.y() - cam.cy) / cam.fy));
+    EXPECT_NEAR(cam.fx * xd.x() + cam.cx, raw.x(), 1e-6);
+    EXPECT_NEAR(cam.fy * xd.y() + cam.cy, raw.y(), 1e-6);
+  }
+  Vec2 corner;
+  ASSERT_TRUE(u.to_pinhole(Vec2(0, 0), &corner));
+  EXPECT_LT(corner.x(), 0.0) << "barrel distortion: the raw corner lies outside the pinhole image";
 }
 
 }  // namespace
