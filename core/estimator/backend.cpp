@@ -14,8 +14,9 @@ Backend::Backend(const StageContext& ctx)
     : ctx_(ctx),
       window_(ctx.rig, ctx.o, ctx.log),
       health_(ctx.o.health, ctx.o.window.first_state_prior, ctx.o.sensors.use_imu) {
-  // Mono: visual-only until the IMU initialisation gives scale and gravity.
-  if (!ctx_.rig.stereo()) window_.set_imu_enabled(false);
+  // Mono: visual-only until the IMU initialisation (or the priors) give scale and gravity.
+  metric_ = ctx_.rig.stereo();
+  if (!metric_) window_.set_imu_enabled(false);
   if (ctx_.rig.cross() && ctx_.o.priors.enabled && ctx_.pair_geometry)
     priors_ = std::make_unique<PriorService>(ctx_.rig, ctx_.o.priors, ctx_.pair_geometry, ctx_.mode, ctx_.lat);
   if (ctx_.mode == Mode::kRealtime) thread_ = std::thread([this] { loop(); });
@@ -128,12 +129,16 @@ void Backend::process(const KeyframeJob& job) {
   // window is metric: its metric lever arm does not fit an up-to-scale trajectory.
   if (ctx_.rig.traced())
     for (size_t c = 0; c < ncam; ++c)
-      if (ctx_.rig.cams[c].hosts_points && job.frame->valid(c) && (c == 0 || metric_epoch_ > 0))
+      if (ctx_.rig.cams[c].hosts_points && job.frame->valid(c) && (c == 0 || metric_ || job.bootstrap))
         immature[c] = new_immature_points(*job.frame, c);
   size_t candidates = 0;
   if (ctx_.rig.stereo() && job.frame->stereo_usable()) {
     auto found = stereo_points(*job.frame, *kf, &candidates);
     for (auto& p : found) pts.push_back(std::move(p));
+  }
+  if (job.bootstrap && ctx_.rig.cross() && priors_) {
+    pts = prior_start_points(*job.frame, kf->id);
+    candidates = pts.size();
   }
   weight_new_points(kf.get(), &pts, &immature);
   std::vector<std::shared_ptr<const std::vector<frontend::ImmaturePoint>>> new_immature(ncam);
@@ -141,11 +146,18 @@ void Backend::process(const KeyframeJob& job) {
     for (size_t c = 0; c < ncam; ++c)
       if (ctx_.rig.cams[c].hosts_points)
         new_immature[c] = std::make_shared<const std::vector<frontend::ImmaturePoint>>(std::move(immature[c]));
-  if (job.bootstrap && static_cast<int>(pts.size()) < ctx_.o.init.min_stereo_points) {
-    ctx_.log->info("bootstrap at t={}: only {} stereo points of {} candidates", format_seconds(kf->t_ns), pts.size(),
-               candidates);
+  const int min_points = ctx_.rig.cross() ? ctx_.o.init.min_prior_points : ctx_.o.init.min_stereo_points;
+  if (job.bootstrap && static_cast<int>(pts.size()) < min_points) {
+    ctx_.log->info("bootstrap at t={}: only {} {} points of {} candidates", format_seconds(kf->t_ns), pts.size(),
+                   ctx_.rig.cross() ? "prior" : "stereo", candidates);
     bootstrap_result_ = BootstrapResult::kRejected;
     return;
+  }
+  if (job.bootstrap && !metric_) {  // the metric start from priors: visual-inertial at once
+    metric_ = true;
+    window_.set_imu_enabled(true);
+    std::lock_guard<std::mutex> lk(message_mutex_);
+    prior_counters_.start_priors = static_cast<int>(pts.size());
   }
   points_timer.reset();
   ++next_kf_id_;
@@ -166,9 +178,9 @@ void Backend::process(const KeyframeJob& job) {
   std::optional<ScopedTimer> solve_timer;
   if (ctx_.lat) solve_timer.emplace(*ctx_.lat, "window_solve");
   auto st = window_.optimize();
-  if (!ctx_.rig.stereo() && ctx_.o.sensors.use_imu && metric_epoch_ == 0) {
+  if (!metric_ && ctx_.o.sensors.use_imu) {
     try_imu_init();
-    if (metric_epoch_ > 0) st = window_.optimize();  // the first visual-inertial solve
+    if (metric_) st = window_.optimize();  // the first visual-inertial solve
   }
   solve_timer.reset();
   if (priors_) {
@@ -225,8 +237,10 @@ std::unique_ptr<Keyframe> Backend::make_keyframe(const KeyframeJob& job) const {
   for (size_t i = 0; i < window_.size(); ++i)
     if (window_.at(i).id == job.ref_kf_id) ref = &window_.at(i);
   kf->affine[0] = {ref->affine[0][0] + job.alpha, job.b + std::exp(job.alpha) * ref->affine[0][1]};
-  if (ctx_.rig.cross())  // the TIR camera is not tracked: its brightness carries over
-    kf->affine[1] = ref->affine[1];
+  if (ctx_.rig.cross())  // the TIR camera's tracked affine, or, untracked, the reference's
+    kf->affine[1] = job.partner_tracked ? std::array<double, 2>{ref->affine[1][0] + job.alpha1,
+                                                                job.b1 + std::exp(job.alpha1) * ref->affine[1][1]}
+                                        : ref->affine[1];
   else
     kf->affine[1] = {kf->affine[0][0] + ref->affine[1][0] - ref->affine[0][0],
                      kf->affine[0][1] + ref->affine[1][1] - ref->affine[0][1]};
@@ -248,6 +262,9 @@ size_t Backend::add_activated(std::vector<std::pair<int, MapPoint>> activated) {
 }
 
 void Backend::log_solve(const WindowSolveStats& st, size_t new_points) const {
+  if (ctx_.rig.cross())
+    ctx_.log->debug("kf {} residuals per camera: {} {}; prior points {}", window_.newest().id, st.camera_residuals[0],
+                    st.camera_residuals[1], window_.prior_landmarks());
   ctx_.log->debug(
       "kf {} t={} new_pts={} window={} residuals={} iters={} cost {:.1f}->{:.1f} outliers={} inliers={}/{} rms={:.2f} "
       "imu: rot {:.3f} deg pos {:.3f} m chi2 {:.1f} |bg| {:.4f} |ba| {:.3f}",
@@ -283,7 +300,7 @@ void Backend::publish(std::vector<std::shared_ptr<const std::vector<frontend::Im
   ref->ba = nw.accel_bias();
   ref->affine = nw.affine;
   ref->frame = nw.frame;
-  ref->metric = ctx_.rig.stereo() || metric_epoch_ > 0;
+  ref->metric = metric_;
   ref->epoch = metric_epoch_;
   ref->epoch_scale = metric_scale_;
   ref->new_immature = std::move(new_immature);
@@ -292,6 +309,13 @@ void Backend::publish(std::vector<std::shared_ptr<const std::vector<frontend::Im
   ref->tracking = std::make_shared<frontend::TrackingReference>(
       nw.frame->cams[0].pyramid, cam0.K, window_.depth_points_in_newest(ctx_.o.tracking.reference_max_points),
       ctx_.o.tracking.coarse.max_levels);
+  // Cross-spectral: the TIR camera's points join the alignment once it hosts enough of them.
+  if (ctx_.rig.cross() && ctx_.rig.cams[1].hosts_points && nw.frame->valid(1)) {
+    auto pts = window_.depth_points_in_newest(ctx_.o.tracking.reference_max_points, 1);
+    if (static_cast<int>(pts.size()) >= ctx_.o.tracking.min_partner_points)
+      ref->tracking_partner = std::make_shared<frontend::TrackingReference>(
+          nw.frame->cams[1].pyramid, ctx_.rig.cams[1].K, pts, ctx_.o.tracking.coarse.max_levels);
+  }
   std::lock_guard<std::mutex> lk(ref_mutex_);
   ref_ = ref;
 }

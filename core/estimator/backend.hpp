@@ -66,8 +66,9 @@ class Backend final : public KeyframeSink {
   bool corrupt() const { return corrupt_; }
   /// Why the window solution failed a health test; empty while consistent.
   std::string inconsistency() const;
-  /// Mono: the IMU initialisation made the window metric.
-  bool metric() const { return metric_epoch_ > 0; }
+  /// The window is metric and gravity-aligned: stereo always; otherwise after a metric start
+  /// from priors or the IMU initialisation.
+  bool metric() const { return metric_; }
   /// Keyframes inserted into the window so far.
   int keyframes() const { return next_kf_id_; }
   /// After wait_idle(): every keyframe pose, marginalised ones included, in time order.
@@ -83,6 +84,8 @@ class Backend final : public KeyframeSink {
   /// The new keyframe's states: pose from the job, velocity and biases propagated from the
   /// newest window keyframe through the IMU, absolute affine brightness.
   std::unique_ptr<Keyframe> make_keyframe(const KeyframeJob& job) const;
+  /// The metric start from priors: the first keyframe's RGB points at its pair's priors.
+  std::vector<MapPoint> prior_start_points(const PreparedFrame& frame, int kf_id);
   /// New points: DSO pixel selection on the host camera, depth from the static stereo pair.
   std::vector<MapPoint> stereo_points(const PreparedFrame& frame, const Keyframe& kf, size_t* candidates) const;
   /// Traced rigs: the immature points camera c of a new keyframe hosts (traced by the frontend).
@@ -94,7 +97,6 @@ class Backend final : public KeyframeSink {
   /// Cross-spectral: the priors of finished matches join their keyframes' RGB points
   /// (backend_priors.cpp).
   void inject_priors();
-  void inject_prior_result(const matching::MatchOutput& r);
   /// Traced immature points join their hosts (grouped per host, in order); returns how many.
   size_t add_activated(std::vector<std::pair<int, MapPoint>> activated);
   void log_solve(const WindowSolveStats& st, size_t new_points) const;
@@ -121,6 +123,7 @@ class Backend final : public KeyframeSink {
   std::atomic<bool> corrupt_{false};
   std::atomic<int> next_kf_id_{0};  ///< also the count of keyframes inserted (status())
   std::atomic<int> metric_epoch_{0};
+  std::atomic<bool> metric_{false};
   mutable std::mutex message_mutex_;
   std::string imu_init_message_;
   std::string inconsistent_;

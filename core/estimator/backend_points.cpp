@@ -127,6 +127,7 @@ void Backend::try_imu_init() {
   metric_scale_ = r.scale;
   metric_R_w_v_ = r.R_w_v;
   metric_epoch_ = 1;
+  metric_ = true;
   ctx_.log->info("IMU initialised after {} attempts over {} keyframes ({:.2f} s): {}", imu_init_attempts_, vk.size(), span_s,
              r.message);
 }

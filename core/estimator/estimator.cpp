@@ -69,7 +69,7 @@ FrameEstimate Estimator::add_frame(const FrameSet& fs) {
 std::vector<StampedPose> Estimator::finish() {
   backend_->wait_idle();
   // Mono never initialised: its keyframes are up to scale, not metric.
-  if (!rig_.stereo() && !backend_->metric()) return {};
+  if (!backend_->metric()) return {};
   return backend_->keyframe_poses();
 }
 

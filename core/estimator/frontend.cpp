@@ -74,6 +74,8 @@ void Frontend::on_new_reference(const Reference& ref) {
   tracked_ref_id_ = ref.kf_id;
   awaiting_reanchor_ = false;
   alpha_ = b_ = 0;
+  alpha1_ = b1_ = 0;
+  partner_tracked_ = false;
   first_rmse_ = -1;
 }
 
@@ -119,10 +121,16 @@ frontend::TrackingResult Frontend::align(const PreparedFrame& pf, const Referenc
   const SE3 T_c_b = T_b_c.inverse();
   const std::vector<SE3> hyp = hypotheses(ref, T_pred);
   frontend::CoarseTracker tracker(ctx_.o.tracking.coarse);
+  // Cross-spectral: the TIR camera aligned in the same solve while both it and the reference
+  // have an image (not during a NUC).
+  const bool partner = ref.tracking_partner && pf.valid(1) && pf.cams[1].pyramid.levels() > 0;
+  frontend::PartnerStream ps;
+  if (partner) ps = {ref.tracking_partner.get(), &pf.cams[1].pyramid, ctx_.rig.T_c1_c0()};
   frontend::TrackingResult best;
   for (size_t i = 0; i < hyp.size() && static_cast<int>(i) < ctx_.o.tracking.max_hypotheses; ++i) {
     const double abort = best.success ? best.coarsest_rmse * 1.5 : -1;
-    auto r = tracker.track(*ref.tracking, pf.cams[0].pyramid, hyp[i], alpha_, b_, abort);
+    auto r = partner ? tracker.track(*ref.tracking, pf.cams[0].pyramid, ps, hyp[i], {alpha_, b_, alpha1_, b1_}, abort)
+                     : tracker.track(*ref.tracking, pf.cams[0].pyramid, hyp[i], alpha_, b_, abort);
     ++*tried;
     if (r.success && T_pred) {
       const SE3 T = ref.T_w_b * T_b_c * r.T_new_ref.inverse() * T_c_b;
@@ -200,6 +208,12 @@ FrameEstimate Frontend::track(const PendingFramePtr& pf, const Reference& ref, K
       est.rmse = best.rmse;
       alpha_ = best.alpha;
       b_ = best.b;
+      partner_tracked_ = best.streams > 1;
+      status_->frames_aligned_with_tir += partner_tracked_;
+      if (partner_tracked_) {
+        alpha1_ = best.alpha1;
+        b1_ = best.b1;
+      }
       if (first_rmse_ < 0) first_rmse_ = best.rmse;
       last_good_rmse_ = best.rmse;
       coast_start_t_ = -1;
@@ -225,9 +239,10 @@ FrameEstimate Frontend::track(const PendingFramePtr& pf, const Reference& ref, K
     std::optional<ScopedTimer> timer;
     if (ctx_.lat) timer.emplace(*ctx_.lat, "immature_tracing");
     // The host camera's absolute affine from the tracked relative one (as for a new keyframe);
-    // other cameras are not tracked and keep the reference keyframe's.
+    // the TIR camera's likewise when it was aligned, else the reference keyframe's.
     Affines ab = ref.affine;
     ab[0] = {ref.affine[0][0] + alpha_, b_ + std::exp(alpha_) * ref.affine[0][1]};
+    if (partner_tracked_) ab[1] = {ref.affine[1][0] + alpha1_, b1_ + std::exp(alpha1_) * ref.affine[1][1]};
     for (auto& tr : tracers_) tr.trace(*pf, est.T_w_b, ab[tr.camera_index()]);
   }
   maybe_submit_keyframe(pf, ref, best, have_pred, backend, &est);
@@ -256,6 +271,9 @@ void Frontend::maybe_submit_keyframe(const PendingFramePtr& pf, const Reference&
   job.T_w_b = est->T_w_b;
   job.alpha = est->tracked ? alpha_ : 0;
   job.b = est->tracked ? b_ : 0;
+  job.partner_tracked = est->tracked && partner_tracked_;
+  job.alpha1 = job.partner_tracked ? alpha1_ : 0;
+  job.b1 = job.partner_tracked ? b1_ : 0;
   job.ref_kf_id = ref.kf_id;
   job.epoch = ref.epoch;
   for (auto& tr : tracers_) {

@@ -70,6 +70,9 @@ class Frontend {
   int tracked_ref_id_ = -1;
   bool awaiting_reanchor_ = false;  ///< tracking failed against the current reference; a new one is due
   double alpha_ = 0, b_ = 0, first_rmse_ = -1, last_good_rmse_ = -1;
+  /// Cross-spectral: the TIR camera's relative affine, valid while it is aligned too.
+  bool partner_tracked_ = false;
+  double alpha1_ = 0, b1_ = 0;
 };
 
 }  // namespace vti::estimator

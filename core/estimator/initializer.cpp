@@ -25,9 +25,12 @@ ReferencePtr Initializer::step(const PendingFramePtr& pf, Timestamp first_frame_
 
 ReferencePtr Initializer::start(const PendingFramePtr& pf, Timestamp t, Timestamp first_frame_t,
                                 KeyframeSink& backend) {
+  if (probe_pending_) {
+    if (ReferencePtr ref = check_prior_probe(t, backend)) return ref;
+  }
   if (bootstrap_pending_) {
     if (backend.bootstrap_result() != BootstrapResult::kRejected) return nullptr;  // real time: still building
-    retry_stereo_start(t, backend);
+    retry_metric_start(t, backend);
   }
   if (ns_to_sec(t - first_frame_t) > ctx_.o.init.max_wait_s) {
     std::string message = fmt::format("initialisation failed: no usable start within {} s", ctx_.o.init.max_wait_s);
@@ -37,6 +40,9 @@ ReferencePtr Initializer::start(const PendingFramePtr& pf, Timestamp t, Timestam
     return nullptr;
   }
   if (ctx_.rig.stereo()) return stereo_start(pf, t, backend);
+  // Cross-spectral: probe for a metric start from the priors while the monocular path runs.
+  if (ctx_.rig.cross() && ctx_.o.priors.enabled && ctx_.o.sensors.use_imu)
+    if (ReferencePtr ref = prior_probe(pf, t, backend)) return ref;
   if (!ctx_.o.sensors.use_imu) {
     // Without an IMU a monocular map has no metric scale to report.
     fail(t, "monocular without IMU is not supported",
@@ -48,26 +54,34 @@ ReferencePtr Initializer::start(const PendingFramePtr& pf, Timestamp t, Timestam
   return nullptr;
 }
 
-void Initializer::retry_stereo_start(Timestamp t, KeyframeSink& backend) {
+void Initializer::retry_metric_start(Timestamp t, KeyframeSink& backend) {
   bootstrap_pending_ = false;
+  status_->start = StartKind::kNone;
   backend.clear_bootstrap_result();
   machine_.transition(InitState::kWaitingForImu, t, "too few stereo matches; retrying");
+}
+
+bool Initializer::gravity_start(Timestamp t, SE3* T_w_b0, Vec3* bg0, std::string* why) const {
+  *T_w_b0 = SE3();
+  *bg0 = Vec3::Zero();
+  *why = "no IMU: identity start";
+  if (!ctx_.o.sensors.use_imu) return true;
+  const Timestamp t0 = t - static_cast<Timestamp>(ctx_.o.init.gravity_window_s * 1e9);
+  const auto g = imu::estimate_gravity_alignment(ctx_.imu.slice(t0, t), t0, t, ctx_.o.init.gravity);
+  if (!g.valid) return false;
+  *T_w_b0 = SE3(g.R_w_b, Vec3::Zero());
+  if (g.is_static) *bg0 = g.gyro_mean;
+  *why = fmt::format("gravity from {} accel samples (static={}, direction std {:.2f} deg)", g.num_samples, g.is_static,
+                     g.direction_std_rad * 180.0 / M_PI);
+  return true;
 }
 
 ReferencePtr Initializer::stereo_start(const PendingFramePtr& pf, Timestamp t, KeyframeSink& backend) {
   if (!pf->stereo_usable()) return nullptr;
   SE3 T_w_b0;
-  Vec3 bg0 = Vec3::Zero();
-  std::string why = "no IMU: identity start";
-  if (ctx_.o.sensors.use_imu) {
-    const Timestamp t0 = t - static_cast<Timestamp>(ctx_.o.init.gravity_window_s * 1e9);
-    const auto g = imu::estimate_gravity_alignment(ctx_.imu.slice(t0, t), t0, t, ctx_.o.init.gravity);
-    if (!g.valid) return nullptr;
-    T_w_b0 = SE3(g.R_w_b, Vec3::Zero());
-    if (g.is_static) bg0 = g.gyro_mean;
-    why = fmt::format("gravity from {} accel samples (static={}, direction std {:.2f} deg)", g.num_samples,
-                      g.is_static, g.direction_std_rad * 180.0 / M_PI);
-  }
+  Vec3 bg0;
+  std::string why;
+  if (!gravity_start(t, &T_w_b0, &bg0, &why)) return nullptr;
   machine_.transition(InitState::kStereoBootstrap, t, why);
   status_->start = StartKind::kStereo;
   KeyframeJob job;
@@ -80,7 +94,7 @@ ReferencePtr Initializer::stereo_start(const PendingFramePtr& pf, Timestamp t, K
   backend.submit(std::move(job));
   if (ctx_.mode != Mode::kBlocking) return nullptr;  // real time: the window thread builds it
   if (backend.bootstrap_result() != BootstrapResult::kAccepted) {
-    retry_stereo_start(t, backend);
+    retry_metric_start(t, backend);
     return nullptr;
   }
   return backend.reference();
@@ -88,13 +102,15 @@ ReferencePtr Initializer::stereo_start(const PendingFramePtr& pf, Timestamp t, K
 
 bool Initializer::follow_reference(const Reference& ref, Timestamp t, Timestamp first_frame_t,
                                    const KeyframeSink& backend) {
-  if (machine_.state() == InitState::kStereoBootstrap) {
+  if (machine_.state() == InitState::kStereoBootstrap || machine_.state() == InitState::kPriorBootstrap) {
     bootstrap_pending_ = false;
     machine_.transition(InitState::kVisualInertialRefinement, t,
-                        fmt::format("first keyframe with metric stereo depth ({} points)", ref.tracking->num_points()));
+                        fmt::format("first keyframe with metric {} depth ({} points)",
+                                    machine_.state() == InitState::kStereoBootstrap ? "stereo" : "prior",
+                                    ref.tracking->num_points()));
   }
   const int refinement = ctx_.o.init.refinement_keyframes;
-  if (ctx_.rig.stereo()) {
+  if (status_->start == StartKind::kStereo || status_->start == StartKind::kPriors) {
     if (machine_.state() == InitState::kVisualInertialRefinement && ref.kf_id + 1 >= refinement)
       machine_.transition(InitState::kRunning, t, fmt::format("{} keyframes of visual-inertial refinement", ref.kf_id + 1));
     return true;

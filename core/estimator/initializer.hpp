@@ -6,6 +6,9 @@
 // Stereo: waiting for IMU -> stereo bootstrap (gravity from the accelerometer; the first keyframe
 //         gets metric depth from the stereo pair, or is rejected and the start retried) ->
 //         visual-inertial refinement -> running.
+// Cross-spectral: the monocular path, and beside it probes for a metric start from the RGB-TIR
+//         matcher's priors: waiting for IMU | visual bootstrap -> prior bootstrap (the first
+//         keyframe's depth from one pair's priors) -> visual-inertial refinement -> running.
 // Mono:   waiting for IMU -> visual bootstrap (two-view pose with the gyro's rotation, depths
 //         traced along its epipolar lines) -> IMU initialisation (in the backend, over the
 //         window's visual keyframes) -> visual-inertial refinement -> running.
@@ -46,9 +49,19 @@ class Initializer {
   /// No reference yet: the stereo or monocular start. Returns the first reference when a
   /// blocking-mode stereo start produced it with this frame.
   ReferencePtr start(const PendingFramePtr& pf, Timestamp t, Timestamp first_frame_t, KeyframeSink& backend);
+  /// Gravity from the accelerometer before t (identity without an IMU); false while invalid.
+  bool gravity_start(Timestamp t, SE3* T_w_b0, Vec3* bg0, std::string* why) const;
+  /// The stereo start: the first keyframe's metric depth from the stereo pair.
   ReferencePtr stereo_start(const PendingFramePtr& pf, Timestamp t, KeyframeSink& backend);
   /// The stereo start's keyframe was rejected: back to waiting.
-  void retry_stereo_start(Timestamp t, KeyframeSink& backend);
+  void retry_metric_start(Timestamp t, KeyframeSink& backend);
+  /// Cross-spectral (initializer_priors.cpp): every init.prior_probe_interval_s while the
+  /// monocular path has not submitted its keyframes, a frame pair goes to the backend as a
+  /// candidate first keyframe with metric depth from its priors. Returns the first reference
+  /// when the probe was accepted at once (blocking mode).
+  ReferencePtr prior_probe(const PendingFramePtr& pf, Timestamp t, KeyframeSink& backend);
+  /// The backend's verdict on a pending probe: the first reference when it was accepted.
+  ReferencePtr check_prior_probe(Timestamp t, KeyframeSink& backend);
   /// Mono: the two-view bootstrap (initializer_mono.cpp); submits its two keyframes when done.
   void mono_bootstrap(const PendingFramePtr& pf, Timestamp t, KeyframeSink& backend);
   /// Transitions that follow the published reference. False when the start failed.
@@ -60,6 +73,9 @@ class Initializer {
   init::InitStateMachine machine_;
 
   bool bootstrap_pending_ = false;  ///< the stereo start's keyframe is with the backend
+  bool probe_pending_ = false;      ///< a prior probe is with the backend
+  Timestamp last_probe_t_ = -1;
+  std::string probe_note_;  ///< the pending probe's gravity estimate (the transition's reason)
   int init_kf_id_ = -1;             ///< mono: reference keyframe id at the IMU initialisation
   // Mono visual bootstrap.
   std::unique_ptr<init::VisualBootstrap> vbs_;

@@ -101,6 +101,8 @@ void Initializer::mono_bootstrap(const PendingFramePtr& pf, Timestamp t, Keyfram
     vbs_->stop();
     return;
   }
+  // A prior probe is with the backend (real time): its verdict first, or two first keyframes.
+  if (probe_pending_) return;
   const size_t cap = static_cast<size_t>(ctx_.o.window.max_points_per_keyframe);
   std::vector<MapPoint> pts;
   const double step = std::max(1.0, static_cast<double>(found.size()) / cap);

@@ -182,6 +182,9 @@ struct TrackingOptions {
   double hypothesis_accept_factor = 1.5;  ///< stop trying once RMSE < factor * last good RMSE
   double max_coast_s = 2.0;           ///< IMU-only pose output allowed for this long before TF
   int reference_max_points = 3000;    ///< depth points in the tracking reference
+  /// Cross-spectral: the TIR camera's points join frame alignment once the newest keyframe sees
+  /// this many of them.
+  int min_partner_points = 50;
   double freeze_threshold = 0.01;     ///< mean |diff| of raw images under which a frame is frozen
   /// A camera repeating its image in more consecutive frame sets than this is a stuck stream, not
   /// a NUC freeze (those repeat at most 3 frames): TF. Counted in frames, not seconds, because a
@@ -217,6 +220,7 @@ struct TrackingOptions {
     v.field("hypothesis_accept_factor", hypothesis_accept_factor, "accept a hypothesis under factor * last RMSE", 1.0, 10.0);
     v.field("max_coast_s", max_coast_s, "IMU-only coasting allowed before tracking is lost [s]", 0.0, 60.0);
     v.field("reference_max_points", reference_max_points, "depth points used by the tracker", 50, 50000);
+    v.field("min_partner_points", min_partner_points, "cross-spectral: TIR depth points needed to align the TIR camera too", 10, 50000);
     v.field("freeze_threshold", freeze_threshold, "mean abs difference (raw units) that marks a frozen frame", 0.0, 1000.0);
     v.field("max_frozen_frames", max_frozen_frames, "a camera repeating its image in more frames is stuck: TF", 1, 100000);
   }
@@ -227,6 +231,11 @@ struct InitOptions {
   int refinement_keyframes = 5;   ///< keyframes of VI refinement before 'running'
   double max_wait_s = 10.0;       ///< IF when not initialised within this time of the first frame
   int min_stereo_points = 60;     ///< stereo bootstrap needs this many matched points
+  /// Cross-spectral: a metric start needs this many priors from one frame pair ...
+  int min_prior_points = 20;
+  /// ... and a pair is tried this often while the monocular path has not submitted its keyframes
+  /// (each try is one synchronous match).
+  double prior_probe_interval_s = 0.2;
   imu::GravityAlignmentOptions gravity;
   imu::ImuInitializerOptions mono_imu;
   double mono_initial_rho = 0.2;  ///< mono: median inverse depth the up-to-scale bootstrap map is given [1/m]
@@ -241,6 +250,8 @@ struct InitOptions {
     v.field("refinement_keyframes", refinement_keyframes, "keyframes of visual-inertial refinement", 0, 100);
     v.field("max_wait_s", max_wait_s, "give up initialising after this long [s]", 0.1, 1000.0);
     v.field("min_stereo_points", min_stereo_points, "stereo matches needed for the first keyframe", 5, 10000);
+    v.field("min_prior_points", min_prior_points, "cross-spectral: matcher priors needed for a metric first keyframe", 5, 10000);
+    v.field("prior_probe_interval_s", prior_probe_interval_s, "cross-spectral: time between tries of a metric start from priors [s]", 0.0, 1000.0);
     v.section("gravity", gravity, "static test for gravity alignment");
     v.section("mono_imu", mono_imu, "mono IMU initialiser");
     v.field("mono_initial_rho", mono_initial_rho, "mono: median inverse depth of the up-to-scale bootstrap map [1/m]", 1e-3, 10.0);

@@ -29,11 +29,16 @@ class PriorService {
 
   /// Sends the keyframe's pair when both images are live; false (counted) when TIR is not.
   bool submit(int kf_id, const PreparedFrame& frame);
+  /// Matches the keyframe's pair now, on the caller's thread (the metric start); empty priors
+  /// when a TIR image is not live.
+  matching::MatchOutput match_now(int kf_id, const PreparedFrame& frame);
   /// Finished results not collected yet.
   std::vector<matching::MatchOutput> collect();
   /// Stops the matcher's thread (what is queued is dropped).
   void shutdown();
   int queue_dropped() const;
+  /// The request of a keyframe pair; false when an image is not live (NUC, freeze).
+  bool make_request(int kf_id, const PreparedFrame& frame, matching::MatchRequest* req);
   /// Wall time since keyframe kf_id was submitted [ms] (-1 when unknown): the injection lag.
   double since_submit_ms(int64_t kf_id) const;
 
@@ -44,7 +49,7 @@ class PriorService {
   Mode mode_;
   LatencyRegistry* lat_;
   thermal::Fieldscale rgb_scale_, tir_scale_;  ///< the matching streams' state
-  std::unique_ptr<matching::Matcher> blocking_matcher_;
+  std::unique_ptr<matching::Matcher> sync_matcher_;  ///< blocking mode and match_now()
   std::unique_ptr<matching::AsyncMatcher> async_;
   std::vector<matching::MatchOutput> ready_;  ///< blocking: computed, handed out at the next collect()
   std::map<int64_t, double> submit_ms_;       ///< wall clock of each submission

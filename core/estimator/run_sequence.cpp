@@ -166,7 +166,7 @@ config::json priors_json(const PriorCounters& c) {
           {"injected", c.injected},                 {"attached", c.attached},
           {"dropped_marginalised", c.dropped_marginalised}, {"dropped_not_metric", c.dropped_not_metric},
           {"rejected_outside", c.rejected_outside}, {"rejected_disagreeing", c.rejected_disagreeing},
-          {"rejected_after_solve", c.rejected_after_solve}};
+          {"rejected_after_solve", c.rejected_after_solve}, {"start_priors", c.start_priors}};
 }
 
 config::json status_json(const RunSummary& sum, const EstimatorStatus& st, const std::string& seq_name,
@@ -188,6 +188,7 @@ config::json status_json(const RunSummary& sum, const EstimatorStatus& st, const
           {"frames_tracked_while_window_busy", st.frames_tracked_while_window_busy},
           {"start", to_string(st.start)},
           {"nuc_fallback_frames", st.nuc_fallback_frames},
+          {"frames_aligned_with_tir", st.frames_aligned_with_tir},
           {"marginalised_out_of_order", st.marginalised_out_of_order},
           {"priors", priors_json(st.priors)}};
 }

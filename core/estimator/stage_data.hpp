@@ -21,13 +21,14 @@ using Affines = std::array<std::array<double, 2>, 2>;
 
 enum class Mode { kBlocking, kRealtime };
 
-/// How the estimator started: metric depth from a stereo pair at once, or the monocular path
-/// (visual bootstrap, then the IMU initialisation).
-enum class StartKind { kNone, kStereo, kMonocular };
+/// How the estimator started: metric depth at once (from a stereo pair, or from cross-spectral
+/// priors), or the monocular path (visual bootstrap, then the IMU initialisation).
+enum class StartKind { kNone, kStereo, kPriors, kMonocular };
 inline const char* to_string(StartKind k) {
   switch (k) {
     case StartKind::kNone: return "none";
     case StartKind::kStereo: return "stereo";
+    case StartKind::kPriors: return "priors";
     case StartKind::kMonocular: return "monocular";
   }
   return "?";
@@ -57,6 +58,7 @@ struct PriorCounters {
   int rejected_outside = 0;      ///< matched pixel outside the usable image
   int rejected_disagreeing = 0;  ///< disagreed with an existing point's photometric depth
   int rejected_after_solve = 0;  ///< removed after a solve put the point's depth far from the prior
+  int start_priors = 0;          ///< points of the metric start's first keyframe (start "priors")
 };
 
 struct EstimatorStatus {
@@ -72,6 +74,7 @@ struct EstimatorStatus {
   /// Cross-spectral: frames tracked on RGB + IMU alone because the TIR image was missing (NUC)
   /// or frozen.
   int nuc_fallback_frames = 0;
+  int frames_aligned_with_tir = 0;  ///< cross-spectral: frames whose alignment used the TIR camera too
   PriorCounters priors;
   /// Scale-aware marginalisation: keyframes marginalised out of order to keep prior hosts.
   int marginalised_out_of_order = 0;
@@ -87,6 +90,8 @@ struct Reference {
   Vec3 v_w = Vec3::Zero(), bg = Vec3::Zero(), ba = Vec3::Zero();
   Affines affine{};  ///< per camera (a, b)
   std::shared_ptr<frontend::TrackingReference> tracking;
+  /// Cross-spectral: the TIR camera's depth map, aligned with the host's (null: RGB alone).
+  std::shared_ptr<frontend::TrackingReference> tracking_partner;
   PreparedFramePtr frame;
   // Traced points (mono, cross-spectral): the window's keyframe states (hosts of immature points)
   // and the newest keyframe's new immature points per camera (null: none); `epoch` counts frame
@@ -109,8 +114,12 @@ struct KeyframeJob {
   PendingFramePtr frame;  ///< secondary pyramids built by the backend
   SE3 T_w_b;
   double alpha = 0, b = 0;  ///< tracked affine relative to the reference keyframe
+  bool partner_tracked = false;  ///< cross-spectral: the TIR camera was aligned too ...
+  double alpha1 = 0, b1 = 0;     ///< ... with this affine relative to the reference keyframe
   int ref_kf_id = -1;
-  bool bootstrap = false;   ///< the stereo start's first keyframe: rejected with too few stereo points
+  /// The metric start's first keyframe (stereo, or cross-spectral priors): rejected with too few
+  /// points.
+  bool bootstrap = false;
   Vec3 v_w = Vec3::Zero(), bg = Vec3::Zero();
   // Mono:
   bool has_points = false;             ///< `points` are this keyframe's (bootstrap keyframe)
@@ -119,7 +128,7 @@ struct KeyframeJob {
   int epoch = 0;                       ///< frame of T_w_b (see Reference::epoch)
 };
 
-/// The backend's verdict on the stereo start's first keyframe.
+/// The backend's verdict on the metric start's first keyframe.
 enum class BootstrapResult { kNone, kAccepted, kRejected };
 
 }  // namespace vti::estimator

@@ -236,6 +236,7 @@ WindowSolveStats SlidingWindow::optimize() {
   for (size_t i = 0; i < residuals.size(); ++i) {
     const auto& r = residuals[i];
     e_of[i] = problem.squared_norms()[r.problem_index];
+    if (r.kind == Residual::Kind::kPhoto) ++st.camera_residuals[static_cast<size_t>(kfs_[r.host]->points[r.point].cam) % 2];
     energies[key_of(r)].push_back(e_of[i]);
   }
   std::vector<double> th(energies.size(), 1e30);
@@ -275,13 +276,20 @@ WindowSolveStats SlidingWindow::optimize() {
     st.imu_position_error_m = e.position_m;
     st.imu_chi2 = e.chi2;
   }
+  // A camera missing from some keyframe (a NUC): its points may have no target for a while.
+  std::array<bool, 2> gap{};
+  for (const auto& kf : kfs_)
+    for (size_t c = 0; c < ncam && c < gap.size(); ++c) gap[c] = gap[c] || !kf->frame->valid(c);
   for (auto& kf : kfs_)
     for (auto& p : kf->points) {
       if (p.dropped) continue;
       if (!(p.rho > 1e-4) || !std::isfinite(p.rho)) p.dropped = true;
       // A point of an older keyframe with no residual left carries nothing; the newest keyframe's
-      // points have no targets yet and keep their stereo depth.
-      else if (p.good_residuals == 0 && kf.get() != kfs_.back().get()) p.dropped = true;
+      // points have no targets yet and keep their stereo depth, and so do points of a camera
+      // that is missing from a keyframe (they wait for the next keyframe with its image).
+      else if (p.good_residuals == 0 && kf.get() != kfs_.back().get() &&
+               !(gap[static_cast<size_t>(p.cam) % 2] && !p.outlier_targets.size()))
+        p.dropped = true;
       if (!p.dropped) ++st.points;
     }
   return st;
@@ -303,8 +311,8 @@ int SlidingWindow::prior_landmarks() const {
 
 size_t SlidingWindow::marginalisation_index() const {
   const auto& w = o_.window;
-  // Without an IMU the oldest keyframe holds the gauge; without the prior, order does not matter.
-  if (w.min_prior_landmarks <= 0 || !imu_on() || !w.marginalize) return 0;
+  // Without an IMU the oldest keyframe holds the gauge.
+  if (w.min_prior_landmarks <= 0 || !imu_on()) return 0;
   if (prior_landmarks() >= w.min_prior_landmarks) return 0;
   // The oldest keyframes hosting priors are kept, at most max_extra_keyframes of them; the
   // oldest other one goes (never the newest: it is the tracking reference).
@@ -360,16 +368,16 @@ std::vector<StampedPose> SlidingWindow::marginalize() {
   return out;
 }
 
-std::vector<frontend::DepthPoint> SlidingWindow::depth_points_in_newest(int max_points) const {
+std::vector<frontend::DepthPoint> SlidingWindow::depth_points_in_newest(int max_points, size_t c) const {
   std::vector<frontend::DepthPoint> pts;
   if (kfs_.empty()) return pts;
-  const auto& cam = rig_.cams[0];
+  const auto& cam = rig_.cams[c];
   const Keyframe& nw = *kfs_.back();
   const SE3 T_c_w = cam.T_b_c.inverse() * nw.T_w_b().inverse();
   for (const auto& kf : kfs_) {
     const SE3 T_cn_ch = T_c_w * kf->T_w_b() * cam.T_b_c;
     for (const auto& p : kf->points) {
-      if (p.dropped || p.cam != 0 || !(p.rho > 0)) continue;
+      if (p.dropped || static_cast<size_t>(p.cam) != c || !(p.rho > 0)) continue;
       const Vec3 ray((p.patch.uv.x() - cam.K.cx) / cam.K.fx, (p.patch.uv.y() - cam.K.cy) / cam.K.fy, 1.0);
       const Vec3 q = T_cn_ch * (ray / p.rho);
       if (q.z() <= 0.05) continue;

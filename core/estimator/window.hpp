@@ -3,6 +3,7 @@
 // inverse depth per point; photometric residuals between keyframes, static stereo residuals
 // within a keyframe's pair, IMU factors between consecutive keyframes, weak affine priors, a
 // prior on the first state, and the Schur-complement prior of everything marginalised.
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -31,6 +32,7 @@ struct WindowSolveStats {
   // Health of the solution, read by the estimator's consistency checks (health.hpp).
   int photometric_residuals = 0;  ///< photometric + static stereo residual blocks evaluated after the solve
   int inlier_residuals = 0;       ///< of those, kept by the outlier rejection
+  std::array<int, 2> camera_residuals{};  ///< temporal photometric residuals per hosting camera
   double inlier_rms = 0;          ///< RMS per pattern pixel of the kept residuals (0..255 scale)
   /// The newest keyframe interval, solution against the preintegrated IMU (< 0: no IMU factor):
   double imu_rotation_error_deg = -1;  ///< |Log(dR(b_g)^T R_i^T R_j)|
@@ -63,15 +65,16 @@ class SlidingWindow {
   Keyframe& newest() { return *kfs_.back(); }
   const Keyframe& at(size_t i) const { return *kfs_[i]; }
   Keyframe& at(size_t i) { return *kfs_[i]; }
-  /// All window points projected into the newest keyframe's camera 0 (for tracking).
-  std::vector<frontend::DepthPoint> depth_points_in_newest(int max_points) const;
+  /// The window points hosted in camera `cam` projected into the newest keyframe's camera `cam`
+  /// (for tracking).
+  std::vector<frontend::DepthPoint> depth_points_in_newest(int max_points, size_t cam = 0) const;
   std::vector<StampedPose> poses() const;
 
   // Monocular start (window_mono.cpp).
   /// Off: the window is visual-only (no speed/bias blocks, no IMU factors; first pose fixed).
   void set_imu_enabled(bool on) { imu_enabled_ = on; }
   bool imu_on() const { return o_.sensors.use_imu && imu_enabled_; }
-  /// Appends points to keyframe `kf_id` (up to `cap` live points), weighted by the keyframe's SRW
+  /// Appends points to keyframe `kf_id` (up to `cap` live points per camera), weighted by the keyframe's SRW
   /// in their camera; returns how many joined (0 when the keyframe left the window).
   int add_points(int kf_id, std::vector<MapPoint> points, int cap);
   /// After a solve: removes each metric prior further than max_sigmas from its point's depth

@@ -2,6 +2,7 @@
 // their host keyframe, weighted by its SRW; a successful IMU initialisation moves the up-to-scale
 // visual window into the metric world; metric priors are checked against the solved depths.
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "core/common/error.hpp"
@@ -13,13 +14,16 @@ namespace vti::estimator {
 int SlidingWindow::add_points(int kf_id, std::vector<MapPoint> points, int cap) {
   for (auto& kf : kfs_) {
     if (kf->id != kf_id) continue;
-    int live = 0;
-    for (const auto& p : kf->points) live += !p.dropped;
+    // The cap holds per camera: each camera of a keyframe hosts its own share.
+    std::array<int, 2> live{};
+    for (const auto& p : kf->points) live[static_cast<size_t>(p.cam) % 2] += !p.dropped;
     int added = 0;
     for (auto& p : points) {
-      if (live + added >= cap) break;
+      int& n = live[static_cast<size_t>(p.cam) % 2];
+      if (n >= cap) continue;
       kf->weighting[static_cast<size_t>(p.cam)].apply(&p.patch, o_.srw.max_point_weight);
       kf->points.push_back(std::move(p));
+      ++n;
       ++added;
     }
     return added;

@@ -2,6 +2,7 @@
 // Coarse-to-fine direct image alignment of a new frame against a reference keyframe's sparse
 // inverse-depth map (DSO's CoarseTracker): single-pixel residuals I_new[pi(T p)] - (e^alpha I_ref + b),
 // Huber weights, Levenberg-Marquardt over (T_new_ref, alpha, b) from the coarsest level down.
+#include <array>
 #include <vector>
 
 #include "core/geometry/camera.hpp"
@@ -62,6 +63,8 @@ struct TrackingResult {
   bool success = false;
   SE3 T_new_ref;
   double alpha = 0, b = 0;       ///< relative affine: I_new ~ e^alpha I_ref + b
+  double alpha1 = 0, b1 = 0;     ///< the partner stream's, when it was aligned too
+  int streams = 1;               ///< streams aligned: 1 (host) or 2 (host and partner)
   double rmse = 1e9;             ///< final level-0 RMSE (Huber-weighted energy / count, sqrt)
   double coarsest_rmse = 1e9;    ///< RMSE after the coarsest level (used to reject hypotheses early)
   double inlier_fraction = 0;
@@ -71,6 +74,14 @@ struct TrackingResult {
   double flow_t = 0, flow_full = 0, flow_rt = 0;
 };
 
+/// A second camera of the rig aligned in the same solve (the cross-spectral TIR camera): its own
+/// reference depth map and frame pyramid, the same body motion, its own affine brightness.
+struct PartnerStream {
+  const TrackingReference* ref = nullptr;
+  const photometric::ImagePyramid* frame = nullptr;
+  SE3 T_cs_c0;  ///< the partner camera seen from the host camera
+};
+
 class CoarseTracker {
  public:
   explicit CoarseTracker(CoarseTrackerOptions options = {}) : o_(options) {}
@@ -78,6 +89,11 @@ class CoarseTracker {
   /// level if its RMSE exceeds it (DSO's test on alternative hypotheses).
   TrackingResult track(const TrackingReference& ref, const photometric::ImagePyramid& frame, const SE3& T_new_ref_init,
                        double alpha_init, double b_init, double abort_rmse = -1) const;
+  /// Both streams at once: T is the host camera's motion, (alpha, b) per stream in `ab_init`
+  /// (host, partner). Energies add up; RMSE and inlier fraction are over both streams' points.
+  TrackingResult track(const TrackingReference& ref, const photometric::ImagePyramid& frame,
+                       const PartnerStream& partner, const SE3& T_init, const std::array<double, 4>& ab_init,
+                       double abort_rmse = -1) const;
   const CoarseTrackerOptions& options() const { return o_; }
 
  private:

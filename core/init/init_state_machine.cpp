@@ -8,6 +8,7 @@ const char* to_string(InitState s) {
   switch (s) {
     case InitState::kWaitingForImu: return "waiting_for_imu";
     case InitState::kStereoBootstrap: return "stereo_bootstrap";
+    case InitState::kPriorBootstrap: return "prior_bootstrap";
     case InitState::kVisualBootstrap: return "visual_bootstrap";
     case InitState::kImuInitialisation: return "imu_initialisation";
     case InitState::kVisualInertialRefinement: return "visual_inertial_refinement";
@@ -21,9 +22,12 @@ bool InitStateMachine::allowed(InitState from, InitState to) {
   using S = InitState;
   if (to == S::kFailed) return from != S::kFailed;
   switch (from) {
-    case S::kWaitingForImu: return to == S::kStereoBootstrap || to == S::kVisualBootstrap;
-    case S::kStereoBootstrap: return to == S::kVisualInertialRefinement || to == S::kWaitingForImu;
-    case S::kVisualBootstrap: return to == S::kImuInitialisation || to == S::kWaitingForImu;
+    case S::kWaitingForImu:
+      return to == S::kStereoBootstrap || to == S::kPriorBootstrap || to == S::kVisualBootstrap;
+    case S::kStereoBootstrap:
+    case S::kPriorBootstrap: return to == S::kVisualInertialRefinement || to == S::kWaitingForImu;
+    case S::kVisualBootstrap:
+      return to == S::kImuInitialisation || to == S::kWaitingForImu || to == S::kPriorBootstrap;
     case S::kImuInitialisation:
       return to == S::kVisualInertialRefinement || to == S::kVisualBootstrap;
     case S::kVisualInertialRefinement: return to == S::kRunning;

@@ -5,6 +5,10 @@
 // Stereo:  kWaitingForImu -> kStereoBootstrap (gravity from the accelerometer, first keyframe's
 //          metric depth from the stereo pair) -> kVisualInertialRefinement (the window refines
 //          velocity, biases and gravity through the IMU factors) -> kRunning.
+// Cross-spectral: the mono path, or, when a frame pair gives enough RGB-TIR priors before the
+//          mono path's IMU initialisation starts, kWaitingForImu | kVisualBootstrap ->
+//          kPriorBootstrap (gravity from the accelerometer, the first keyframe's metric depth from
+//          the priors) -> kVisualInertialRefinement -> kRunning.
 // Mono:    kWaitingForImu -> kVisualBootstrap (up-to-scale visual map from traced points) ->
 //          kImuInitialisation (scale, gravity, velocities, biases from imu::initialize_imu) ->
 //          kVisualInertialRefinement -> kRunning.
@@ -20,6 +24,7 @@ namespace vti::init {
 enum class InitState {
   kWaitingForImu,
   kStereoBootstrap,
+  kPriorBootstrap,
   kVisualBootstrap,
   kImuInitialisation,
   kVisualInertialRefinement,

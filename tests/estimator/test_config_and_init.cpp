@@ -37,6 +37,27 @@ TEST(EstimatorConfig, SensorConfigsChooseCamerasByLabel) {
   EXPECT_EQ(a, b);
 }
 
+// Each ablation extends cross.json and changes one switch: their effective configurations differ
+// from cross's in that key alone (and the name).
+TEST(EstimatorConfig, AblationsDifferFromCrossInOneSwitch) {
+  const auto cross = config::to_json(config::load_file<EstimatorOptions>(kConfigs + "/cross.json"));
+  EXPECT_EQ(cross["sensors"]["cameras"], config::json({"cam0", "cam3"}));
+  EXPECT_TRUE(cross["srw"]["enabled"].get<bool>());
+  EXPECT_TRUE(cross["priors"]["enabled"].get<bool>());
+  EXPECT_TRUE(cross["cross"]["tir_residuals"].get<bool>());
+  const std::vector<std::pair<std::string, std::string>> ablations{
+      {"cross-no-srw", "/srw/enabled"}, {"cross-no-priors", "/priors/enabled"}, {"cross-rgb-only", "/cross/tir_residuals"}};
+  for (const auto& [name, key] : ablations) {
+    SCOPED_TRACE(name);
+    const auto a = config::to_json(config::load_file<EstimatorOptions>(kConfigs + "/" + name + ".json"));
+    EXPECT_EQ(a["name"], name);
+    std::vector<std::string> differing;
+    for (const auto& d : config::json::diff(cross, a))
+      if (d["path"] != "/name") differing.push_back(d["path"].get<std::string>());
+    EXPECT_EQ(differing, std::vector<std::string>{key});
+  }
+}
+
 TEST(EstimatorConfig, UnknownKeyIsAnErrorNamingIt) {
   const std::string path = ::testing::TempDir() + "/bad_estimator.json";
   config::write_json_file(path, {{"window", {{"max_keyframez", 7}}}});

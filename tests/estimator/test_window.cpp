@@ -72,19 +72,35 @@ TEST(SlidingWindow, MarginalisesTheOldestKeyframeOnceTheWindowIsFull) {
   EXPECT_NE(w.window->at(1).preint, nullptr);
 }
 
-/// Solves a full window of 4, marginalises the oldest, shifts every kept keyframe by the same
-/// offset (a direction the IMU factors alone cannot see) and solves again: the kept states
-/// return to the full problem's minimum only if the prior carries what the dropped keyframe
-/// held. Returns the largest position error against that minimum.
-double error_after_marginalising(bool marginalize) {
+/// Marks keyframe index i as a host of metric priors (a point whose prior flag is set).
+void give_prior(ImuWindow& w, size_t i) {
+  MapPoint p;
+  p.rho = 0.2;
+  p.rho_prior = 0.2;
+  p.prior_sigma = 0.01;
+  p.metric_prior = true;
+  w.window->at(i).points.push_back(p);
+}
+
+/// Solves a full window of 4, marginalises one keyframe (the oldest, or with `middle` the second
+/// one, as scale-aware marginalisation does when the oldest hosts priors), shifts every kept
+/// keyframe by the same offset (a direction the IMU factors alone cannot see) and solves again:
+/// the kept states return to the full problem's minimum only if the prior carries what the
+/// dropped keyframe held. Returns the largest position error against that minimum.
+double error_after_marginalising(bool marginalize, bool middle = false) {
   ImuWindow w(3, marginalize);
   for (int id = 0; id < 4; ++id) w.add(id);
   w.solve(6);
   std::vector<SE3> minimum;
-  for (size_t i = 1; i < 4; ++i) minimum.push_back(w.window->at(i).T_w_b());
+  for (size_t i = 0; i < 4; ++i)
+    if (i != (middle ? 1u : 0u)) minimum.push_back(w.window->at(i).T_w_b());
+  if (middle) give_prior(w, 0);
   EXPECT_EQ(w.window->marginalize().size(), 1u);
+  EXPECT_EQ(w.window->at(0).id, middle ? 0 : 1);
   const Vec3 shift(0.2, -0.1, 0.05);
-  for (size_t i = 0; i < 3; ++i) {
+  // The middle case keeps keyframe 0 with its first-state prior, which holds it wherever it is:
+  // only the keyframes after the marginalised one move.
+  for (size_t i = middle ? 1 : 0; i < 3; ++i) {
     Keyframe& kf = w.window->at(i);
     kf.pose = backend::se3_to_block(SE3(kf.T_w_b().rotation(), kf.T_w_b().translation() + shift));
   }
@@ -97,9 +113,50 @@ double error_after_marginalising(bool marginalize) {
 
 TEST(SlidingWindow, MarginalisationPriorKeepsTheFullProblemsMinimum) {
   EXPECT_LT(error_after_marginalising(true), 2e-3);
+  EXPECT_LT(error_after_marginalising(true, true), 2e-3) << "a middle keyframe's prior links its neighbours";
+  EXPECT_GT(error_after_marginalising(false, true), 0.1);
   // The same window that drops the oldest keyframe instead keeps the shift: the check above
   // would catch a prior that lost the dropped keyframe's information.
   EXPECT_GT(error_after_marginalising(false), 0.1);
+}
+
+// Scale-aware marginalisation: while the window holds fewer prior points than
+// window.min_prior_landmarks, the oldest keyframes hosting priors stay (at most
+// max_extra_keyframes of them) and the oldest other keyframe goes; its IMU factor to its
+// successor is then in the prior.
+TEST(SlidingWindow, ScaleAwareMarginalisationKeepsPriorHosts) {
+  ImuWindow w(3);
+  w.o.window.max_extra_keyframes = 2;
+  for (int id = 0; id < 4; ++id) w.add(id);
+  give_prior(w, 0);
+  auto gone = w.window->marginalize();
+  ASSERT_EQ(gone.size(), 1u);
+  EXPECT_EQ(gone[0].t_ns, 400'000'000) << "keyframe 1 left, not keyframe 0";
+  EXPECT_EQ(w.window->at(0).id, 0);
+  EXPECT_EQ(w.window->at(1).id, 2);
+  EXPECT_EQ(w.window->at(1).preint, nullptr) << "the IMU factor 1-2 is in the prior";
+  EXPECT_EQ(w.window->kept_for_priors(), 1);
+  // Two prior hosts at the front: both kept, the next one goes.
+  give_prior(w, 1);
+  w.add(4);
+  gone = w.window->marginalize();
+  ASSERT_EQ(gone.size(), 1u);
+  EXPECT_EQ(w.window->at(0).id, 0);
+  EXPECT_EQ(w.window->at(1).id, 2);
+  EXPECT_EQ(w.window->at(2).id, 4);
+  // More prior hosts than max_extra_keyframes: the oldest goes after all.
+  w.o.window.max_extra_keyframes = 1;
+  w.add(5);
+  gone = w.window->marginalize();
+  EXPECT_EQ(w.window->at(0).id, 0) << "one prior host kept";
+  EXPECT_EQ(w.window->at(1).id, 4) << "the second prior host (2) went once the extra budget was used";
+  // Enough prior points in the window: plain oldest-first.
+  w.o.window.min_prior_landmarks = 1;
+  w.add(6);
+  gone = w.window->marginalize();
+  EXPECT_EQ(w.window->at(0).id, 4);
+  w.solve(2);
+  for (size_t i = 0; i < w.window->size(); ++i) EXPECT_TRUE(w.window->at(i).T_w_b().all_finite());
 }
 
 TEST(SlidingWindow, ActivatedPointsJoinTheirHostUpToItsCap) {

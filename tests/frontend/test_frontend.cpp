@@ -47,6 +47,46 @@ TEST(CoarseTracker, RecoversKnownMotionFromIdentity) {
   EXPECT_GT(r.flow_t, 1.0);
 }
 
+// Two cameras of one rig aligned in one solve (the cross-spectral host and TIR partner): the host's
+// motion comes out right even when the host image carries no texture at all, because the
+// partner, offset by its extrinsic, sees the motion; each stream keeps its own affine brightness.
+TEST(CoarseTracker, PartnerStreamAlignsTheSameBodyMotion) {
+  Pair host;
+  const SE3 T_c0_c1(so3::exp(Vec3(0.01, 0.02, -0.01)), Vec3(0.3, 0.02, 0.0));  // partner pose in the host camera
+  const SE3 T_ref_new(so3::exp(Vec3(0.01, -0.015, 0.02)), Vec3(0.12, -0.05, 0.15));  // host camera motion
+  cv::Mat pdepth;
+  const auto partner_ref = photometric::ImagePyramid::build(host.scene.render(host.K, host.T_w_ref * T_c0_c1, &pdepth));
+  std::vector<DepthPoint> ppoints;
+  photometric::PixelSelectorOptions so;
+  so.target_points = 1200;
+  for (const auto& s : photometric::select_pixels(partner_ref, so))
+    ppoints.push_back({double(s.x), double(s.y), 1.0 / pdepth.at<float>(s.y, s.x)});
+  const SE3 T_w_new = host.T_w_ref * T_ref_new;
+  const auto partner_new = photometric::ImagePyramid::build(host.scene.render(host.K, T_w_new * T_c0_c1) * 0.8 + 20.0);
+  const TrackingReference href(host.ref, host.K, host.points, 5), pref(partner_ref, host.K, ppoints, 5);
+  const PartnerStream ps{&pref, &partner_new, T_c0_c1.inverse()};
+  CoarseTracker tracker;
+  // Host frame textured: both streams agree.
+  const auto host_new = photometric::ImagePyramid::build(host.scene.render(host.K, T_w_new));
+  auto r = tracker.track(href, host_new, ps, SE3(), {0, 0, 0, 0});
+  ASSERT_TRUE(r.success) << "rmse " << r.rmse;
+  EXPECT_EQ(r.streams, 2);
+  SE3 err = r.T_new_ref * T_ref_new;
+  EXPECT_LT(err.translation().norm(), 0.005);
+  EXPECT_LT(so3::angle(err.rotation()) * 180 / M_PI, 0.05);
+  EXPECT_NEAR(std::exp(r.alpha1), 0.8, 0.01);
+  EXPECT_NEAR(r.b1, 20.0, 2.0);
+  EXPECT_NEAR(r.alpha, 0.0, 0.01);
+  // Host frame blank (a dark, saturated or textureless RGB image): the partner alone carries it.
+  const cv::Mat blank(host.K.height, host.K.width, CV_32F, cv::Scalar(128));
+  r = tracker.track(href, photometric::ImagePyramid::build(blank), ps, SE3(), {0, 0, 0, 0});
+  err = r.T_new_ref * T_ref_new;
+  EXPECT_LT(err.translation().norm(), 0.01);
+  EXPECT_LT(so3::angle(err.rotation()) * 180 / M_PI, 0.1);
+  const auto host_only = tracker.track(href, photometric::ImagePyramid::build(blank), SE3(), 0, 0);
+  EXPECT_GT((host_only.T_new_ref * T_ref_new).translation().norm(), 0.05) << "the host stream alone cannot see the motion";
+}
+
 TEST(CoarseTracker, ReportsFailureOnUnrelatedImage) {
   Pair p;
   TrackingReference ref(p.ref, p.K, p.points, 5);

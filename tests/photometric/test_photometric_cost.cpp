@@ -115,6 +115,54 @@ TEST(PhotometricCost, JacobiansMatchNumeric) {
   }
 }
 
+// A reliability weight w_k on pattern pixel k (the estimator's SRW) scales its sqrt gradient
+// weight: the residual inside the Huber threshold becomes sqrt(w_k) * r_k, and the Jacobians stay
+// exact.
+TEST(PhotometricCost, WeightedPatchScalesResidualsAndKeepsExactJacobians) {
+  Fixture f;
+  f.s.huber = 1e6;  // inside the Huber threshold: the weight is a pure sqrt(w) factor
+  const HostPatch plain = make_host_patch(f.host, Vec2(93.3, 77.6), 50.0);
+  HostPatch weighted = plain;
+  const std::array<double, kPatternSize> w{0.2, 1.0, 3.5, 0.0, 0.7, 2.0, 1.3, 0.05};
+  for (int k = 0; k < kPatternSize; ++k) weighted.sqrt_weight[k] *= std::sqrt(w[k]);
+  const PhotometricCost a(plain, f.K, f.K, f.target_view, PoseCase::T_b_c(), PoseCase::T_b_c(), f.s);
+  const PhotometricCost b(weighted, f.K, f.K, f.target_view, PoseCase::T_b_c(), PoseCase::T_b_c(), f.s);
+  PoseCase pc(f);
+  const double* p[5] = {pc.x[0].data(), pc.x[1].data(), pc.x[2].data(), pc.x[3].data(), pc.x[4].data()};
+  double ra[8], rb[8];
+  ASSERT_TRUE(a.Evaluate(p, ra, nullptr));
+  ASSERT_TRUE(b.Evaluate(p, rb, nullptr));
+  int nonzero = 0;
+  for (int k = 0; k < kPatternSize; ++k) {
+    EXPECT_NEAR(rb[k], std::sqrt(w[k]) * ra[k], 1e-9 * (1 + std::abs(ra[k]))) << k;
+    nonzero += std::abs(ra[k]) > 1e-6;
+  }
+  ASSERT_GE(nonzero, 6);
+  // Jacobians of the weighted cost: rho and both affine blocks, numerically.
+  for (int blk : {2, 3, 4}) {
+    const int size = blk == 2 ? 1 : 2;
+    auto f_b = [&](const VectorXd& xb) {
+      auto xs = pc.x;
+      xs[blk] = xb;
+      const double* q[5] = {xs[0].data(), xs[1].data(), xs[2].data(), xs[3].data(), xs[4].data()};
+      VectorXd r(8);
+      b.Evaluate(q, r.data(), nullptr);
+      return r;
+    };
+    Eigen::Matrix<double, 8, Eigen::Dynamic, Eigen::RowMajor> J(8, size);
+    std::vector<Eigen::Matrix<double, 8, 7, Eigen::RowMajor>> Jp(2);
+    Eigen::Matrix<double, 8, 2, Eigen::RowMajor> Jh, Jt;
+    Eigen::Matrix<double, 8, 1> Jr;
+    double* jac[5] = {Jp[0].data(), Jp[1].data(), Jr.data(), Jh.data(), Jt.data()};
+    double r[8];
+    ASSERT_TRUE(b.Evaluate(p, r, jac));
+    const MatrixXd analytic = blk == 2 ? MatrixXd(Jr) : blk == 3 ? MatrixXd(Jh) : MatrixXd(Jt);
+    const MatrixXd numeric = vti::test::numeric_jacobian(f_b, pc.x[blk], 1e-7);
+    EXPECT_TRUE(vti::test::jacobians_match(analytic, numeric, 1e-4, 1e-4)) << "block " << blk;
+    EXPECT_NEAR(analytic(3, 0), 0.0, 1e-12) << "a zero weight removes the pixel";
+  }
+}
+
 TEST(PhotometricCost, TangentJacobiansMatchNumeric) {
   // EvaluateTangent (the window solver's path) against numeric tangent derivatives, and its
   // residuals and non-pose Jacobians against Evaluate.

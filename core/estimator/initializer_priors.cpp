@@ -1,0 +1,44 @@
+// The Initializer's cross-spectral probes: a frame pair whose RGB-TIR matches give enough metric
+// priors becomes the first keyframe at once, as a stereo pair would, instead of waiting for the
+// monocular path's IMU initialisation.
+#include "core/estimator/initializer.hpp"
+
+namespace vti::estimator {
+
+using init::InitState;
+
+ReferencePtr Initializer::prior_probe(const PendingFramePtr& pf, Timestamp t, KeyframeSink& backend) {
+  const InitState s = machine_.state();
+  if (s != InitState::kWaitingForImu && s != InitState::kVisualBootstrap) return nullptr;
+  if (probe_pending_ || !pf->stereo_usable()) return nullptr;
+  if (last_probe_t_ >= 0 && ns_to_sec(t - last_probe_t_) < ctx_.o.init.prior_probe_interval_s) return nullptr;
+  SE3 T_w_b0;
+  Vec3 bg0;
+  std::string why;
+  if (!gravity_start(t, &T_w_b0, &bg0, &why)) return nullptr;
+  last_probe_t_ = t;
+  probe_note_ = why;
+  KeyframeJob job;
+  job.frame = pf;
+  job.T_w_b = T_w_b0;
+  job.bootstrap = true;
+  job.bg = bg0;
+  probe_pending_ = true;
+  backend.clear_bootstrap_result();
+  backend.submit(std::move(job));
+  return check_prior_probe(t, backend);
+}
+
+ReferencePtr Initializer::check_prior_probe(Timestamp t, KeyframeSink& backend) {
+  const BootstrapResult r = backend.bootstrap_result();
+  if (r == BootstrapResult::kNone) return nullptr;  // real time: the backend is still matching
+  probe_pending_ = false;
+  backend.clear_bootstrap_result();
+  if (r != BootstrapResult::kAccepted) return nullptr;
+  vbs_.reset();  // the monocular path is abandoned
+  machine_.transition(InitState::kPriorBootstrap, t, probe_note_);
+  status_->start = StartKind::kPriors;
+  return backend.reference();
+}
+
+}  // namespace vti::estimator
