@@ -106,7 +106,7 @@ void Backend::process(const KeyframeJob& job) {
       // A camera that neither hosts points nor is a stereo target needs no pyramid (the
       // cross-spectral TIR camera with its residuals off: only the matcher reads it).
       if (ctx_.rig.cams[c].hosts_points || ctx_.rig.cams[c].role == CameraRole::kStereoPartner)
-        pc.pyramid = ctx_.rig.cams[c].pyramid(pc.raw);
+        pc.pyramid = ctx_.rig.cams[c].pyramid(pc.raw, pc.window);
       pc.raw.release();
     }
   }
@@ -226,6 +226,12 @@ std::unique_ptr<Keyframe> Backend::make_keyframe(const KeyframeJob& job) const {
     if (imu::covers(slice, prev.t_ns, kf->t_ns)) {
       kf->preint = std::make_shared<imu::Preintegration>(
           imu::preintegrate(slice, prev.t_ns, kf->t_ns, prev.gyro_bias(), prev.accel_bias(), ctx_.rig.noise));
+      if (ns_to_sec(kf->t_ns - prev.t_ns) > ctx_.o.window.imu_gap_s) {
+        kf->preint->inflate_covariance(ctx_.o.window.imu_gap_inflation);
+        ctx_.log->info("keyframe at t={}: {:.2f} s since the previous one (a gap without images): IMU factor "
+                       "covariance x{}", format_seconds(kf->t_ns), ns_to_sec(kf->t_ns - prev.t_ns),
+                       ctx_.o.window.imu_gap_inflation);
+      }
       SE3 T_pred;
       Vec3 v_pred;
       kf->preint->predict(prev.T_w_b(), prev.velocity(), prev.gyro_bias(), prev.accel_bias(), &T_pred, &v_pred);

@@ -18,9 +18,14 @@ const char* to_string(CameraRole r) {
   return "?";
 }
 
-photometric::ImagePyramid CameraStream::pyramid(const cv::Mat& raw) const {
-  const cv::Mat img = photometric::to_intensity(raw, modality, bit_depth, intensity);
+photometric::ImagePyramid CameraStream::pyramid(const cv::Mat& raw, const photometric::IntensityWindow& window) const {
+  const cv::Mat img = photometric::to_intensity(raw, modality, bit_depth, intensity, window);
   return photometric::ImagePyramid::build(undistorter.apply(img));
+}
+
+photometric::IntensityWindow CameraStream::fixed_window(const cv::Mat& raw) const {
+  if (modality != Modality::kThermal || intensity.tir_mapping != "fixed" || raw.depth() != CV_16U) return {};
+  return photometric::thermal_window(raw, bit_depth, intensity);
 }
 
 cv::Mat CameraStream::matching_image(const cv::Mat& raw, thermal::Fieldscale& fieldscale) const {

@@ -36,9 +36,11 @@ struct CameraStream {
   photometric::Undistorter undistorter;
   photometric::IntensityOptions intensity;
 
-  /// The tracking image: RGB grey intensity or TIR counts (photometric::to_intensity),
-  /// undistorted, as a pyramid. Const and thread-safe.
-  photometric::ImagePyramid pyramid(const cv::Mat& raw) const;
+  /// The tracking image: RGB grey intensity or TIR counts (photometric::to_intensity, through
+  /// `window` when it is set), undistorted, as a pyramid. Const and thread-safe.
+  photometric::ImagePyramid pyramid(const cv::Mat& raw, const photometric::IntensityWindow& window = {}) const;
+  /// The stream's fixed TIR window from this frame (unset for RGB or a per-frame mapping).
+  photometric::IntensityWindow fixed_window(const cv::Mat& raw) const;
   /// The matcher's 8-bit image of a raw frame: thermal counts through the stream's Fieldscale
   /// (the caller keeps one per stream: it holds the fields' state), RGB as grey.
   cv::Mat matching_image(const cv::Mat& raw, thermal::Fieldscale& fieldscale) const;

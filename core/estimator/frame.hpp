@@ -8,6 +8,7 @@
 
 #include "core/common/time.hpp"
 #include "core/photometric/image_pyramid.hpp"
+#include "core/photometric/intensity.hpp"
 
 namespace vti::estimator {
 
@@ -26,6 +27,7 @@ struct PreparedCamera {
   /// a keyframe, on the window thread (only keyframes use them), from `raw`.
   photometric::ImagePyramid pyramid;
   cv::Mat raw;  ///< the raw image while its pyramid is still to be built
+  photometric::IntensityWindow window;  ///< the stream's fixed TIR window the pyramid uses (unset: per frame)
   /// The raw image itself, kept for what a keyframe derives from it besides the pyramid (SRW
   /// weights, the matcher's pair); it shares the decoder's buffer.
   cv::Mat source;

@@ -16,7 +16,8 @@ double angle_deg(const SE3& a, const SE3& b) {
 Frontend::Frontend(const StageContext& ctx, EstimatorStatus* status)
     : ctx_(ctx),
       status_(status),
-      repeats_(ctx.rig.cams.size(), RepeatDetector(ctx.o.tracking.freeze_threshold)) {
+      repeats_(ctx.rig.cams.size(), RepeatDetector(ctx.o.tracking.freeze_threshold)),
+      windows_(ctx.rig.cams.size()) {
   if (ctx.rig.traced())
     for (size_t c = 0; c < ctx.rig.cams.size(); ++c)
       if (ctx.rig.cams[c].hosts_points) tracers_.emplace_back(ctx.rig.cams[c], c, ctx.o);
@@ -41,10 +42,12 @@ PendingFramePtr Frontend::preprocess(const FrameSet& fs) {
     }
     pc.valid = true;
     pc.source = raw;
+    if (!windows_[c].set()) windows_[c] = ctx_.rig.cams[c].fixed_window(raw);
+    pc.window = windows_[c];
     // Tracking needs the host camera, tracing every hosting camera; a stereo partner's pyramid is
     // for keyframes only (half the work per stereo frame).
     if (c == 0 || (ctx_.rig.traced() && ctx_.rig.cams[c].hosts_points))
-      pc.pyramid = ctx_.rig.cams[c].pyramid(raw);
+      pc.pyramid = ctx_.rig.cams[c].pyramid(raw, pc.window);
     else
       pc.raw = raw;
   }

@@ -60,6 +60,7 @@ class Frontend {
   const StageContext ctx_;
   EstimatorStatus* status_;
   std::vector<RepeatDetector> repeats_;
+  std::vector<photometric::IntensityWindow> windows_;  ///< per stream: the fixed TIR window, once set
   std::vector<ImmatureTracer> tracers_;  ///< traced rigs (mono, cross-spectral): one per hosting camera
 
   Timestamp first_frame_t_ = -1;

@@ -153,6 +153,12 @@ struct WindowOptions {
   /// are kept and the oldest other keyframe leaves instead. 0 = off.
   int min_prior_landmarks = 20;
   int max_extra_keyframes = 2;
+  /// An IMU factor spanning more than imu_gap_s (a stream without images: a thermal NUC, a
+  /// dropout) has its covariance scaled by imu_gap_inflation, so that the keyframes after the gap
+  /// re-anchor the motion instead of the accelerometer bias absorbing the coasting error. Off
+  /// (1) by default: on quick NIGHT-OUT stereo-tir, x100 still ends TF (docs/estimator.md).
+  double imu_gap_s = 1.0;
+  double imu_gap_inflation = 1.0;
   backend::MarginalizationOptions marginalization;
   backend::StatePriorSigmas first_state_prior;
   template <class V>
@@ -171,6 +177,8 @@ struct WindowOptions {
     v.field("marginalize", marginalize, "keep the marginalisation prior (off: drop old keyframes)");
     v.field("min_prior_landmarks", min_prior_landmarks, "keep prior-hosting keyframes while fewer prior points are in the window (0 = off)", 0, 100000);
     v.field("max_extra_keyframes", max_extra_keyframes, "prior-hosting keyframes kept out of marginalisation order at most", 0, 20);
+    v.field("imu_gap_s", imu_gap_s, "an IMU factor longer than this spans a gap without images [s]", 0.01, 1000.0);
+    v.field("imu_gap_inflation", imu_gap_inflation, "covariance factor of an IMU factor over a gap (1 = none)", 1.0, 1e12);
     v.section("marginalization", marginalization, "Schur-complement prior");
     v.section("first_state_prior", first_state_prior, "prior on the first keyframe (gauge, biases)");
   }

@@ -90,8 +90,13 @@ class Preintegration {
   const Mat3& J_v_ba() const { return J_v_ba_; }
   const Mat3& J_p_bg() const { return J_p_bg_; }
   const Mat3& J_p_ba() const { return J_p_ba_; }
-  /// Covariance of [dphi, dv, dp] from the white measurement noise (not the bias random walk).
-  const Mat9& covariance() const { return cov_; }
+  /// Covariance of [dphi, dv, dp] from the white measurement noise (not the bias random walk),
+  /// times the inflation factor.
+  Mat9 covariance() const { return cov_scale_ * cov_; }
+  /// Scales the covariance by f (kept through repropagation): an interval whose IMU factor must
+  /// count for less than its white noise says, such as a long gap without images.
+  void inflate_covariance(double f) { cov_scale_ *= f; }
+  double covariance_scale() const { return cov_scale_; }
   const Vec3& bg_lin() const { return bg_lin_; }
   const Vec3& ba_lin() const { return ba_lin_; }
   const ImuNoise& noise() const { return noise_; }
@@ -120,6 +125,7 @@ class Preintegration {
   Vec3 dv_, dp_;
   Mat3 J_R_bg_, J_v_bg_, J_v_ba_, J_p_bg_, J_p_ba_;
   Mat9 cov_;
+  double cov_scale_ = 1.0;
 };
 
 /// Preintegrates [t0, t1] from a time-ordered sample stream. Samples at t0 and t1 are linearly

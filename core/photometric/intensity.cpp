@@ -25,7 +25,25 @@ double percentile_u16(const cv::Mat& img, double pct, int bit_depth) {
   return bins - 1;
 }
 
-cv::Mat to_intensity(const cv::Mat& raw, Modality modality, int bit_depth, const IntensityOptions& o) {
+namespace {
+// Masked to the sensor's bit depth (FLIR Mono16 carries flags in the top bits).
+cv::Mat masked_counts(const cv::Mat& raw, int bit_depth) {
+  if (bit_depth >= 16) return raw;
+  cv::Mat counts;
+  cv::bitwise_and(raw, cv::Scalar((1 << bit_depth) - 1), counts);
+  return counts;
+}
+
+IntensityWindow stretch(const cv::Mat& counts, int bit_depth, const IntensityOptions& o) {
+  const double lo = percentile_u16(counts, o.tir_low_percentile, bit_depth);
+  double hi = percentile_u16(counts, o.tir_high_percentile, bit_depth);
+  hi = std::max(hi, lo + o.tir_min_span);
+  return {lo, 255.0 / (hi - lo)};
+}
+}  // namespace
+
+cv::Mat to_intensity(const cv::Mat& raw, Modality modality, int bit_depth, const IntensityOptions& o,
+                     const IntensityWindow& window) {
   require(!raw.empty(), "to_intensity: empty image");
   cv::Mat out;
   if (raw.depth() == CV_8U) {
@@ -42,15 +60,15 @@ cv::Mat to_intensity(const cv::Mat& raw, Modality modality, int bit_depth, const
     raw.convertTo(out, CV_32F, 255.0 / ((1 << bit_depth) - 1));
     return out;
   }
-  // Mask to the sensor's bit depth (FLIR Mono16 carries flags in the top bits).
-  cv::Mat counts = raw;
-  if (bit_depth < 16) cv::bitwise_and(raw, cv::Scalar((1 << bit_depth) - 1), counts);
-  const double lo = percentile_u16(counts, o.tir_low_percentile, bit_depth);
-  double hi = percentile_u16(counts, o.tir_high_percentile, bit_depth);
-  hi = std::max(hi, lo + o.tir_min_span);
-  const double scale = 255.0 / (hi - lo);
-  counts.convertTo(out, CV_32F, scale, -lo * scale);
+  const cv::Mat counts = masked_counts(raw, bit_depth);
+  const IntensityWindow w = window.set() ? window : stretch(counts, bit_depth, o);
+  counts.convertTo(out, CV_32F, w.scale, -w.lo * w.scale);
   return out;
+}
+
+IntensityWindow thermal_window(const cv::Mat& raw, int bit_depth, const IntensityOptions& o) {
+  require(raw.depth() == CV_16U && raw.channels() == 1, "thermal_window: expected a 16-bit single-channel image");
+  return stretch(masked_counts(raw, bit_depth), bit_depth, o);
 }
 
 }  // namespace vti::photometric

@@ -71,6 +71,21 @@ TEST(CameraStream, TrackingPyramidUndistortsTheStreamsIntensity) {
   EXPECT_NEAR(pyr.image(0).at<float>(128, 160), 90.0, 1e-3);
 }
 
+TEST(CameraStream, FixedWindowOnlyForThermalStreamsThatAskForIt) {
+  const Rig rgb = rig_of({"cam0"});
+  Rig tir = rig_of({"cam2"});
+  cv::Mat counts(64, 80, CV_16UC1);
+  cv::randu(counts, 7000, 9000);
+  EXPECT_FALSE(rgb.cams[0].fixed_window(cv::Mat(64, 80, CV_8UC1, cv::Scalar(5))).set());
+  ASSERT_TRUE(tir.cams[0].fixed_window(counts).set());
+  // The pyramid through the window maps counts linearly: lo -> 0.
+  const auto w = tir.cams[0].fixed_window(counts);
+  cv::Mat flat(64, 80, CV_16UC1, cv::Scalar(w.lo));
+  EXPECT_NEAR(tir.cams[0].pyramid(flat, w).image(0).at<float>(10, 10), 0.0, 1e-3);
+  tir.cams[0].intensity.tir_mapping = "per-frame";
+  EXPECT_FALSE(tir.cams[0].fixed_window(counts).set());
+}
+
 TEST(CameraStream, MatchingImageIsFieldscaledForTirAndGreyForRgb) {
   const Rig rig = rig_of({"cam0"});
   const Rig tir = rig_of({"cam2"});

@@ -48,6 +48,25 @@ TEST(Intensity, ThermalStretchUsesPercentiles) {
   EXPECT_GT(hi, 1000.0);                                  // the outlier stays an outlier, not clipped
 }
 
+// A hot object entering the view shifts the per-frame stretch of every other pixel; a window
+// fixed from the stream's first frame keeps a surface's counts at one intensity.
+TEST(Intensity, FixedThermalWindowKeepsBrightnessConstant) {
+  cv::Mat first(100, 100, CV_16UC1), second;
+  for (int i = 0; i < 10000; ++i) first.at<uint16_t>(i / 100, i % 100) = static_cast<uint16_t>(7000 + i / 20);
+  second = first.clone();
+  second(cv::Rect(0, 0, 100, 30)).setTo(9000);  // a warm engine fills 30 % of the frame
+  IntensityOptions o;
+  const IntensityWindow w = thermal_window(first, 14, o);
+  ASSERT_TRUE(w.set());
+  const float fixed_a = to_intensity(first, Modality::kThermal, 14, o, w).at<float>(80, 50);
+  const float fixed_b = to_intensity(second, Modality::kThermal, 14, o, w).at<float>(80, 50);
+  EXPECT_EQ(fixed_a, fixed_b);
+  EXPECT_GT(to_intensity(second, Modality::kThermal, 14, o, w).at<float>(10, 10), 300.0f) << "not clipped";
+  const float stretched_a = to_intensity(first, Modality::kThermal, 14, o).at<float>(80, 50);
+  const float stretched_b = to_intensity(second, Modality::kThermal, 14, o).at<float>(80, 50);
+  EXPECT_GT(std::abs(stretched_a - stretched_b), 20.0f) << "the per-frame stretch moves the background";
+}
+
 TEST(Intensity, RealThermalFrameGetsUsableRange) {
   VTI_REQUIRE_SHARED_DATA(path, "thermal_raw/fieldscale/thermal_14bit.png");
   const cv::Mat raw = io::read_image(path);
