@@ -28,6 +28,9 @@ struct Radiometry {
     const double e = std::exp(B / t_k);
     return R * B * e / (t_k * t_k * (e - F) * (e - F));
   }
+  /// The same model in FLIR's form (R1 = R, R2 = 1), as the calibration states it: TirSensor's
+  /// counts are signal + O before gain, offset patterns and noise.
+  PlanckRadiometry planck() const { return {R, 1.0, B, F, O}; }
 };
 
 class CameraRenderer {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "sequences/render.hpp"
+
 namespace vti::sequences {
 
 namespace {
@@ -29,6 +31,7 @@ CameraCalibration camera(const std::string& label, Modality modality, const Vec3
     m.cx = 318.2 + (label == "cam3" ? 1.4 : 0.0), m.cy = 257.3 + (label == "cam3" ? -0.9 : 0.0);
     m.distortion = Distortion::kEquidistant;
     m.coeffs = {0.021, -0.004, 0.0, 0.0};
+    c.radiometric = Radiometry{}.planck();
   }
   c.model = image_scale == 1.0 ? m : m.scaled(image_scale);
   c.model.width = static_cast<int>(std::lround(m.width * image_scale));

@@ -90,7 +90,13 @@ void scatter_lower(const std::vector<int>& idx, const Eigen::MatrixXd& M, const 
 }
 }  // namespace
 
+double MarginalizationInfo::point_information(const double* block) const {
+  const auto it = point_information_.find(block);
+  return it == point_information_.end() ? 0.0 : it->second;
+}
+
 bool MarginalizationInfo::marginalize(const std::vector<double*>& drop) {
+  point_information_.clear();
   // Every block the residuals touch, numbered in order of first appearance.
   std::unordered_map<double*, int> index;
   std::vector<double*> ptr;
@@ -291,6 +297,8 @@ bool MarginalizationInfo::marginalize(const std::vector<double*>& drop) {
     const Eigen::MatrixXd K = W * inv;
     scatter_lower(rows, K * W.transpose(), K * s.g, -1.0, &H, &g);
   }
+  for (size_t k = 0; k < s1.size(); ++k)
+    if (s1[k].H.rows() == 1) point_information_[ptr[stage1[k]]] = s1[k].H(0, 0);
   H.triangularView<Eigen::StrictlyUpper>() = H.transpose();
   // Stage 2: dense elimination of the remaining dropped blocks.
   if (m2 > 0) {

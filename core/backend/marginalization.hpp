@@ -81,6 +81,9 @@ class MarginalizationInfo {
   int rank() const { return static_cast<int>(J_lin_.rows()); }
   /// Sum of squared residuals of the added blocks at x_lin (unrobustified), before marginalising.
   double cost_at_linearization() const { return cost_lin_; }
+  /// H of a dropped 1-d block eliminated on its own (a point's inverse depth) at x_lin, with every
+  /// other block held: its information given the keyframe states. 0 when marginalize() had none.
+  double point_information(const double* block) const;
 
  private:
   friend class MarginalizationFactor;
@@ -106,6 +109,7 @@ class MarginalizationInfo {
   Eigen::MatrixXd J_lin_;  ///< rank x tangent_dim
   Eigen::VectorXd r_lin_;
   double cost_lin_ = 0;
+  std::unordered_map<const double*, double> point_information_;
 };
 
 /// The linear prior produced by MarginalizationInfo. Its parameters are the kept blocks (ambient

@@ -1,7 +1,7 @@
 # The Estimator facade, its stages (frontend, backend, initializer), the sliding window and
 # run_sequence (the `vti run` library).
 vti_add_library(vti_estimator
-  SOURCES camera_stream.cpp imu_buffer.cpp window.cpp window_mono.cpp health.cpp backend.cpp backend_points.cpp
+  SOURCES camera_stream.cpp imu_buffer.cpp window.cpp window_mono.cpp window_export.cpp health.cpp backend.cpp backend_points.cpp backend_export.cpp
     immature_tracer.cpp frontend.cpp initializer.cpp initializer_mono.cpp estimator.cpp frame_prefetcher.cpp
     run_sequence.cpp
   DEPS vti_frontend vti_backend vti_init vti_imu vti_photometric vti_thermal vti_io vti_config vti_common Ceres::ceres)

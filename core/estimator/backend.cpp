@@ -152,6 +152,7 @@ void Backend::process(const KeyframeJob& job) {
   auto gone = window_.marginalize();
   marg_timer.reset();
   marginalised_.insert(marginalised_.end(), gone.begin(), gone.end());
+  collect_exported_points();
   publish(new_immature);
   if (job.bootstrap) bootstrap_result_ = BootstrapResult::kAccepted;
 }

@@ -71,6 +71,9 @@ class Backend final : public KeyframeSink {
   int keyframes() const { return next_kf_id_; }
   /// After wait_idle(): every keyframe pose, marginalised ones included, in time order.
   std::vector<StampedPose> keyframe_poses() const;
+  /// After wait_idle(): the map's points (backend_export.cpp), marginalised ones and the window's
+  /// remaining ones; the gathered points are handed over (a second call returns only new ones).
+  std::vector<io::MapPointRecord> take_points();
 
  private:
   void loop();
@@ -88,6 +91,8 @@ class Backend final : public KeyframeSink {
   /// Mono: tries the IMU initialisation on the window's visual keyframes.
   void try_imu_init();
   void publish(std::shared_ptr<std::vector<frontend::ImmaturePoint>> new_immature);
+  /// Moves the window's exported points into points_ (metric ones only).
+  void collect_exported_points();
 
 
   const StageContext ctx_;
@@ -96,6 +101,7 @@ class Backend final : public KeyframeSink {
   SlidingWindow window_;
   HealthMonitor health_;
   std::vector<StampedPose> marginalised_;
+  std::vector<io::MapPointRecord> points_;  ///< the map export, in the order points left the window
   double metric_scale_ = 1.0;
   Mat3 metric_R_w_v_ = Mat3::Identity();
   int imu_init_attempts_ = 0;

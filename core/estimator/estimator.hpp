@@ -36,6 +36,9 @@ class Estimator {
   FrameEstimate add_frame(const FrameSet& frames);
   /// Waits for the backend, then returns every keyframe pose (marginalised ones included).
   std::vector<StampedPose> finish();
+  /// After finish(): the map's points (io/map_points.hpp); empty for a mono run that never became
+  /// metric.
+  std::vector<io::MapPointRecord> take_points() { return backend_->take_points(); }
   EstimatorStatus status() const;
   const Rig& rig() const { return rig_; }
 

@@ -26,6 +26,8 @@ struct PreparedCamera {
   /// a keyframe, on the window thread (only keyframes use them), from `raw`.
   photometric::ImagePyramid pyramid;
   cv::Mat raw;  ///< the raw image while its pyramid is still to be built
+  /// The raw image itself (shared, not copied): the map export samples its points' host pixels.
+  cv::Mat source;
   bool pyramid_pending() const { return valid && !raw.empty(); }
 };
 

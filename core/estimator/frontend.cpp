@@ -37,6 +37,7 @@ PendingFramePtr Frontend::preprocess(const FrameSet& fs) {
       continue;
     }
     pc.valid = true;
+    pc.source = raw;
     // Tracking needs the host camera only; the others are for keyframes (half the work per
     // stereo frame).
     if (c == 0)

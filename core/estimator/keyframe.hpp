@@ -15,6 +15,7 @@ namespace vti::estimator {
 /// An active point: hosted in camera 0 of its keyframe, inverse depth rho (1/z, host camera).
 struct MapPoint {
   photometric::HostPatch patch;
+  int cam = 0;                  ///< index into rig.cams of the camera hosting the point
   double rho = 0;               ///< a Ceres parameter block (1 double)
   bool from_stereo = false;     ///< depth initialised from the static stereo pair
   int good_residuals = 0;       ///< residuals kept after the last solve

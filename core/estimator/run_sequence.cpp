@@ -54,6 +54,7 @@ FrameIndex index_frames(const io::Dataset& ds, const std::vector<std::string>& l
 struct Replay {
   Trajectory traj;
   std::vector<StampedPose> keyframes;
+  std::vector<io::MapPointRecord> points;
   EstimatorStatus status;
   std::string crash;  ///< the exception that stopped the estimator, if any
   int frames = 0;
@@ -138,6 +139,7 @@ Replay replay(const io::Dataset& ds, const FrameIndex& idx, const EstimatorOptio
     log.error("estimator crashed: {}", out.crash);
   }
   out.keyframes = est.finish();
+  if (out.crash.empty()) out.points = est.take_points();
   out.status = est.status();
   bar.finish();
   return out;
@@ -225,6 +227,7 @@ RunSummary run_sequence(const RunOptions& ro) {
   const fs::path out(ro.out_dir);
   io::write_tum((out / "trajectory.tum").string(), r.traj);
   io::write_tum((out / "keyframes.tum").string(), r.keyframes);
+  io::write_map_points_ply((out / "points.ply").string(), r.points);
   config::write_json_file((out / "status.json").string(), status_json(sum, r.status, seq_name, opts.name));
   sum.stats = stats_json(sum, lat, ro.mode);
   config::write_json_file((out / "stats.json").string(), sum.stats);

@@ -267,6 +267,7 @@ std::vector<StampedPose> SlidingWindow::marginalize() {
   std::vector<StampedPose> out;
   while (static_cast<int>(kfs_.size()) > o_.window.max_keyframes) {
     Keyframe& old = *kfs_[0];
+    bool exported = false;  // map export
     if (o_.window.marginalize && kfs_.size() > 1) {
       backend::SchurLmProblem problem;
       std::vector<std::unique_ptr<ceres::CostFunction>> costs;
@@ -289,7 +290,10 @@ std::vector<StampedPose> SlidingWindow::marginalize() {
         marg_blocks_.clear();
       }
       marg_factor_ = std::move(next);
+      export_points(old, &info);
+      exported = true;
     }
+    if (!exported) export_points(old, nullptr);
     out.push_back({old.t_ns, old.T_w_b()});
     kfs_.erase(kfs_.begin());
     kfs_[0]->preint.reset();

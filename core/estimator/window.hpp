@@ -17,6 +17,7 @@
 #include "core/estimator/camera_stream.hpp"
 #include "core/frontend/coarse_tracker.hpp"
 #include "core/imu/imu_initializer.hpp"
+#include "core/io/map_points.hpp"
 #include "core/io/trajectory.hpp"
 
 namespace vti::estimator {
@@ -73,7 +74,17 @@ class SlidingWindow {
   /// marginalisation prior and the depth priors, and switches the IMU factors on.
   void apply_metric(const imu::ImuInitResult& r);
 
+  // Map export (window_export.cpp): every live point leaves the window as a record when its host
+  // keyframe is marginalised, and the rest when the run ends.
+  /// The records gathered since the last call.
+  std::vector<io::MapPointRecord> take_exported_points() { return std::move(exported_); }
+  /// Exports the points of every keyframe still in the window, their inverse-depth variance from
+  /// the final window's Hessian; the window itself is left as it was.
+  void export_remaining();
+
  private:
+  /// Appends kf's live points; `info` (may be null) holds their Hessian.
+  void export_points(const Keyframe& kf, const backend::MarginalizationInfo* info);
   struct Residual {
     enum class Kind { kPhoto, kStereo } kind;
     size_t host, target;  // keyframe indices (target == host for stereo)
@@ -98,6 +109,7 @@ class SlidingWindow {
   bool imu_enabled_ = true;
   std::unique_ptr<backend::MarginalizationFactor> marg_factor_;
   std::vector<double*> marg_blocks_;
+  std::vector<io::MapPointRecord> exported_;
 };
 
 }  // namespace vti::estimator

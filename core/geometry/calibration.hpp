@@ -1,12 +1,14 @@
 #pragma once
 // The rig calibration: cameras with their extrinsics in the body frame, and the IMU noise model.
 // The body frame is the IMU frame (as in Kalibr, OpenVINS, Basalt).
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/common/error.hpp"
 #include "core/geometry/camera.hpp"
 #include "core/geometry/lie.hpp"
+#include "core/geometry/radiometry.hpp"
 
 namespace vti {
 
@@ -20,6 +22,8 @@ struct CameraCalibration {
   int bit_depth = 8;          ///< 8 for RGB, 14 for TIR counts stored in 16-bit PNG
   double rate_hz = 25.0;
   int64_t time_offset_ns = 0; ///< t_imu = t_cam + time_offset_ns (Kalibr timeshift_cam_imu)
+  /// TIR only: counts -> apparent temperature; absent = the camera's counts are uncalibrated.
+  std::optional<PlanckRadiometry> radiometric;
 };
 
 struct ImuCalibration {

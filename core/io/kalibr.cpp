@@ -131,7 +131,21 @@ void read_intrinsics(const Doc& d, const YAML::Node& cam, const std::string& lab
   }
 }
 
-// Our two extension keys (modality, bit_depth) plus rate_hz; all optional.
+// FLIR's Planck constants of a TIR camera: radiometric {R1, R2, B, F, O}, each required.
+PlanckRadiometry read_radiometric(const Doc& d, const YAML::Node& n, const std::string& path,
+                                  const CameraCalibration& c) {
+  if (c.modality != Modality::kThermal) d.fail("only a TIR camera (modality: tir) has a radiometric block", path);
+  PlanckRadiometry r;
+  r.R1 = d.number(d.child(n, "R1", path), path + ".R1");
+  r.R2 = d.number(d.child(n, "R2", path), path + ".R2");
+  r.B = d.number(d.child(n, "B", path), path + ".B");
+  r.F = d.number(d.child(n, "F", path), path + ".F");
+  r.O = d.number(d.child(n, "O", path), path + ".O");
+  if (!r.valid()) d.fail("R1, R2 and B must be positive", path);
+  return r;
+}
+
+// Our extension keys (modality, bit_depth, rate_hz, radiometric); all optional.
 void read_extensions(const Doc& d, const YAML::Node& cam, const std::string& label, CameraCalibration* c) {
   auto key = [&](const std::string& k) { return key_path(label, k); };
   if (d.has(cam, "modality")) {
@@ -153,6 +167,7 @@ void read_extensions(const Doc& d, const YAML::Node& cam, const std::string& lab
     c->rate_hz = d.number(cam["rate_hz"], key("rate_hz"));
     if (c->rate_hz <= 0) d.fail("rate must be positive", key("rate_hz"));
   }
+  if (d.has(cam, "radiometric")) c->radiometric = read_radiometric(d, cam["radiometric"], key("radiometric"), *c);
 }
 
 int camera_index(const std::string& key) {
@@ -278,6 +293,14 @@ void write_kalibr(const std::string& camchain_path, const std::string& imu_path,
     cams << YAML::Key << "modality" << YAML::Value << (c.modality == Modality::kThermal ? "tir" : "rgb");
     cams << YAML::Key << "bit_depth" << YAML::Value << c.bit_depth;
     cams << YAML::Key << "rate_hz" << YAML::Value << num(c.rate_hz);
+    if (c.radiometric) {
+      const PlanckRadiometry& r = *c.radiometric;
+      cams << YAML::Key << "radiometric" << YAML::Value << YAML::Flow << YAML::BeginMap;
+      for (const auto& [name, value] :
+           {std::pair<const char*, double>{"R1", r.R1}, {"R2", r.R2}, {"B", r.B}, {"F", r.F}, {"O", r.O}})
+        cams << YAML::Key << name << YAML::Value << num(value);
+      cams << YAML::EndMap;
+    }
     cams << YAML::EndMap;
   }
   cams << YAML::EndMap;

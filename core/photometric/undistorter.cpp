@@ -6,6 +6,7 @@ namespace vti::photometric {
 
 Undistorter::Undistorter(const CameraModel& cam) {
   pinhole_ = cam;
+  distorted_ = cam;
   pinhole_.distortion = Distortion::kNone;
   pinhole_.coeffs = {0, 0, 0, 0};
   identity_ = cam.distortion == Distortion::kNone;
@@ -19,6 +20,13 @@ Undistorter::Undistorter(const CameraModel& cam) {
       map_x_.at<float>(y, x) = static_cast<float>(cam.fx * xd.x() + cam.cx);
       map_y_.at<float>(y, x) = static_cast<float>(cam.fy * xd.y() + cam.cy);
     }
+}
+
+Vec2 Undistorter::distorted_pixel(const Vec2& uv) const {
+  if (identity_) return uv;
+  const auto& c = distorted_;
+  const Vec2 xd = c.distort(Vec2((uv.x() - c.cx) / c.fx, (uv.y() - c.cy) / c.fy));
+  return Vec2(c.fx * xd.x() + c.cx, c.fy * xd.y() + c.cy);
 }
 
 cv::Mat Undistorter::apply(const cv::Mat& img) const {

@@ -15,9 +15,11 @@ class Undistorter {
   cv::Mat apply(const cv::Mat& img_f32) const;
   /// The pinhole model of the output images.
   const CameraModel& pinhole() const { return pinhole_; }
+  /// The raw (distorted) image position of a pinhole pixel: where apply() samples it.
+  Vec2 distorted_pixel(const Vec2& uv) const;
 
  private:
-  CameraModel pinhole_;
+  CameraModel pinhole_, distorted_;
   cv::Mat map_x_, map_y_;
   bool identity_ = true;
 };

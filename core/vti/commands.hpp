@@ -21,5 +21,6 @@ void add_match_eval_command(CLI::App& app, Action* action);  // matching
 void add_bench_command(CLI::App& app, Action* action);       // benchmark harness
 void add_baseline_command(CLI::App& app, Action* action);    // baseline adapters
 void add_oracle_command(CLI::App& app, Action* action);      // estimator diagnostics
+void add_map_command(CLI::App& app, Action* action);         // eval/map: the 3D map of a run
 
 }  // namespace vti::cli

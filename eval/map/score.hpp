@@ -1,0 +1,37 @@
+#pragma once
+// The map against the sequence's truth. Each exported point is taken into the ground-truth world
+// through its host's ground-truth pose (the point as its host camera saw it, so trajectory drift
+// does not enter), then into the nearest-in-time ground-truth depth image of its host camera:
+// the distance from the point to the surface along that camera's ray through it. For TIR points
+// with temperatures, the error against the generator's surface (surface_truth.hpp).
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "core/io/dataset.hpp"
+#include "eval/map/map_data.hpp"
+#include "eval/map/surface_truth.hpp"
+
+namespace vti::map {
+
+struct ScoreOptions {
+  Timestamp max_depth_gap_ns = 120'000'000;  ///< a point's host and its depth image at most this apart
+  double scene_match_m = 0.02;  ///< the rebuilt scene reproduces the depth image within this, or no temperature truth
+};
+
+struct PointScore {
+  double distance_m = 0;  ///< signed along the ray: > 0 behind the surface
+  bool has_temperature = false;
+  double temperature_error_k = 0;  ///< map minus the surface's temperature
+  double apparent_error_k = 0;     ///< map minus the apparent (emission + reflection) temperature
+};
+
+/// Scores every point that ground truth covers; `truth` may be null (no temperature scoring).
+/// The JSON holds the counts and median, P90 (of |.|) and signed median of each error.
+nlohmann::json score_points(const RunData& run, const io::Dataset& ds, const GroundTruth& gt,
+                            const SurfaceTruth* truth, const ScoreOptions& options = {},
+                            std::vector<PointScore>* per_point = nullptr);
+
+/// Median, 90th percentile and signed median of a list of signed errors (the JSON block above).
+nlohmann::json error_summary(const std::vector<double>& signed_errors);
+
+}  // namespace vti::map
