@@ -7,6 +7,7 @@
 #include <map>
 
 #include "eval/bench/landscapes.hpp"
+#include "eval/bench/maps.hpp"
 #include "eval/bench/process.hpp"
 #include "eval/results.hpp"
 #include "eval/bench/sequence_cache.hpp"
@@ -74,6 +75,7 @@ BenchSummary run_benchmark(const BenchOptions& o, Logger& log) {
 
   if (!o.tables) return summary;
   const fs::path results = fs::absolute(fs::path(o.results_root) / o.profile);
+  render_maps(vti, jobs, results.string(), log);
   summary.tables_dir = (results / "tables").string();
   fs::create_directories(summary.tables_dir);
   const std::string tables_log = (results / "tables.log").string();

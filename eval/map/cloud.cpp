@@ -9,6 +9,8 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include <array>
+#include <cmath>
 #include <filesystem>
 
 #include "core/common/error.hpp"
@@ -77,8 +79,30 @@ std::vector<ColouredPoint> filter_cloud(const std::vector<ColouredPoint>& in, co
   pcl::VoxelGrid<ThermalPoint> vg;
   vg.setInputCloud(c);
   vg.setLeafSize(static_cast<float>(o.voxel_m), static_cast<float>(o.voxel_m), static_cast<float>(o.voxel_m));
+  vg.setSaveLeafLayout(true);
   vg.filter(*voxel);
   n->after_voxel = voxel->size();
+  // PCL averages x y z (and packed rgb) per voxel, but leaves our own fields unset: each voxel's
+  // temperature, counts, colour and colour flag are the means of its points, taken here.
+  std::vector<std::array<double, 7>> sum(voxel->size(), std::array<double, 7>{});
+  for (const auto& q : *c) {
+    const int k = vg.getCentroidIndex(q);
+    if (k < 0 || static_cast<size_t>(k) >= sum.size()) continue;
+    auto& s = sum[static_cast<size_t>(k)];
+    const double v[7] = {q.temperature, q.intensity, double(q.r), double(q.g), double(q.b), double(q.a), 1.0};
+    for (int i = 0; i < 7; ++i) s[i] += v[i];
+  }
+  for (size_t k = 0; k < voxel->size(); ++k) {
+    const auto& s = sum[k];
+    if (s[6] == 0) continue;
+    auto& q = (*voxel)[k];
+    q.temperature = static_cast<float>(s[0] / s[6]);
+    q.intensity = static_cast<float>(s[1] / s[6]);
+    q.r = static_cast<uint8_t>(std::lround(s[2] / s[6]));
+    q.g = static_cast<uint8_t>(std::lround(s[3] / s[6]));
+    q.b = static_cast<uint8_t>(std::lround(s[4] / s[6]));
+    q.a = static_cast<uint8_t>(std::lround(s[5] / s[6]));
+  }
   Cloud::Ptr kept(new Cloud);
   if (static_cast<int>(voxel->size()) > o.outlier_neighbours) {
     pcl::StatisticalOutlierRemoval<ThermalPoint> sor;

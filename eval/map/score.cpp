@@ -15,15 +15,27 @@ double quantile_of(std::vector<double> v, double q) {
   return v[k];
 }
 
-const io::ImageRecord* nearest(const std::vector<io::ImageRecord>& frames, Timestamp t) {
+const ImageRecord* nearest(const std::vector<ImageRecord>& frames, Timestamp t) {
   auto it = std::lower_bound(frames.begin(), frames.end(), t,
-                             [](const io::ImageRecord& r, Timestamp v) { return r.t_ns < v; });
-  const io::ImageRecord* best = nullptr;
+                             [](const ImageRecord& r, Timestamp v) { return r.t_ns < v; });
+  const ImageRecord* best = nullptr;
   if (it != frames.end()) best = &*it;
   if (it != frames.begin() && (!best || t - (it - 1)->t_ns < best->t_ns - t)) best = &*(it - 1);
   return best;
 }
 }  // namespace
+
+std::optional<double> ray_distance(const CameraCalibration& cam, const SE3& T_cd_w, const cv::Mat& depth,
+                                   const Vec3& p_w, Vec2* uv_out) {
+  const Vec3 p_cd = T_cd_w * p_w;
+  Vec2 uv;
+  if (p_cd.z() < 0.05 || !cam.model.project(p_cd, &uv) || !cam.model.in_image(uv)) return std::nullopt;
+  if (uv_out) *uv_out = uv;
+  const float z = depth.at<float>(static_cast<int>(std::lround(uv.y())), static_cast<int>(std::lround(uv.x())));
+  if (!(z > 0)) return std::nullopt;
+  // The surface point on the ray is p_cd * z / p_cd.z; the distance scales with the ray's length.
+  return p_cd.norm() * (p_cd.z() - z) / p_cd.z();
+}
 
 nlohmann::json error_summary(const std::vector<double>& e) {
   nlohmann::json j = {{"count", e.size()}};
@@ -40,13 +52,13 @@ nlohmann::json score_points(const RunData& run, const io::Dataset& ds, const Gro
                             const ScoreOptions& o, std::vector<PointScore>* per_point) {
   // Points grouped by the depth image they are scored in, so that each image is read once.
   std::map<std::pair<std::string, Timestamp>, std::vector<size_t>> by_image;
-  std::map<std::string, std::vector<io::ImageRecord>> depth_frames;
+  std::map<std::string, std::vector<ImageRecord>> depth_frames;
   size_t uncovered = 0;
   for (size_t i = 0; i < run.points.size(); ++i) {
     const auto& r = run.points[i];
     const std::string label = "cam" + std::to_string(r.camera);
     if (!depth_frames.count(label)) depth_frames[label] = ds.depth_frames(label);
-    const io::ImageRecord* f = gt.covers(r.t_ns) ? nearest(depth_frames[label], r.t_ns) : nullptr;
+    const ImageRecord* f = gt.covers(r.t_ns) ? nearest(depth_frames[label], r.t_ns) : nullptr;
     if (!f || std::llabs(f->t_ns - r.t_ns) > o.max_depth_gap_ns) {
       ++uncovered;
       continue;
@@ -61,7 +73,7 @@ nlohmann::json score_points(const RunData& run, const io::Dataset& ds, const Gro
     const auto& [label, t_d] = key;
     const CameraCalibration& cam = run.calib.camera(label);
     const auto& frames = depth_frames[label];
-    const auto f = std::find_if(frames.begin(), frames.end(), [&](const io::ImageRecord& r) { return r.t_ns == t_d; });
+    const auto f = std::find_if(frames.begin(), frames.end(), [&](const ImageRecord& r) { return r.t_ns == t_d; });
     const cv::Mat depth = io::read_exr_depth(f->path);
     const SE3 T_w_bd = gt.T_w_b(t_d);
     const SE3 T_cd_w = (T_w_bd * cam.T_b_c).inverse();
@@ -71,18 +83,15 @@ nlohmann::json score_points(const RunData& run, const io::Dataset& ds, const Gro
       const Vec3 ray((r.uv.x() - cam.model.cx) / cam.model.fx, (r.uv.y() - cam.model.cy) / cam.model.fy, 1.0);
       const Vec3 p_w = gt.T_w_b(r.t_ns) * (cam.T_b_c * (ray / r.inv_depth));
       const Vec3 p_cd = T_cd_w * p_w;
-      Vec2 uv;
-      if (p_cd.z() < 0.1 || !cam.model.project(p_cd, &uv) || !cam.model.in_image(uv)) {
-        ++uncovered;
+      Vec2 uv(-1, -1);
+      const auto d = ray_distance(cam, T_cd_w, depth, p_w, &uv);
+      if (!d) {
+        ++(uv.x() < 0 ? uncovered : sky);
         continue;
       }
-      const float z = depth.at<float>(static_cast<int>(std::lround(uv.y())), static_cast<int>(std::lround(uv.x())));
-      if (!(z > 0)) {
-        ++sky;
-        continue;
-      }
+      const double z = p_cd.z() - *d * p_cd.z() / p_cd.norm();  // the surface's depth on the ray
       PointScore ps;
-      ps.distance_m = p_cd.norm() * (p_cd.z() - z) / p_cd.z();
+      ps.distance_m = *d;
       dist.push_back(ps.distance_m);
       if (truth && calibrated && r.modality == Modality::kThermal && cam.radiometric) {
         ++temp_tried;

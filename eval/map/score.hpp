@@ -5,6 +5,8 @@
 // the distance from the point to the surface along that camera's ray through it. For TIR points
 // with temperatures, the error against the generator's surface (surface_truth.hpp).
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <optional>
 #include <vector>
 
 #include "core/io/dataset.hpp"
@@ -30,6 +32,12 @@ struct PointScore {
 nlohmann::json score_points(const RunData& run, const io::Dataset& ds, const GroundTruth& gt,
                             const SurfaceTruth* truth, const ScoreOptions& options = {},
                             std::vector<PointScore>* per_point = nullptr);
+
+/// The signed distance along the depth camera's ray from world point p_w to the surface of its
+/// Z-depth image (> 0: the point lies behind the surface); nullopt when the point projects outside
+/// the image or onto a pixel with no surface (0 = sky). `*uv` receives the pixel when non-null.
+std::optional<double> ray_distance(const CameraCalibration& cam, const SE3& T_cd_w, const cv::Mat& depth,
+                                   const Vec3& p_w, Vec2* uv = nullptr);
 
 /// Median, 90th percentile and signed median of a list of signed errors (the JSON block above).
 nlohmann::json error_summary(const std::vector<double>& signed_errors);
