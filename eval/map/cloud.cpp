@@ -3,6 +3,7 @@
 #include "eval/map/cloud.hpp"
 
 #include <pcl/filters/statistical_outlier_removal.h>
+#include <pcl/common/common.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
@@ -75,6 +76,15 @@ std::vector<ColouredPoint> from_pcl(const Cloud& c) {
 std::vector<ColouredPoint> filter_cloud(const std::vector<ColouredPoint>& in, const MapOptions& o, FilterCounts* n) {
   Cloud::Ptr c = to_pcl(in);
   n->input = c->size();
+  require(!c->empty(), "no points to filter");
+  ThermalPoint lo, hi;
+  pcl::getMinMax3D(*c, lo, hi);
+  double cells = 1;
+  for (int k = 0; k < 3; ++k) cells *= std::floor((hi.data[k] - lo.data[k]) / o.voxel_m) + 1;
+  // PCL's voxel grid indexes the cells of the bounding box with 32-bit integers.
+  require(cells < 2.0e9, "the map's extent holds " + std::to_string(static_cast<long long>(cells)) +
+                             " voxels of " + std::to_string(o.voxel_m) + " m, beyond PCL's voxel grid: use a larger --voxel",
+          {"", 0, "--voxel"});
   Cloud::Ptr voxel(new Cloud);
   pcl::VoxelGrid<ThermalPoint> vg;
   vg.setInputCloud(c);

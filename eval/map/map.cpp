@@ -16,10 +16,10 @@ namespace vti::map {
 
 namespace {
 
-std::vector<ColouredPoint> rgb_points(const RunData& run) {
+std::vector<ColouredPoint> rgb_points(const RunData& run, double max_depth_m) {
   std::vector<ColouredPoint> out;
   for (const auto& r : run.points)
-    if (r.modality == Modality::kRgb) {
+    if (r.modality == Modality::kRgb && r.inv_depth * max_depth_m >= 1.0) {
       ColouredPoint p;
       p.p = r.p_w;
       p.rgb = r.rgb;
@@ -33,6 +33,7 @@ struct Prepared {
   RunData run;
   std::vector<ColouredPoint> thermal, thermal_filtered;
   bool calibrated = false;
+  size_t too_far = 0;
   FilterCounts counts;
   std::optional<io::Dataset> ds;
   std::optional<GroundTruth> gt;
@@ -42,9 +43,11 @@ struct Prepared {
 Prepared prepare(const std::string& run_dir, const std::string& sequence_dir, const MapOptions& o) {
   Prepared p;
   p.run = load_run(run_dir);
-  p.thermal = thermal_points(p.run, &p.calibrated);
-  require(!p.thermal.empty(), "the run has no TIR points (its host camera is not thermal): no temperature map",
-          {(fs::path(run_dir) / "points.ply").string()});
+  p.thermal = thermal_points(p.run, o.max_depth_m, &p.calibrated, &p.too_far);
+  const std::string ply = (fs::path(run_dir) / "points.ply").string();
+  require(p.too_far == 0 || !p.thermal.empty(),
+          "all " + std::to_string(p.too_far) + " TIR points lie beyond max_depth_m", {ply, 0, "max_depth_m"});
+  require(!p.thermal.empty(), "the run has no TIR points (its host camera is not thermal): no temperature map", {ply});
   p.thermal_filtered = filter_cloud(p.thermal, o, &p.counts);
   for (const auto& s : p.run.trajectory) p.render.trajectory.push_back(s.T_w_b.translation());
   if (!sequence_dir.empty()) {
@@ -78,11 +81,12 @@ nlohmann::json build_map(const MapRequest& q) {
   nlohmann::json j = {{"run", q.run_dir},
                       {"points_exported", p.run.points.size()},
                       {"tir_points", p.counts.input},
+                      {"tir_beyond_max_depth", p.too_far},
                       {"tir_after_voxel", p.counts.after_voxel},
                       {"tir_after_outlier_removal", p.counts.after_outliers},
                       {"voxel_m", q.options.voxel_m},
                       {"value", p.calibrated ? "apparent temperature [K]" : "raw counts (no radiometric calibration)"}};
-  const auto rgb = rgb_points(p.run);
+  const auto rgb = rgb_points(p.run, q.options.max_depth_m);
   if (!rgb.empty()) {
     FilterCounts n;
     const auto rgb_filtered = filter_cloud(rgb, q.options, &n);

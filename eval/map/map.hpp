@@ -13,12 +13,16 @@ struct MapOptions {
   int outlier_neighbours = 20;   ///< statistical outlier removal: neighbours per point
   double outlier_std = 2.0;      ///< ... and the threshold in standard deviations of their mean distance
   int image_width = 1600;        ///< width of the rendered PNG (two views side by side)
+  /// Points farther from their host camera are left out: a 0.3 m stereo baseline's depth error
+  /// grows with the square of the distance, and one far point widens the voxel grid's extent.
+  double max_depth_m = 40.0;
   template <class V>
   void visit(V& v) {
     v.field("voxel_m", voxel_m, "voxel-grid leaf size [m]", 0.001, 10.0);
     v.field("outlier_neighbours", outlier_neighbours, "neighbours of the statistical outlier removal", 2, 200);
     v.field("outlier_std", outlier_std, "outlier threshold in standard deviations", 0.1, 20.0);
     v.field("image_width", image_width, "rendered PNG width [px]", 400, 8000);
+    v.field("max_depth_m", max_depth_m, "points farther from their host camera are left out [m]", 0.5, 1e4);
   }
 };
 

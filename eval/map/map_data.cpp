@@ -32,11 +32,16 @@ RunData load_run(const std::string& run_dir) {
   return d;
 }
 
-std::vector<ColouredPoint> thermal_points(const RunData& run, bool* calibrated) {
+std::vector<ColouredPoint> thermal_points(const RunData& run, double max_depth_m, bool* calibrated, size_t* too_far) {
   std::vector<ColouredPoint> out;
   int with = 0, without = 0;
+  *too_far = 0;
   for (const auto& r : run.points) {
     if (r.modality != Modality::kThermal) continue;
+    if (!(r.inv_depth * max_depth_m >= 1.0)) {
+      ++*too_far;
+      continue;
+    }
     const std::string label = "cam" + std::to_string(r.camera);
     require(run.calib.has_camera(label), "a point's host camera '" + label + "' is not in the run calibration",
             {"calibration/camchain-imucam.yaml", 0, label});

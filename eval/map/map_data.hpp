@@ -34,7 +34,8 @@ RunData load_run(const std::string& run_dir);
 
 /// TIR records -> map points with their temperature [K] from the host camera's radiometric block,
 /// or their counts when that camera has none (`*calibrated` says which; mixed is an error).
-std::vector<ColouredPoint> thermal_points(const RunData& run, bool* calibrated);
+/// Points deeper than `max_depth_m` in their host camera are counted in `*too_far` and left out.
+std::vector<ColouredPoint> thermal_points(const RunData& run, double max_depth_m, bool* calibrated, size_t* too_far);
 
 /// Body poses of ground truth, interpolated (linear position, slerp rotation) at any stamp inside.
 class GroundTruth {

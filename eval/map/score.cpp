@@ -1,6 +1,7 @@
 #include "eval/map/score.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 
@@ -16,12 +17,52 @@ double quantile_of(std::vector<double> v, double q) {
 }
 
 const ImageRecord* nearest(const std::vector<ImageRecord>& frames, Timestamp t) {
-  auto it = std::lower_bound(frames.begin(), frames.end(), t,
-                             [](const ImageRecord& r, Timestamp v) { return r.t_ns < v; });
+  auto it = std::lower_bound(frames.begin(), frames.end(), t, [](const ImageRecord& r, Timestamp v) { return r.t_ns < v; });
   const ImageRecord* best = nullptr;
   if (it != frames.end()) best = &*it;
   if (it != frames.begin() && (!best || t - (it - 1)->t_ns < best->t_ns - t)) best = &*(it - 1);
   return best;
+}
+
+// Every `stride`-th TIR point: its map temperature against the generator's truth for the raw pixel
+// its counts came from, seen from its host's ground-truth pose.
+nlohmann::json score_temperatures(const RunData& run, const GroundTruth& gt, const SurfaceTruth& truth,
+                                  const ScoreOptions& o) {
+  std::vector<size_t> tir;
+  for (size_t i = 0; i < run.points.size(); ++i)
+    if (run.points[i].modality == Modality::kThermal && gt.covers(run.points[i].t_ns)) tir.push_back(i);
+  const size_t stride = std::max<size_t>(1, tir.size() / std::max(1, o.max_temperature_points));
+  std::vector<double> kinetic, apparent, centre_apparent;
+  size_t sky = 0, out_of_range = 0;
+  for (size_t k = 0; k < tir.size(); k += stride) {
+    const auto& r = run.points[tir[k]];
+    const CameraCalibration& cam = run.calib.camera("cam" + std::to_string(r.camera));
+    if (!cam.radiometric) continue;
+    const double t_map = cam.radiometric->temperature_k(r.counts & ((1 << cam.bit_depth) - 1));
+    if (!std::isfinite(t_map)) {
+      ++out_of_range;
+      continue;
+    }
+    const SE3 T_w_b = gt.T_w_b(r.t_ns);
+    const Vec2 px(std::round(r.uv_raw.x()), std::round(r.uv_raw.y()));  // the pixel the counts were read at
+    SurfaceSample c;
+    const double t_pixel = truth.pixel_apparent_k(cam.model, T_w_b * cam.T_b_c, px, T_w_b.translation(), &c);
+    if (c.depth == 0) {
+      ++sky;
+      continue;
+    }
+    kinetic.push_back(t_map - c.temperature_k);
+    centre_apparent.push_back(t_map - c.apparent_k);
+    apparent.push_back(t_map - t_pixel);
+  }
+  return {{"points_scored", kinetic.size()},
+          {"stride", stride},
+          {"sky", sky},
+          {"counts_out_of_range", out_of_range},
+          {"optics_blur_px", truth.optics_blur_px()},
+          {"vs_surface_temperature_k", error_summary(kinetic)},
+          {"vs_apparent_at_pixel_centre_k", error_summary(centre_apparent)},
+          {"vs_apparent_through_optics_k", error_summary(apparent)}};
 }
 }  // namespace
 
@@ -65,50 +106,33 @@ nlohmann::json score_points(const RunData& run, const io::Dataset& ds, const Gro
     }
     by_image[{label, f->t_ns}].push_back(i);
   }
-  bool calibrated = false;
-  for (const auto& c : run.calib.cameras) calibrated = calibrated || c.radiometric.has_value();
-  std::vector<double> dist, temp, apparent;
-  size_t sky = 0, scene_mismatch = 0, temp_tried = 0;
+  std::vector<double> dist, pixel_check;
+  std::array<std::vector<double>, 4> by_depth;  // host depth below 5, 5-10, 10-20, from 20 m
+  size_t sky = 0;
   for (const auto& [key, ids] : by_image) {
     const auto& [label, t_d] = key;
     const CameraCalibration& cam = run.calib.camera(label);
     const auto& frames = depth_frames[label];
     const auto f = std::find_if(frames.begin(), frames.end(), [&](const ImageRecord& r) { return r.t_ns == t_d; });
     const cv::Mat depth = io::read_exr_depth(f->path);
-    const SE3 T_w_bd = gt.T_w_b(t_d);
-    const SE3 T_cd_w = (T_w_bd * cam.T_b_c).inverse();
-    const double focal = 0.5 * (cam.model.fx + cam.model.fy);
+    const SE3 T_cd_w = (gt.T_w_b(t_d) * cam.T_b_c).inverse();
     for (size_t i : ids) {
       const auto& r = run.points[i];
       const Vec3 ray((r.uv.x() - cam.model.cx) / cam.model.fx, (r.uv.y() - cam.model.cy) / cam.model.fy, 1.0);
       const Vec3 p_w = gt.T_w_b(r.t_ns) * (cam.T_b_c * (ray / r.inv_depth));
-      const Vec3 p_cd = T_cd_w * p_w;
       Vec2 uv(-1, -1);
       const auto d = ray_distance(cam, T_cd_w, depth, p_w, &uv);
       if (!d) {
         ++(uv.x() < 0 ? uncovered : sky);
         continue;
       }
-      const double z = p_cd.z() - *d * p_cd.z() / p_cd.norm();  // the surface's depth on the ray
-      PointScore ps;
-      ps.distance_m = *d;
-      dist.push_back(ps.distance_m);
-      if (truth && calibrated && r.modality == Modality::kThermal && cam.radiometric) {
-        ++temp_tried;
-        const double t_map = cam.radiometric->temperature_k(r.counts & ((1 << cam.bit_depth) - 1));
-        const Vec3 d_w = T_cd_w.inverse().rotation() * (p_cd / p_cd.z());
-        const auto s = truth->sample(T_cd_w.inverse().translation(), d_w, focal, T_w_bd.translation());
-        if (!s || std::abs(s->depth - z) > o.scene_match_m) {
-          ++scene_mismatch;
-        } else if (std::isfinite(t_map)) {
-          ps.has_temperature = true;
-          ps.temperature_error_k = t_map - s->temperature_k;
-          ps.apparent_error_k = t_map - s->apparent_k;
-          temp.push_back(ps.temperature_error_k);
-          apparent.push_back(ps.apparent_error_k);
-        }
-      }
-      if (per_point) per_point->push_back(ps);
+      dist.push_back(*d);
+      const double host_depth = 1.0 / r.inv_depth;
+      by_depth[host_depth < 5 ? 0 : host_depth < 10 ? 1 : host_depth < 20 ? 2 : 3].push_back(*d);
+      // Scored in its own host image, a point must land on the pixel it was sampled at, or the
+      // conventions (pose, extrinsics, distortion) disagree.
+      if (r.t_ns == t_d) pixel_check.push_back((uv - r.uv_raw).norm());
+      if (per_point) per_point->push_back({*d});
     }
   }
   nlohmann::json j = {{"points", run.points.size()},
@@ -120,14 +144,13 @@ nlohmann::json score_points(const RunData& run, const io::Dataset& ds, const Gro
     for (double d : dist) within += std::abs(d) <= 0.05;
     j["distance_m"]["within_5cm"] = static_cast<double>(within) / dist.size();
   }
-  if (truth && calibrated) {
-    j["temperature_k"] = error_summary(temp);
-    j["apparent_temperature_k"] = error_summary(apparent);
-    j["temperature_scene_mismatch"] = scene_mismatch;
-    j["temperature_points_tried"] = temp_tried;
-  } else {
-    j["temperature_k"] = calibrated ? "no generator scene for this sequence" : "no radiometric calibration";
-  }
+  const char* bins[4] = {"below_5m", "5_to_10m", "10_to_20m", "from_20m"};
+  for (int b = 0; b < 4; ++b) j["distance_m_by_host_depth"][bins[b]] = error_summary(by_depth[b]);
+  j["host_pixel_reprojection_px"] = error_summary(pixel_check);
+  bool calibrated = false;
+  for (const auto& c : run.calib.cameras) calibrated = calibrated || c.radiometric.has_value();
+  if (truth && calibrated) j["temperature"] = score_temperatures(run, gt, *truth, o);
+  else j["temperature"] = calibrated ? "no generator scene for this sequence" : "no radiometric calibration";
   return j;
 }
 

@@ -17,14 +17,11 @@ namespace vti::map {
 
 struct ScoreOptions {
   Timestamp max_depth_gap_ns = 120'000'000;  ///< a point's host and its depth image at most this apart
-  double scene_match_m = 0.02;  ///< the rebuilt scene reproduces the depth image within this, or no temperature truth
+  int max_temperature_points = 3000;  ///< TIR points whose temperature is checked (evenly spread)
 };
 
 struct PointScore {
   double distance_m = 0;  ///< signed along the ray: > 0 behind the surface
-  bool has_temperature = false;
-  double temperature_error_k = 0;  ///< map minus the surface's temperature
-  double apparent_error_k = 0;     ///< map minus the apparent (emission + reflection) temperature
 };
 
 /// Scores every point that ground truth covers; `truth` may be null (no temperature scoring).
