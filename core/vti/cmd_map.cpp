@@ -31,7 +31,7 @@ void add_map_command(CLI::App& app, Action* action) {
       }
       const auto j = map::build_map(a->q);
       std::printf("%s\n", j.dump(2).c_str());
-      std::printf("wrote %s/{map_tir.pcd,map_tir.ply,map.png,map.json}\n", a->q.out_dir.c_str());
+      std::printf("wrote %s (map_tir.pcd/.ply, map.png, map.json; map_rgb.* when points have colour)\n", a->q.out_dir.c_str());
       return 0;
     };
   });

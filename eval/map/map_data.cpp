@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 
 #include "core/common/error.hpp"
 #include "core/io/kalibr.hpp"
@@ -21,6 +22,8 @@ RunData load_run(const std::string& run_dir) {
   RunData d;
   d.points = io::read_map_points_ply(ply.string());
   require(!d.points.empty(), "no points: the run exported an empty map", {ply.string()});
+  d.coloured.resize(d.points.size());
+  for (size_t i = 0; i < d.points.size(); ++i) d.coloured[i] = d.points[i].modality == Modality::kRgb;
   const fs::path cam = run / "calibration" / "camchain-imucam.yaml", imu = run / "calibration" / "imu.yaml";
   require(fs::is_regular_file(cam), "missing run calibration", {cam.string()});
   d.calib = io::read_kalibr(cam.string(), imu.string());
@@ -36,7 +39,8 @@ std::vector<ColouredPoint> thermal_points(const RunData& run, double max_depth_m
   std::vector<ColouredPoint> out;
   int with = 0, without = 0;
   *too_far = 0;
-  for (const auto& r : run.points) {
+  for (size_t i = 0; i < run.points.size(); ++i) {
+    const auto& r = run.points[i];
     if (r.modality != Modality::kThermal) continue;
     if (!(r.inv_depth * max_depth_m >= 1.0)) {
       ++*too_far;
@@ -51,6 +55,8 @@ std::vector<ColouredPoint> thermal_points(const RunData& run, double max_depth_m
     ColouredPoint p;
     p.p = r.p_w;
     p.counts = static_cast<float>(counts);
+    p.rgb = r.rgb;
+    p.has_rgb = run.coloured[i] != 0;
     if (c.radiometric) {
       ++with;
       const double t = c.radiometric->temperature_k(counts);
@@ -65,6 +71,42 @@ std::vector<ColouredPoint> thermal_points(const RunData& run, double max_depth_m
                                      "cannot share one map", {"calibration/camchain-imucam.yaml", 0, "radiometric"});
   *calibrated = with > 0;
   return out;
+}
+
+size_t colour_from_rgb_camera(const io::Dataset& ds, const std::string& rgb_label, RunData* run) {
+  if (!run->calib.has_camera(rgb_label) || !ds.calibration().has_camera(rgb_label)) return 0;
+  const CameraCalibration& rgb = run->calib.camera(rgb_label);
+  std::map<Timestamp, size_t> frame_of;
+  const auto& frames = ds.frames(rgb_label);
+  for (size_t i = 0; i < frames.size(); ++i) frame_of[frames[i].t_ns] = i;
+  std::map<Timestamp, std::vector<size_t>> by_stamp;
+  for (size_t i = 0; i < run->points.size(); ++i)
+    if (run->points[i].modality == Modality::kThermal && frame_of.count(run->points[i].t_ns))
+      by_stamp[run->points[i].t_ns].push_back(i);
+  size_t n = 0;
+  for (const auto& [t, ids] : by_stamp) {
+    const cv::Mat img = ds.read_frame(rgb_label, frame_of[t]);
+    if (img.depth() != CV_8U) continue;
+    for (size_t i : ids) {
+      auto& r = run->points[i];
+      const CameraCalibration& host = run->calib.camera("cam" + std::to_string(r.camera));
+      const Vec3 ray((r.uv.x() - host.model.cx) / host.model.fx, (r.uv.y() - host.model.cy) / host.model.fy, 1.0);
+      const Vec3 p_rgb = rgb.T_b_c.inverse() * (host.T_b_c * (ray / r.inv_depth));
+      Vec2 uv;
+      if (!rgb.model.project(p_rgb, &uv) || !rgb.model.in_image(uv)) continue;
+      const int x = static_cast<int>(std::lround(uv.x())), y = static_cast<int>(std::lround(uv.y()));
+      if (img.channels() == 3) {
+        const cv::Vec3b bgr = img.at<cv::Vec3b>(y, x);
+        r.rgb = {bgr[2], bgr[1], bgr[0]};
+      } else {
+        const uint8_t g = img.at<uint8_t>(y, x);
+        r.rgb = {g, g, g};
+      }
+      run->coloured[i] = 1;
+      ++n;
+    }
+  }
+  return n;
 }
 
 GroundTruth::GroundTruth(std::vector<GroundTruthState> states) : s_(std::move(states)) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/geometry/calibration.hpp"
+#include "core/io/dataset.hpp"
 #include "core/io/map_points.hpp"
 #include "core/io/trajectory.hpp"
 #include "core/io/types.hpp"
@@ -25,6 +26,8 @@ struct ColouredPoint {
 
 struct RunData {
   std::vector<io::MapPointRecord> points;
+  /// Per point: its rgb holds a colour (RGB hosts; TIR points coloured by colour_from_rgb_camera).
+  std::vector<char> coloured;
   Calibration calib;
   Trajectory trajectory;  ///< estimated body poses, every frame
 };
@@ -36,6 +39,12 @@ RunData load_run(const std::string& run_dir);
 /// or their counts when that camera has none (`*calibrated` says which; mixed is an error).
 /// Points deeper than `max_depth_m` in their host camera are counted in `*too_far` and left out.
 std::vector<ColouredPoint> thermal_points(const RunData& run, double max_depth_m, bool* calibrated, size_t* too_far);
+
+/// Colours the TIR points from the sequence's RGB camera `rgb_label` at their host's stamp: the
+/// point in the host camera goes through the rig's extrinsics into the RGB camera (the same
+/// instant, so no pose enters) and takes the raw image's pixel. Points that camera does not see,
+/// or whose stamp has no RGB frame, stay uncoloured; returns how many were coloured.
+size_t colour_from_rgb_camera(const io::Dataset& ds, const std::string& rgb_label, RunData* run);
 
 /// Body poses of ground truth, interpolated (linear position, slerp rotation) at any stamp inside.
 class GroundTruth {

@@ -81,7 +81,7 @@ void draw_panel(cv::Mat& img, const cv::Rect& panel, const View& view, const Ren
     for (const auto& w : path) px.push_back(to_px(w));
     if (px.size() >= 2) cv::polylines(img, px, false, c, thickness, cv::LINE_AA);
   };
-  polyline(in.truth, kTruth, 2);
+  polyline(in.truth, kTruth, 4);  // wider, under the estimate: visible where the two agree
   polyline(in.trajectory, kEstimate, 2);
   cv::putText(img, view.name, cv::Point(panel.x + 10, panel.y + 24), cv::FONT_HERSHEY_SIMPLEX, 0.7, kText, 1, cv::LINE_AA);
   // A scale bar of a round length near a fifth of the panel.
@@ -104,7 +104,10 @@ cv::Mat render_views(const RenderInput& in, int width) {
   for (const auto& p : in.points) v.push_back(point_value(p, in.calibrated));
   const double lo = quantile(v, 0.02), hi = std::max(quantile(v, 0.98), lo + 1e-3);
   std::vector<cv::Vec3b> colours;
-  for (double x : v) colours.push_back(colour_of((x - lo) / (hi - lo)));
+  for (size_t i = 0; i < v.size(); ++i) {
+    const auto& c = in.points[i].rgb;
+    colours.push_back(in.by_rgb ? cv::Vec3b(c[2], c[1], c[0]) : colour_of((v[i] - lo) / (hi - lo)));
+  }
   draw_panel(img, cv::Rect(0, title_h, panel_w, panel_h), top_view(), in, colours);
   draw_panel(img, cv::Rect(panel_w, title_h, panel_w, panel_h), oblique_view(), in, colours);
   cv::putText(img, in.title, cv::Point(10, 27), cv::FONT_HERSHEY_SIMPLEX, 0.7, kText, 1, cv::LINE_AA);
@@ -117,6 +120,7 @@ cv::Mat render_views(const RenderInput& in, int width) {
     cv::line(img, cv::Point(lx, 22), cv::Point(lx + 30, 22), kTruth, 2);
     cv::putText(img, "ground truth", cv::Point(lx + 36, 27), cv::FONT_HERSHEY_SIMPLEX, 0.55, kText, 1, cv::LINE_AA);
   }
+  if (in.by_rgb) return img;
   const int bx = width - bar_w + 15, by0 = title_h + 30, by1 = title_h + panel_h - 30;
   for (int y = by0; y <= by1; ++y) {
     const double f = static_cast<double>(by1 - y) / (by1 - by0);

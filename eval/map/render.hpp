@@ -12,6 +12,7 @@ namespace vti::map {
 struct RenderInput {
   std::vector<ColouredPoint> points;
   bool calibrated = false;           ///< temperatures (colour bar in degrees C), else counts
+  bool by_rgb = false;               ///< points in their own colour (no colour bar) instead
   std::vector<Vec3> trajectory;      ///< estimated positions
   std::vector<Vec3> truth;           ///< ground-truth positions in the estimate's world; may be empty
   std::string title;

@@ -106,7 +106,7 @@ nlohmann::json score_points(const RunData& run, const io::Dataset& ds, const Gro
     }
     by_image[{label, f->t_ns}].push_back(i);
   }
-  std::vector<double> dist, pixel_check;
+  std::vector<double> dist, pixel_check, scene_check;
   std::array<std::vector<double>, 4> by_depth;  // host depth below 5, 5-10, 10-20, from 20 m
   size_t sky = 0;
   for (const auto& [key, ids] : by_image) {
@@ -131,7 +131,20 @@ nlohmann::json score_points(const RunData& run, const io::Dataset& ds, const Gro
       by_depth[host_depth < 5 ? 0 : host_depth < 10 ? 1 : host_depth < 20 ? 2 : 3].push_back(*d);
       // Scored in its own host image, a point must land on the pixel it was sampled at, or the
       // conventions (pose, extrinsics, distortion) disagree.
-      if (r.t_ns == t_d) pixel_check.push_back((uv - r.uv_raw).norm());
+      if (r.t_ns == t_d) {
+        pixel_check.push_back((uv - r.uv_raw).norm());
+        // The rebuilt scene must give the depth image's depth at the raw pixel the point sits on,
+        // or its temperatures are not the sequence's truth.
+        const Vec2 px(std::round(r.uv_raw.x()), std::round(r.uv_raw.y()));
+        const float z = depth.at<float>(static_cast<int>(px.y()), static_cast<int>(px.x()));
+        Vec3 ray_px;
+        if (truth && z > 0 && cam.model.unproject(px, &ray_px)) {
+          const SE3 T_w_cd = T_cd_w.inverse();
+          const SurfaceSample s = truth->sample(T_w_cd.translation(), T_w_cd.rotation() * ray_px,
+                                                0.5 * (cam.model.fx + cam.model.fy), gt.T_w_b(t_d).translation());
+          scene_check.push_back(s.depth - z);
+        }
+      }
       if (per_point) per_point->push_back({*d});
     }
   }
@@ -147,6 +160,7 @@ nlohmann::json score_points(const RunData& run, const io::Dataset& ds, const Gro
   const char* bins[4] = {"below_5m", "5_to_10m", "10_to_20m", "from_20m"};
   for (int b = 0; b < 4; ++b) j["distance_m_by_host_depth"][bins[b]] = error_summary(by_depth[b]);
   j["host_pixel_reprojection_px"] = error_summary(pixel_check);
+  if (truth) j["scene_rebuild_depth_error_m"] = error_summary(scene_check);
   bool calibrated = false;
   for (const auto& c : run.calib.cameras) calibrated = calibrated || c.radiometric.has_value();
   if (truth && calibrated) j["temperature"] = score_temperatures(run, gt, *truth, o);
