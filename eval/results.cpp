@@ -89,10 +89,11 @@ ResultsSet gather_results(const std::string& dir, GroupRegistry& registry) {
   ResultsSet out;
   std::vector<fs::path> configs;
   // Hidden folders (the sequence cache's temporaries), table output folders and the folders the
-  // report reads by name (landscapes/, runtime/) are not configs.
+  // report reads by name (landscapes/, runtime/) and the bench's maps/ and plots/ are not configs.
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
-    if (e.is_directory() && name[0] != '.' && name != "landscapes" && name != "runtime" &&
+    if (e.is_directory() && name[0] != '.' && name != "landscapes" && name != "runtime" && name != "maps" &&
+        name != "plots" &&
         !fs::exists(e.path() / kTablesMarker) && !fs::exists(e.path() / kLandscapesMarker) &&
         !fs::exists(e.path() / kRuntimeMarker))
       configs.push_back(e.path());

@@ -174,6 +174,23 @@ TEST_F(BenchSweep, LandscapesRuntimeRunsClaimsAndTheFigureAreWritten) {
   EXPECT_LT(runtime.find("real-time runs"), runtime.find("blocking runs")) << runtime;
 }
 
+TEST_F(BenchSweep, EveryRunExportsPointsAndEachTirSequenceGetsAMap) {
+  ASSERT_EQ(rc_, 0);
+  const auto rows = read_results_csv(*root_ + "/results/smoke/tables/results.csv");
+  for (const auto& c : existing_configs())
+    for (const auto& s : kSequences)
+      EXPECT_TRUE(fs::exists(*root_ + "/results/smoke/" + c + "/" + s + "/points.ply")) << c << "/" << s;
+  // The map figure of a sequence comes from its best TIR-hosted run; stereo-tir is one whenever ok.
+  for (const auto& s : kSequences) {
+    const auto it = rows.find("stereo-tir/" + s);
+    if (it == rows.end() || it->second.at("status") != "ok") continue;
+    EXPECT_TRUE(fs::exists(*root_ + "/results/smoke/plots/" + s + "_map.png")) << s;
+    const std::string map = slurp(*root_ + "/results/smoke/maps/" + s + "/map.json");
+    // The generator writes the radiometric block, so the bench's maps carry temperatures.
+    EXPECT_NE(map.find("apparent temperature [K]"), std::string::npos) << s << ": " << map;
+  }
+}
+
 TEST_F(BenchSweep, ListedJobReproducesTheSweepsResult) {
   ASSERT_EQ(rc_, 0);
   const auto configs = existing_configs();
