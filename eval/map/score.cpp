@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include "core/io/image_io.hpp"
@@ -67,12 +68,14 @@ nlohmann::json score_temperatures(const RunData& run, const GroundTruth& gt, con
 }  // namespace
 
 std::optional<double> ray_distance(const CameraCalibration& cam, const SE3& T_cd_w, const cv::Mat& depth,
-                                   const Vec3& p_w, Vec2* uv_out) {
+                                   const Vec3& p_w, Vec2* uv_out, const Vec2& pixel_offset) {
   const Vec3 p_cd = T_cd_w * p_w;
   Vec2 uv;
-  if (p_cd.z() < 0.05 || !cam.model.project(p_cd, &uv) || !cam.model.in_image(uv)) return std::nullopt;
+  if (p_cd.z() < 0.05 || !cam.model.project(p_cd, &uv)) return std::nullopt;
+  const Vec2 px(std::round(uv.x()) + pixel_offset.x(), std::round(uv.y()) + pixel_offset.y());
+  if (!cam.model.in_image(uv) || !cam.model.in_image(px)) return std::nullopt;
   if (uv_out) *uv_out = uv;
-  const float z = depth.at<float>(static_cast<int>(std::lround(uv.y())), static_cast<int>(std::lround(uv.x())));
+  const float z = depth.at<float>(static_cast<int>(px.y()), static_cast<int>(px.x()));
   if (!(z > 0)) return std::nullopt;
   // The surface point on the ray is p_cd * z / p_cd.z; the distance scales with the ray's length.
   return p_cd.norm() * (p_cd.z() - z) / p_cd.z();
@@ -106,7 +109,7 @@ nlohmann::json score_points(const RunData& run, const io::Dataset& ds, const Gro
     }
     by_image[{label, f->t_ns}].push_back(i);
   }
-  std::vector<double> dist, pixel_check, scene_check;
+  std::vector<double> dist, dist_3x3, same_stamp, sigma_z, pixel_check, scene_check;
   std::array<std::vector<double>, 4> by_depth;  // host depth below 5, 5-10, 10-20, from 20 m
   size_t sky = 0;
   for (const auto& [key, ids] : by_image) {
@@ -127,11 +130,25 @@ nlohmann::json score_points(const RunData& run, const io::Dataset& ds, const Gro
         continue;
       }
       dist.push_back(*d);
+      // The exported variance as a depth sigma: sigma_z = sqrt(var) / rho^2.
+      sigma_z.push_back(std::isfinite(r.inv_depth_var) ? std::sqrt(r.inv_depth_var) / (r.inv_depth * r.inv_depth)
+                                                       : std::numeric_limits<double>::infinity());
       const double host_depth = 1.0 / r.inv_depth;
       by_depth[host_depth < 5 ? 0 : host_depth < 10 ? 1 : host_depth < 20 ? 2 : 3].push_back(*d);
       // Scored in its own host image, a point must land on the pixel it was sampled at, or the
       // conventions (pose, extrinsics, distortion) disagree.
+      // The smallest distance over the 3x3 pixels around the projection: lenient at silhouettes,
+      // where the nearest pixel may belong to the surface behind.
+      double best = *d;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const Vec2 off(dx, dy);
+          const auto dn = ray_distance(cam, T_cd_w, depth, p_w, nullptr, off);
+          if (dn && std::abs(*dn) < std::abs(best)) best = *dn;
+        }
+      dist_3x3.push_back(best);
       if (r.t_ns == t_d) {
+        same_stamp.push_back(*d);
         pixel_check.push_back((uv - r.uv_raw).norm());
         // The rebuilt scene must give the depth image's depth at the raw pixel the point sits on,
         // or its temperatures are not the sequence's truth.
@@ -157,8 +174,22 @@ nlohmann::json score_points(const RunData& run, const io::Dataset& ds, const Gro
     for (double d : dist) within += std::abs(d) <= 0.05;
     j["distance_m"]["within_5cm"] = static_cast<double>(within) / dist.size();
   }
+  j["distance_m_host_at_a_depth_frame"] = error_summary(same_stamp);
+  j["distance_m_best_of_3x3_pixels"] = error_summary(dist_3x3);
   const char* bins[4] = {"below_5m", "5_to_10m", "10_to_20m", "from_20m"};
   for (int b = 0; b < 4; ++b) j["distance_m_by_host_depth"][bins[b]] = error_summary(by_depth[b]);
+  // Whether the exported variance ranks the points: the distance per quartile of sigma_z (the
+  // variance assumes unit photometric noise, so only its order is meaningful).
+  if (dist.size() >= 4) {
+    std::vector<size_t> order(dist.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return sigma_z[a] < sigma_z[b]; });
+    for (int q = 0; q < 4; ++q) {
+      std::vector<double> part;
+      for (size_t k = q * order.size() / 4; k < (q + 1) * order.size() / 4; ++k) part.push_back(dist[order[k]]);
+      j["distance_m_by_sigma_quartile"].push_back(error_summary(part));
+    }
+  }
   j["host_pixel_reprojection_px"] = error_summary(pixel_check);
   if (truth) j["scene_rebuild_depth_error_m"] = error_summary(scene_check);
   bool calibrated = false;

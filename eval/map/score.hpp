@@ -33,8 +33,9 @@ nlohmann::json score_points(const RunData& run, const io::Dataset& ds, const Gro
 /// The signed distance along the depth camera's ray from world point p_w to the surface of its
 /// Z-depth image (> 0: the point lies behind the surface); nullopt when the point projects outside
 /// the image or onto a pixel with no surface (0 = sky). `*uv` receives the pixel when non-null.
+/// `pixel_offset` reads the depth that many pixels from the nearest one (a neighbour's surface).
 std::optional<double> ray_distance(const CameraCalibration& cam, const SE3& T_cd_w, const cv::Mat& depth,
-                                   const Vec3& p_w, Vec2* uv = nullptr);
+                                   const Vec3& p_w, Vec2* uv = nullptr, const Vec2& pixel_offset = Vec2::Zero());
 
 /// Median, 90th percentile and signed median of a list of signed errors (the JSON block above).
 nlohmann::json error_summary(const std::vector<double>& signed_errors);

@@ -148,5 +148,30 @@ TEST(Undistorter, InvertsRadtan) {
   EXPECT_EQ(u.pinhole().distortion, Distortion::kNone);
 }
 
+TEST(Undistorter, DistortedPixelIsWhereApplySamples) {
+  CameraModel cam;
+  cam.width = 160;
+  cam.height = 120;
+  cam.fx = cam.fy = 120;
+  cam.cx = 79.5;
+  cam.cy = 59.5;
+  cam.distortion = Distortion::kEquidistant;
+  cam.coeffs = {0.021, -0.004, 0, 0};
+  // Raw images holding their own x and y coordinates: apply() reads back where it sampled.
+  cv::Mat xs(cam.height, cam.width, CV_32FC1), ys(cam.height, cam.width, CV_32FC1);
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x) xs.at<float>(y, x) = x, ys.at<float>(y, x) = y;
+  const Undistorter u(cam);
+  const cv::Mat ux = u.apply(xs), uy = u.apply(ys);
+  // cv::remap interpolates at 1/32 px: the positions agree within half of that.
+  for (const Vec2 uv : {Vec2(20, 15), Vec2(80, 60), Vec2(140, 100)}) {
+    const Vec2 d = u.distorted_pixel(uv);
+    EXPECT_NEAR(d.x(), ux.at<float>(static_cast<int>(uv.y()), static_cast<int>(uv.x())), 1.0 / 64);
+    EXPECT_NEAR(d.y(), uy.at<float>(static_cast<int>(uv.y()), static_cast<int>(uv.x())), 1.0 / 64);
+  }
+  EXPECT_GT((u.distorted_pixel(Vec2(20, 15)) - Vec2(20, 15)).norm(), 0.05) << "the corner moves";
+  EXPECT_EQ(Undistorter(u.pinhole()).distorted_pixel(Vec2(3.5, 4.25)), Vec2(3.5, 4.25)) << "no distortion: identity";
+}
+
 }  // namespace
 }  // namespace vti::photometric
