@@ -92,83 +92,28 @@ nlohmann::json error_summary(const std::vector<double>& e) {
   return j;
 }
 
-nlohmann::json score_points(const RunData& run, const io::Dataset& ds, const GroundTruth& gt, const SurfaceTruth* truth,
-                            const ScoreOptions& o, std::vector<PointScore>* per_point) {
-  // Points grouped by the depth image they are scored in, so that each image is read once.
-  std::map<std::pair<std::string, Timestamp>, std::vector<size_t>> by_image;
-  std::map<std::string, std::vector<ImageRecord>> depth_frames;
-  size_t uncovered = 0;
-  for (size_t i = 0; i < run.points.size(); ++i) {
-    const auto& r = run.points[i];
-    const std::string label = "cam" + std::to_string(r.camera);
-    if (!depth_frames.count(label)) depth_frames[label] = ds.depth_frames(label);
-    const ImageRecord* f = gt.covers(r.t_ns) ? nearest(depth_frames[label], r.t_ns) : nullptr;
-    if (!f || std::llabs(f->t_ns - r.t_ns) > o.max_depth_gap_ns) {
-      ++uncovered;
-      continue;
-    }
-    by_image[{label, f->t_ns}].push_back(i);
-  }
+namespace {
+
+// The figures gathered over the points, one list per summary.
+struct DistanceTally {
   std::vector<double> dist, dist_3x3, same_stamp, sigma_z, pixel_check, scene_check;
   std::array<std::vector<double>, 4> by_depth;  // host depth below 5, 5-10, 10-20, from 20 m
-  size_t sky = 0;
-  for (const auto& [key, ids] : by_image) {
-    const auto& [label, t_d] = key;
-    const CameraCalibration& cam = run.calib.camera(label);
-    const auto& frames = depth_frames[label];
-    const auto f = std::find_if(frames.begin(), frames.end(), [&](const ImageRecord& r) { return r.t_ns == t_d; });
-    const cv::Mat depth = io::read_exr_depth(f->path);
-    const SE3 T_cd_w = (gt.T_w_b(t_d) * cam.T_b_c).inverse();
-    for (size_t i : ids) {
-      const auto& r = run.points[i];
-      const Vec3 ray((r.uv.x() - cam.model.cx) / cam.model.fx, (r.uv.y() - cam.model.cy) / cam.model.fy, 1.0);
-      const Vec3 p_w = gt.T_w_b(r.t_ns) * (cam.T_b_c * (ray / r.inv_depth));
-      Vec2 uv(-1, -1);
-      const auto d = ray_distance(cam, T_cd_w, depth, p_w, &uv);
-      if (!d) {
-        ++(uv.x() < 0 ? uncovered : sky);
-        continue;
-      }
-      dist.push_back(*d);
-      // The exported variance as a depth sigma: sigma_z = sqrt(var) / rho^2.
-      sigma_z.push_back(std::isfinite(r.inv_depth_var) ? std::sqrt(r.inv_depth_var) / (r.inv_depth * r.inv_depth)
-                                                       : std::numeric_limits<double>::infinity());
-      const double host_depth = 1.0 / r.inv_depth;
-      by_depth[host_depth < 5 ? 0 : host_depth < 10 ? 1 : host_depth < 20 ? 2 : 3].push_back(*d);
-      // Scored in its own host image, a point must land on the pixel it was sampled at, or the
-      // conventions (pose, extrinsics, distortion) disagree.
-      // The smallest distance over the 3x3 pixels around the projection: lenient at silhouettes,
-      // where the nearest pixel may belong to the surface behind.
-      double best = *d;
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const Vec2 off(dx, dy);
-          const auto dn = ray_distance(cam, T_cd_w, depth, p_w, nullptr, off);
-          if (dn && std::abs(*dn) < std::abs(best)) best = *dn;
-        }
-      dist_3x3.push_back(best);
-      if (r.t_ns == t_d) {
-        same_stamp.push_back(*d);
-        pixel_check.push_back((uv - r.uv_raw).norm());
-        // The rebuilt scene must give the depth image's depth at the raw pixel the point sits on,
-        // or its temperatures are not the sequence's truth.
-        const Vec2 px(std::round(r.uv_raw.x()), std::round(r.uv_raw.y()));
-        const float z = depth.at<float>(static_cast<int>(px.y()), static_cast<int>(px.x()));
-        Vec3 ray_px;
-        if (truth && z > 0 && cam.model.unproject(px, &ray_px)) {
-          const SE3 T_w_cd = T_cd_w.inverse();
-          const SurfaceSample s = truth->sample(T_w_cd.translation(), T_w_cd.rotation() * ray_px,
-                                                0.5 * (cam.model.fx + cam.model.fy), gt.T_w_b(t_d).translation());
-          scene_check.push_back(s.depth - z);
-        }
-      }
-      if (per_point) per_point->push_back({*d});
-    }
+  size_t uncovered = 0, sky = 0;
+
+  void add(const io::MapPointRecord& r, double d, double d_3x3) {
+    dist.push_back(d);
+    dist_3x3.push_back(d_3x3);
+    // The exported variance as a depth sigma: sigma_z = sqrt(var) / rho^2.
+    sigma_z.push_back(std::isfinite(r.inv_depth_var) ? std::sqrt(r.inv_depth_var) / (r.inv_depth * r.inv_depth)
+                                                     : std::numeric_limits<double>::infinity());
+    const double z = 1.0 / r.inv_depth;
+    by_depth[z < 5 ? 0 : z < 10 ? 1 : z < 20 ? 2 : 3].push_back(d);
   }
-  nlohmann::json j = {{"points", run.points.size()},
-                      {"not_covered", uncovered},
-                      {"sky", sky},
-                      {"distance_m", error_summary(dist)}};
+  nlohmann::json to_json() const;
+};
+
+nlohmann::json DistanceTally::to_json() const {
+  nlohmann::json j = {{"not_covered", uncovered}, {"sky", sky}, {"distance_m", error_summary(dist)}};
   if (!dist.empty()) {
     size_t within = 0;
     for (double d : dist) within += std::abs(d) <= 0.05;
@@ -184,14 +129,95 @@ nlohmann::json score_points(const RunData& run, const io::Dataset& ds, const Gro
     std::vector<size_t> order(dist.size());
     for (size_t i = 0; i < order.size(); ++i) order[i] = i;
     std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return sigma_z[a] < sigma_z[b]; });
-    for (int q = 0; q < 4; ++q) {
+    for (size_t q = 0; q < 4; ++q) {
       std::vector<double> part;
       for (size_t k = q * order.size() / 4; k < (q + 1) * order.size() / 4; ++k) part.push_back(dist[order[k]]);
       j["distance_m_by_sigma_quartile"].push_back(error_summary(part));
     }
   }
   j["host_pixel_reprojection_px"] = error_summary(pixel_check);
-  if (truth) j["scene_rebuild_depth_error_m"] = error_summary(scene_check);
+  if (!scene_check.empty()) j["scene_rebuild_depth_error_m"] = error_summary(scene_check);
+  return j;
+}
+
+// The smallest distance over the 3x3 pixels around the projection: lenient at silhouettes, where
+// the nearest pixel may belong to the surface behind.
+double best_of_3x3(const CameraCalibration& cam, const SE3& T_cd_w, const cv::Mat& depth, const Vec3& p_w, double d) {
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) {
+      const auto dn = ray_distance(cam, T_cd_w, depth, p_w, nullptr, Vec2(dx, dy));
+      if (dn && std::abs(*dn) < std::abs(d)) d = *dn;
+    }
+  return d;
+}
+
+// The rebuilt scene's depth at a raw pixel against the depth image's: its temperatures are the
+// sequence's truth only if they agree.
+std::optional<double> scene_depth_error(const SurfaceTruth& truth, const CameraCalibration& cam, const SE3& T_w_cd,
+                                        const Vec3& platform_w, const cv::Mat& depth, const Vec2& raw_uv) {
+  const Vec2 px(std::round(raw_uv.x()), std::round(raw_uv.y()));
+  const float z = depth.at<float>(static_cast<int>(px.y()), static_cast<int>(px.x()));
+  Vec3 ray;
+  if (!(z > 0) || !cam.model.unproject(px, &ray)) return std::nullopt;
+  const SurfaceSample s =
+      truth.sample(T_w_cd.translation(), T_w_cd.rotation() * ray, 0.5 * (cam.model.fx + cam.model.fy), platform_w);
+  return s.depth - z;
+}
+
+// Scores the points `ids` of camera `label` in its depth image at t_d.
+void score_in_depth_image(const RunData& run, const GroundTruth& gt, const SurfaceTruth* truth, const std::string& label,
+                          const ImageRecord& frame, const std::vector<size_t>& ids, DistanceTally* tally) {
+  const CameraCalibration& cam = run.calib.camera(label);
+  const cv::Mat depth = io::read_exr_depth(frame.path);
+  const SE3 T_w_cd = gt.T_w_b(frame.t_ns) * cam.T_b_c;
+  const SE3 T_cd_w = T_w_cd.inverse();
+  for (size_t i : ids) {
+    const auto& r = run.points[i];
+    const Vec3 ray((r.uv.x() - cam.model.cx) / cam.model.fx, (r.uv.y() - cam.model.cy) / cam.model.fy, 1.0);
+    const Vec3 p_w = gt.T_w_b(r.t_ns) * (cam.T_b_c * (ray / r.inv_depth));
+    Vec2 uv(-1, -1);
+    const auto d = ray_distance(cam, T_cd_w, depth, p_w, &uv);
+    if (!d) {
+      ++(uv.x() < 0 ? tally->uncovered : tally->sky);
+      continue;
+    }
+    tally->add(r, *d, best_of_3x3(cam, T_cd_w, depth, p_w, *d));
+    if (r.t_ns != frame.t_ns) continue;
+    tally->same_stamp.push_back(*d);
+    // Scored in its own host image, a point must land on the pixel it was sampled at, or the
+    // conventions (pose, extrinsics, distortion) disagree.
+    tally->pixel_check.push_back((uv - r.uv_raw).norm());
+    if (!truth) continue;
+    if (const auto e = scene_depth_error(*truth, cam, T_w_cd, gt.T_w_b(frame.t_ns).translation(), depth, r.uv_raw))
+      tally->scene_check.push_back(*e);
+  }
+}
+
+}  // namespace
+
+nlohmann::json score_points(const RunData& run, const io::Dataset& ds, const GroundTruth& gt, const SurfaceTruth* truth,
+                            const ScoreOptions& o) {
+  // Points grouped by the depth image they are scored in, so that each image is read once.
+  std::map<std::pair<std::string, Timestamp>, std::pair<ImageRecord, std::vector<size_t>>> by_image;
+  std::map<std::string, std::vector<ImageRecord>> depth_frames;
+  DistanceTally tally;
+  for (size_t i = 0; i < run.points.size(); ++i) {
+    const auto& r = run.points[i];
+    const std::string label = "cam" + std::to_string(r.camera);
+    if (!depth_frames.count(label)) depth_frames[label] = ds.depth_frames(label);
+    const ImageRecord* f = gt.covers(r.t_ns) ? nearest(depth_frames[label], r.t_ns) : nullptr;
+    if (!f || std::llabs(f->t_ns - r.t_ns) > o.max_depth_gap_ns) {
+      ++tally.uncovered;
+      continue;
+    }
+    auto& slot = by_image[{label, f->t_ns}];
+    slot.first = *f;
+    slot.second.push_back(i);
+  }
+  for (const auto& [key, image] : by_image)
+    score_in_depth_image(run, gt, truth, key.first, image.first, image.second, &tally);
+  nlohmann::json j = tally.to_json();
+  j["points"] = run.points.size();
   bool calibrated = false;
   for (const auto& c : run.calib.cameras) calibrated = calibrated || c.radiometric.has_value();
   if (truth && calibrated) j["temperature"] = score_temperatures(run, gt, *truth, o);

@@ -20,15 +20,10 @@ struct ScoreOptions {
   int max_temperature_points = 3000;  ///< TIR points whose temperature is checked (evenly spread)
 };
 
-struct PointScore {
-  double distance_m = 0;  ///< signed along the ray: > 0 behind the surface
-};
-
 /// Scores every point that ground truth covers; `truth` may be null (no temperature scoring).
 /// The JSON holds the counts and median, P90 (of |.|) and signed median of each error.
 nlohmann::json score_points(const RunData& run, const io::Dataset& ds, const GroundTruth& gt,
-                            const SurfaceTruth* truth, const ScoreOptions& options = {},
-                            std::vector<PointScore>* per_point = nullptr);
+                            const SurfaceTruth* truth, const ScoreOptions& options = {});
 
 /// The signed distance along the depth camera's ray from world point p_w to the surface of its
 /// Z-depth image (> 0: the point lies behind the surface); nullopt when the point projects outside
