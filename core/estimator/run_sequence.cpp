@@ -139,7 +139,13 @@ Replay replay(const io::Dataset& ds, const FrameIndex& idx, const EstimatorOptio
     log.error("estimator crashed: {}", out.crash);
   }
   out.keyframes = est.finish();
-  if (out.crash.empty()) out.points = est.take_points();
+  if (out.crash.empty()) {
+    try {
+      out.points = est.take_points();
+    } catch (const std::exception& ex) {  // the map is an extra: the run's own outputs stand
+      log.warn("map export failed, points.ply is empty: {}", ex.what());
+    }
+  }
   out.status = est.status();
   bar.finish();
   return out;
