@@ -202,6 +202,7 @@ void Backend::process(const KeyframeJob& job) {
   out_of_order_ = window_.kept_for_priors();
   marg_timer.reset();
   marginalised_.insert(marginalised_.end(), gone.begin(), gone.end());
+  collect_exported_points();
   publish(new_immature);
   if (job.bootstrap) bootstrap_result_ = BootstrapResult::kAccepted;
 }

@@ -29,7 +29,7 @@ struct PreparedCamera {
   cv::Mat raw;  ///< the raw image while its pyramid is still to be built
   photometric::IntensityWindow window;  ///< the stream's fixed TIR window the pyramid uses (unset: per frame)
   /// The raw image itself, kept for what a keyframe derives from it besides the pyramid (SRW
-  /// weights, the matcher's pair); it shares the decoder's buffer.
+  /// weights, the matcher's pair, the map export's host pixels); it shares the decoder's buffer.
   cv::Mat source;
   bool pyramid_pending() const { return valid && !raw.empty(); }
 };

@@ -349,6 +349,7 @@ void SlidingWindow::marginalize_keyframe(size_t k) {
     marg_blocks_.clear();
   }
   marg_factor_ = std::move(next);
+  export_points(old, &info);
 }
 
 std::vector<StampedPose> SlidingWindow::marginalize() {
@@ -357,7 +358,10 @@ std::vector<StampedPose> SlidingWindow::marginalize() {
     const size_t k = marginalisation_index();
     if (k > 0) ++kept_for_priors_;
     Keyframe& old = *kfs_[k];
-    if (o_.window.marginalize && kfs_.size() > 1) marginalize_keyframe(k);
+    if (o_.window.marginalize && kfs_.size() > 1)
+      marginalize_keyframe(k);
+    else
+      export_points(old, nullptr);  // map export
     out.push_back({old.t_ns, old.T_w_b()});
     kfs_.erase(kfs_.begin() + static_cast<long>(k));
     // The IMU factor from the removed keyframe to its successor is in the prior now.

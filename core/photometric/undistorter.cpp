@@ -30,6 +30,13 @@ bool Undistorter::to_pinhole(const Vec2& raw_px, Vec2* out) const {
   return true;
 }
 
+Vec2 Undistorter::distorted_pixel(const Vec2& uv) const {
+  if (identity_) return uv;
+  const auto& c = distorted_;
+  const Vec2 xd = c.distort(Vec2((uv.x() - c.cx) / c.fx, (uv.y() - c.cy) / c.fy));
+  return Vec2(c.fx * xd.x() + c.cx, c.fy * xd.y() + c.cy);
+}
+
 cv::Mat Undistorter::apply(const cv::Mat& img) const {
   if (identity_) return img;
   cv::Mat out;

@@ -18,10 +18,11 @@ class Undistorter {
   /// A raw (distorted) pixel's position in the output image; false where the distortion model
   /// does not invert.
   bool to_pinhole(const Vec2& raw_px, Vec2* pinhole_px) const;
+  /// The raw (distorted) image position of a pinhole pixel: where apply() samples it.
+  Vec2 distorted_pixel(const Vec2& uv) const;
 
  private:
-  CameraModel distorted_;
-  CameraModel pinhole_;
+  CameraModel pinhole_, distorted_;
   cv::Mat map_x_, map_y_;
   bool identity_ = true;
 };
