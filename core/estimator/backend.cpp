@@ -95,34 +95,27 @@ std::vector<StampedPose> Backend::keyframe_poses() const {
   return all;
 }
 
-void Backend::process(const KeyframeJob& job) {
-  if (job.frame->cams.size() > 1) {
-    std::optional<ScopedTimer> timer;
-    if (ctx_.lat) timer.emplace(*ctx_.lat, "keyframe_preprocess");
-    // The tracking thread may still read camera 0 of this frame: only the other cameras change.
-    for (size_t c = 1; c < job.frame->cams.size(); ++c) {
-      auto& pc = job.frame->cams[c];
-      if (!pc.pyramid_pending()) continue;
-      // A camera that neither hosts points nor is a stereo target needs no pyramid (the
-      // cross-spectral TIR camera with its residuals off: only the matcher reads it).
-      if (ctx_.rig.cams[c].hosts_points || ctx_.rig.cams[c].role == CameraRole::kStereoPartner)
-        pc.pyramid = ctx_.rig.cams[c].pyramid(pc.raw, pc.window);
-      pc.raw.release();
-    }
-  }
+void Backend::build_pending_pyramids(const KeyframeJob& job) const {
+  if (job.frame->cams.size() < 2) return;
   std::optional<ScopedTimer> timer;
-  if (ctx_.lat) timer.emplace(*ctx_.lat, "window_optimisation");
-  std::optional<ScopedThreadCpuTimer> cpu_timer;
-  if (ctx_.lat) cpu_timer.emplace(*ctx_.lat, "window_optimisation_cpu");
-  std::unique_ptr<Keyframe> kf = make_keyframe(job);
-  std::vector<std::pair<int, MapPoint>> activated = job.activated;
-  if (job.epoch < metric_epoch_)  // real time: a job made before the IMU initialisation
-    for (auto& a : activated) a.second.rho /= metric_scale_;
+  if (ctx_.lat) timer.emplace(*ctx_.lat, "keyframe_preprocess");
+  // The tracking thread may still read camera 0 of this frame: only the other cameras change.
+  for (size_t c = 1; c < job.frame->cams.size(); ++c) {
+    auto& pc = job.frame->cams[c];
+    if (!pc.pyramid_pending()) continue;
+    // A camera that neither hosts points nor is a stereo target needs no pyramid (the
+    // cross-spectral TIR camera with its residuals off: only the matcher reads it).
+    if (ctx_.rig.cams[c].hosts_points || ctx_.rig.cams[c].role == CameraRole::kStereoPartner)
+      pc.pyramid = ctx_.rig.cams[c].pyramid(pc.raw, pc.window);
+    pc.raw.release();
+  }
+}
 
-  std::optional<ScopedTimer> points_timer;
-  if (ctx_.lat) points_timer.emplace(*ctx_.lat, "window_new_points");
-  std::vector<MapPoint> pts;
-  if (job.has_points) pts = job.points;
+Backend::NewPoints Backend::new_points(const KeyframeJob& job, Keyframe* kf) {
+  std::optional<ScopedTimer> timer;
+  if (ctx_.lat) timer.emplace(*ctx_.lat, "window_new_points");
+  NewPoints np;
+  if (job.has_points) np.points = job.points;
   const size_t ncam = ctx_.rig.cams.size();
   std::vector<std::vector<frontend::ImmaturePoint>> immature(ncam);
   // Traced rigs: every hosting camera's new immature points. A cross-modal camera's only once the
@@ -131,50 +124,41 @@ void Backend::process(const KeyframeJob& job) {
     for (size_t c = 0; c < ncam; ++c)
       if (ctx_.rig.cams[c].hosts_points && job.frame->valid(c) && (c == 0 || metric_ || job.bootstrap))
         immature[c] = new_immature_points(*job.frame, c);
-  size_t candidates = 0;
   if (ctx_.rig.stereo() && job.frame->stereo_usable()) {
-    auto found = stereo_points(*job.frame, *kf, &candidates);
-    for (auto& p : found) pts.push_back(std::move(p));
+    auto found = stereo_points(*job.frame, *kf, &np.candidates);
+    for (auto& p : found) np.points.push_back(std::move(p));
   }
   if (job.bootstrap && ctx_.rig.cross() && priors_) {
-    pts = prior_start_points(*job.frame, kf->id);
-    candidates = pts.size();
+    np.points = prior_start_points(*job.frame, kf->id);
+    np.candidates = np.points.size();
   }
-  weight_new_points(kf.get(), &pts, &immature);
-  std::vector<std::shared_ptr<const std::vector<frontend::ImmaturePoint>>> new_immature(ncam);
+  weight_new_points(kf, &np.points, &immature);
+  np.immature.resize(ncam);
   if (ctx_.rig.traced())
     for (size_t c = 0; c < ncam; ++c)
       if (ctx_.rig.cams[c].hosts_points)
-        new_immature[c] = std::make_shared<const std::vector<frontend::ImmaturePoint>>(std::move(immature[c]));
+        np.immature[c] = std::make_shared<const std::vector<frontend::ImmaturePoint>>(std::move(immature[c]));
+  return np;
+}
+
+bool Backend::accept_bootstrap(const Keyframe& kf, const NewPoints& np) {
   const int min_points = ctx_.rig.cross() ? ctx_.o.init.min_prior_points : ctx_.o.init.min_stereo_points;
-  if (job.bootstrap && static_cast<int>(pts.size()) < min_points) {
-    ctx_.log->info("bootstrap at t={}: only {} {} points of {} candidates", format_seconds(kf->t_ns), pts.size(),
-                   ctx_.rig.cross() ? "prior" : "stereo", candidates);
+  if (static_cast<int>(np.points.size()) < min_points) {
+    ctx_.log->info("bootstrap at t={}: only {} {} points of {} candidates", format_seconds(kf.t_ns), np.points.size(),
+                   ctx_.rig.cross() ? "prior" : "stereo", np.candidates);
     bootstrap_result_ = BootstrapResult::kRejected;
-    return;
+    return false;
   }
-  if (job.bootstrap && !metric_) {  // the metric start from priors: visual-inertial at once
+  if (!metric_) {  // the metric start from priors: visual-inertial at once
     metric_ = true;
     window_.set_imu_enabled(true);
     std::lock_guard<std::mutex> lk(message_mutex_);
-    prior_counters_.start_priors = static_cast<int>(pts.size());
+    prior_counters_.start_priors = static_cast<int>(np.points.size());
   }
-  points_timer.reset();
-  ++next_kf_id_;
-  if (window_.empty()) health_.set_bias_prior(kf->gyro_bias(), kf->accel_bias());
-  kf->points = std::move(pts);
-  size_t npts = kf->points.size();
-  const int kf_id = kf->id;
-  window_.add_keyframe(std::move(kf));
-  npts += add_activated(std::move(activated));
-  // Blocking mode: what was matched at the previous keyframes joins before this one is sent.
-  if (priors_) {
-    inject_priors();
-    std::lock_guard<std::mutex> lk(message_mutex_);
-    if (priors_->submit(kf_id, *window_.newest().frame)) ++prior_counters_.pairs_submitted;
-    else ++prior_counters_.pairs_skipped;
-  }
+  return true;
+}
 
+void Backend::solve_and_check(size_t new_points) {
   std::optional<ScopedTimer> solve_timer;
   if (ctx_.lat) solve_timer.emplace(*ctx_.lat, "window_solve");
   auto st = window_.optimize();
@@ -190,12 +174,41 @@ void Backend::process(const KeyframeJob& job) {
   }
   for (size_t i = 0; i < window_.size(); ++i)
     if (!window_.at(i).T_w_b().all_finite() || !window_.at(i).speed_bias.allFinite()) corrupt_ = true;
-  log_solve(st, npts);
+  log_solve(st, new_points);
   const std::string why = health_.update(st, window_.newest().gyro_bias(), window_.newest().accel_bias());
   if (!why.empty()) {
     std::lock_guard<std::mutex> lk(message_mutex_);
     if (inconsistent_.empty()) inconsistent_ = why;
   }
+}
+
+void Backend::process(const KeyframeJob& job) {
+  build_pending_pyramids(job);
+  std::optional<ScopedTimer> timer;
+  if (ctx_.lat) timer.emplace(*ctx_.lat, "window_optimisation");
+  std::optional<ScopedThreadCpuTimer> cpu_timer;
+  if (ctx_.lat) cpu_timer.emplace(*ctx_.lat, "window_optimisation_cpu");
+  std::unique_ptr<Keyframe> kf = make_keyframe(job);
+  std::vector<std::pair<int, MapPoint>> activated = job.activated;
+  if (job.epoch < metric_epoch_)  // real time: a job made before the IMU initialisation
+    for (auto& a : activated) a.second.rho /= metric_scale_;
+  NewPoints np = new_points(job, kf.get());
+  if (job.bootstrap && !accept_bootstrap(*kf, np)) return;
+  ++next_kf_id_;
+  if (window_.empty()) health_.set_bias_prior(kf->gyro_bias(), kf->accel_bias());
+  kf->points = std::move(np.points);
+  size_t npts = kf->points.size();
+  const int kf_id = kf->id;
+  window_.add_keyframe(std::move(kf));
+  npts += add_activated(std::move(activated));
+  // Blocking mode: what was matched at the previous keyframes joins before this one is sent.
+  if (priors_) {
+    inject_priors();
+    std::lock_guard<std::mutex> lk(message_mutex_);
+    if (priors_->submit(kf_id, *window_.newest().frame)) ++prior_counters_.pairs_submitted;
+    else ++prior_counters_.pairs_skipped;
+  }
+  solve_and_check(npts);
   std::optional<ScopedTimer> marg_timer;
   if (ctx_.lat) marg_timer.emplace(*ctx_.lat, "window_marginalisation");
   auto gone = window_.marginalize();
@@ -203,7 +216,7 @@ void Backend::process(const KeyframeJob& job) {
   marg_timer.reset();
   marginalised_.insert(marginalised_.end(), gone.begin(), gone.end());
   collect_exported_points();
-  publish(new_immature);
+  publish(std::move(np.immature));
   if (job.bootstrap) bootstrap_result_ = BootstrapResult::kAccepted;
 }
 

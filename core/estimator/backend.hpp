@@ -82,8 +82,21 @@ class Backend final : public KeyframeSink {
   std::vector<io::MapPointRecord> take_points();
 
  private:
+  /// A new keyframe's points: selected with depth (stereo, priors, bootstrap) and immature.
+  struct NewPoints {
+    std::vector<MapPoint> points;
+    std::vector<std::shared_ptr<const std::vector<frontend::ImmaturePoint>>> immature;  ///< per camera
+    size_t candidates = 0;
+  };
   void loop();
   void process(const KeyframeJob& job);
+  /// The job's secondary cameras' pyramids (only keyframes use them).
+  void build_pending_pyramids(const KeyframeJob& job) const;
+  NewPoints new_points(const KeyframeJob& job, Keyframe* kf);
+  /// The metric start's verdict on its first keyframe's points (stereo or priors).
+  bool accept_bootstrap(const Keyframe& kf, const NewPoints& np);
+  /// Window solve, mono IMU initialisation, prior check, health.
+  void solve_and_check(size_t new_points);
   /// The new keyframe's states: pose from the job, velocity and biases propagated from the
   /// newest window keyframe through the IMU, absolute affine brightness.
   std::unique_ptr<Keyframe> make_keyframe(const KeyframeJob& job) const;
