@@ -276,7 +276,9 @@ size_t Backend::add_activated(std::vector<std::pair<int, MapPoint>> activated) {
     std::vector<MapPoint> mine;
     for (auto& a : activated)
       if (a.first == id) mine.push_back(std::move(a.second));
-    added += window_.add_points(id, std::move(mine), ctx_.o.window.max_points_per_keyframe);
+    // The window's point budget is per keyframe: cameras that host points share it, so that two
+    // photometric streams cost the window what one does.
+    added += window_.add_points(id, std::move(mine), ctx_.o.window.max_points_per_keyframe / ctx_.rig.hosting_cameras());
   }
   return added;
 }

@@ -72,6 +72,12 @@ struct Rig {
   /// Monocular photometry: the window's new points are immature points traced over later frames
   /// (no same-modality stereo partner), in every camera that hosts points.
   bool traced() const { return !stereo(); }
+  /// Cameras that host window points: each one's share of window.max_points_per_keyframe.
+  int hosting_cameras() const {
+    int n = 0;
+    for (const auto& c : cams) n += c.hosts_points;
+    return n;
+  }
   /// T_c1_c0: the second camera seen from the host camera.
   SE3 T_c1_c0() const { return cams[1].T_b_c.inverse() * cams[0].T_b_c; }
 };

@@ -121,6 +121,7 @@ struct PriorOptions {
 struct WindowOptions {
   int max_keyframes = 7;            ///< window size (DSO/DM-VIO 5-7)
   /// Active points hosted per keyframe: 7 x 200 = 1400 in the window, within DM-VIO's 800-2000.
+  /// Cameras that host points (cross-spectral: RGB and TIR) share it; priors come on top.
   int max_points_per_keyframe = 200;
   /// "schur-lm": the window's own LM with the points Schur-eliminated (backend/schur_lm.hpp);
   /// "ceres": Ceres' DENSE_SCHUR LM on the same residuals, the reference it is tested against.
