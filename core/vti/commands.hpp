@@ -12,6 +12,7 @@ using Action = std::function<int()>;
 /// Adds the subcommand to `app`; `*action` is set to its body when the subcommand is chosen.
 void add_version_command(CLI::App& app, Action* action);
 void add_generate_command(CLI::App& app, Action* action);    // sequences
+void add_perturb_command(CLI::App& app, Action* action);     // sequences
 void add_eval_command(CLI::App& app, Action* action);        // eval
 void add_tables_command(CLI::App& app, Action* action);      // eval
 void add_srw_map_command(CLI::App& app, Action* action);     // srw

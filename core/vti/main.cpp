@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   vti::cli::Action action;
   vti::cli::add_version_command(app, &action);
   vti::cli::add_generate_command(app, &action);
+  vti::cli::add_perturb_command(app, &action);
   vti::cli::add_run_command(app, &action);
   vti::cli::add_eval_command(app, &action);
   vti::cli::add_tables_command(app, &action);
