@@ -28,8 +28,12 @@ void Backend::submit(KeyframeJob job) {
   last_submit_t_ = job.frame->t_ns;
   ++pending_;
   if (ctx_.mode == Mode::kBlocking) {
+    // Also when process() throws: finish() waits for pending_ == 0 and would never return.
+    struct Done {
+      std::atomic<int>& n;
+      ~Done() { --n; }
+    } done{pending_};
     process(job);
-    --pending_;
     return;
   }
   queue_.push(std::move(job));

@@ -1,5 +1,7 @@
 #include "core/estimator/estimator.hpp"
 
+#include <utility>
+
 namespace vti::estimator {
 
 namespace {
@@ -41,11 +43,23 @@ bool Estimator::check_health(Timestamp t) {
   return false;
 }
 
+bool Estimator::check_imu_gap(Timestamp t) {
+  const Timestamp t_prev = std::exchange(last_frame_t_, t);
+  if (!o_.sensors.use_imu || t_prev < 0) return false;
+  const double gap_s = ns_to_sec(imu_.longest_gap(t_prev, t));
+  if (gap_s <= o_.health.max_imu_gap_s) return false;
+  // The data's fault, not a defect: no preintegration spans the hole, so the track ends honestly.
+  frontend_.mark_lost(t, fmt::format("the IMU stream has no sample for {:.3f} s (health.max_imu_gap_s {})", gap_s,
+                                     o_.health.max_imu_gap_s));
+  return true;
+}
+
 FrameEstimate Estimator::add_frame(const FrameSet& fs) {
   FrameEstimate est;
   est.t_ns = fs.t_ns;
   ++status_.frames;
   const PendingFramePtr pf = frontend_.preprocess(fs);
+  if (check_imu_gap(fs.t_ns)) return est;
   if (status_.tracking_lost || init_.failed() || check_health(fs.t_ns)) return est;
   const ReferencePtr ref = init_.step(pf, frontend_.first_frame_t(), *backend_);
   if (!ref) return est;

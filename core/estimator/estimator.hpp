@@ -42,6 +42,8 @@ class Estimator {
  private:
   /// Ends the track (TF) when the backend's solution or a stream went bad; true if it did.
   bool check_health(Timestamp t);
+  /// Ends the track (TF) when the IMU stream has a hole between the previous frame and `t`.
+  bool check_imu_gap(Timestamp t);
 
   const EstimatorOptions o_;
   const Mode mode_;
@@ -49,6 +51,7 @@ class Estimator {
   const Rig rig_;
   ImuBuffer imu_;
   const StageContext ctx_;  ///< the above, as the stages see them
+  Timestamp last_frame_t_ = -1;  ///< check_imu_gap: the previous frame's stamp
   EstimatorStatus status_;  ///< frontend and initializer counters and verdicts (caller's thread)
   Initializer init_;
   Frontend frontend_;

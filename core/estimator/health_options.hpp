@@ -10,6 +10,7 @@ struct HealthOptions {
   double min_inlier_fraction = 0.5;         ///< of the window's photometric residuals
   int max_inconsistent_keyframes = 2;       ///< failing keyframes among the last `recent_keyframes` before TF
   int recent_keyframes = 7;                 ///< keyframes over which failures are counted
+  double max_imu_gap_s = 0.1;               ///< longest IMU outage between two frames before TF
   template <class V>
   void visit(V& v) {
     v.field("enabled", enabled, "declare TF when the window solution is inconsistent");
@@ -23,6 +24,10 @@ struct HealthOptions {
     v.field("max_inconsistent_keyframes", max_inconsistent_keyframes,
             "inconsistent keyframes (IMU disagreement, lost support) among the recent ones before TF", 1, 1000);
     v.field("recent_keyframes", recent_keyframes, "how many recent keyframes the failures are counted over", 1, 1000);
+    v.field("max_imu_gap_s", max_imu_gap_s,
+            "TF when the IMU stream has no sample for this long between two frames: no inertial constraint "
+            "spans such a hole [s]",
+            0.001, 1e6);
   }
 };
 

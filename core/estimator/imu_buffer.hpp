@@ -15,6 +15,9 @@ class ImuBuffer {
   void add(const ImuSample& s);
   /// The samples in [t0, t1] plus one neighbour on each side (for interpolation at t0 and t1).
   std::vector<ImuSample> slice(Timestamp t0, Timestamp t1) const;
+  /// The longest interval without a sample that overlaps [t0, t1] (up to t1 when the stream has
+  /// ended before it); 0 when no sample has arrived.
+  Timestamp longest_gap(Timestamp t0, Timestamp t1) const;
 
  private:
   mutable std::mutex m_;

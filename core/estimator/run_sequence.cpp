@@ -32,11 +32,26 @@ double peak_rss_mb() {
 
 namespace {
 
+Timestamp stamp_of(Timestamp t) { return t; }
+Timestamp stamp_of(const ImageRecord& r) { return r.t_ns; }
+
+/// An image the camera 'driver' could not deliver (missing, undecodable, or not the calibrated
+/// size and depth) is empty, with the reason appended to `why`: the frame goes on without it.
+cv::Mat load_image(const std::string& path, const io::ImageExpectation& expect, std::string* why) {
+  try {
+    return io::read_grey_image(path, expect);
+  } catch (const Error& e) {
+    *why += (why->empty() ? "" : "; ") + std::string(e.what());
+    return {};
+  }
+}
+
 /// The frame list is camera 0's; other cameras join by exact stamp (hardware trigger). A missing
 /// row in another camera (thermal NUC) leaves its image empty for that frame set.
 struct FrameIndex {
   const std::vector<ImageRecord>* master = nullptr;
   std::vector<std::map<Timestamp, std::string>> others;
+  std::vector<io::ImageExpectation> expect;  ///< per camera: its calibrated size and depth
 };
 
 FrameIndex index_frames(const io::Dataset& ds, const std::vector<std::string>& labels, const std::string& config_path) {
@@ -45,8 +60,20 @@ FrameIndex index_frames(const io::Dataset& ds, const std::vector<std::string>& l
   FrameIndex idx;
   idx.master = &ds.frames(labels[0]);
   idx.others.resize(labels.size());
-  for (size_t c = 1; c < labels.size(); ++c)
-    for (const auto& r : ds.frames(labels[c])) idx.others[c][r.t_ns] = r.path;
+  for (const auto& l : labels) idx.expect.push_back(io::image_expectation(ds.calibration().camera(l)));
+  for (size_t c = 1; c < labels.size(); ++c) {
+    size_t shared = 0;
+    for (const auto& r : ds.frames(labels[c])) {
+      idx.others[c][r.t_ns] = r.path;
+      shared += std::binary_search(idx.master->begin(), idx.master->end(), r.t_ns,
+                                   [](const auto& a, const auto& b) { return stamp_of(a) < stamp_of(b); });
+    }
+    // Not one frame set would have this camera's image: the streams are not on one trigger.
+    require(shared > 0 || idx.others[c].empty() || idx.master->empty(),
+            "no stamp of " + labels[c] + " equals one of " + labels[0] + " (the cameras must share trigger stamps; "
+            "a clock offset between them?)",
+            {(fs::path(ds.mav0_dir()) / labels[c] / "data.csv").string(), 0, "timestamp"});
+  }
   return idx;
 }
 
@@ -57,6 +84,9 @@ struct Replay {
   EstimatorStatus status;
   std::string crash;  ///< the exception that stopped the estimator, if any
   int frames = 0;
+  int dropped_frames = 0;  ///< frame sets skipped: camera 0's image could not be read
+  int dropped_images = 0;  ///< every unreadable image (camera 0's included)
+  std::string first_drop;  ///< why the first one was dropped
 };
 
 /// Feeds IMU samples and frame sets in time order (at the camera rate in real time) and collects
@@ -88,15 +118,22 @@ Replay replay(const io::Dataset& ds, const FrameIndex& idx, const EstimatorOptio
   constexpr int kDecoderNice = 8;
   // The estimator works on intensities only, so the driver delivers grey, as a camera set to
   // mono8 would (the same grey values, read_grey_image).
+  // An unreadable image is dropped as a camera driver drops a bad frame; load_errors[i] (written
+  // by the loader before frame i is queued, read after it is taken) says why.
+  std::vector<std::string> load_errors(n);
+  std::vector<int> unreadable(n, 0);
   FramePrefetcher frames(
       [&](size_t i) {
         FrameSet f;
         f.t_ns = master[i].t_ns;
-        f.images.push_back(io::read_grey_image(master[i].path));
+        f.images.push_back(load_image(master[i].path, idx.expect[0], &load_errors[i]));
         for (size_t c = 1; c < idx.others.size(); ++c) {
           auto it = idx.others[c].find(f.t_ns);
-          f.images.push_back(it == idx.others[c].end() ? cv::Mat() : io::read_grey_image(it->second));
+          const bool listed = it != idx.others[c].end();
+          f.images.push_back(listed ? load_image(it->second, idx.expect[c], &load_errors[i]) : cv::Mat());
+          unreadable[i] += listed && f.images.back().empty();
         }
+        unreadable[i] += f.images[0].empty();
         return f;
       },
       n, 4, kDecoderNice);
@@ -120,6 +157,17 @@ Replay replay(const io::Dataset& ds, const FrameIndex& idx, const EstimatorOptio
         ScopedTimer timer(lat, "image_io");
         fsets = std::move(*frames.next());
       }
+      out.frames = static_cast<int>(i + 1);
+      if (unreadable[i] > 0) {
+        log.warn("frame t={}: {} image(s) dropped: {}", format_seconds(t), unreadable[i], load_errors[i]);
+        out.dropped_images += unreadable[i];
+        if (out.first_drop.empty()) out.first_drop = load_errors[i];
+        if (fsets.images[0].empty()) {  // no image of the camera that hosts the map: no frame set
+          ++out.dropped_frames;
+          bar.update(i + 1, "dropped");
+          continue;
+        }
+      }
       const FrameEstimate e = est.add_frame(fsets);
       if (e.valid) {
         out.traj.push_back({t, e.T_w_b});
@@ -130,7 +178,6 @@ Replay replay(const io::Dataset& ds, const FrameIndex& idx, const EstimatorOptio
           lat.add("pose_latency", now - std::chrono::duration<double, std::milli>(due.time_since_epoch()).count());
       }
       bar.update(i + 1, e.valid ? (e.tracked ? "tracking" : "imu") : "no pose");
-      out.frames = static_cast<int>(i + 1);
     }
   } catch (const std::exception& ex) {
     // Recorded as a crash in status.json (the harness tables it), with the files written.
@@ -150,6 +197,7 @@ void classify(const Replay& r, RunSummary* sum) {
   } else if (!r.status.initialised) {
     sum->status = RunStatus::kInitFailure;
     sum->message = r.status.message.empty() ? "never initialised" : r.status.message;
+    if (r.frames > 0 && r.dropped_frames == r.frames) sum->message = "every frame set was dropped: " + r.first_drop;
   } else if (r.status.tracking_lost) {
     sum->status = RunStatus::kTrackingFailure;
     sum->message = r.status.message;
@@ -175,6 +223,8 @@ config::json status_json(const RunSummary& sum, const EstimatorStatus& st, const
           {"tracking_failures", st.tracking_failures},
           {"imu_coasted_frames", st.coasted_frames},
           {"frozen_frames", st.frozen_frames},
+          {"dropped_frames", sum.dropped_frames},
+          {"dropped_images", sum.dropped_images},
           {"frames_tracked_while_window_busy", st.frames_tracked_while_window_busy}};
 }
 
@@ -220,6 +270,8 @@ RunSummary run_sequence(const RunOptions& ro) {
   sum.fps = sum.wall_s > 0 ? sum.frames / sum.wall_s : 0;
   sum.poses = static_cast<int>(r.traj.size());
   sum.keyframes = static_cast<int>(r.keyframes.size());
+  sum.dropped_frames = r.dropped_frames;
+  sum.dropped_images = r.dropped_images;
   classify(r, &sum);
 
   const fs::path out(ro.out_dir);

@@ -27,6 +27,8 @@ struct RunSummary {
   int frames = 0;
   int poses = 0;
   int keyframes = 0;
+  int dropped_frames = 0;  ///< frame sets skipped because camera 0's image was unreadable
+  int dropped_images = 0;  ///< unreadable images (missing, corrupt, wrong size), all cameras
   double wall_s = 0;
   double fps = 0;
   std::string message;

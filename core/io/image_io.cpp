@@ -118,7 +118,15 @@ cv::Mat read_image(const std::string& path, const ImageExpectation& expect) {
   return m;
 }
 
-cv::Mat read_grey_image(const std::string& path) { return to_grey(decode_file(path, true)); }
+cv::Mat read_grey_image(const std::string& path, const ImageExpectation& expect) {
+  cv::Mat m = decode_file(path, true);
+  // The fast path may already deliver colour as grey: the channel count is checked on the file's
+  // own terms only when it kept them.
+  ImageExpectation e = expect;
+  if (m.channels() == 1 && e.channels == 3) e.channels = 0;
+  check_expectation(path, m, e);
+  return to_grey(m);
+}
 
 cv::Mat read_grey_float(const std::string& path, const ImageExpectation& expect) {
   // The expectation (channels included) applies to the file, before the conversion.

@@ -18,8 +18,9 @@ cv::Mat read_image(const std::string& path, const ImageExpectation& expect = {})
 
 /// Reads one channel at the file's bit depth, as a camera driver set to grey delivers it: colour
 /// is converted as cv::cvtColor(COLOR_BGR2GRAY) converts it (for 8-bit PNGs while decoding,
-/// without a colour image in between). Errors as read_image.
-cv::Mat read_grey_image(const std::string& path);
+/// without a colour image in between). `expect` applies to the file (as for read_grey_float).
+/// Errors as read_image.
+cv::Mat read_grey_image(const std::string& path, const ImageExpectation& expect = {});
 
 /// Reads and converts to single-channel float: 8-bit colour -> grey; 16-bit kept as counts.
 cv::Mat read_grey_float(const std::string& path, const ImageExpectation& expect = {});
