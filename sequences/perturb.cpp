@@ -268,7 +268,7 @@ PerturbResult clock_offset(const Paths& p, const FaultSpec& f) {
     c.rows[i] = join(fields);
   }
   write_csv_text(c);
-  PerturbResult r{"", c.path, c.line_of(0), stamp(c, 0)};
+  PerturbResult r{"", c.path, 0, stamp(c, 0)};  // every row: the whole file is the damage
   r.description = "every stamp shifted by " + std::to_string(dt) + " ns";
   return r;
 }
