@@ -177,9 +177,16 @@ TEST_F(EndToEnd, StereoTirRunsWithoutCrashAndReportsHonestly) {
   o.out_dir = root_ + "/run_tir";
   o.max_frames = 40;
   const auto s = run_sequence(o);
-  EXPECT_TRUE(s.status == RunStatus::kOk || s.status == RunStatus::kTrackingFailure || s.status == RunStatus::kInitFailure) << to_string(s.status) << " " << s.message;
   const auto traj = io::read_tum(root_ + "/run_tir/trajectory.tum", {true, true});
   for (const auto& p : traj) ASSERT_TRUE(p.T_w_b.translation().allFinite());
+  int matched = 0;
+  const double ate = ate_rmse(traj, io::Dataset::open(seq_).groundtruth(), &matched);
+  std::printf("stereo-tir smoke: %s (%s), %d poses, ATE %.4f m\n", to_string(s.status), s.message.c_str(), s.poses, ate);
+  // Stereo thermal tracks this daylight sequence: a TF or IF here is a regression. The bound is
+  // about twice the ATE it gives (0.04 m over ~1.5 s of motion).
+  EXPECT_EQ(s.status, RunStatus::kOk) << s.message;
+  EXPECT_GE(s.poses, 35);
+  EXPECT_LT(ate, 0.08);
 }
 
 // Mono needs a visual bootstrap (parallax) and then enough keyframes with acceleration for the
@@ -197,7 +204,9 @@ TEST_F(EndToEnd, MonoRgbIsHonestAndDeterministic) {
   const auto b = run_sequence(o);
   EXPECT_EQ(a.status, b.status);
   EXPECT_EQ(slurp(root_ + "/run_mono_a/trajectory.tum"), slurp(root_ + "/run_mono_b/trajectory.tum"));
-  ASSERT_TRUE(a.status == RunStatus::kOk || a.status == RunStatus::kTrackingFailure || a.status == RunStatus::kInitFailure) << to_string(a.status) << " " << a.message;
+  // A track that starts and is lost (TF) or a crash is a regression; so is an IF before the
+  // visual bootstrap has finished (the message names the state the start stopped in).
+  ASSERT_TRUE(a.status == RunStatus::kOk || a.status == RunStatus::kInitFailure) << to_string(a.status) << " " << a.message;
   const auto traj = io::read_tum(root_ + "/run_mono_a/trajectory.tum", {true, true});
   const std::string log = slurp(root_ + "/run_mono_a/log.txt");
   // The bootstrap ran (the state machine entered the mono path, not the stereo one).
@@ -205,7 +214,7 @@ TEST_F(EndToEnd, MonoRgbIsHonestAndDeterministic) {
   EXPECT_EQ(log.find("stereo_bootstrap"), std::string::npos);
   std::printf("mono-rgb smoke: %s (%s), %zu poses\n", to_string(a.status), a.message.c_str(), traj.size());
   if (a.status == RunStatus::kInitFailure) {
-    EXPECT_FALSE(a.message.empty());
+    EXPECT_NE(a.message.find("state imu_initialisation"), std::string::npos) << a.message;
     EXPECT_TRUE(traj.empty()) << "up-to-scale poses were written before the IMU initialisation";
     return;
   }

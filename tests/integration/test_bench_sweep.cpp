@@ -14,6 +14,7 @@
 
 #include "tests/support/test_support.hpp"
 #include "core/common/source_dir.hpp"
+#include "core/config/config.hpp"
 
 namespace fs = std::filesystem;
 
@@ -105,20 +106,47 @@ std::string* BenchSweep::root_ = nullptr;
 std::string* BenchSweep::seq_root_ = nullptr;
 int BenchSweep::rc_ = -1;
 
-TEST_F(BenchSweep, EveryJobFinishedOrIsAnHonestFailure) {
+// The regression gate: every cell ends with the status tests/integration/expected_smoke.json
+// records, and an ok cell's ATE stays under its bound (the file states the margin). A change
+// either way fails: a better result is recorded deliberately, in the commit that brings it.
+TEST_F(BenchSweep, EveryCellMatchesExpectedSmoke) {
   ASSERT_EQ(rc_, 0) << slurp(*root_ + "/bench.err");
   const auto configs = existing_configs();
   ASSERT_FALSE(configs.empty()) << "no estimator configuration exists in configs/";
+  const auto expected =
+      config::read_json_file(vti::source_dir() + "/tests/integration/expected_smoke.json").at("cells");
   const auto rows = read_results_csv(*root_ + "/results/smoke/tables/results.csv");
+  std::string measured;  // the cells that differ, as expected_smoke.json entries
   for (const auto& c : configs)
     for (const auto& s : kSequences) {
-      const auto it = rows.find(c + "/" + s);
-      ASSERT_NE(it, rows.end()) << "no result row for " << c << "/" << s;
+      const std::string id = c + "/" + s;
+      const auto it = rows.find(id);
+      ASSERT_NE(it, rows.end()) << "no result row for " << id;
       const std::string status = it->second.at("status");
-      EXPECT_TRUE(status == "ok" || status == "TF" || status == "IF")
-          << c << "/" << s << " ended as '" << status << "': see " << *root_ << "/results/smoke/" << c << "/" << s
-          << "/job.log";
+      const std::string log = *root_ + "/results/smoke/" + id + "/job.log";
+      const double ate = status == "ok" ? std::stod(it->second.at("ate_trans_rmse_m")) : -1;
+      const std::string entry = "\"" + id + "\": {\"status\": \"" + status + "\"" +
+                                (ate >= 0 ? ", \"ate_trans_rmse_m\": " + std::to_string(ate) +
+                                                ", \"ate_trans_bound_m\": " + std::to_string(1.5 * ate + 0.01)
+                                          : std::string()) +
+                                "}\n";
+      if (!expected.contains(id)) {
+        ADD_FAILURE() << id << " has no entry in expected_smoke.json (it ended " << status << ")";
+        measured += entry;
+        continue;
+      }
+      const auto& e = expected.at(id);
+      const std::string want = e.at("status").get<std::string>();
+      if (status != want) {
+        ADD_FAILURE() << id << " ended " << status << ", expected " << want << ": see " << log;
+        measured += entry;
+      } else if (status == "ok" && ate > e.at("ate_trans_bound_m").get<double>()) {
+        ADD_FAILURE() << id << " ATE " << ate << " m exceeds its bound " << e.at("ate_trans_bound_m").get<double>()
+                      << " m (expected_smoke.json measured " << e.at("ate_trans_rmse_m").get<double>() << " m)";
+        measured += entry;
+      }
     }
+  if (!measured.empty()) std::printf("measured now (for a deliberate update of expected_smoke.json):\n%s", measured.c_str());
 }
 
 TEST_F(BenchSweep, EveryCellIsAFiniteNumberOrTfIf) {
