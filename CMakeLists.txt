@@ -14,6 +14,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(VTI_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(VTI_TSAN "Build with ThreadSanitizer (scripts/test --tsan)" OFF)
+option(VTI_FUZZ "Build the libFuzzer targets in fuzz/ (clang; scripts/fuzz)" OFF)
 option(VTI_BUILD_TESTS "Build the GoogleTest suite" ON)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
@@ -22,6 +24,19 @@ string(REPLACE "-O2" "-O3" CMAKE_CXX_FLAGS_RELWITHDEBINFO "${CMAKE_CXX_FLAGS_REL
 if(VTI_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(VTI_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "VTI_FUZZ needs clang (CXX=clang++); scripts/fuzz configures it")
+  endif()
+  # Coverage for libFuzzer plus ASan/UBSan in every library; a UB report stops the fuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(VTI_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -43,6 +58,7 @@ add_subdirectory(sequences)
 add_subdirectory(eval)
 add_subdirectory(baselines_adapters)
 add_subdirectory(core/vti)  # the single CLI program links every module, so it comes last
+add_subdirectory(fuzz)
 
 if(VTI_BUILD_TESTS)
   enable_testing()

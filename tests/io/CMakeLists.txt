@@ -4,3 +4,5 @@ vti_add_gtest(test_io
 # Timing figures only; not a test.
 add_executable(bench_image_io bench_image_io.cpp)
 target_link_libraries(bench_image_io PRIVATE vti_io)
+# Past fuzz findings (scripts/fuzz), replayed through the same targets in every build.
+vti_add_gtest(test_fuzz_regressions SOURCES test_fuzz_regressions.cpp DEPS vti_fuzz_targets)
