@@ -77,6 +77,7 @@ struct Case {
   std::set<std::string> statuses;  ///< kFinished: the statuses the run may end with
   int dropped_frames = 0, dropped_images = 0;
   const char* message = "";  ///< kFinished: a part of status.json's message
+  bool realtime = false;     ///< --mode realtime (threads, camera-rate input) instead of blocking
 };
 
 std::ostream& operator<<(std::ostream& os, const Case& c) { return os << c.fault; }
@@ -110,7 +111,7 @@ TEST_P(Faults, EndAsDocumented) {
 
   // timeout's 124 marks a hang; the run of a 3 s sequence takes a few seconds.
   const Exit e = run("timeout 120 " + test::vti_binary() + " run --sequence " + seq + " --config stereo-rgb --out " +
-                     out + " --quiet > " + dir + "/stdout.txt 2> " + dir + "/stderr.txt");
+                     out + (c.realtime ? " --mode realtime" : "") + " --quiet > " + dir + "/stdout.txt 2> " + dir + "/stderr.txt");
   const std::string err = slurp(dir + "/stderr.txt");
   ASSERT_FALSE(e.signalled) << err;
   ASSERT_NE(e.code, 124) << "vti run hung: " << err;
@@ -163,9 +164,13 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"truncated-csv:stream=cam0", Outcome::kFinished, kOk, 1, 1},
                       Case{"wrong-size:cam=cam0", Outcome::kFinished, kOk, 1, 1},
                       Case{"wrong-size:cam=cam1", Outcome::kFinished, kOk, 0, 1},
-                      error_case("clock-offset:cam=cam1,ms=5")),
+                      error_case("clock-offset:cam=cam1,ms=5"),
+                      // Real time: the same endings with the threads on (a loaded machine may
+                      // lose a track anywhere in real time, hence TF beside ok).
+                      Case{"imu-gap:seconds=1", Outcome::kFinished, {"TF"}, 0, 0, "IMU stream has no sample", true},
+                      Case{"corrupt-png:cam=cam0", Outcome::kFinished, {"ok", "TF"}, 1, 1, "", true}),
     [](const ::testing::TestParamInfo<Case>& info) {
-      std::string n = info.param.fault;
+      std::string n = std::string(info.param.fault) + (info.param.realtime ? "_realtime" : "");
       for (char& ch : n)
         if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
       return n;
