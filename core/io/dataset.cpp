@@ -16,7 +16,8 @@ namespace {
 
 // "cam10" sorts after "cam2".
 int label_index(const std::string& label) {
-  if (label.size() < 4 || label.compare(0, 3, "cam") != 0) return -1;
+  // At most 6 digits: a longer number is no camera folder, and would overflow std::stoi.
+  if (label.size() < 4 || label.size() > 9 || label.compare(0, 3, "cam") != 0) return -1;
   for (size_t i = 3; i < label.size(); ++i)
     if (!std::isdigit(static_cast<unsigned char>(label[i]))) return -1;
   return std::stoi(label.substr(3));

@@ -156,7 +156,8 @@ void read_extensions(const Doc& d, const YAML::Node& cam, const std::string& lab
 }
 
 int camera_index(const std::string& key) {
-  if (key.size() < 4 || key.compare(0, 3, "cam") != 0) return -1;
+  // At most 6 digits: "cam99999999999" is no camera, and would overflow std::stoi.
+  if (key.size() < 4 || key.size() > 9 || key.compare(0, 3, "cam") != 0) return -1;
   for (size_t i = 3; i < key.size(); ++i)
     if (!std::isdigit(static_cast<unsigned char>(key[i]))) return -1;
   return std::stoi(key.substr(3));
@@ -205,7 +206,8 @@ Calibration read_kalibr(const std::string& camchain_path, const std::string& imu
     if (!root.IsMap()) d.fail("expected a mapping of cam0..camN", "<root>");
     std::vector<std::pair<int, std::string>> keys;
     for (const auto& kv : root) {
-      const std::string key = kv.first.as<std::string>();
+      if (!kv.first.IsScalar()) continue;  // a list or map as a key ("? [a, b]") names no camera
+      const std::string key = kv.first.Scalar();
       if (camera_index(key) >= 0) keys.emplace_back(camera_index(key), key);
     }
     if (keys.empty()) d.fail("no camera entries (cam0, cam1, ...)", "cam0");

@@ -165,6 +165,13 @@ TEST(DatasetBadInput, MissingPiecesAndUncalibratedCameras) {
     expect_error([&] { Dataset::open(seq.root); }, seq.root + "/mav0/cam4/data.csv");
   }
   {
+    // A folder name with a camera number past int is no camera (it overflowed std::stoi).
+    const SyntheticSequence seq("dataset_huge_cam_number");
+    fs::create_directories(seq.root + "/mav0/cam99999999999");
+    write_text_file(seq.root + "/mav0/cam99999999999/data.csv", "#timestamp [ns],filename\n1,1.png\n");
+    EXPECT_EQ(Dataset::open(seq.root).camera_labels().size(), 4u);
+  }
+  {
     const SyntheticSequence seq("dataset_bad_json");
     write_text_file(seq.root + "/sequence.json", "{\"name\": ");
     expect_error([&] { Dataset::open(seq.root); }, seq.root + "/sequence.json");

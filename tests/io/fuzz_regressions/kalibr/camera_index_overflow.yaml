@@ -1,0 +1,2 @@
+cam99999999999:
+  camera_model: pinhole
