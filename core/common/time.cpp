@@ -1,6 +1,7 @@
 #include "core/common/time.hpp"
 
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
@@ -50,6 +51,8 @@ bool parse_seconds(const std::string& text, int64_t* t_ns) {
     long double v = std::strtold(text.c_str(), &end);
     while (end && *end && std::isspace(static_cast<unsigned char>(*end))) ++end;
     if (!end || *end != '\0') return false;
+    // Past int64 ns (about 292 years) the cast would be undefined: such a stamp is malformed.
+    if (!(std::fabs(v) < 9.2e9L)) return false;
     *t_ns = static_cast<int64_t>(v * 1e9L + (v >= 0 ? 0.5L : -0.5L));
     return true;
   }

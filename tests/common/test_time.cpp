@@ -25,6 +25,12 @@ TEST(Time, ParsesSecondsWithoutRoundOff) {
   EXPECT_FALSE(parse_seconds("abc", &t));
   EXPECT_FALSE(parse_seconds("1.2.3", &t));
   EXPECT_FALSE(parse_seconds("", &t));
+  ASSERT_TRUE(parse_seconds("1.3e9", &t));
+  EXPECT_EQ(t, 1300000000LL * kNsPerSec);
+  // Past int64 nanoseconds (a fuzz finding: the cast was undefined behaviour).
+  EXPECT_FALSE(parse_seconds("1.e000000015", &t));
+  EXPECT_FALSE(parse_seconds("1e99999", &t));
+  EXPECT_FALSE(parse_seconds("-1e300", &t));
 }
 
 TEST(Time, RoundTripsManyStamps) {
