@@ -22,9 +22,9 @@ function(vti_add_gtest name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} vti_testing GTest::gtest GTest::gtest_main)
   set(props TIMEOUT ${ARG_TIMEOUT} RUN_SERIAL ${serial})
-  if(ARG_LABELS)
-    list(APPEND props LABELS "${ARG_LABELS}")
-  endif()
+  # The program's name is a label too: `ctest -L '^test_io$'` runs one program's cases (the
+  # sanitizer runs of scripts/test build only some programs).
+  list(APPEND props LABELS "${ARG_LABELS};${name}")
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
     DISCOVERY_TIMEOUT 60
