@@ -32,6 +32,7 @@ if(VTI_FUZZ)
   # Coverage for libFuzzer plus ASan/UBSan in every library; a UB report stops the fuzzer.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
                       -fno-omit-frame-pointer -g)
+  add_compile_definitions(FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION)  # the libFuzzer convention
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(VTI_TSAN)

@@ -154,7 +154,9 @@ std::optional<cv::Mat> decode_png_fast(const std::vector<unsigned char>& bytes, 
     if (len > bytes.size() - p - 12) return std::nullopt;  // truncated chunk
     const unsigned char* type = &bytes[p + 4];
     const unsigned char* data = type + 4;
+#ifndef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION  // a fuzzer cannot forge CRCs (scripts/fuzz)
     if (libdeflate_crc32(0, type, len + 4) != be32(data + len)) return std::nullopt;
+#endif
     if (is_chunk(type, "IHDR")) {
       if (header) return std::nullopt;
       header = parse_header(data, len);
@@ -176,6 +178,9 @@ std::optional<cv::Mat> decode_png_fast(const std::vector<unsigned char>& bytes, 
   const uint64_t row_bytes = uint64_t{h.width} * bytes_per_pixel;
   const uint64_t inflated_bytes = uint64_t{h.height} * (row_bytes + 1);  // each row starts with its filter byte
   if (inflated_bytes > kMaxInflatedBytes) return std::nullopt;
+  // Deflate expands at most 1032:1: a header claiming more than the data can hold is not worth
+  // the allocation (a 100-byte file could otherwise reserve a gigabyte).
+  if (inflated_bytes > uint64_t{zlib_stream.size()} * 1032 + 1024) return std::nullopt;
   // Not value-initialised: the inflater writes every byte or fails.
   const std::unique_ptr<unsigned char[]> raw(new unsigned char[static_cast<size_t>(inflated_bytes)]);
   const std::unique_ptr<libdeflate_decompressor, decltype(&libdeflate_free_decompressor)> inflater(
