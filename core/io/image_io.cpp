@@ -110,6 +110,30 @@ cv::Mat to_grey(const cv::Mat& m) {
   return g;
 }
 
+// OpenEXR allocates what an attribute's size field claims before it reads the bytes, so an
+// 83-byte file could make it reserve (and ASan fill) gigabytes. Checks that every attribute of
+// the first header lies inside the file: name\0 type\0 int32 size, data; a 0 byte ends it.
+bool exr_header_fits(const std::vector<unsigned char>& b) {
+  size_t p = 8;  // magic and version
+  auto cstring = [&](size_t* at) {
+    for (size_t k = 0; *at + k < b.size() && k < 256; ++k)
+      if (b[*at + k] == 0) {
+        *at += k + 1;
+        return k > 0;
+      }
+    return false;
+  };
+  while (p < b.size()) {
+    if (b[p] == 0) return true;
+    if (!cstring(&p) || !cstring(&p) || p + 4 > b.size()) return false;
+    const uint32_t size = uint32_t{b[p]} | uint32_t{b[p + 1]} << 8 | uint32_t{b[p + 2]} << 16 | uint32_t{b[p + 3]} << 24;
+    p += 4;
+    if (size > b.size() - p) return false;
+    p += size;
+  }
+  return false;
+}
+
 }  // namespace
 
 cv::Mat read_image(const std::string& path, const ImageExpectation& expect) {
@@ -180,10 +204,17 @@ void write_exr_depth(const std::string& path, const cv::Mat& depth_f32) {
 
 cv::Mat read_exr_depth(const std::string& path) {
   require(fs::is_regular_file(path), "depth file not found", {path});
+  const std::vector<unsigned char> bytes = slurp(path);
+  require(sniff(bytes) == Format::kExr, "not an OpenEXR file", {path});
+  require(exr_header_fits(bytes), "corrupt OpenEXR header (an attribute runs past the end of the file)", {path});
   try {
     Imf::InputFile file(path.c_str());
     const Imath::Box2i dw = file.header().dataWindow();
-    const int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
+    // In 64 bits: a corrupt window overflows int. More than 2^26 pixels is no depth map.
+    const int64_t w64 = int64_t{dw.max.x} - dw.min.x + 1, h64 = int64_t{dw.max.y} - dw.min.y + 1;
+    if (w64 <= 0 || h64 <= 0 || w64 * h64 > (int64_t{1} << 26))
+      throw Error("data window of " + std::to_string(w64) + "x" + std::to_string(h64) + " pixels", {path, 0, "dataWindow"});
+    const int w = static_cast<int>(w64), h = static_cast<int>(h64);
     const Imf::ChannelList& channels = file.header().channels();
     // Our writer names the channel "Z"; a single-channel file from another tool is read as depth too.
     std::string name = "Z";

@@ -6,6 +6,8 @@
 #include <iterator>
 #include <opencv2/imgcodecs.hpp>
 
+#include "core/common/error.hpp"
+#include "core/common/source_dir.hpp"
 #include "core/io/image_io.hpp"
 #include "tests/io/io_test_util.hpp"
 #include "tests/support/test_support.hpp"
@@ -117,6 +119,20 @@ TEST(ImageIoBadInput, MissingAndUndecodableFiles) {
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const std::string cut = write_text_file(dir + "/cut.png", bytes.substr(0, 60));
   expect_error([&] { read_image(cut); }, cut);
+  // An 83-byte EXR whose attribute claims 1.9 GB (fuzz_exr): refused before OpenEXR allocates it.
+  const std::string huge = vti::source_dir() + "/tests/io/fuzz_regressions/exr/attribute_size_past_file.exr";
+  try {
+    read_exr_depth(huge);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("attribute runs past the end"), std::string::npos) << e.what();
+  }
+  // A truncated header, and a valid one cut in the middle of its pixel data.
+  write_exr_depth(dir + "/full.exr", cv::Mat(12, 16, CV_32FC1, cv::Scalar(3.f)));
+  std::ifstream ein(dir + "/full.exr", std::ios::binary);
+  const std::string exr((std::istreambuf_iterator<char>(ein)), std::istreambuf_iterator<char>());
+  expect_error([&] { read_exr_depth(write_text_file(dir + "/head.exr", exr.substr(0, 20))); }, dir + "/head.exr");
+  expect_error([&] { read_exr_depth(write_text_file(dir + "/cut.exr", exr.substr(0, exr.size() - 8))); }, dir + "/cut.exr");
 }
 
 TEST(ImageIoBadInput, WrongSizeBitDepthOrChannels) {
