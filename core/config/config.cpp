@@ -22,6 +22,9 @@ json read_json_file(const std::string& path) {
     const size_t upto = std::min<size_t>(e.byte, text.size());
     const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(upto), '\n'));
     throw Error(std::string("invalid JSON: ") + e.what(), {path, line});
+  } catch (const json::exception& e) {
+    // Not only syntax: a number too large for any JSON number type is out_of_range (406).
+    throw Error(std::string("invalid JSON: ") + e.what(), {path});
   }
 }
 

@@ -139,7 +139,7 @@ Dataset Dataset::open(const std::string& root, const DatasetOptions& options) {
     std::ifstream in(info);
     try {
       ds.info_ = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {  // syntax, or a number past any type (406)
       throw Error(std::string("invalid JSON: ") + e.what(), {info.string()});
     }
     require(ds.info_.is_object(), "sequence.json must hold an object", {info.string()});

@@ -64,6 +64,8 @@ TEST(Config, WrongTypeAndRangeAreErrors) {
   EXPECT_THROW(config::load_file<OuterOptions>(write(dir, "d.json", R"({"inner": {"mode": "medium"}})")), Error);
   EXPECT_THROW(config::load_file<OuterOptions>(write(dir, "e.json", R"({"enabled": 1})")), Error);
   EXPECT_THROW(config::load_file<OuterOptions>(write(dir, "f.json", R"({"huber": 1,})")), Error);
+  // A number past every JSON number type is nlohmann's out_of_range, not a parse_error (fuzz_config).
+  EXPECT_THROW(config::load_file<OuterOptions>(write(dir, "h.json", R"({"huber": 5e55555})")), Error);
   try {
     config::load_file<OuterOptions>(write(dir, "g.json", R"({"inner": {"levels": 0}})"));
     FAIL();
