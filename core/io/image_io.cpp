@@ -225,9 +225,11 @@ cv::Mat read_exr_depth(const std::string& path) {
     }
     cv::Mat m(h, w, CV_32FC1, cv::Scalar(0));
     Imf::FrameBuffer fb;
-    // Slice base is offset so that the data window's origin lands on m(0, 0).
-    char* base = reinterpret_cast<char*>(m.ptr<float>()) -
-                 (static_cast<ptrdiff_t>(dw.min.x) + static_cast<ptrdiff_t>(dw.min.y) * w) * sizeof(float);
+    // Slice base is offset so that the data window's origin lands on m(0, 0). The offset stays
+    // signed: times sizeof it became unsigned and wrapped for a negative origin (fuzz_exr, UBSan).
+    const ptrdiff_t origin = (static_cast<ptrdiff_t>(dw.min.x) + static_cast<ptrdiff_t>(dw.min.y) * w) *
+                             static_cast<ptrdiff_t>(sizeof(float));
+    char* base = reinterpret_cast<char*>(m.ptr<float>()) - origin;
     fb.insert(name, Imf::Slice(Imf::FLOAT, base, sizeof(float), sizeof(float) * w));
     file.setFrameBuffer(fb);
     file.readPixels(dw.min.y, dw.max.y);
