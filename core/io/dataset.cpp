@@ -16,7 +16,8 @@ namespace {
 
 // "cam10" sorts after "cam2".
 int label_index(const std::string& label) {
-  if (label.size() < 4 || label.compare(0, 3, "cam") != 0) return -1;
+  // At most 6 digits: a longer number is no camera folder, and would overflow std::stoi.
+  if (label.size() < 4 || label.size() > 9 || label.compare(0, 3, "cam") != 0) return -1;
   for (size_t i = 3; i < label.size(); ++i)
     if (!std::isdigit(static_cast<unsigned char>(label[i]))) return -1;
   return std::stoi(label.substr(3));
@@ -138,7 +139,7 @@ Dataset Dataset::open(const std::string& root, const DatasetOptions& options) {
     std::ifstream in(info);
     try {
       ds.info_ = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {  // syntax, or a number past any type (406)
       throw Error(std::string("invalid JSON: ") + e.what(), {info.string()});
     }
     require(ds.info_.is_object(), "sequence.json must hold an object", {info.string()});
