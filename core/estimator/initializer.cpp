@@ -76,6 +76,17 @@ bool Initializer::gravity_start(Timestamp t, SE3* T_w_b0, Vec3* bg0, std::string
   return true;
 }
 
+void Initializer::submit_first_keyframe(const PendingFramePtr& pf, const SE3& T_w_b0, const Vec3& bg0,
+                                        KeyframeSink& backend) {
+  KeyframeJob job;
+  job.frame = pf;
+  job.T_w_b = T_w_b0;
+  job.bootstrap = true;
+  job.bg = bg0;
+  backend.clear_bootstrap_result();
+  backend.submit(std::move(job));
+}
+
 ReferencePtr Initializer::stereo_start(const PendingFramePtr& pf, Timestamp t, KeyframeSink& backend) {
   if (!pf->stereo_usable()) return nullptr;
   SE3 T_w_b0;
@@ -84,14 +95,8 @@ ReferencePtr Initializer::stereo_start(const PendingFramePtr& pf, Timestamp t, K
   if (!gravity_start(t, &T_w_b0, &bg0, &why)) return nullptr;
   machine_.transition(InitState::kStereoBootstrap, t, why);
   status_->start = StartKind::kStereo;
-  KeyframeJob job;
-  job.frame = pf;
-  job.T_w_b = T_w_b0;
-  job.bootstrap = true;
-  job.bg = bg0;
   bootstrap_pending_ = true;
-  backend.clear_bootstrap_result();
-  backend.submit(std::move(job));
+  submit_first_keyframe(pf, T_w_b0, bg0, backend);
   if (ctx_.mode != Mode::kBlocking) return nullptr;  // real time: the window thread builds it
   if (backend.bootstrap_result() != BootstrapResult::kAccepted) {
     retry_metric_start(t, backend);

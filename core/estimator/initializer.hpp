@@ -51,6 +51,8 @@ class Initializer {
   ReferencePtr start(const PendingFramePtr& pf, Timestamp t, Timestamp first_frame_t, KeyframeSink& backend);
   /// Gravity from the accelerometer before t (identity without an IMU); false while invalid.
   bool gravity_start(Timestamp t, SE3* T_w_b0, Vec3* bg0, std::string* why) const;
+  /// A metric start's candidate first keyframe to the backend (its verdict: bootstrap_result()).
+  void submit_first_keyframe(const PendingFramePtr& pf, const SE3& T_w_b0, const Vec3& bg0, KeyframeSink& backend);
   /// The stereo start: the first keyframe's metric depth from the stereo pair.
   ReferencePtr stereo_start(const PendingFramePtr& pf, Timestamp t, KeyframeSink& backend);
   /// The stereo start's keyframe was rejected: back to waiting.

@@ -18,14 +18,8 @@ ReferencePtr Initializer::prior_probe(const PendingFramePtr& pf, Timestamp t, Ke
   if (!gravity_start(t, &T_w_b0, &bg0, &why)) return nullptr;
   last_probe_t_ = t;
   probe_note_ = why;
-  KeyframeJob job;
-  job.frame = pf;
-  job.T_w_b = T_w_b0;
-  job.bootstrap = true;
-  job.bg = bg0;
   probe_pending_ = true;
-  backend.clear_bootstrap_result();
-  backend.submit(std::move(job));
+  submit_first_keyframe(pf, T_w_b0, bg0, backend);
   return check_prior_probe(t, backend);
 }
 

@@ -1,6 +1,8 @@
 // Pyramids, intensity normalisation and pixel selection.
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <opencv2/imgproc.hpp>
 
 #include "core/io/image_io.hpp"
@@ -139,15 +141,20 @@ TEST(PixelSelector, CountFollowsTarget) {
   }
 }
 
-TEST(Undistorter, InvertsRadtan) {
+CameraModel distorted_camera(Distortion d, std::array<double, 4> coeffs) {
   CameraModel cam;
   cam.width = 160;
   cam.height = 120;
   cam.fx = cam.fy = 120;
   cam.cx = 79.5;
   cam.cy = 59.5;
-  cam.distortion = Distortion::kRadtan;
-  cam.coeffs = {-0.2, 0.05, 0.001, -0.001};
+  cam.distortion = d;
+  cam.coeffs = coeffs;
+  return cam;
+}
+
+TEST(Undistorter, InvertsRadtan) {
+  const CameraModel cam = distorted_camera(Distortion::kRadtan, {-0.2, 0.05, 0.001, -0.001});
   // Distorted image of a pinhole-ideal texture: sample the texture at the undistorted location.
   cv::Mat distorted(cam.height, cam.width, CV_32FC1), ideal = vti::test::render_texture(160, 120, 6);
   for (int y = 0; y < cam.height; ++y)
@@ -165,13 +172,11 @@ TEST(Undistorter, InvertsRadtan) {
     for (int x = 40; x < 120; ++x, ++n) err += std::abs(out.at<float>(y, x) - ideal.at<float>(y, x));
   EXPECT_LT(err / n, 2.0);
   EXPECT_EQ(u.pinhole().distortion, Distortion::kNone);
-  // A raw pixel maps to where apply() puts its content: distorting the mapped point gives it back.
-  for (const Vec2 raw : {Vec2(20.0, 15.0), Vec2(79.5, 59.5), Vec2(150.0, 100.0)}) {
+  // A raw pixel maps to where apply() puts its content: back through distorted_pixel it is itself.
+  for (const Vec2& raw : {Vec2(20.0, 15.0), Vec2(79.5, 59.5), Vec2(150.0, 100.0)}) {
     Vec2 pin;
     ASSERT_TRUE(u.to_pinhole(raw, &pin));
-    const Vec2 xd = cam.distort(Vec2((pin.x() - cam.cx) / cam.fx, (pin.y() - cam.cy) / cam.fy));
-    EXPECT_NEAR(cam.fx * xd.x() + cam.cx, raw.x(), 1e-6);
-    EXPECT_NEAR(cam.fy * xd.y() + cam.cy, raw.y(), 1e-6);
+    EXPECT_LT((u.distorted_pixel(pin) - raw).norm(), 1e-6);
   }
   Vec2 corner;
   ASSERT_TRUE(u.to_pinhole(Vec2(0, 0), &corner));
@@ -179,14 +184,7 @@ TEST(Undistorter, InvertsRadtan) {
 }
 
 TEST(Undistorter, DistortedPixelIsWhereApplySamples) {
-  CameraModel cam;
-  cam.width = 160;
-  cam.height = 120;
-  cam.fx = cam.fy = 120;
-  cam.cx = 79.5;
-  cam.cy = 59.5;
-  cam.distortion = Distortion::kEquidistant;
-  cam.coeffs = {0.021, -0.004, 0, 0};
+  const CameraModel cam = distorted_camera(Distortion::kEquidistant, {0.021, -0.004, 0, 0});
   // Raw images holding their own x and y coordinates: apply() reads back where it sampled.
   cv::Mat xs(cam.height, cam.width, CV_32FC1), ys(cam.height, cam.width, CV_32FC1);
   for (int y = 0; y < cam.height; ++y)
@@ -194,7 +192,7 @@ TEST(Undistorter, DistortedPixelIsWhereApplySamples) {
   const Undistorter u(cam);
   const cv::Mat ux = u.apply(xs), uy = u.apply(ys);
   // cv::remap interpolates at 1/32 px: the positions agree within half of that.
-  for (const Vec2 uv : {Vec2(20, 15), Vec2(80, 60), Vec2(140, 100)}) {
+  for (const Vec2& uv : {Vec2(20, 15), Vec2(80, 60), Vec2(140, 100)}) {
     const Vec2 d = u.distorted_pixel(uv);
     EXPECT_NEAR(d.x(), ux.at<float>(static_cast<int>(uv.y()), static_cast<int>(uv.x())), 1.0 / 64);
     EXPECT_NEAR(d.y(), uy.at<float>(static_cast<int>(uv.y()), static_cast<int>(uv.x())), 1.0 / 64);
