@@ -24,8 +24,11 @@ std::vector<uint8_t> read_bytes(const fs::path& p) {
 TEST(FuzzRegressions, EveryFolderNamesATarget) {
   const fs::path dir = fs::path(source_dir()) / "tests" / "io" / "fuzz_regressions";
   ASSERT_TRUE(fs::is_directory(dir));
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_directory()) EXPECT_TRUE(targets().count(e.path().filename().string())) << e.path();
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.is_directory()) {
+      EXPECT_TRUE(targets().count(e.path().filename().string())) << e.path();
+    }
+  }
 }
 
 TEST(FuzzRegressions, PastFindingsAreCleanErrors) {
