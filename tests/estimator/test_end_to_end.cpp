@@ -22,12 +22,7 @@
 namespace vti::estimator {
 namespace {
 
-std::string slurp(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using vti::test::slurp;
 
 // SE(3) Umeyama alignment (no scale) on associated positions; returns the translation RMSE.
 double ate_rmse(const Trajectory& est, const std::vector<GroundTruthState>& gt, int* matched) {

@@ -72,12 +72,7 @@ std::map<std::string, Row> read_results_csv(const std::string& path) {
   return rows;
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using vti::test::slurp;
 
 class BenchSweep : public ::testing::Test {
  protected:

@@ -26,12 +26,7 @@ namespace fs = std::filesystem;
 namespace vti {
 namespace {
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using vti::test::slurp;
 
 struct Exit {
   bool signalled = false;

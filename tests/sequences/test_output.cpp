@@ -39,12 +39,7 @@ std::string generate_tiny(const std::string& dir, uint64_t seed, const std::stri
   return generate(sequence_spec(name), tiny_profile(), test::temp_dir(dir), seed, Logger::silent(), true).path;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using vti::test::slurp;
 
 std::vector<std::pair<int64_t, int64_t>> read_nuc_csv(const fs::path& p) {
   std::ifstream f(p);

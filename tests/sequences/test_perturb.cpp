@@ -15,12 +15,7 @@ namespace fs = std::filesystem;
 namespace vti::sequences {
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using vti::test::slurp;
 
 TEST(Perturb, ParsesKindsAndParameters) {
   const auto f = parse_fault("imu-gap:seconds=2.5,at=0.25");

@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "core/common/source_dir.hpp"
@@ -31,6 +32,13 @@ std::string build_dir() { return VTI_BINARY_DIR; }
 std::string vti_binary() { return (fs::path(VTI_BINARY_DIR) / "bin" / "vti").string(); }
 
 std::string process_temp_dir(const std::string& name) { return temp_dir(name + "_" + std::to_string(::getpid())); }
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
 
 std::string temp_dir(const std::string& name) {
   const fs::path p = fs::path(VTI_BINARY_DIR) / "test_tmp" / name;

@@ -20,6 +20,9 @@ std::string vti_binary();
 /// The CMake build folder (bin/, test caches).
 std::string build_dir();
 
+/// The whole file as bytes (empty when it cannot be read).
+std::string slurp(const std::string& path);
+
 /// A fresh, empty temporary directory for one test (removed at process exit is not promised).
 std::string temp_dir(const std::string& name);
 /// temp_dir(name + "_" + pid): for a folder that a helper makes for several cases, which CTest
