@@ -115,19 +115,9 @@ void Backend::build_pending_pyramids(const KeyframeJob& job) const {
   }
 }
 
-Backend::NewPoints Backend::new_points(const KeyframeJob& job, Keyframe* kf) {
-  std::optional<ScopedTimer> timer;
-  if (ctx_.lat) timer.emplace(*ctx_.lat, "window_new_points");
+Backend::NewPoints Backend::depth_points(const KeyframeJob& job, Keyframe* kf) {
   NewPoints np;
   if (job.has_points) np.points = job.points;
-  const size_t ncam = ctx_.rig.cams.size();
-  std::vector<std::vector<frontend::ImmaturePoint>> immature(ncam);
-  // Traced rigs: every hosting camera's new immature points. A cross-modal camera's only once the
-  // window is metric: its metric lever arm does not fit an up-to-scale trajectory.
-  if (ctx_.rig.traced())
-    for (size_t c = 0; c < ncam; ++c)
-      if (ctx_.rig.cams[c].hosts_points && job.frame->valid(c) && (c == 0 || metric_ || job.bootstrap))
-        immature[c] = new_immature_points(*job.frame, c);
   if (ctx_.rig.stereo() && job.frame->stereo_usable()) {
     auto found = stereo_points(*job.frame, *kf, &np.candidates);
     for (auto& p : found) np.points.push_back(std::move(p));
@@ -136,13 +126,24 @@ Backend::NewPoints Backend::new_points(const KeyframeJob& job, Keyframe* kf) {
     np.points = prior_start_points(*job.frame, kf->id);
     np.candidates = np.points.size();
   }
-  weight_new_points(kf, &np.points, &immature);
-  np.immature.resize(ncam);
+  return np;
+}
+
+void Backend::add_traced_points(const KeyframeJob& job, Keyframe* kf, NewPoints* np) {
+  const size_t ncam = ctx_.rig.cams.size();
+  std::vector<std::vector<frontend::ImmaturePoint>> immature(ncam);
+  // Traced rigs: every hosting camera's new immature points. A cross-modal camera's only once the
+  // window is metric: its metric lever arm does not fit an up-to-scale trajectory.
+  if (ctx_.rig.traced())
+    for (size_t c = 0; c < ncam; ++c)
+      if (ctx_.rig.cams[c].hosts_points && job.frame->valid(c) && (c == 0 || metric_))
+        immature[c] = new_immature_points(*job.frame, c);
+  weight_new_points(kf, &np->points, &immature);
+  np->immature.resize(ncam);
   if (ctx_.rig.traced())
     for (size_t c = 0; c < ncam; ++c)
       if (ctx_.rig.cams[c].hosts_points)
-        np.immature[c] = std::make_shared<const std::vector<frontend::ImmaturePoint>>(std::move(immature[c]));
-  return np;
+        np->immature[c] = std::make_shared<const std::vector<frontend::ImmaturePoint>>(std::move(immature[c]));
 }
 
 bool Backend::accept_bootstrap(const Keyframe& kf, const NewPoints& np) {
@@ -196,8 +197,14 @@ void Backend::process(const KeyframeJob& job) {
   std::vector<std::pair<int, MapPoint>> activated = job.activated;
   if (job.epoch < metric_epoch_)  // real time: a job made before the IMU initialisation
     for (auto& a : activated) a.second.rho /= metric_scale_;
-  NewPoints np = new_points(job, kf.get());
+  // A rejected start (tried every 0.2 s by the cross-spectral probes) stops before the traced
+  // points and SRW maps, which only a keyframe in the window needs.
+  std::optional<ScopedTimer> points_timer;
+  if (ctx_.lat) points_timer.emplace(*ctx_.lat, "window_new_points");
+  NewPoints np = depth_points(job, kf.get());
   if (job.bootstrap && !accept_bootstrap(*kf, np)) return;
+  add_traced_points(job, kf.get(), &np);
+  points_timer.reset();
   ++next_kf_id_;
   if (window_.empty()) health_.set_bias_prior(kf->gyro_bias(), kf->accel_bias());
   kf->points = std::move(np.points);

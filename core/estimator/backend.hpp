@@ -92,7 +92,11 @@ class Backend final : public KeyframeSink {
   void process(const KeyframeJob& job);
   /// The job's secondary cameras' pyramids (only keyframes use them).
   void build_pending_pyramids(const KeyframeJob& job) const;
-  NewPoints new_points(const KeyframeJob& job, Keyframe* kf);
+  /// The points a new keyframe gets with their depth: the bootstrap's, stereo, or the priors of
+  /// the metric start.
+  NewPoints depth_points(const KeyframeJob& job, Keyframe* kf);
+  /// Then, for a keyframe that joins the window: its immature points and every point's SRW.
+  void add_traced_points(const KeyframeJob& job, Keyframe* kf, NewPoints* np);
   /// The metric start's verdict on its first keyframe's points (stereo or priors).
   bool accept_bootstrap(const Keyframe& kf, const NewPoints& np);
   /// Window solve, mono IMU initialisation, prior check, health.

@@ -15,11 +15,9 @@ EstimatorOptions effective_options(EstimatorOptions o, Mode mode) {
 std::shared_ptr<const matching::PairGeometry> pair_geometry(const Calibration& calib, const Rig& rig,
                                                             const PriorOptions& o) {
   if (!rig.cross() || !o.enabled) return nullptr;
-  auto g = std::make_shared<matching::PairGeometry>(calib.camera(rig.cams[0].label), calib.camera(rig.cams[1].label),
-                                                    o.matching.rectify);
-  g->min_depth_m = o.matching.triangulation.min_depth_m;
-  g->max_depth_m = o.matching.triangulation.max_depth_m;
-  return g;
+  matching::MatchingOptions m = o.matching;
+  m.tir_camera = rig.cams[1].label;  // the rig's own pair, whatever priors.matching names
+  return std::make_shared<const matching::PairGeometry>(matching::make_pair_geometry(calib, m, rig.cams[0].label));
 }
 }  // namespace
 

@@ -288,7 +288,7 @@ WindowSolveStats SlidingWindow::optimize() {
       // points have no targets yet and keep their stereo depth, and so do points of a camera
       // that is missing from a keyframe (they wait for the next keyframe with its image).
       else if (p.good_residuals == 0 && kf.get() != kfs_.back().get() &&
-               !(gap[static_cast<size_t>(p.cam) % 2] && !p.outlier_targets.size()))
+               !(gap[static_cast<size_t>(p.cam) % 2] && p.outlier_targets.empty()))
         p.dropped = true;
       if (!p.dropped) ++st.points;
     }

@@ -35,9 +35,10 @@ struct MatchingOptions {
 /// Builds the configured matcher from `registry`. For cpu-* names the `cpu` section applies.
 std::unique_ptr<Matcher> make_matcher(const MatcherRegistry& registry, const MatchingOptions& options);
 
-/// The cam0 (RGB) / tir_camera (TIR) pair of `calib`, rectified as configured, with the
-/// triangulation's depth range as the search range. Throws naming the field when a camera is
-/// not in `calib`.
-PairGeometry make_pair_geometry(const Calibration& calib, const MatchingOptions& options);
+/// The `rgb_camera` (cam0 unless the estimator's rig hosts on another RGB camera) / tir_camera
+/// (TIR) pair of `calib`, rectified as configured, with the triangulation's depth range as the
+/// search range. Throws naming the field when a camera is not in `calib`.
+PairGeometry make_pair_geometry(const Calibration& calib, const MatchingOptions& options,
+                                const std::string& rgb_camera = "cam0");
 
 }  // namespace vti::matching
