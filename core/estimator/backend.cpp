@@ -210,6 +210,7 @@ void Backend::process(const KeyframeJob& job) {
   kf->points = std::move(np.points);
   size_t npts = kf->points.size();
   const int kf_id = kf->id;
+  if (!metric_ && ctx_.o.init.mono_imu_span_s > 0) init_chain_.push_back({kf->t_ns, kf->preint});
   window_.add_keyframe(std::move(kf));
   npts += add_activated(std::move(activated));
   // Blocking mode: what was matched at the previous keyframes joins before this one is sent.
@@ -288,8 +289,10 @@ size_t Backend::add_activated(std::vector<std::pair<int, MapPoint>> activated) {
     for (auto& a : activated)
       if (a.first == id) mine.push_back(std::move(a.second));
     // The window's point budget is per keyframe: cameras that host points share it, so that two
-    // photometric streams cost the window what one does.
-    added += window_.add_points(id, std::move(mine), ctx_.o.window.max_points_per_keyframe / ctx_.rig.hosting_cameras());
+    // photometric streams cost the window what one does. Before the window is metric only camera
+    // 0 hosts (add_traced_points), and it keeps the whole budget.
+    const int hosts = metric_ ? ctx_.rig.hosting_cameras() : 1;
+    added += window_.add_points(id, std::move(mine), ctx_.o.window.max_points_per_keyframe / hosts);
   }
   return added;
 }

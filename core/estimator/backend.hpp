@@ -133,6 +133,15 @@ class Backend final : public KeyframeSink {
   SlidingWindow window_;
   HealthMonitor health_;
   std::vector<StampedPose> marginalised_;
+  /// Mono, before the IMU initialisation: every keyframe's stamp and its preintegration from the
+  /// keyframe before (init.mono_imu_span_s), kept when the visual window marginalises it.
+  struct InitLink {
+    Timestamp t_ns = 0;
+    std::shared_ptr<const imu::Preintegration> preint;
+  };
+  std::vector<InitLink> init_chain_;
+  /// The keyframes the IMU initialisation uses, oldest first (false: not enough of them).
+  bool imu_init_inputs(std::vector<imu::VisualKeyframe>* vk, std::vector<imu::Preintegration>* pre) const;
   std::vector<io::MapPointRecord> points_;  ///< the map export, in the order points left the window
   double metric_scale_ = 1.0;
   Mat3 metric_R_w_v_ = Mat3::Identity();

@@ -96,18 +96,47 @@ void Backend::weight_new_points(Keyframe* kf, std::vector<MapPoint>* pts,
   }
 }
 
+bool Backend::imu_init_inputs(std::vector<imu::VisualKeyframe>* vk, std::vector<imu::Preintegration>* pre) const {
+  const SE3& T_b_c = ctx_.rig.cams[0].T_b_c;
+  const size_t min_kf = static_cast<size_t>(ctx_.o.init.mono_imu.min_keyframes);
+  if (window_.size() < min_kf) return false;
+  if (init_chain_.empty()) {  // the window alone
+    for (size_t i = 0; i < window_.size(); ++i) {
+      const Keyframe& kf = window_.at(i);
+      vk->push_back({kf.t_ns, kf.T_w_b() * T_b_c});
+      if (i == 0) continue;
+      if (!kf.preint) return false;
+      pre->push_back(*kf.preint);
+    }
+    return true;
+  }
+  // The chain back from the newest keyframe while it is unbroken and within the span.
+  const Timestamp t_min = init_chain_.back().t_ns - static_cast<Timestamp>(std::llround(ctx_.o.init.mono_imu_span_s * kNsPerSec));
+  size_t first = init_chain_.size() - 1;
+  while (first > 0 && init_chain_[first - 1].t_ns >= t_min && init_chain_[first].preint &&
+         init_chain_[first].preint->t_start() == init_chain_[first - 1].t_ns)
+    --first;
+  if (init_chain_.size() - first < min_kf) return false;
+  const auto poses = keyframe_poses();  // marginalised and window keyframes, by time
+  auto pose_at = [&](Timestamp t) -> const SE3* {
+    auto it = std::lower_bound(poses.begin(), poses.end(), t,
+                               [](const StampedPose& p, Timestamp x) { return p.t_ns < x; });
+    return it != poses.end() && it->t_ns == t ? &it->T_w_b : nullptr;
+  };
+  for (size_t i = first; i < init_chain_.size(); ++i) {
+    const SE3* T_w_b = pose_at(init_chain_[i].t_ns);
+    if (!T_w_b) return false;
+    vk->push_back({init_chain_[i].t_ns, *T_w_b * T_b_c});
+    if (i > first) pre->push_back(*init_chain_[i].preint);
+  }
+  return true;
+}
+
 void Backend::try_imu_init() {
-  if (static_cast<int>(window_.size()) < ctx_.o.init.mono_imu.min_keyframes) return;
   const SE3& T_b_c = ctx_.rig.cams[0].T_b_c;
   std::vector<imu::VisualKeyframe> vk;
   std::vector<imu::Preintegration> pre;
-  for (size_t i = 0; i < window_.size(); ++i) {
-    const Keyframe& kf = window_.at(i);
-    vk.push_back({kf.t_ns, kf.T_w_b() * T_b_c});
-    if (i == 0) continue;
-    if (!kf.preint) return;
-    pre.push_back(*kf.preint);
-  }
+  if (!imu_init_inputs(&vk, &pre)) return;
   const auto r = imu::initialize_imu(vk, pre, T_b_c, ctx_.o.init.mono_imu);
   ++imu_init_attempts_;
   {
@@ -128,6 +157,7 @@ void Backend::try_imu_init() {
   metric_R_w_v_ = r.R_w_v;
   metric_epoch_ = 1;
   metric_ = true;
+  init_chain_.clear();
   ctx_.log->info("IMU initialised after {} attempts over {} keyframes ({:.2f} s): {}", imu_init_attempts_, vk.size(), span_s,
              r.message);
 }

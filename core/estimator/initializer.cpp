@@ -1,6 +1,7 @@
 #include "core/estimator/initializer.hpp"
 
 #include "core/imu/gravity_alignment.hpp"
+#include "core/imu/preintegration.hpp"
 
 namespace vti::estimator {
 
@@ -18,7 +19,10 @@ void Initializer::fail(Timestamp t, const std::string& reason, const std::string
 ReferencePtr Initializer::step(const PendingFramePtr& pf, Timestamp first_frame_t, KeyframeSink& backend) {
   const Timestamp t = pf->t_ns;
   ReferencePtr ref = backend.reference();
-  if (!ref) ref = start(pf, t, first_frame_t, backend);
+  if (!ref) {
+    note_static_window(t);
+    ref = start(pf, t, first_frame_t, backend);
+  }
   if (!ref || !follow_reference(*ref, t, first_frame_t, backend)) return nullptr;
   return ref;
 }
@@ -61,42 +65,69 @@ void Initializer::retry_metric_start(Timestamp t, KeyframeSink& backend) {
   machine_.transition(InitState::kWaitingForImu, t, "too few stereo matches; retrying");
 }
 
-bool Initializer::gravity_start(Timestamp t, SE3* T_w_b0, Vec3* bg0, std::string* why) const {
-  *T_w_b0 = SE3();
-  *bg0 = Vec3::Zero();
-  *why = "no IMU: identity start";
+bool Initializer::gravity_start(Timestamp t, StartState* s) const {
+  *s = StartState{};
+  s->why = "no IMU: identity start";
   if (!ctx_.o.sensors.use_imu) return true;
   const Timestamp t0 = t - static_cast<Timestamp>(ctx_.o.init.gravity_window_s * 1e9);
   const auto g = imu::estimate_gravity_alignment(ctx_.imu.slice(t0, t), t0, t, ctx_.o.init.gravity);
   if (!g.valid) return false;
-  *T_w_b0 = SE3(g.R_w_b, Vec3::Zero());
-  if (g.is_static) *bg0 = g.gyro_mean;
-  *why = fmt::format("gravity from {} accel samples (static={}, direction std {:.2f} deg)", g.num_samples, g.is_static,
-                     g.direction_std_rad * 180.0 / M_PI);
+  if (!g.is_static && carried_start(t, s)) return true;
+  s->T_w_b = SE3(g.R_w_b, Vec3::Zero());
+  if (g.is_static) s->bg = g.gyro_mean;
+  s->why = fmt::format("gravity from {} accel samples (static={}, direction std {:.2f} deg)", g.num_samples, g.is_static,
+                       g.direction_std_rad * 180.0 / M_PI);
   return true;
 }
 
-void Initializer::submit_first_keyframe(const PendingFramePtr& pf, const SE3& T_w_b0, const Vec3& bg0,
-                                        KeyframeSink& backend) {
+void Initializer::note_static_window(Timestamp t) {
+  if (!ctx_.o.sensors.use_imu || !(ctx_.o.init.static_attitude_carry_s > 0)) return;
+  const Timestamp t0 = t - static_cast<Timestamp>(ctx_.o.init.gravity_window_s * 1e9);
+  const auto slice = ctx_.imu.slice(t0, t);
+  const bool full = !slice.empty() && slice.front().t_ns <= t0;
+  const auto g = imu::estimate_gravity_alignment(slice, t0, t, ctx_.o.init.gravity);
+  const bool still = full && g.valid && g.is_static;
+  // The first full window of a rest: the static test is loose (a resting platform vibrates), so
+  // the windows that follow may already hold the gentle start of the motion.
+  if (still && !in_rest_) static_anchor_ = {t, g.R_w_b, g.gyro_mean, g.accel_mean};
+  in_rest_ = still;
+}
+
+bool Initializer::carried_start(Timestamp t, StartState* s) const {
+  const StaticAnchor& a = static_anchor_;
+  if (a.t_ns < 0 || t <= a.t_ns || ns_to_sec(t - a.t_ns) > ctx_.o.init.static_attitude_carry_s) return false;
+  if (ctx_.imu.longest_gap(a.t_ns, t) > static_cast<Timestamp>(ctx_.o.health.max_imu_gap_s * 1e9)) return false;
+  const auto pre = imu::preintegrate(ctx_.imu.slice(a.t_ns, t), a.t_ns, t, a.bg, Vec3::Zero(), ctx_.rig.noise);
+  s->T_w_b = SE3(a.R_w_b * pre.dR(), Vec3::Zero());
+  // At rest the accelerometer read gravity plus its bias; taking that reading as gravity cancels
+  // the bias for as long as the attitude stays near the anchor's.
+  const Vec3 g_w = -(a.R_w_b * a.accel_mean);
+  s->v_w = a.R_w_b * pre.dv() + g_w * pre.dt();
+  s->bg = a.bg;
+  s->why = fmt::format("attitude, velocity and gyro bias carried {:.2f} s by the IMU from rest at t={} (|v| {:.2f} m/s)",
+                       ns_to_sec(t - a.t_ns), format_seconds(a.t_ns), s->v_w.norm());
+  return true;
+}
+
+void Initializer::submit_first_keyframe(const PendingFramePtr& pf, const StartState& s, KeyframeSink& backend) {
   KeyframeJob job;
   job.frame = pf;
-  job.T_w_b = T_w_b0;
+  job.T_w_b = s.T_w_b;
+  job.v_w = s.v_w;
   job.bootstrap = true;
-  job.bg = bg0;
+  job.bg = s.bg;
   backend.clear_bootstrap_result();
   backend.submit(std::move(job));
 }
 
 ReferencePtr Initializer::stereo_start(const PendingFramePtr& pf, Timestamp t, KeyframeSink& backend) {
   if (!pf->stereo_usable()) return nullptr;
-  SE3 T_w_b0;
-  Vec3 bg0;
-  std::string why;
-  if (!gravity_start(t, &T_w_b0, &bg0, &why)) return nullptr;
-  machine_.transition(InitState::kStereoBootstrap, t, why);
+  StartState s;
+  if (!gravity_start(t, &s)) return nullptr;
+  machine_.transition(InitState::kStereoBootstrap, t, s.why);
   status_->start = StartKind::kStereo;
   bootstrap_pending_ = true;
-  submit_first_keyframe(pf, T_w_b0, bg0, backend);
+  submit_first_keyframe(pf, s, backend);
   if (ctx_.mode != Mode::kBlocking) return nullptr;  // real time: the window thread builds it
   if (backend.bootstrap_result() != BootstrapResult::kAccepted) {
     retry_metric_start(t, backend);

@@ -49,10 +49,22 @@ class Initializer {
   /// No reference yet: the stereo or monocular start. Returns the first reference when a
   /// blocking-mode stereo start produced it with this frame.
   ReferencePtr start(const PendingFramePtr& pf, Timestamp t, Timestamp first_frame_t, KeyframeSink& backend);
-  /// Gravity from the accelerometer before t (identity without an IMU); false while invalid.
-  bool gravity_start(Timestamp t, SE3* T_w_b0, Vec3* bg0, std::string* why) const;
+  /// The first keyframe's state of a metric start.
+  struct StartState {
+    SE3 T_w_b;
+    Vec3 v_w = Vec3::Zero(), bg = Vec3::Zero();
+    std::string why;  ///< where it came from (the transition's reason)
+  };
+  /// Gravity from the accelerometer before t (identity without an IMU); false while invalid. A
+  /// moving rig's state comes from the last static window instead when there is a recent one.
+  bool gravity_start(Timestamp t, StartState* s) const;
+  /// Remembers the gravity window ending at t when it is static (init.static_attitude_carry_s).
+  void note_static_window(Timestamp t);
+  /// The static anchor's state carried to t by the IMU (attitude by the bias-corrected gyro,
+  /// velocity from rest); false without a recent anchor or across an IMU gap.
+  bool carried_start(Timestamp t, StartState* s) const;
   /// A metric start's candidate first keyframe to the backend (its verdict: bootstrap_result()).
-  void submit_first_keyframe(const PendingFramePtr& pf, const SE3& T_w_b0, const Vec3& bg0, KeyframeSink& backend);
+  void submit_first_keyframe(const PendingFramePtr& pf, const StartState& s, KeyframeSink& backend);
   /// The stereo start: the first keyframe's metric depth from the stereo pair.
   ReferencePtr stereo_start(const PendingFramePtr& pf, Timestamp t, KeyframeSink& backend);
   /// The stereo start's keyframe was rejected: back to waiting.
@@ -79,6 +91,14 @@ class Initializer {
   Timestamp last_probe_t_ = -1;
   std::string probe_note_;  ///< the pending probe's gravity estimate (the transition's reason)
   int init_kf_id_ = -1;             ///< mono: reference keyframe id at the IMU initialisation
+  struct StaticAnchor {
+    Timestamp t_ns = -1;  ///< end of the static window (-1: none yet)
+    Mat3 R_w_b = Mat3::Identity();
+    Vec3 bg = Vec3::Zero();
+    Vec3 accel_mean = Vec3::Zero();  ///< the specific force at rest (gravity and accel bias)
+  };
+  StaticAnchor static_anchor_;
+  bool in_rest_ = false;  ///< the last frame's gravity window was static
   // Mono visual bootstrap.
   std::unique_ptr<init::VisualBootstrap> vbs_;
   PendingFramePtr vbs_first_;

@@ -12,14 +12,12 @@ ReferencePtr Initializer::prior_probe(const PendingFramePtr& pf, Timestamp t, Ke
   if (s != InitState::kWaitingForImu && s != InitState::kVisualBootstrap) return nullptr;
   if (probe_pending_ || !pf->stereo_usable()) return nullptr;
   if (last_probe_t_ >= 0 && ns_to_sec(t - last_probe_t_) < ctx_.o.init.prior_probe_interval_s) return nullptr;
-  SE3 T_w_b0;
-  Vec3 bg0;
-  std::string why;
-  if (!gravity_start(t, &T_w_b0, &bg0, &why)) return nullptr;
+  StartState start;
+  if (!gravity_start(t, &start)) return nullptr;
   last_probe_t_ = t;
-  probe_note_ = why;
+  probe_note_ = start.why;
   probe_pending_ = true;
-  submit_first_keyframe(pf, T_w_b0, bg0, backend);
+  submit_first_keyframe(pf, start, backend);
   return check_prior_probe(t, backend);
 }
 

@@ -239,6 +239,11 @@ struct InitOptions {
   double gravity_window_s = 0.5;  ///< accelerometer window before the first frame
   int refinement_keyframes = 5;   ///< keyframes of VI refinement before 'running'
   double max_wait_s = 10.0;       ///< IF when not initialised within this time of the first frame
+  /// A metric start while the rig moves takes its attitude and gyro bias from the last static
+  /// accelerometer window, carried to the start by the gyro, when that window is at most this old:
+  /// the accelerometer mean of a moving rig tilts gravity by its acceleration (1 deg is 0.17
+  /// m/s^2 of accelerometer bias for the window to absorb). 0: the window before the frame only.
+  double static_attitude_carry_s = 30.0;
   int min_stereo_points = 60;     ///< stereo bootstrap needs this many matched points
   /// Cross-spectral: a metric start needs this many priors from one frame pair ...
   int min_prior_points = 20;
@@ -252,12 +257,18 @@ struct InitOptions {
   /// Mono, visual-only phase: each first-keyframe point holds a prior of this relative std on its
   /// bootstrap inverse depth, which fixes the (unobservable) scale softly until the IMU gives it.
   double mono_depth_prior_rel = 0.1;
+  /// Mono: the IMU initialisation uses the keyframes of this last span, those the visual window
+  /// has marginalised included (with their poses at marginalisation), instead of the window's
+  /// alone: DM-VIO's coarse initialiser also keeps all frames since its start. A longer span sees
+  /// more change of velocity, which is what makes the scale observable. 0: the window only.
+  double mono_imu_span_s = 4.0;
   init::VisualBootstrapOptions visual_bootstrap;
   template <class V>
   void visit(V& v) {
     v.field("gravity_window_s", gravity_window_s, "IMU window for gravity alignment [s]", 0.01, 10.0);
     v.field("refinement_keyframes", refinement_keyframes, "keyframes of visual-inertial refinement", 0, 100);
     v.field("max_wait_s", max_wait_s, "give up initialising after this long [s]", 0.1, 1000.0);
+    v.field("static_attitude_carry_s", static_attitude_carry_s, "a moving start carries attitude and gyro bias from a static window at most this old [s] (0: off)", 0.0, 1000.0);
     v.field("min_stereo_points", min_stereo_points, "stereo matches needed for the first keyframe", 5, 10000);
     v.field("min_prior_points", min_prior_points, "cross-spectral: matcher priors needed for a metric first keyframe", 5, 10000);
     v.field("prior_probe_interval_s", prior_probe_interval_s, "cross-spectral: time between tries of a metric start from priors [s]", 0.0, 1000.0);
@@ -266,6 +277,7 @@ struct InitOptions {
     v.field("mono_initial_rho", mono_initial_rho, "mono: median inverse depth of the up-to-scale bootstrap map [1/m]", 1e-3, 10.0);
     v.field("mono_min_points", mono_min_points, "mono: points the bootstrap keyframe needs", 5, 10000);
     v.field("mono_depth_prior_rel", mono_depth_prior_rel, "mono: relative std of the bootstrap depth priors (soft scale)", 1e-4, 100.0);
+    v.field("mono_imu_span_s", mono_imu_span_s, "mono: IMU initialisation over the keyframes of this last span, marginalised ones included [s] (0: window only)", 0.0, 100.0);
     v.section("visual_bootstrap", visual_bootstrap, "mono: two-view visual bootstrap");
   }
 };

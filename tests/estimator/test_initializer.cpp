@@ -85,6 +85,47 @@ TEST(Initializer, RejectedStereoStartIsRetried) {
   EXPECT_TRUE(s.init->initialised());
 }
 
+TEST(Initializer, MovingStartCarriesAttitudeVelocityAndGyroBiasFromRest) {
+  Start s({"cam0", "cam1"});
+  // Level and at rest until t = 0.5 s (gyro bias bg), then yawing at w(t) = W sin(Om tau) and
+  // accelerating at a(t) = A sin(Om tau) along the world x axis (tau: time since the rest): the
+  // body's specific force is R_b_w (a, 0, g). Truth: v_x = A/Om (1 - cos Om tau), yaw = W/Om (1 - cos Om tau).
+  const Vec3 bg(0.004, -0.003, 0.002);
+  const double W = 0.5, A = 3.0, Om = 2 * M_PI, t_move = 0.5;
+  auto yaw_at = [&](double tau) { return W / Om * (1 - std::cos(Om * tau)); };
+  for (Timestamp t = -kFrame * 25; t <= kFrame * 100; t += 5'000'000) {
+    const double tau = std::max(0.0, ns_to_sec(t) - t_move);
+    ImuSample m;
+    m.t_ns = t;
+    m.gyro = bg + Vec3(0, 0, W * std::sin(Om * tau));
+    m.accel = Eigen::AngleAxisd(-yaw_at(tau), Vec3::UnitZ()) * Vec3(A * std::sin(Om * tau), 0, 9.81);
+    s.imu.add(m);
+  }
+  s.backend.verdict = ScriptedBackend::Verdict::kReject;
+  Timestamp t = 0;
+  for (; ns_to_sec(t) < 1.3; t += kFrame) s.step(t);
+  s.backend.verdict = ScriptedBackend::Verdict::kAccept;
+  ASSERT_NE(s.step(t), nullptr);
+  const KeyframeJob& job = s.backend.jobs.back();
+  const double tau = ns_to_sec(t) - t_move;
+  EXPECT_NEAR(job.v_w.x(), A / Om * (1 - std::cos(Om * tau)), 0.02) << "velocity integrated from rest";
+  EXPECT_NEAR(job.v_w.y(), 0.0, 0.02);
+  EXPECT_NEAR(job.v_w.z(), 0.0, 0.02);
+  EXPECT_LT((job.bg - bg).norm(), 1e-6) << "gyro bias from the rest";
+  const Eigen::AngleAxisd dR(job.T_w_b.rotation() * Eigen::AngleAxisd(-yaw_at(tau), Vec3::UnitZ()).toRotationMatrix());
+  EXPECT_LT(dR.angle(), 1e-3) << "yaw carried by the bias-corrected gyro";
+  EXPECT_TRUE(contains(s.reasons(InitState::kStereoBootstrap).back(), "carried")) << s.reasons(InitState::kStereoBootstrap).back();
+  // Without the carry, the moving start takes the accelerometer's tilted gravity and no velocity.
+  Start off({"cam0", "cam1"});
+  off.o.init.static_attitude_carry_s = 0;
+  off.init = std::make_unique<Initializer>(StageContext{off.rig, off.o, Mode::kBlocking, s.imu, &Logger::silent(), nullptr}, &off.status);
+  off.backend.verdict = ScriptedBackend::Verdict::kReject;
+  for (Timestamp u = 0; u < t; u += kFrame) off.step(u);
+  off.backend.verdict = ScriptedBackend::Verdict::kAccept;
+  ASSERT_NE(off.step(t), nullptr);
+  EXPECT_EQ(off.backend.jobs.back().v_w, Vec3::Zero());
+}
+
 TEST(Initializer, RealtimeStereoStartWaitsForTheWindowThread) {
   Start s({"cam0", "cam1"}, Mode::kRealtime);
   test::add_static_imu(&s.imu, -kFrame * 25, kFrame * 100);
