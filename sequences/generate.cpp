@@ -243,7 +243,16 @@ GenerateResult generate(const SequenceSpec& spec_full, const Profile& profile, c
   const PlatformTrajectory traj(spec, profile, route, seed);
   const Scene scene = build_scene(spec, route, seed);
   const ImuNoise imu_noise;
-  const Calibration calib = make_rig(profile.image_scale, imu_noise);
+  Calibration calib = make_rig(profile.image_scale, imu_noise);
+  // The microbolometer's image is a thermal average of the past (TirSensorOptions::time_constant_s):
+  // its content lags the stamp by the kernel's centroid, the camera-IMU time offset a Kalibr
+  // calibration of this rig finds (timeshift_cam_imu: t_imu = t_cam + shift).
+  if (spec.effects.tir_thermal_lag) {
+    const double tau = (spec.fpn ? TirSensorOptions::strong_fpn() : TirSensorOptions()).time_constant_s;
+    const auto shift = static_cast<Timestamp>(std::llround(TimeKernel::exponential(tau).centroid() * 1e9));
+    for (auto& c : calib.cameras)
+      if (c.modality == Modality::kThermal) c.time_offset_ns = shift;
+  }
   const std::vector<NucEvent> nucs = schedule_nucs(profile, traj, seed);
 
   GenerateResult result;

@@ -9,7 +9,7 @@
 
 namespace vti::sequences {
 
-constexpr const char* kGeneratorVersion = "vti-sequences 1.1";
+constexpr const char* kGeneratorVersion = "vti-sequences 1.2";
 
 struct GenerateResult {
   std::string path;        ///< <out_root>/<NAME>

@@ -51,6 +51,14 @@ double TimeKernel::weight(double t) const {
   return kind == Kind::kBox ? 1.0 : std::exp((t - t_end) / tau);
 }
 
+double TimeKernel::centroid() const {
+  if (kind == Kind::kBox) return 0.5 * (t_begin + t_end);
+  // Mean of s under the weight exp(s / tau) on [s0, 0], s0 = t_begin - t_end, in closed form.
+  const double s0 = t_begin - t_end, e = std::exp(s0 / tau);
+  const double mean = (-tau * (1 - e) - s0 * e) / (1 - e);  // int s e^{s/tau} ds / int e^{s/tau} ds
+  return t_end + mean;
+}
+
 std::vector<double> MotionBlur::knot_times(const TimeKernel& k) {
   std::vector<double> t(kKnots);
   for (int i = 0; i < kKnots; ++i) t[i] = k.t_begin + (k.t_end - k.t_begin) * i / (kKnots - 1);

@@ -22,6 +22,9 @@ struct TimeKernel {
   static TimeKernel box(double exposure_s);           ///< centred on the stamp
   static TimeKernel exponential(double tau_s);        ///< ends at the stamp
   double weight(double t) const;
+  /// The weighted mean time of the kernel relative to the stamp: when the image content is, to
+  /// first order (0 for a box centred on the stamp; -0.925 tau for the truncated exponential).
+  double centroid() const;
   bool empty() const { return t_end - t_begin <= 0; }
 };
 

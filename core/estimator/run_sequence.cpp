@@ -52,6 +52,10 @@ struct FrameIndex {
   const std::vector<ImageRecord>* master = nullptr;
   std::vector<std::map<Timestamp, std::string>> others;
   std::vector<io::ImageExpectation> expect;  ///< per camera: its calibrated size and depth
+  /// Camera 0's timeshift_cam_imu: its image content is at stamp + shift in IMU time (Kalibr's
+  /// convention), and so is the frame set's state. Other cameras' shifts: `partner_shift_ns`.
+  Timestamp shift_ns = 0;
+  std::vector<Timestamp> partner_shift_ns;
 };
 
 FrameIndex index_frames(const io::Dataset& ds, const std::vector<std::string>& labels, const std::string& config_path) {
@@ -61,6 +65,8 @@ FrameIndex index_frames(const io::Dataset& ds, const std::vector<std::string>& l
   idx.master = &ds.frames(labels[0]);
   idx.others.resize(labels.size());
   for (const auto& l : labels) idx.expect.push_back(io::image_expectation(ds.calibration().camera(l)));
+  idx.shift_ns = ds.calibration().camera(labels[0]).time_offset_ns;
+  for (const auto& l : labels) idx.partner_shift_ns.push_back(ds.calibration().camera(l).time_offset_ns - idx.shift_ns);
   for (size_t c = 1; c < labels.size(); ++c) {
     size_t shared = 0;
     for (const auto& r : ds.frames(labels[c])) {
@@ -126,10 +132,10 @@ Replay replay(const io::Dataset& ds, const FrameIndex& idx, const EstimatorOptio
   FramePrefetcher frames(
       [&](size_t i) {
         FrameSet f;
-        f.t_ns = master[i].t_ns;
+        f.t_ns = master[i].t_ns + idx.shift_ns;
         f.images.push_back(load_image(master[i].path, idx.expect[0], &load_errors[i]));
         for (size_t c = 1; c < idx.others.size(); ++c) {
-          auto it = idx.others[c].find(f.t_ns);
+          auto it = idx.others[c].find(master[i].t_ns);
           const bool listed = it != idx.others[c].end();
           f.images.push_back(listed ? load_image(it->second, idx.expect[c], &load_errors[i]) : cv::Mat());
           unreadable[i] += listed && f.images.back().empty();
@@ -140,10 +146,10 @@ Replay replay(const io::Dataset& ds, const FrameIndex& idx, const EstimatorOptio
       n, 4, kDecoderNice);
   try {
     for (size_t i = 0; i < n; ++i) {
-      const Timestamp t = master[i].t_ns;
+      const Timestamp t = master[i].t_ns + idx.shift_ns;  // IMU time of the frame set
       if (ro.mode == Mode::kRealtime) {
         // Frames arrive at the camera rate: wait for this frame's wall-clock time.
-        due = t_start + std::chrono::nanoseconds(t - master[0].t_ns);
+        due = t_start + std::chrono::nanoseconds(master[i].t_ns - master[0].t_ns);
         std::this_thread::sleep_until(due);
         // How late the replay's own wake-up was: what the estimator cannot make up for.
         lat.add("frame_arrival_delay",
@@ -284,6 +290,14 @@ RunSummary run_sequence(const RunOptions& ro) {
   log.info("vti run: sequence {} config {} ({}) mode {}", seq_name, opts.name, config_path,
            ro.mode == Mode::kBlocking ? "blocking" : "realtime");
   const FrameIndex idx = index_frames(ds, opts.sensors.cameras, config_path);
+  if (idx.shift_ns != 0)
+    log.info("{} timeshift_cam_imu {:.2f} ms: frame sets and poses are at stamp + shift (IMU time)",
+             opts.sensors.cameras[0], 1e-6 * static_cast<double>(idx.shift_ns));
+  for (size_t c = 1; c < idx.partner_shift_ns.size(); ++c)
+    if (idx.partner_shift_ns[c] != 0)
+      log.warn("{}'s image content is {:.2f} ms off {}'s (timeshift_cam_imu); the estimator treats the frame set "
+               "as one instant", opts.sensors.cameras[c], 1e-6 * static_cast<double>(idx.partner_shift_ns[c]),
+               opts.sensors.cameras[0]);
 
   LatencyRegistry lat;
   const double wall0 = now_ms();

@@ -1,5 +1,7 @@
 // End to end on a generated smoke-profile DAY-OUT: runs blocking twice (bit-identical output)
 // and checks the SE(3)-aligned ATE against the exact ground truth.
+#include <set>
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -174,6 +176,14 @@ TEST_F(EndToEnd, StereoTirRunsWithoutCrashAndReportsHonestly) {
   const auto s = run_sequence(o);
   const auto traj = io::read_tum(root_ + "/run_tir/trajectory.tum", {true, true});
   for (const auto& p : traj) ASSERT_TRUE(p.T_w_b.translation().allFinite());
+  // The thermal image's content lags its stamp (the generator's camchain says by how much): the
+  // poses are at the content's IMU time, stamp + timeshift_cam_imu.
+  const io::Dataset ds = io::Dataset::open(seq_);
+  const Timestamp shift = ds.calibration().camera("cam2").time_offset_ns;
+  EXPECT_LT(shift, -5'000'000) << "the generator writes the thermal lag as cam2's time offset";
+  std::set<Timestamp> stamps;
+  for (const auto& r : ds.frames("cam2")) stamps.insert(r.t_ns);
+  for (const auto& p : traj) ASSERT_TRUE(stamps.count(p.t_ns - shift)) << p.t_ns;
   int matched = 0;
   const double ate = ate_rmse(traj, io::Dataset::open(seq_).groundtruth(), &matched);
   std::printf("stereo-tir smoke: %s (%s), %d poses, ATE %.4f m\n", to_string(s.status), s.message.c_str(), s.poses, ate);

@@ -113,6 +113,19 @@ TEST(Effects, ThermalLagTrailsTheMotion) {
   EXPECT_LE(st.median_path_px, 1.3 * speed * 4 * tau);
 }
 
+TEST(Effects, KernelCentroidIsTheContentTimeTheCamchainStates) {
+  EXPECT_NEAR(TimeKernel::box(0.02).centroid(), 0.0, 1e-15) << "mid-exposure stamps";
+  const TimeKernel lag = TimeKernel::exponential(0.010);
+  double sw = 0, stw = 0;  // the weighted mean time, numerically
+  for (int i = 0; i < 100000; ++i) {
+    const double t = lag.t_begin + (i + 0.5) / 100000 * (lag.t_end - lag.t_begin);
+    sw += lag.weight(t);
+    stw += t * lag.weight(t);
+  }
+  EXPECT_NEAR(lag.centroid(), stw / sw, 1e-9);
+  EXPECT_NEAR(lag.centroid(), -0.925 * 0.010, 1e-5);
+}
+
 // A facade-grey scene with the sun's disc (at its real irradiance) inside the frame or not.
 struct SunScene {
   cv::Mat radiance;

@@ -10,6 +10,9 @@
 #include "core/io/asl.hpp"
 #include "core/io/dataset.hpp"
 #include "core/io/image_io.hpp"
+#include "core/io/kalibr.hpp"
+#include "sequences/motion_blur.hpp"
+#include "sequences/tir_sensor.hpp"
 #include "sequences/generate.hpp"
 #include "sequences/rig.hpp"
 #include "tests/support/test_support.hpp"
@@ -111,6 +114,14 @@ TEST(Output, ThermalIsFourteenBitAndNucGapsHaveTheirDurations) {
     const cv::Mat b = io::read_image((root / "mav0/cam2/data" / (std::to_string(prev) + ".png")).string());
     EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
   }
+}
+
+TEST(Output, CamchainStatesTheThermalLagAsTheTirTimeOffset) {
+  const fs::path root = generate_tiny("seq_shift", 5);
+  const Calibration c = io::read_kalibr((root / "calib/camchain-imucam.yaml").string(), (root / "calib/imu.yaml").string());
+  const auto expected = static_cast<int64_t>(std::llround(TimeKernel::exponential(TirSensorOptions().time_constant_s).centroid() * 1e9));
+  for (const auto& cam : c.cameras)
+    EXPECT_EQ(cam.time_offset_ns, cam.modality == Modality::kThermal ? expected : 0) << cam.label;
 }
 
 TEST(Output, DatasetReaderOpensIt) {
