@@ -2,7 +2,7 @@
 # run_sequence (the `vti run` library).
 vti_add_library(vti_estimator
   SOURCES camera_stream.cpp imu_buffer.cpp window.cpp window_mono.cpp window_export.cpp health.cpp backend.cpp
-    backend_points.cpp backend_export.cpp immature_tracer.cpp frontend.cpp initializer.cpp initializer_mono.cpp
+    backend_points.cpp backend_export.cpp init_chain.cpp immature_tracer.cpp frontend.cpp initializer.cpp initializer_mono.cpp
     initializer_priors.cpp estimator.cpp frame_prefetcher.cpp srw_weighting.cpp prior_service.cpp prior_injection.cpp
     backend_priors.cpp
     run_sequence.cpp

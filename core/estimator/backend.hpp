@@ -14,6 +14,7 @@
 #include "core/common/bounded_queue.hpp"
 #include "core/common/latency_stats.hpp"
 #include "core/common/log.hpp"
+#include "core/estimator/init_chain.hpp"
 #include "core/estimator/camera_stream.hpp"
 #include "core/estimator/health.hpp"
 #include "core/estimator/imu_buffer.hpp"
@@ -135,10 +136,6 @@ class Backend final : public KeyframeSink {
   std::vector<StampedPose> marginalised_;
   /// Mono, before the IMU initialisation: every keyframe's stamp and its preintegration from the
   /// keyframe before (init.mono_imu_span_s), kept when the visual window marginalises it.
-  struct InitLink {
-    Timestamp t_ns = 0;
-    std::shared_ptr<const imu::Preintegration> preint;
-  };
   std::vector<InitLink> init_chain_;
   /// The keyframes the IMU initialisation uses, oldest first (false: not enough of them).
   bool imu_init_inputs(std::vector<imu::VisualKeyframe>* vk, std::vector<imu::Preintegration>* pre) const;

@@ -110,26 +110,8 @@ bool Backend::imu_init_inputs(std::vector<imu::VisualKeyframe>* vk, std::vector<
     }
     return true;
   }
-  // The chain back from the newest keyframe while it is unbroken and within the span.
-  const Timestamp t_min = init_chain_.back().t_ns - static_cast<Timestamp>(std::llround(ctx_.o.init.mono_imu_span_s * kNsPerSec));
-  size_t first = init_chain_.size() - 1;
-  while (first > 0 && init_chain_[first - 1].t_ns >= t_min && init_chain_[first].preint &&
-         init_chain_[first].preint->t_start() == init_chain_[first - 1].t_ns)
-    --first;
-  if (init_chain_.size() - first < min_kf) return false;
-  const auto poses = keyframe_poses();  // marginalised and window keyframes, by time
-  auto pose_at = [&](Timestamp t) -> const SE3* {
-    auto it = std::lower_bound(poses.begin(), poses.end(), t,
-                               [](const StampedPose& p, Timestamp x) { return p.t_ns < x; });
-    return it != poses.end() && it->t_ns == t ? &it->T_w_b : nullptr;
-  };
-  for (size_t i = first; i < init_chain_.size(); ++i) {
-    const SE3* T_w_b = pose_at(init_chain_[i].t_ns);
-    if (!T_w_b) return false;
-    vk->push_back({init_chain_[i].t_ns, *T_w_b * T_b_c});
-    if (i > first) pre->push_back(*init_chain_[i].preint);
-  }
-  return true;
+  const auto span = static_cast<Timestamp>(std::llround(ctx_.o.init.mono_imu_span_s * kNsPerSec));
+  return init_chain_inputs(init_chain_, keyframe_poses(), T_b_c, span, min_kf, vk, pre);
 }
 
 void Backend::try_imu_init() {
