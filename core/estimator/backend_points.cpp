@@ -119,7 +119,7 @@ void Backend::try_imu_init() {
   std::vector<imu::VisualKeyframe> vk;
   std::vector<imu::Preintegration> pre;
   if (!imu_init_inputs(&vk, &pre)) return;
-  const auto r = imu::initialize_imu(vk, pre, T_b_c, ctx_.o.init.mono_imu);
+  auto r = imu::initialize_imu(vk, pre, T_b_c, ctx_.o.init.mono_imu);
   ++imu_init_attempts_;
   {
     std::lock_guard<std::mutex> lk(message_mutex_);
@@ -129,6 +129,14 @@ void Backend::try_imu_init() {
   if (!r.success) {
     ctx_.log->info("IMU initialisation attempt {} over {} keyframes ({:.2f} s): {}", imu_init_attempts_, vk.size(), span_s,
                r.message);
+    return;
+  }
+  // The window takes its own keyframes' states; the chain's marginalised ones are past.
+  std::vector<Timestamp> chain_t, window_t;
+  for (const auto& k : vk) chain_t.push_back(k.t_ns);
+  for (size_t i = 0; i < window_.size(); ++i) window_t.push_back(window_.at(i).t_ns);
+  if (!keep_window_states(chain_t, window_t, &r)) {
+    ctx_.log->info("IMU initialisation attempt {}: the window's keyframes are not all in the chain", imu_init_attempts_);
     return;
   }
   // Keyframes marginalised in the visual phase: the same similarity (camera centres scale).

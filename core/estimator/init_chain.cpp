@@ -31,4 +31,21 @@ bool init_chain_inputs(const std::vector<InitLink>& chain, const std::vector<Sta
   return true;
 }
 
+bool keep_window_states(const std::vector<Timestamp>& chain_t, const std::vector<Timestamp>& window_t,
+                        imu::ImuInitResult* r) {
+  if (r->T_w_b.size() != chain_t.size() || r->velocities_w.size() != chain_t.size()) return false;
+  std::vector<SE3> T;
+  std::vector<Vec3> v;
+  for (Timestamp t : window_t) {
+    const auto it = std::find(chain_t.begin(), chain_t.end(), t);
+    if (it == chain_t.end()) return false;
+    const size_t i = static_cast<size_t>(it - chain_t.begin());
+    T.push_back(r->T_w_b[i]);
+    v.push_back(r->velocities_w[i]);
+  }
+  r->T_w_b = std::move(T);
+  r->velocities_w = std::move(v);
+  return true;
+}
+
 }  // namespace vti::estimator

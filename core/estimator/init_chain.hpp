@@ -26,4 +26,9 @@ bool init_chain_inputs(const std::vector<InitLink>& chain, const std::vector<Sta
                        Timestamp span_ns, size_t min_keyframes, std::vector<imu::VisualKeyframe>* vk,
                        std::vector<imu::Preintegration>* pre);
 
+/// Keeps the states of `r` (one per keyframe stamped `chain_t`) of the keyframes stamped `window_t`,
+/// in that order. False, with `r` unchanged, when a window keyframe is not among them.
+bool keep_window_states(const std::vector<Timestamp>& chain_t, const std::vector<Timestamp>& window_t,
+                        imu::ImuInitResult* r);
+
 }  // namespace vti::estimator

@@ -64,5 +64,23 @@ TEST(InitChain, StopsAtABreakAndNeedsEveryPose) {
   EXPECT_FALSE(init_chain_inputs(c.links, c.poses, SE3(), 100 * kStep, 3, &vk, &pre)) << "a keyframe without a pose";
 }
 
+TEST(InitChain, TheWindowKeepsItsOwnKeyframesStates) {
+  imu::ImuInitResult r;
+  for (int i = 0; i < 5; ++i) {
+    r.T_w_b.push_back(SE3(Mat3::Identity(), Vec3(i, 0, 0)));
+    r.velocities_w.push_back(Vec3(0, i, 0));
+  }
+  const std::vector<Timestamp> chain{0, 10, 20, 30, 40};
+  imu::ImuInitResult kept = r;
+  ASSERT_TRUE(keep_window_states(chain, {20, 30, 40}, &kept));
+  ASSERT_EQ(kept.T_w_b.size(), 3u);
+  ASSERT_EQ(kept.velocities_w.size(), 3u);
+  EXPECT_EQ(kept.T_w_b[0].translation().x(), 2.0);
+  EXPECT_EQ(kept.velocities_w[2].y(), 4.0);
+  imu::ImuInitResult missing = r;
+  EXPECT_FALSE(keep_window_states(chain, {20, 35}, &missing)) << "a window keyframe outside the chain";
+  EXPECT_EQ(missing.T_w_b.size(), 5u) << "unchanged";
+}
+
 }  // namespace
 }  // namespace vti::estimator
