@@ -72,9 +72,10 @@ void SlidingWindow::build(backend::SchurLmProblem* problem, std::vector<std::uni
   if (first_prior_active_ && mine(0)) {
     Keyframe& kf = *kfs_[0];
     if (imu) {
-      const auto W = backend::state_prior_sqrt_information(o_.window.first_state_prior, kf.T_w_b());
-      add(new backend::StatePriorFactor(kf.T_w_b(), kf.velocity(), kf.gyro_bias(), kf.accel_bias(), W),
-          {kf.pose.data(), kf.speed_bias.data()});
+      PriorMean& m = first_prior_mean_;
+      if (m.kf_id != kf.id) m = {kf.id, kf.T_w_b(), kf.velocity(), kf.gyro_bias(), kf.accel_bias()};
+      const auto W = backend::state_prior_sqrt_information(o_.window.first_state_prior, m.T_w_b);
+      add(new backend::StatePriorFactor(m.T_w_b, m.v_w, m.bg, m.ba, W), {kf.pose.data(), kf.speed_bias.data()});
     } else if (all) {
       problem->set_constant(kf.pose.data());
     }

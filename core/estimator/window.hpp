@@ -125,6 +125,16 @@ class SlidingWindow {
   std::unique_ptr<ceres::LossFunction> prior_loss_;  ///< metric inverse-depth priors (priors.huber_sigmas)
   std::vector<std::unique_ptr<Keyframe>> kfs_;
   bool first_prior_active_ = true;
+  /// The first keyframe's prior holds the state it had when the prior took effect (the start's
+  /// gravity, rest velocity and gyro bias; after the mono IMU initialisation, its result), not the
+  /// latest estimate: centred anew at every solve it would only damp each step, and the biases
+  /// would walk off over a window's solves.
+  struct PriorMean {
+    int kf_id = -1;
+    SE3 T_w_b;
+    Vec3 v_w = Vec3::Zero(), bg = Vec3::Zero(), ba = Vec3::Zero();
+  };
+  mutable PriorMean first_prior_mean_;
   bool imu_enabled_ = true;
   std::unique_ptr<backend::MarginalizationFactor> marg_factor_;
   std::vector<double*> marg_blocks_;

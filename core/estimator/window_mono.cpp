@@ -51,6 +51,7 @@ void SlidingWindow::apply_metric(const imu::ImuInitResult& r) {
   marg_factor_.reset();
   marg_blocks_.clear();
   first_prior_active_ = true;
+  first_prior_mean_ = PriorMean{};  // taken from the metric state at the next solve
   imu_enabled_ = true;
 }
 

@@ -72,6 +72,25 @@ TEST(SlidingWindow, MarginalisesTheOldestKeyframeOnceTheWindowIsFull) {
   EXPECT_NE(w.window->at(1).preint, nullptr);
 }
 
+// The first keyframe's state prior is centred on the state the keyframe had when it joined, not
+// on the latest estimate: the gauge the IMU factors cannot see (position, yaw) comes back after
+// every keyframe is moved in it, instead of staying wherever the last solve left it.
+TEST(SlidingWindow, FirstStatePriorHoldsTheStartStateAcrossSolves) {
+  ImuWindow w(4);
+  for (int id = 0; id < 3; ++id) w.add(id);
+  const Vec3 start = w.window->at(0).T_w_b().translation();
+  w.solve(3);
+  const Vec3 solved = w.window->at(0).T_w_b().translation();
+  const Vec3 shift(0.2, -0.1, 0.05);
+  for (size_t i = 0; i < w.window->size(); ++i) {
+    Keyframe& kf = w.window->at(i);
+    kf.pose = backend::se3_to_block(SE3(kf.T_w_b().rotation(), kf.T_w_b().translation() + shift));
+  }
+  w.solve(3);
+  EXPECT_LT((w.window->at(0).T_w_b().translation() - solved).norm(), 1e-3) << "back where the prior holds it";
+  EXPECT_LT((solved - start).norm(), 1e-3) << "the prior's position sigma is 1 mm";
+}
+
 /// Marks keyframe index i as a host of metric priors (a point whose prior flag is set).
 void give_prior(ImuWindow& w, size_t i) {
   MapPoint p;
