@@ -65,12 +65,18 @@ void Initializer::retry_metric_start(Timestamp t, KeyframeSink& backend) {
   machine_.transition(InitState::kWaitingForImu, t, "too few stereo matches; retrying");
 }
 
+imu::GravityAlignment Initializer::gravity_before(Timestamp t, bool* full) const {
+  const Timestamp t0 = t - static_cast<Timestamp>(ctx_.o.init.gravity_window_s * 1e9);
+  const auto slice = ctx_.imu.slice(t0, t);
+  if (full) *full = !slice.empty() && slice.front().t_ns <= t0;
+  return imu::estimate_gravity_alignment(slice, t0, t, ctx_.o.init.gravity);
+}
+
 bool Initializer::gravity_start(Timestamp t, StartState* s) const {
   *s = StartState{};
   s->why = "no IMU: identity start";
   if (!ctx_.o.sensors.use_imu) return true;
-  const Timestamp t0 = t - static_cast<Timestamp>(ctx_.o.init.gravity_window_s * 1e9);
-  const auto g = imu::estimate_gravity_alignment(ctx_.imu.slice(t0, t), t0, t, ctx_.o.init.gravity);
+  const auto g = gravity_before(t);
   if (!g.valid) return false;
   if (!g.is_static && carried_start(t, s)) return true;
   s->T_w_b = SE3(g.R_w_b, Vec3::Zero());
@@ -82,10 +88,8 @@ bool Initializer::gravity_start(Timestamp t, StartState* s) const {
 
 void Initializer::note_static_window(Timestamp t) {
   if (!ctx_.o.sensors.use_imu || !(ctx_.o.init.static_attitude_carry_s > 0)) return;
-  const Timestamp t0 = t - static_cast<Timestamp>(ctx_.o.init.gravity_window_s * 1e9);
-  const auto slice = ctx_.imu.slice(t0, t);
-  const bool full = !slice.empty() && slice.front().t_ns <= t0;
-  const auto g = imu::estimate_gravity_alignment(slice, t0, t, ctx_.o.init.gravity);
+  bool full = false;
+  const auto g = gravity_before(t, &full);
   const bool still = full && g.valid && g.is_static;
   // The first full window of a rest: the static test is loose (a resting platform vibrates), so
   // the windows that follow may already hold the gentle start of the motion.

@@ -24,6 +24,7 @@
 #include "core/estimator/options.hpp"
 #include "core/estimator/stage_context.hpp"
 #include "core/estimator/stage_data.hpp"
+#include "core/imu/gravity_alignment.hpp"
 #include "core/init/init_state_machine.hpp"
 #include "core/init/visual_bootstrap.hpp"
 
@@ -58,6 +59,9 @@ class Initializer {
   /// Gravity from the accelerometer before t (identity without an IMU); false while invalid. A
   /// moving rig's state comes from the last static window instead when there is a recent one.
   bool gravity_start(Timestamp t, StartState* s) const;
+  /// The accelerometer/gyro window of init.gravity_window_s ending at t; `full`: samples reach
+  /// back to its start (the stream may begin inside it).
+  imu::GravityAlignment gravity_before(Timestamp t, bool* full = nullptr) const;
   /// Remembers the gravity window ending at t when it is static (init.static_attitude_carry_s).
   void note_static_window(Timestamp t);
   /// The static anchor's state carried to t by the IMU (attitude by the bias-corrected gyro,

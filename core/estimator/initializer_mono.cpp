@@ -50,8 +50,7 @@ void Initializer::mono_bootstrap(const PendingFramePtr& pf, Timestamp t, Keyfram
   const auto& bo = ctx_.o.init.visual_bootstrap;
   if (!vbs_) vbs_ = std::make_unique<init::VisualBootstrap>(cam.K, bo);
   if (!vbs_->started() || ns_to_sec(t - vbs_->start_t()) > bo.max_duration_s) {
-    const Timestamp t0 = t - static_cast<Timestamp>(ctx_.o.init.gravity_window_s * 1e9);
-    const auto g = imu::estimate_gravity_alignment(ctx_.imu.slice(t0, t), t0, t, ctx_.o.init.gravity);
+    const auto g = gravity_before(t);
     if (!g.valid) {
       bootstrap_note_ = "no gravity estimate from the accelerometer";
       return;

@@ -134,7 +134,7 @@ class SlidingWindow {
     SE3 T_w_b;
     Vec3 v_w = Vec3::Zero(), bg = Vec3::Zero(), ba = Vec3::Zero();
   };
-  mutable PriorMean first_prior_mean_;
+  PriorMean first_prior_mean_;
   bool imu_enabled_ = true;
   std::unique_ptr<backend::MarginalizationFactor> marg_factor_;
   std::vector<double*> marg_blocks_;
