@@ -340,6 +340,8 @@ void Backend::publish(std::vector<std::shared_ptr<const std::vector<frontend::Im
   ref->epoch = metric_epoch_;
   ref->epoch_scale = metric_scale_;
   ref->new_immature = std::move(new_immature);
+  ref->seeds = std::move(pending_seeds_);
+  pending_seeds_.clear();
   for (size_t i = 0; i < window_.size(); ++i)
     ref->hosts.push_back({window_.at(i).id, window_.at(i).T_w_b(), window_.at(i).affine});
   ref->tracking = std::make_shared<frontend::TrackingReference>(

@@ -144,6 +144,7 @@ class Backend final : public KeyframeSink {
   Mat3 metric_R_w_v_ = Mat3::Identity();
   int imu_init_attempts_ = 0;
   std::unique_ptr<PriorService> priors_;  ///< cross-spectral with priors.enabled
+  std::vector<DepthSeed> pending_seeds_;  ///< collected seeds, handed to the tracer with the next reference
 
   // Read by the frontend.
   mutable std::mutex ref_mutex_;

@@ -23,6 +23,8 @@ void Backend::inject_priors() {
     if (ctx_.lat && lag_ms >= 0 && window_.find(static_cast<int>(r.keyframe_id))) ctx_.lat->add("prior_injection_lag", lag_ms);
     std::lock_guard<std::mutex> lk(message_mutex_);
     place_priors(window_, ctx_.rig.cams[0], r, metric_, ctx_.o, &prior_counters_);
+    auto seeds = seed_intervals(window_, ctx_.rig.cams[0], r, metric_, ctx_.o, &prior_counters_);
+    pending_seeds_.insert(pending_seeds_.end(), seeds.begin(), seeds.end());
   }
 }
 

@@ -58,6 +58,18 @@ PendingFramePtr Frontend::preprocess(const FrameSet& fs) {
   return pf;
 }
 
+SeedCounters Frontend::seed_counters() const {
+  SeedCounters n;
+  for (const auto& tr : tracers_) {
+    const SeedCounters& c = tr.seed_counters();
+    n.narrowed += c.narrowed;
+    n.created += c.created;
+    n.disagreeing += c.disagreeing;
+    n.host_gone += c.host_gone;
+  }
+  return n;
+}
+
 void Frontend::mark_lost(Timestamp t, const std::string& why) {
   if (status_->tracking_lost) return;
   status_->tracking_lost = true;

@@ -33,6 +33,8 @@ class Frontend {
   /// Consecutive frame sets in which some camera repeated its image.
   int frozen_run() const { return frozen_run_; }
   Timestamp first_frame_t() const { return first_frame_t_; }
+  /// The tracers' share of the seed counters, summed over the hosting cameras.
+  SeedCounters seed_counters() const;
 
   /// Tracks `pf` against `ref` and submits a keyframe job to `backend` when one is due. The
   /// estimate is invalid when tracking is lost (then the status says why).

@@ -41,7 +41,44 @@ bool ImmatureTracer::update_hosts(const Reference& ref) {
     h.points = *mine;
     hosts_.push_back(std::move(h));
   }
+  if (c_ == 0) apply_seeds(ref.seeds);
   return new_epoch;
+}
+
+const std::vector<frontend::ImmaturePoint>* ImmatureTracer::points_of(int kf_id) const {
+  for (const auto& h : hosts_)
+    if (h.kf_id == kf_id) return &h.points;
+  return nullptr;
+}
+
+void ImmatureTracer::apply_seeds(const std::vector<DepthSeed>& seeds, double radius_px) {
+  for (const auto& s : seeds) {
+    auto h = std::find_if(hosts_.begin(), hosts_.end(), [&](const Host& x) { return x.kf_id == s.kf_id; });
+    if (h == hosts_.end() || !h->frame || !h->frame->valid(c_)) {
+      ++seed_counters_.host_gone;
+      continue;
+    }
+    frontend::ImmaturePoint* best = nullptr;
+    double best_d = radius_px;
+    for (auto& p : h->points) {
+      const double d = (p.patch.uv - s.uv).norm();
+      if (!p.dropped && d <= best_d) best_d = d, best = &p;
+    }
+    if (!best) {
+      h->points.push_back(frontend::make_immature_point(h->frame->cams[c_].pyramid.level(0), s.uv,
+                                                        o_.photometric.gradient_c, s.rho_min, s.rho_max));
+      ++seed_counters_.created;
+      continue;
+    }
+    const double lo = std::max(best->rho_min, s.rho_min), hi = std::min(best->rho_max, s.rho_max);
+    if (!(hi > lo)) {
+      ++seed_counters_.disagreeing;
+      continue;
+    }
+    best->rho_min = lo;
+    best->rho_max = hi;
+    ++seed_counters_.narrowed;
+  }
 }
 
 void ImmatureTracer::trace(const PreparedFrame& frame, const SE3& T_w_b, const std::array<double, 2>& ab_t) {

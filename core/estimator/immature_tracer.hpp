@@ -27,7 +27,15 @@ class ImmatureTracer {
   void trace(const PreparedFrame& frame, const SE3& T_w_b, const std::array<double, 2>& ab_frame);
   /// Removes the points ready for activation and returns them as (host keyframe id, point).
   std::vector<std::pair<int, MapPoint>> collect_activated();
+  /// Narrows the host keyframes' immature points with the matcher's seeds (camera 0 only): the
+  /// live point nearest the seed's pixel within `radius_px` gets the intersection of both
+  /// intervals (kept as it is when they are disjoint); without one, a new point starts there.
+  void apply_seeds(const std::vector<DepthSeed>& seeds, double radius_px = 1.5);
+  /// The tracer's share of the seed counters (narrowed, created, disagreeing, host_gone).
+  const SeedCounters& seed_counters() const { return seed_counters_; }
   size_t hosts() const { return hosts_.size(); }
+  /// The immature points keyframe kf_id hosts in this camera (null: not a host).
+  const std::vector<frontend::ImmaturePoint>* points_of(int kf_id) const;
   size_t camera_index() const { return c_; }
 
  private:
@@ -43,6 +51,7 @@ class ImmatureTracer {
   const EstimatorOptions& o_;
   std::vector<Host> hosts_;
   int epoch_ = 0;
+  SeedCounters seed_counters_;
 };
 
 }  // namespace vti::estimator

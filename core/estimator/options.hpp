@@ -107,6 +107,10 @@ struct PriorOptions {
   /// Floor on sigma_rho relative to rho_hat: the triangulation's disparity noise ignores the
   /// calibration's own error.
   double min_rel_sigma = 0.02;
+  /// Seeds (consistent matches too imprecise to be priors: far points, small disparity) narrow
+  /// the depth interval of the immature point at their pixel, or start one there.
+  bool seeds = true;
+  double seed_sigmas = 3.0;  ///< half width of a seed's inverse-depth interval [sigma_rho]
   matching::MatchingOptions matching;
   template <class V>
   void visit(V& v) {
@@ -114,6 +118,8 @@ struct PriorOptions {
     v.field("huber_sigmas", huber_sigmas, "Huber threshold of the prior residual, in sigmas", 0.1, 1e6);
     v.field("max_disagreement_sigmas", max_disagreement_sigmas, "drop a prior this many sigmas from its point's solved depth", 0.1, 1e6);
     v.field("min_rel_sigma", min_rel_sigma, "floor of sigma_rho / rho_hat", 0.0, 10.0);
+    v.field("seeds", seeds, "narrow immature points' depth intervals with the matcher's seeds");
+    v.field("seed_sigmas", seed_sigmas, "half width of a seed's inverse-depth interval, in sigmas", 0.1, 100.0);
     v.section("matching", matching, "the RGB-TIR matcher and triangulation (configs/matching.json)");
   }
 };

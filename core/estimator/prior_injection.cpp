@@ -77,4 +77,42 @@ void place_priors(SlidingWindow& window, const CameraStream& host, const matchin
   n->injected += window.add_points(kf->id, std::move(fresh), std::numeric_limits<int>::max());
 }
 
+std::vector<DepthSeed> seed_intervals(const SlidingWindow& window, const CameraStream& host,
+                                      const matching::MatchOutput& r, bool metric, const EstimatorOptions& o,
+                                      PriorCounters* n) {
+  std::vector<DepthSeed> out;
+  SeedCounters& c = n->seeds;
+  c.received += static_cast<int>(r.seeds.size());
+  const Keyframe* kf = window.find(static_cast<int>(r.keyframe_id));
+  if (!o.priors.seeds || !kf || !metric) {
+    c.unusable += static_cast<int>(r.seeds.size());
+    return out;
+  }
+  const auto& L0 = kf->frame->cams[0].pyramid.level(0);
+  const double border = photometric::kPatternRadius + 3.0;
+  for (const auto& m : r.seeds) {
+    const bool imprecise =
+        m.reason == matching::RejectReason::kDisparityRange || m.reason == matching::RejectReason::kDepthRange;
+    Vec2 uv;
+    if (!imprecise || !(m.rho_hat > 0) || !host.undistorter.to_pinhole(m.uv_rgb, &uv) ||
+        !L0.inside(uv.x(), uv.y(), border)) {
+      ++c.unusable;
+      continue;
+    }
+    const double half = o.priors.seed_sigmas * std::max(m.sigma_rho, o.priors.min_rel_sigma * m.rho_hat);
+    DepthSeed s;
+    s.kf_id = kf->id;
+    s.uv = uv;
+    s.rho_min = std::max(o.stereo.min_rho, m.rho_hat - half);
+    s.rho_max = std::min(o.stereo.max_rho, m.rho_hat + half);
+    if (!(s.rho_max > s.rho_min)) {
+      ++c.unusable;
+      continue;
+    }
+    out.push_back(s);
+    ++c.sent;
+  }
+  return out;
+}
+
 }  // namespace vti::estimator

@@ -23,4 +23,12 @@ bool prior_point(const CameraStream& host, const photometric::GradientImage& L0,
 void place_priors(SlidingWindow& window, const CameraStream& host, const matching::MatchOutput& r, bool metric,
                   const EstimatorOptions& o, PriorCounters* n);
 
+/// The finished match's seeds that bound a depth, as intervals for the tracer (rho_hat +-
+/// priors.seed_sigmas sigma, clipped to the searched range). Only matches the rectified geometry
+/// accepts and whose depth is merely imprecise (disparity or depth out of the prior's range)
+/// qualify; the keyframe must still be in a metric window. Counted in n->seeds.
+std::vector<DepthSeed> seed_intervals(const SlidingWindow& window, const CameraStream& host,
+                                      const matching::MatchOutput& r, bool metric, const EstimatorOptions& o,
+                                      PriorCounters* n);
+
 }  // namespace vti::estimator

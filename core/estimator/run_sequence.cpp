@@ -221,6 +221,12 @@ void classify(const Replay& r, RunSummary* sum) {
   }
 }
 
+config::json seeds_json(const SeedCounters& c) {
+  return {{"received", c.received}, {"unusable", c.unusable},       {"sent", c.sent},
+          {"narrowed", c.narrowed}, {"created", c.created},         {"disagreeing", c.disagreeing},
+          {"host_gone", c.host_gone}};
+}
+
 config::json priors_json(const PriorCounters& c) {
   return {{"pairs_submitted", c.pairs_submitted},   {"pairs_skipped", c.pairs_skipped},
           {"results", c.results},                   {"results_late", c.results_late},
@@ -228,7 +234,8 @@ config::json priors_json(const PriorCounters& c) {
           {"injected", c.injected},                 {"attached", c.attached},
           {"dropped_marginalised", c.dropped_marginalised}, {"dropped_not_metric", c.dropped_not_metric},
           {"rejected_outside", c.rejected_outside}, {"rejected_disagreeing", c.rejected_disagreeing},
-          {"rejected_after_solve", c.rejected_after_solve}, {"start_priors", c.start_priors}};
+          {"rejected_after_solve", c.rejected_after_solve}, {"start_priors", c.start_priors},
+          {"seeds", seeds_json(c.seeds)}};
 }
 
 config::json status_json(const RunSummary& sum, const EstimatorStatus& st, const std::string& seq_name,

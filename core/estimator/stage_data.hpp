@@ -43,6 +43,26 @@ struct FrameEstimate {
   double rmse = 0;
 };
 
+/// A matcher seed on its way to the tracer: a consistent RGB-TIR match whose depth is too
+/// imprecise for a prior (far, small disparity) still bounds the inverse depth of the RGB pixel.
+struct DepthSeed {
+  int kf_id = -1;
+  Vec2 uv = Vec2::Zero();  ///< host pixel, undistorted (pinhole) level 0 of camera 0
+  double rho_min = 0, rho_max = 0;  ///< metric inverse-depth interval [1/m]
+};
+
+/// What became of the seeds (status.json "priors"."seeds"): received and sent are the backend's,
+/// the rest the tracer's.
+struct SeedCounters {
+  int received = 0;     ///< seeds in the collected results
+  int unusable = 0;     ///< inconsistent matches (epipolar, depth sign, reprojection), pixel outside, late, not metric
+  int sent = 0;         ///< handed to the tracer
+  int narrowed = 0;     ///< an immature point's interval intersected with the seed's
+  int created = 0;      ///< a new immature point at the seed's pixel, with the seed's interval
+  int disagreeing = 0;  ///< disjoint from the point's interval: the point keeps its own
+  int host_gone = 0;    ///< the host keyframe was no longer traced
+};
+
 /// What became of the priors (status.json "priors").
 struct PriorCounters {
   int pairs_submitted = 0;     ///< keyframe pairs sent to the matcher
@@ -59,6 +79,7 @@ struct PriorCounters {
   int rejected_disagreeing = 0;  ///< disagreed with an existing point's photometric depth
   int rejected_after_solve = 0;  ///< removed after a solve put the point's depth far from the prior
   int start_priors = 0;          ///< points of the metric start's first keyframe (start "priors")
+  SeedCounters seeds;
 };
 
 struct EstimatorStatus {
@@ -103,6 +124,7 @@ struct Reference {
   };
   std::vector<Host> hosts;
   std::vector<std::shared_ptr<const std::vector<frontend::ImmaturePoint>>> new_immature;
+  std::vector<DepthSeed> seeds;  ///< cross-spectral: the matcher's seeds collected since the last reference
   bool metric = true;  ///< states are metric and gravity-aligned (stereo: always)
   int epoch = 0;
   double epoch_scale = 1.0;

@@ -5,6 +5,7 @@
 // prior on the first state, and the Schur-complement prior of everything marginalised.
 #include <array>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include <ceres/loss_function.h>
@@ -82,7 +83,8 @@ class SlidingWindow {
   /// (a wrong match must not hold a point the images disagree with); returns how many.
   int check_metric_priors(double max_sigmas);
   /// The keyframe with this id, or null when it left the window.
-  Keyframe* find(int kf_id);
+  const Keyframe* find(int kf_id) const;
+  Keyframe* find(int kf_id) { return const_cast<Keyframe*>(std::as_const(*this).find(kf_id)); }
   /// Moves the up-to-scale visual window into the metric, gravity-aligned world of a successful
   /// IMU initialisation (poses, velocities, biases, inverse depths), drops the visual-frame
   /// marginalisation prior and the depth priors, and switches the IMU factors on.

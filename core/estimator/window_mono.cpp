@@ -55,8 +55,8 @@ void SlidingWindow::apply_metric(const imu::ImuInitResult& r) {
   imu_enabled_ = true;
 }
 
-Keyframe* SlidingWindow::find(int kf_id) {
-  for (auto& kf : kfs_)
+const Keyframe* SlidingWindow::find(int kf_id) const {
+  for (const auto& kf : kfs_)
     if (kf->id == kf_id) return kf.get();
   return nullptr;
 }

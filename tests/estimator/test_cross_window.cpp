@@ -1,9 +1,11 @@
 // The cross-spectral window: points hosted in the TIR camera are observed in the TIR camera of
 // the other keyframes only, and not in a keyframe whose TIR image is missing (NUC fallback);
 // metric inverse-depth priors fix the scale a visual window cannot see, and a wrong one is
-// removed; the matcher's priors reach their keyframe or are dropped and counted.
+// removed; the matcher's priors reach their keyframe or are dropped and counted; its seeds
+// narrow the tracer's immature points.
 #include <gtest/gtest.h>
 
+#include "core/estimator/immature_tracer.hpp"
 #include "core/estimator/prior_injection.hpp"
 #include "core/estimator/window.hpp"
 #include "tests/estimator/stage_fixtures.hpp"
@@ -166,6 +168,88 @@ TEST(CrossWindow, PriorsReachTheirKeyframeOrAreDroppedAndCounted) {
   EXPECT_EQ(n.dropped_marginalised, 4);
   EXPECT_EQ(n.results, 3);
   EXPECT_EQ(n.priors_received, 12);
+}
+
+matching::MatchPoint seed_at(const PlaneWindow& w, const Keyframe& kf, double u, double v, matching::RejectReason why,
+                             double rho_factor = 1.0) {
+  matching::MatchPoint m = prior_at(w, kf, u, v, rho_factor);
+  m.sigma_rho = 0.1 * m.rho_hat;  // a far, small-disparity match: too imprecise for a prior
+  m.reason = why;
+  return m;
+}
+
+TEST(CrossWindow, SeedsBoundADepthOnlyWhenTheMatchIsConsistentAndTheWindowMetric) {
+  PlaneWindow w({"cam0", "cam3"});
+  Keyframe& kf0 = w.add(0, SE3());
+  using R = matching::RejectReason;
+  matching::MatchOutput r;
+  r.keyframe_id = 0;
+  r.seeds = {seed_at(w, kf0, 100.0, 80.0, R::kDisparityRange), seed_at(w, kf0, 120.0, 90.0, R::kDepthRange),
+             seed_at(w, kf0, 130.0, 90.0, R::kEpipolar), seed_at(w, kf0, 140.0, 90.0, R::kReprojection),
+             seed_at(w, kf0, 1.0, 1.0, R::kDisparityRange)};  // consistent x2, inconsistent x2, off the border
+  PriorCounters n;
+  EXPECT_TRUE(seed_intervals(*w.window, w.rig.cams[0], r, false, w.o, &n).empty()) << "up to scale: no metric seed";
+  EXPECT_EQ(n.seeds.unusable, 5);
+  const auto s = seed_intervals(*w.window, w.rig.cams[0], r, true, w.o, &n);
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(n.seeds.sent, 2);
+  EXPECT_EQ(n.seeds.unusable, 8);
+  const double rho = r.seeds[0].rho_hat, half = w.o.priors.seed_sigmas * r.seeds[0].sigma_rho;
+  EXPECT_EQ(s[0].kf_id, 0);
+  EXPECT_NEAR(s[0].uv.x(), 100.0, 1e-9);
+  EXPECT_NEAR(s[0].rho_min, rho - half, 1e-12);
+  EXPECT_NEAR(s[0].rho_max, rho + half, 1e-12);
+  r.keyframe_id = 7;  // left the window
+  EXPECT_TRUE(seed_intervals(*w.window, w.rig.cams[0], r, true, w.o, &n).empty());
+  r.keyframe_id = 0;
+  w.o.priors.seeds = false;
+  EXPECT_TRUE(seed_intervals(*w.window, w.rig.cams[0], r, true, w.o, &n).empty());
+  EXPECT_EQ(n.seeds.received, 20);
+  EXPECT_EQ(n.seeds.sent + n.seeds.unusable, 20);
+}
+
+TEST(CrossWindow, SeedsNarrowStartOrLeaveTheTracersImmaturePoints) {
+  PlaneWindow w({"cam0", "cam3"});
+  Keyframe& kf0 = w.add(0, SE3());
+  const Keyframe& kf1 = w.add(1, SE3(Mat3::Identity(), Vec3(0.25, 0.0, 0.0)));
+  ImmatureTracer tracer(w.rig.cams[0], 0, w.o);
+  const auto& L0 = kf0.frame->cams[0].pyramid.level(0);
+  auto pts = std::make_shared<std::vector<frontend::ImmaturePoint>>();
+  const double lo = w.o.stereo.min_rho, hi = w.o.stereo.max_rho;
+  pts->push_back(frontend::make_immature_point(L0, Vec2(100, 80), w.o.photometric.gradient_c, lo, hi));
+  pts->push_back(frontend::make_immature_point(L0, Vec2(150, 100), w.o.photometric.gradient_c, 0.19, 0.21));
+  Reference ref;
+  ref.kf_id = 0;
+  ref.frame = kf0.frame;
+  ref.hosts = {{0, SE3(), Affines{}}};
+  ref.new_immature = {pts, nullptr};
+  tracer.update_hosts(ref);
+
+  MapPoint probe;
+  probe.patch.uv = Vec2(100, 80);
+  const double rho_a = true_rho(w, kf0, probe);
+  ref.new_immature.clear();
+  ref.seeds = {{0, Vec2(100.5, 80.0), 0.9 * rho_a, 1.1 * rho_a},  // near point a: narrows it
+               {0, Vec2(150.0, 100.0), 0.5, 0.6},                 // disjoint from point b's interval
+               {0, Vec2(60.0, 120.0), 0.1, 0.3},                  // no point there: starts one
+               {9, Vec2(100.0, 80.0), 0.1, 0.3}};                 // host not traced
+  tracer.update_hosts(ref);
+  const SeedCounters& c = tracer.seed_counters();
+  EXPECT_EQ(c.narrowed, 1);
+  EXPECT_EQ(c.disagreeing, 1);
+  EXPECT_EQ(c.created, 1);
+  EXPECT_EQ(c.host_gone, 1);
+  const auto* got = tracer.points_of(0);
+  ASSERT_NE(got, nullptr);
+  ASSERT_EQ(got->size(), 3u);
+  EXPECT_DOUBLE_EQ((*got)[0].rho_min, 0.9 * rho_a);
+  EXPECT_DOUBLE_EQ((*got)[0].rho_max, 1.1 * rho_a);
+  EXPECT_DOUBLE_EQ((*got)[1].rho_min, 0.19) << "a disagreeing seed leaves the point's own interval";
+  EXPECT_DOUBLE_EQ((*got)[2].rho_max, 0.3);
+  // The narrowed point traces to its true depth in the next frame.
+  tracer.trace(*kf1.frame, kf1.T_w_b(), {0.0, 0.0});
+  EXPECT_EQ((*got)[0].last, frontend::TraceStatus::kGood);
+  EXPECT_NEAR((*got)[0].rho(), rho_a, 0.05 * rho_a);
 }
 
 }  // namespace
