@@ -12,6 +12,7 @@
 #include "baselines_adapters/registry.hpp"
 #include "core/common/error.hpp"
 #include "core/io/dataset.hpp"
+#include "core/io/ros_topics.hpp"
 
 namespace vti::baselines {
 namespace {
@@ -45,7 +46,7 @@ class OpenVinsAdapter : public Adapter {
       chain += "  distortion_model: " + ov_distortion(m) + "\n";
       chain += "  intrinsics: " + flow_list({m.fx, m.fy, m.cx, m.cy}) + " # fu, fv, cu, cv\n";
       chain += "  resolution: [" + std::to_string(m.width) + ", " + std::to_string(m.height) + "]\n";
-      chain += "  rostopic: /" + cam + "/image_raw\n";
+      chain += "  rostopic: " + io::camera_topic(cam) + "\n";
       chain += "  timeshift_cam_imu: " + num(static_cast<double>(c.time_offset_ns) * 1e-9) + "\n";
     }
     write_text_file(dir + "/kalibr_imucam_chain.yaml", chain);
@@ -57,7 +58,7 @@ class OpenVinsAdapter : public Adapter {
     ic += "  accelerometer_random_walk: " + num(imu.accel_random_walk) + "\n";
     ic += "  gyroscope_noise_density: " + num(imu.gyro_noise_density) + "\n";
     ic += "  gyroscope_random_walk: " + num(imu.gyro_random_walk) + "\n";
-    ic += "  rostopic: /imu0\n  time_offset: 0.0\n  update_rate: " + num(imu.rate_hz) + "\n";
+    ic += "  rostopic: " + std::string(io::kImuTopic) + "\n  time_offset: 0.0\n  update_rate: " + num(imu.rate_hz) + "\n";
     ic += "  model: \"kalibr\"\n  Tw:\n" + I3 + "  R_IMUtoGYRO:\n" + I3 + "  Ta:\n" + I3 + "  R_IMUtoACC:\n" + I3;
     ic += "  Tg:\n    - [0.0, 0.0, 0.0]\n    - [0.0, 0.0, 0.0]\n    - [0.0, 0.0, 0.0]\n";
     write_text_file(dir + "/kalibr_imu_chain.yaml", ic);

@@ -11,6 +11,7 @@
 #include "baselines_adapters/registry.hpp"
 #include "core/common/error.hpp"
 #include "core/io/dataset.hpp"
+#include "core/io/ros_topics.hpp"
 
 namespace vti::baselines {
 namespace {
@@ -102,10 +103,10 @@ class RovtioAdapter : public Adapter {
     std::string launch = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<launch>\n";
     launch += "  <node pkg=\"rovtio\" type=\"rovtio_node\" name=\"rovtio\" output=\"screen\">\n";
     launch += "  <param name=\"filter_config\" value=\"" + info + "\"/>\n";
-    launch += "  <param name=\"imu_topic\" value=\"/imu0\"/>\n";
+    launch += "  <param name=\"imu_topic\" value=\"" + std::string(io::kImuTopic) + "\"/>\n";
     for (size_t i = 0; i < labels.size(); ++i) {
       const std::string n = std::to_string(i);
-      launch += "  <param name=\"camera_topic" + n + "\" value=\"/cam" + n + "/image_raw\"/>\n";
+      launch += "  <param name=\"camera_topic" + n + "\" value=\"" + io::camera_topic("cam" + n) + "\"/>\n";
       launch += "  <param name=\"camera" + n + "_config\" value=\"" + yamls[i] + "\"/>\n";
       launch += "  <param name=\"cam" + n + "_offset\" value=\"" +
                 num(static_cast<double>(calib.camera(labels[i]).time_offset_ns) * 1e-9) +

@@ -10,6 +10,7 @@
 #include "baselines_adapters/registry.hpp"
 #include "core/common/error.hpp"
 #include "core/io/dataset.hpp"
+#include "core/io/ros_topics.hpp"
 
 namespace vti::baselines {
 namespace {
@@ -54,7 +55,8 @@ class VinsFusionAdapter : public Adapter {
     std::string y = "%YAML:1.0\n\n# Written by vti baseline (vins-fusion adapter) from the sequence's Kalibr calibration.\n";
     y += "# cam0 = " + labels[0] + ", cam1 = " + labels[1] + ".\n";
     y += "imu: 1\nnum_of_cam: 2\n\n";
-    y += "imu_topic: \"/imu0\"\nimage0_topic: \"/cam0/image_raw\"\nimage1_topic: \"/cam1/image_raw\"\n";
+    y += "imu_topic: \"" + std::string(io::kImuTopic) + "\"\nimage0_topic: \"" + io::camera_topic("cam0") +
+         "\"\nimage1_topic: \"" + io::camera_topic("cam1") + "\"\n";
     y += "output_path: \"" + ctx.work_dir + "/\"\n\n";
     y += "cam0_calib: \"cam0.yaml\"\ncam1_calib: \"cam1.yaml\"\n";
     y += "image_width: " + std::to_string(c0.model.width) + "\nimage_height: " + std::to_string(c0.model.height) + "\n\n";

@@ -10,6 +10,7 @@
 
 #include "core/common/error.hpp"
 #include "core/io/csv.hpp"
+#include "core/io/ros_topics.hpp"
 
 namespace fs = std::filesystem;
 
@@ -290,7 +291,7 @@ void write_kalibr(const std::string& camchain_path, const std::string& imu_path,
     const std::vector<int> res = {c.model.width, c.model.height};
     cams << YAML::Key << "resolution" << YAML::Value;
     emit_flow(cams, res.begin(), res.end());
-    cams << YAML::Key << "rostopic" << YAML::Value << "/" + c.label + "/image_raw";
+    cams << YAML::Key << "rostopic" << YAML::Value << camera_topic(c.label);
     cams << YAML::Key << "timeshift_cam_imu" << YAML::Value << num(static_cast<double>(c.time_offset_ns) * 1e-9);
     cams << YAML::Key << "modality" << YAML::Value << (c.modality == Modality::kThermal ? "tir" : "rgb");
     cams << YAML::Key << "bit_depth" << YAML::Value << c.bit_depth;
@@ -317,7 +318,7 @@ void write_kalibr(const std::string& camchain_path, const std::string& imu_path,
   imu << YAML::Key << "gyroscope_noise_density" << YAML::Value << num(calib.imu.gyro_noise_density);
   imu << YAML::Key << "gyroscope_random_walk" << YAML::Value << num(calib.imu.gyro_random_walk);
   imu << YAML::Key << "model" << YAML::Value << "calibrated";
-  imu << YAML::Key << "rostopic" << YAML::Value << "/imu0";
+  imu << YAML::Key << "rostopic" << YAML::Value << kImuTopic;
   imu << YAML::Key << "time_offset" << YAML::Value << num(0.0);
   imu << YAML::Key << "update_rate" << YAML::Value << num(calib.imu.rate_hz);
   imu << YAML::Key << "gravity_magnitude" << YAML::Value << num(calib.imu.gravity_magnitude);

@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
   vti::cli::add_baseline_command(app, &action);
   vti::cli::add_oracle_command(app, &action);
   vti::cli::add_map_command(app, &action);
+  vti::cli::add_import_bag_command(app, &action);
+  vti::cli::add_export_bag_command(app, &action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
