@@ -25,8 +25,12 @@ foreach(var VTI_ROSBAG_INCLUDE VTI_SENSOR_MSGS_INCLUDE VTI_NAV_MSGS_INCLUDE VTI_
   endif()
 endforeach()
 
+# The ROS side as one interface target, for this library and the tests that write bags themselves.
+add_library(vti_ros_bag INTERFACE)
+target_include_directories(vti_ros_bag SYSTEM INTERFACE ${VTI_PLUGINLIB_INCLUDE} ${VTI_CLASS_LOADER_INCLUDE}
+  ${VTI_RCUTILS_INCLUDE} ${VTI_RCPPUTILS_INCLUDE} ${VTI_AMENT_INDEX_INCLUDE})
+target_link_libraries(vti_ros_bag INTERFACE ${vti_ros_libs})
+
 file(GLOB VTI_BAG_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 vti_add_library(vti_bag SOURCES ${VTI_BAG_SOURCES} DEPS vti_common vti_config vti_io)
-target_include_directories(vti_bag SYSTEM PRIVATE ${VTI_PLUGINLIB_INCLUDE} ${VTI_CLASS_LOADER_INCLUDE}
-  ${VTI_RCUTILS_INCLUDE} ${VTI_RCPPUTILS_INCLUDE} ${VTI_AMENT_INDEX_INCLUDE})
-target_link_libraries(vti_bag PRIVATE ${vti_ros_libs})
+target_link_libraries(vti_bag PRIVATE vti_ros_bag)

@@ -94,40 +94,16 @@ void log_inferred(const CameraCalibration& c, const StatedKeys& stated, Logger& 
   if (!stated.rate_hz) log.info("{}: rate_hz {:.3f} measured from the stamps", c.label, c.rate_hz);
 }
 
-}  // namespace
+struct Sinks {
+  std::map<std::string, std::unique_ptr<CameraSink>> cameras;  ///< by topic
+  std::unique_ptr<ImuSink> imu;
+  std::unique_ptr<PoseSink> gt;
+};
 
-BagImportResult import_bag(const BagImportRequest& req, Logger& log) {
-  const auto t0 = std::chrono::steady_clock::now();
-  Calibration calib = io::read_kalibr(req.camchain, req.imu_yaml);
-  const auto cameras = req.topics.cameras();
-  Calibration used;
-  used.imu = calib.imu;
-  for (const auto& [label, topic] : cameras) {
-    require(calib.has_camera(label), "no entry " + label + " for the topic " + topic + " that the topics file maps to it",
-            {req.camchain, 0, label});
-    used.cameras.push_back(calib.camera(label));
-  }
-
-  Trajectory tum_gt;  // read before any output, so that a bad file fails early
-  if (!req.topics.groundtruth_tum.empty()) tum_gt = io::read_tum(req.topics.groundtruth_tum);
-
-  rosbag::Bag bag = open_bag(req.bag);
-  const auto present = bag_topics(bag);
-  for (const auto& [label, topic] : cameras) require_topic(present, topic, label, req.bag);
-  require_topic(present, req.topics.imu0, "imu0", req.bag);
-  if (!req.topics.groundtruth.empty()) require_topic(present, req.topics.groundtruth, "groundtruth", req.bag);
-  prepare_out_dir(req.out);
-  const std::string mav0 = req.out + "/mav0";
-
-  std::map<std::string, std::unique_ptr<CameraSink>> camera_sinks;
-  for (size_t i = 0; i < cameras.size(); ++i)
-    camera_sinks[cameras[i].second] = std::make_unique<CameraSink>(
-        cameras[i].second, &used.cameras[i], stated_keys(req.camchain, cameras[i].first), mav0);
-  ImuSink imu(req.topics.imu0, req.options.max_imu_gap_s);
-  PoseSink gt(req.topics.groundtruth);
-
+// One pass over the mapped topics in bag order; each message goes to its stream's sink.
+void read_messages(const BagImportRequest& req, const rosbag::Bag& bag, Sinks* sinks) {
   std::vector<std::string> wanted = {req.topics.imu0};
-  for (const auto& [label, topic] : cameras) wanted.push_back(topic);
+  for (const auto& [label, topic] : req.topics.cameras()) wanted.push_back(topic);
   if (!req.topics.groundtruth.empty()) wanted.push_back(req.topics.groundtruth);
   rosbag::View view(bag, rosbag::TopicQuery(wanted));
   ProgressBar bar("import-bag", view.size(), req.quiet);
@@ -136,31 +112,77 @@ BagImportResult import_bag(const BagImportRequest& req, Logger& log) {
   for (const rosbag::MessageInstance& m : view) {
     const std::string& topic = m.getTopic();
     const size_t i = index[topic]++;
-    if (topic == req.topics.imu0) imu.add(m, i, req.bag);
-    else if (camera_sinks.count(topic)) camera_sinks[topic]->add(m, i, req.bag);
-    else gt.add(m, i, req.bag);
+    if (topic == req.topics.imu0) sinks->imu->add(m, i, req.bag);
+    else if (sinks->cameras.count(topic)) sinks->cameras[topic]->add(m, i, req.bag);
+    else sinks->gt->add(m, i, req.bag);
     bar.update(++done);
   }
   bar.finish();
+}
 
-  BagImportResult result;
+void convert(const BagImportRequest& req, const rosbag::Bag& bag, Calibration* used, const Trajectory& tum_gt,
+             Logger& log, BagImportResult* result) {
+  const std::string mav0 = req.out + "/mav0";
+  const auto cameras = req.topics.cameras();
+  Sinks sinks;
+  for (size_t i = 0; i < cameras.size(); ++i)
+    sinks.cameras[cameras[i].second] = std::make_unique<CameraSink>(
+        cameras[i].second, &used->cameras[i], stated_keys(req.camchain, cameras[i].first), mav0);
+  sinks.imu = std::make_unique<ImuSink>(req.topics.imu0, req.options.max_imu_gap_s);
+  sinks.gt = std::make_unique<PoseSink>(req.topics.groundtruth);
+  read_messages(req, bag, &sinks);
+
   for (size_t i = 0; i < cameras.size(); ++i) {
-    camera_sinks[cameras[i].second]->finish(req.bag);
-    result.streams.push_back(camera_sinks[cameras[i].second]->summary());
-    log_inferred(used.cameras[i], stated_keys(req.camchain, cameras[i].first), log);
+    sinks.cameras[cameras[i].second]->finish(req.bag);
+    result->streams.push_back(sinks.cameras[cameras[i].second]->summary());
+    log_inferred(used->cameras[i], stated_keys(req.camchain, cameras[i].first), log);
   }
+  const ImuSink& imu = *sinks.imu;
   require(imu.samples().size() >= 2, "topic " + req.topics.imu0 + " (imu0) has fewer than 2 messages", {req.bag});
   io::write_imu_csv(mav0 + "/imu0/data.csv", imu.samples());
-  result.streams.push_back(imu.summary());
+  result->streams.push_back(imu.summary());
   if (!req.topics.groundtruth.empty()) {
+    const PoseSink& gt = *sinks.gt;
     require(!gt.poses().empty(), "topic " + req.topics.groundtruth + " (groundtruth) has no messages", {req.bag});
-    write_groundtruth(gt.poses(), gt.summary(), mav0, &result);
+    write_groundtruth(gt.poses(), gt.summary(), mav0, result);
   } else if (!tum_gt.empty()) {
     StreamSummary s{"groundtruth", "", "TUM file"};
     for (const auto& p : tum_gt) s.add(p.t_ns);
-    write_groundtruth(tum_gt, s, mav0, &result);
+    write_groundtruth(tum_gt, s, mav0, result);
   }
-  write_calibration(req, calib.cameras.size(), used);
+}
+
+}  // namespace
+
+BagImportResult import_bag(const BagImportRequest& req, Logger& log) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Calibration calib = io::read_kalibr(req.camchain, req.imu_yaml);
+  Calibration used;
+  used.imu = calib.imu;
+  for (const auto& [label, topic] : req.topics.cameras()) {
+    require(calib.has_camera(label), "no entry " + label + " for the topic " + topic + " that the topics file maps to it",
+            {req.camchain, 0, label});
+    used.cameras.push_back(calib.camera(label));
+  }
+  Trajectory tum_gt;  // read before any output, so that a bad file fails early
+  if (!req.topics.groundtruth_tum.empty()) tum_gt = io::read_tum(req.topics.groundtruth_tum);
+
+  const rosbag::Bag bag = open_bag(req.bag);
+  const auto present = bag_topics(bag);
+  for (const auto& [label, topic] : req.topics.cameras()) require_topic(present, topic, label, req.bag);
+  require_topic(present, req.topics.imu0, "imu0", req.bag);
+  if (!req.topics.groundtruth.empty()) require_topic(present, req.topics.groundtruth, "groundtruth", req.bag);
+
+  prepare_out_dir(req.out);
+  BagImportResult result;
+  try {
+    convert(req, bag, &used, tum_gt, log, &result);
+    write_calibration(req, calib.cameras.size(), used);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(req.out, ec);  // a failed import leaves no half sequence behind
+    throw;
+  }
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }
