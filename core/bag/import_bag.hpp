@@ -11,8 +11,9 @@
 namespace vti::bag {
 
 struct BagImportOptions {
-  /// 10 periods of a 200 Hz IMU: longer holes leave the preintegration without data.
-  double max_imu_gap_s = 0.05;
+  /// The estimator's health.max_imu_gap_s: a longer hole would end its run as TF anyway, so the
+  /// import says so at once, naming the message.
+  double max_imu_gap_s = 0.1;
 
   template <class V>
   void visit(V& v) {

@@ -1,5 +1,7 @@
 #include "core/bag/import_streams.hpp"
 
+#include <fmt/format.h>
+
 #include <opencv2/core.hpp>
 
 #include "core/common/error.hpp"
@@ -104,8 +106,8 @@ void ImuSink::add(const rosbag::MessageInstance& m, size_t index, const std::str
   const int64_t previous = order_.last();
   order_.check(s.t_ns, where);
   if (previous > 0 && s.t_ns - previous > max_gap_ns_)
-    fail(where, "IMU gap of " + std::to_string((s.t_ns - previous) * 1e-9) + " s after the previous message (max_imu_gap_s " +
-                    std::to_string(max_gap_ns_ * 1e-9) + ")");
+    fail(where, fmt::format("IMU gap of {:.3f} s after the previous message (max_imu_gap_s {:g})",
+                            (s.t_ns - previous) * 1e-9, max_gap_ns_ * 1e-9));
   if (!s.gyro.allFinite() || !s.accel.allFinite()) fail(where, "NaN or Inf in the IMU sample");
   samples_.push_back(s);
   summary_.add(s.t_ns);

@@ -261,12 +261,12 @@ TEST(BagImport, StampsOutOfOrderAreNamed) {
 
 TEST(BagImport, ImuGapLongerThanTheOptionIsAnError) {
   Streams s = default_streams();
-  s.imu_stamp = [](int i) { return kT0 + i * kImuNs + (i >= 20 ? 80'000'000 : 0); };
+  s.imu_stamp = [](int i) { return kT0 + i * kImuNs + (i >= 20 ? 150'000'000 : 0); };
   const Fixture f = make("bag_import_gap", s);
   BagImportRequest r = f.request();
-  expect_import_error(r, "topic /imu, message 20: IMU gap of 0.085");
+  expect_import_error(r, "topic /imu, message 20: IMU gap of 0.155 s after the previous message (max_imu_gap_s 0.1)");
   EXPECT_FALSE(fs::exists(r.out)) << "a failed import leaves no half sequence";
-  r.options.max_imu_gap_s = 0.1;
+  r.options.max_imu_gap_s = 0.2;
   EXPECT_NO_THROW(import_bag(r, Logger::silent()));
 }
 
