@@ -18,6 +18,7 @@
 #include "core/io/asl.hpp"
 #include "core/io/dataset.hpp"
 #include "core/io/kalibr.hpp"
+#include "core/io/tum.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -278,6 +279,32 @@ TEST(BagImport, ImageSizeDisagreeingWithTheCamchainIsNamed) {
   };
   const Fixture f = make("bag_import_size", s);
   expect_import_error(f.request(), "topic /left/image, message 0: 8x7 image, the camchain's cam0.resolution is 8x6");
+}
+
+TEST(BagImport, GroundTruthFromATumFile) {
+  const Fixture f = make("bag_import_tum", default_streams());
+  Trajectory gt;
+  for (int k = 0; k < 5; ++k) gt.push_back({kT0 + k * 50'000'000, SE3(Quat::Identity(), Vec3(0.5 * k, 0, 1))});
+  io::write_tum(f.dir + "/gt.tum", gt);
+  BagImportRequest r = f.request();
+  r.topics.groundtruth.clear();
+  r.topics.groundtruth_tum = f.dir + "/gt.tum";
+  const auto result = import_bag(r, Logger::silent());
+  EXPECT_EQ(result.streams.back().type, "TUM file");
+  const Trajectory back = io::read_tum(r.out + "/mav0/lidar_gt/data.tum");
+  ASSERT_EQ(back.size(), 5u);
+  for (int k = 0; k < 5; ++k) {
+    EXPECT_EQ(back[k].t_ns, gt[k].t_ns);
+    EXPECT_NEAR(back[k].T_w_b.translation().x(), 0.5 * k, 1e-9);
+  }
+}
+
+TEST(BagImport, WrongMessageTypeIsNamed) {
+  const Fixture f = make("bag_import_type", default_streams());
+  BagImportRequest r = f.request();
+  r.topics.imu0 = "/odom";
+  r.topics.groundtruth.clear();
+  expect_import_error(r, "topic /odom, message 0: message of type nav_msgs/Odometry (expected sensor_msgs/Imu)");
 }
 
 TEST(BagTopicsFile, UnknownKeysAndIncompleteFilesAreRejected) {
