@@ -54,7 +54,7 @@ std::string smoke_sequence() {
   return seq.string();
 }
 
-/// Every camera, IMU row and ground-truth stamp of `copy` equals `source`'s.
+/// Every camera image and stamp, IMU row and ground-truth stamp of `copy` equals `source`'s.
 void expect_same_streams(const std::string& source, const std::string& copy) {
   const io::Dataset a = io::Dataset::open(source), b = io::Dataset::open(copy);
   ASSERT_EQ(a.camera_labels(), b.camera_labels());
@@ -66,8 +66,11 @@ void expect_same_streams(const std::string& source, const std::string& copy) {
       const cv::Mat pa = a.read_frame(label, i), pb = b.read_frame(label, i);
       ASSERT_EQ(pa.type(), pb.type()) << label << " " << i;
       ASSERT_EQ(cv::norm(pa, pb, cv::NORM_INF), 0.0) << label << " frame " << i;
+      // The import encodes PNGs as the generator does, so even the files are the same.
+      ASSERT_EQ(slurp(a.frames(label)[i].path), slurp(b.frames(label)[i].path)) << b.frames(label)[i].path;
     }
   }
+  EXPECT_EQ(slurp(a.mav0_dir() + "/imu0/data.csv"), slurp(b.mav0_dir() + "/imu0/data.csv"));
   ASSERT_EQ(a.imu().size(), b.imu().size());
   for (size_t i = 0; i < a.imu().size(); ++i) {
     ASSERT_EQ(a.imu()[i].t_ns, b.imu()[i].t_ns) << i;
@@ -117,7 +120,8 @@ void write_pnm_copies(const io::Dataset& ds, const std::string& dir) {
 
 TEST(BagFromPythonRosbag, ImportsAndRunsLikeTheSource) {
   const std::string python = VTI_ROS_PYTHON;
-  if (python.empty()) GTEST_SKIP() << "no system python3 with rosbag (python3-rosbag, scripts/setup)";
+  if (python.empty() || run(python + " -c 'import rosbag, sensor_msgs.msg, nav_msgs.msg' 2>/dev/null") != 0)
+    GTEST_SKIP() << "no system python3 with rosbag (python3-rosbag, scripts/setup)";
   const std::string seq = smoke_sequence();
   const std::string dir = test::temp_dir("bag_python");
   const std::string vti = test::vti_binary();
