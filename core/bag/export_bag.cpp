@@ -80,10 +80,16 @@ BagCompression parse_bag_compression(const std::string& name) {
 
 BagExportResult export_bag(const BagExportRequest& req) {
   const auto t0 = std::chrono::steady_clock::now();
-  const io::Dataset ds = io::Dataset::open(req.sequence, {io::MissingImages::kError, true});
+  const io::Dataset ds = io::Dataset::open(
+      req.sequence, {req.skip_missing_images ? io::MissingImages::kDrop : io::MissingImages::kError, true});
   const auto cams = camera_outputs(ds, req.cameras);
   Trajectory gt;
-  if (const auto path = ds.lidar_gt_path()) gt = io::read_tum(*path);
+  // The reference the harness evaluates against; EuRoC-style folders have only the ASL file.
+  if (const auto path = ds.lidar_gt_path()) {
+    gt = io::read_tum(*path);
+  } else {
+    for (const auto& s : ds.groundtruth()) gt.push_back({s.t_ns, s.T_w_b});
+  }
 
   std::vector<Event> events;
   for (size_t c = 0; c < cams.size(); ++c)

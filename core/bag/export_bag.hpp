@@ -23,6 +23,9 @@ struct BagExportRequest {
   std::vector<std::string> cameras;
   std::string topics_out;  ///< optional: write the matching `vti import-bag --topics` file here
   BagCompression compression = BagCompression::kNone;
+  /// Leave out image rows whose file is absent (EuRoC excerpts keep the full data.csv) instead
+  /// of an error naming the first one.
+  bool skip_missing_images = false;
   bool quiet = false;
 };
 

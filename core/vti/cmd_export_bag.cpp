@@ -15,7 +15,7 @@ void add_export_bag_command(CLI::App& app, Action* action) {
   struct Args {
     std::string sequence, out, topics_out, compression = "none";
     std::vector<std::string> cameras;
-    bool quiet = false;
+    bool quiet = false, skip_missing = false;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("--sequence", args->sequence, "sequence folder")->required();
@@ -24,6 +24,7 @@ void add_export_bag_command(CLI::App& app, Action* action) {
       ->delimiter(',');
   cmd->add_option("--topics-out", args->topics_out, "also write the matching `vti import-bag --topics` file");
   cmd->add_option("--compression", args->compression, "none|lz4|bz2")->capture_default_str();
+  cmd->add_flag("--skip-missing-images", args->skip_missing, "leave out data.csv rows whose image file is absent");
   cmd->add_flag("--quiet", args->quiet, "no progress output");
   cmd->callback([action, args] {
     *action = [args]() -> int {
@@ -33,6 +34,7 @@ void add_export_bag_command(CLI::App& app, Action* action) {
       req.cameras = args->cameras;
       req.topics_out = args->topics_out;
       req.compression = bag::parse_bag_compression(args->compression);
+      req.skip_missing_images = args->skip_missing;
       req.quiet = args->quiet;
       const auto r = bag::export_bag(req);
       std::printf("exported %s -> %s (%.1f MB) in %.1f s\n%s", req.sequence.c_str(), req.out.c_str(), r.bytes / 1e6,
