@@ -69,6 +69,36 @@ rosbag::compression::CompressionType ros_compression(BagCompression c) {
   return rosbag::compression::Uncompressed;
 }
 
+Trajectory reference_poses(const io::Dataset& ds) {
+  // The reference the harness evaluates against; EuRoC-style folders have only the ASL file.
+  if (const auto path = ds.lidar_gt_path()) return io::read_tum(*path);
+  Trajectory gt;
+  for (const auto& s : ds.groundtruth()) gt.push_back({s.t_ns, s.T_w_b});
+  return gt;
+}
+
+std::vector<Event> events_in_time_order(const io::Dataset& ds, const std::vector<CameraOut>& cams, const Trajectory& gt) {
+  std::vector<Event> events;
+  for (size_t c = 0; c < cams.size(); ++c)
+    for (size_t i = 0; i < ds.frames(cams[c].label).size(); ++i) events.push_back({ds.frames(cams[c].label)[i].t_ns, c, i});
+  for (size_t i = 0; i < ds.imu().size(); ++i) events.push_back({ds.imu()[i].t_ns, cams.size(), i});
+  for (size_t i = 0; i < gt.size(); ++i) events.push_back({gt[i].t_ns, cams.size() + 1, i});
+  std::sort(events.begin(), events.end());
+  return events;
+}
+
+rosbag::Bag open_for_writing(const BagExportRequest& req) {
+  if (fs::path(req.out).has_parent_path()) fs::create_directories(fs::path(req.out).parent_path());
+  rosbag::Bag bag;
+  try {
+    bag.open(req.out, rosbag::bagmode::Write);
+  } catch (const rosbag::BagException& e) {
+    throw Error(std::string("cannot write the bag: ") + e.what(), {req.out});
+  }
+  bag.setCompression(ros_compression(req.compression));
+  return bag;
+}
+
 }  // namespace
 
 BagCompression parse_bag_compression(const std::string& name) {
@@ -83,34 +113,14 @@ BagExportResult export_bag(const BagExportRequest& req) {
   const io::Dataset ds = io::Dataset::open(
       req.sequence, {req.skip_missing_images ? io::MissingImages::kDrop : io::MissingImages::kError, true});
   const auto cams = camera_outputs(ds, req.cameras);
-  Trajectory gt;
-  // The reference the harness evaluates against; EuRoC-style folders have only the ASL file.
-  if (const auto path = ds.lidar_gt_path()) {
-    gt = io::read_tum(*path);
-  } else {
-    for (const auto& s : ds.groundtruth()) gt.push_back({s.t_ns, s.T_w_b});
-  }
-
-  std::vector<Event> events;
-  for (size_t c = 0; c < cams.size(); ++c)
-    for (size_t i = 0; i < ds.frames(cams[c].label).size(); ++i) events.push_back({ds.frames(cams[c].label)[i].t_ns, c, i});
-  for (size_t i = 0; i < ds.imu().size(); ++i) events.push_back({ds.imu()[i].t_ns, cams.size(), i});
-  for (size_t i = 0; i < gt.size(); ++i) events.push_back({gt[i].t_ns, cams.size() + 1, i});
-  std::sort(events.begin(), events.end());
+  const Trajectory gt = reference_poses(ds);
+  const std::vector<Event> events = events_in_time_order(ds, cams, gt);
 
   BagExportResult result;
   for (const auto& c : cams) result.streams.push_back({c.label, c.topic, kImageType});
   result.streams.push_back({"imu0", io::kImuTopic, kImuType});
   result.streams.push_back({"groundtruth", io::kGroundTruthTopic, kPoseStampedType});
-
-  if (fs::path(req.out).has_parent_path()) fs::create_directories(fs::path(req.out).parent_path());
-  rosbag::Bag bag;
-  try {
-    bag.open(req.out, rosbag::bagmode::Write);
-  } catch (const rosbag::BagException& e) {
-    throw Error(std::string("cannot write the bag: ") + e.what(), {req.out});
-  }
-  bag.setCompression(ros_compression(req.compression));
+  rosbag::Bag bag = open_for_writing(req);
   ProgressBar bar("export-bag", events.size(), req.quiet);
   for (size_t k = 0; k < events.size(); ++k) {
     const Event& e = events[k];
@@ -121,8 +131,7 @@ BagExportResult export_bag(const BagExportRequest& req) {
     const auto seq = static_cast<uint32_t>(e.index);
     if (e.stream < cams.size()) {
       const std::string& label = cams[e.stream].label;
-      const cv::Mat image = ds.read_frame(label, e.index);
-      bag.write(s.topic, t, image_msg(image, e.t_ns, label, seq));
+      bag.write(s.topic, t, image_msg(ds.read_frame(label, e.index), e.t_ns, label, seq));
     } else if (e.stream == cams.size()) {
       bag.write(s.topic, t, imu_msg(ds.imu()[e.index], "imu0", seq));
     } else {

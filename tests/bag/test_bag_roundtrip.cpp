@@ -12,6 +12,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/common/log.hpp"
+#include "core/config/config.hpp"
 #include "core/io/asl.hpp"
 #include "core/io/dataset.hpp"
 #include "core/io/image_io.hpp"
@@ -104,6 +105,34 @@ TEST(BagRoundTrip, ExportThenImportGivesBackEveryStream) {
   EXPECT_NE(summary.find("/cam2/image_raw"), std::string::npos) << summary;
   EXPECT_NE(summary.find("200.000 Hz"), std::string::npos) << summary;
   expect_same_streams(seq, dir + "/imported");
+}
+
+TEST(BagRoundTrip, ChosenCamerasGoOutAsTheAdaptersNumberThem) {
+  const std::string seq = smoke_sequence();
+  const std::string dir = test::temp_dir("bag_cameras");
+  const std::string vti = test::vti_binary();
+  ASSERT_EQ(run(vti + " export-bag --sequence " + seq + " --cameras cam2,cam3 --compression lz4 --out " + dir +
+                "/tir.bag --topics-out " + dir + "/topics.json --quiet > " + dir + "/export.txt 2>&1"),
+            0)
+      << slurp(dir + "/export.txt");
+  const auto topics = config::read_json_file(dir + "/topics.json");
+  EXPECT_EQ(topics.at("cam2"), "/cam0/image_raw");
+  EXPECT_EQ(topics.at("cam3"), "/cam1/image_raw");
+  EXPECT_EQ(topics.at("cam0"), "");
+  ASSERT_EQ(run(vti + " import-bag --bag " + dir + "/tir.bag --topics " + dir + "/topics.json --calib " + seq +
+                "/calib/camchain-imucam.yaml --out " + dir + "/imported --quiet > " + dir + "/import.txt 2>&1"),
+            0)
+      << slurp(dir + "/import.txt");
+  const io::Dataset a = io::Dataset::open(seq), b = io::Dataset::open(dir + "/imported");
+  ASSERT_EQ(b.camera_labels(), (std::vector<std::string>{"cam2", "cam3"}));
+  for (const auto& label : b.camera_labels()) {
+    ASSERT_EQ(a.frames(label).size(), b.frames(label).size());
+    for (size_t i = 0; i < a.frames(label).size(); ++i)
+      ASSERT_EQ(slurp(a.frames(label)[i].path), slurp(b.frames(label)[i].path)) << label << " " << i;
+  }
+  // The rewritten camchain (two of four cameras) keeps what the source states.
+  EXPECT_EQ(b.calibration().camera("cam2").modality, Modality::kThermal);
+  EXPECT_EQ(b.calibration().camera("cam2").rate_hz, a.calibration().camera("cam2").rate_hz);
 }
 
 // The smoke PNGs as PNM files, the one image format the script can read without libraries.
