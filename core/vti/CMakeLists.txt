@@ -5,7 +5,7 @@ target_include_directories(vti PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(vti PRIVATE CLI11::CLI11 vti_common vti_config)
 # Link every module library that exists in this build.
 foreach(lib vti_geometry vti_io vti_imu vti_photometric vti_srw vti_thermal vti_matching vti_backend
-            vti_frontend vti_init vti_estimator vti_sequences vti_eval vti_eval_matching vti_oracle vti_bench vti_landscape vti_map
+            vti_frontend vti_init vti_estimator vti_sequences vti_eval vti_eval_matching vti_oracle vti_bench vti_landscape vti_map vti_calib
             vti_baselines)
   if(TARGET ${lib})
     target_link_libraries(vti PRIVATE ${lib})

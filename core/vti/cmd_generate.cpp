@@ -7,6 +7,7 @@
 #include "core/common/error.hpp"
 #include "core/common/log.hpp"
 #include "core/vti/commands.hpp"
+#include "sequences/calib_sequence.hpp"
 #include "sequences/generate.hpp"
 #include "sequences/spec.hpp"
 
@@ -20,7 +21,8 @@ void add_generate_command(CLI::App& app, Action* action) {
     bool quiet = false;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("--sequence", args->sequence, "DAY-OUT, NIGHT-OUT, GLARE-OUT, TIR-NOISE-IN, INOUT-TRANS or all")
+  cmd->add_option("--sequence", args->sequence, "DAY-OUT, NIGHT-OUT, GLARE-OUT, TIR-NOISE-IN, INOUT-TRANS or all; CALIB: the circle-grid "
+                  "calibration sequence (not part of all)")
       ->capture_default_str();
   cmd->add_option("--profile", args->profile, "smoke (320x256, ~5 s), quick (640x512, 20-30 m), full (Table I lengths)")
       ->capture_default_str();
@@ -35,6 +37,13 @@ void add_generate_command(CLI::App& app, Action* action) {
     *action = [args, out]() -> int {
       if (out->count() == 0) args->out = "sequences/" + args->profile;
       Logger log(parse_log_level(args->log_level));
+      if (args->sequence == sequences::kCalibSequenceName) {
+        const auto r = sequences::generate_calib(sequences::calib_profile(args->profile), args->out, args->seed, log,
+                                                 args->quiet);
+        std::printf("%-13s %5d frame sets  -> %s  (%.1f s wall)\n", sequences::kCalibSequenceName, r.frames,
+                    r.path.c_str(), r.wall_s);
+        return 0;
+      }
       std::vector<std::string> names;
       if (args->sequence == "all") names = sequences::sequence_names();
       else names = {args->sequence};

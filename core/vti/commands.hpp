@@ -23,5 +23,6 @@ void add_bench_command(CLI::App& app, Action* action);       // benchmark harnes
 void add_baseline_command(CLI::App& app, Action* action);    // baseline adapters
 void add_oracle_command(CLI::App& app, Action* action);      // estimator diagnostics
 void add_map_command(CLI::App& app, Action* action);         // eval/map: the 3D map of a run
+void add_calibrate_command(CLI::App& app, Action* action);   // eval/calib: rig calibration
 
 }  // namespace vti::cli

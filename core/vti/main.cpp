@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   vti::cli::add_baseline_command(app, &action);
   vti::cli::add_oracle_command(app, &action);
   vti::cli::add_map_command(app, &action);
+  vti::cli::add_calibrate_command(app, &action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

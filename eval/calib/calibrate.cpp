@@ -1,0 +1,127 @@
+#include "eval/calib/calibrate.hpp"
+
+#include <filesystem>
+#include <fstream>
+
+#include <fmt/format.h>
+
+#include "core/common/error.hpp"
+#include "core/io/calib_target.hpp"
+#include "core/io/dataset.hpp"
+#include "core/io/kalibr.hpp"
+#include "eval/calib/adjust.hpp"
+#include "eval/calib/collect.hpp"
+#include "eval/calib/report.hpp"
+
+namespace fs = std::filesystem;
+
+namespace vti::calib {
+
+namespace {
+
+std::vector<Distortion> models_for(const io::Dataset& ds, const std::vector<std::string>& labels, CameraModelChoice choice) {
+  std::vector<Distortion> out;
+  for (const auto& l : labels) {
+    if (choice == CameraModelChoice::kRadtan) out.push_back(Distortion::kRadtan);
+    else if (choice == CameraModelChoice::kEquidistant) out.push_back(Distortion::kEquidistant);
+    else out.push_back(ds.calibration().camera(l).modality == Modality::kThermal ? Distortion::kEquidistant : Distortion::kRadtan);
+  }
+  return out;
+}
+
+nlohmann::json camera_json(const CameraData& c) {
+  nlohmann::json dropped = nlohmann::json::array();
+  for (const auto& v : c.views)
+    if (!v.used) dropped.push_back({{"t_ns", v.t_ns}, {"reason", v.dropped}});
+  const CameraModel& m = c.estimate;
+  return {{"modality", c.modality == Modality::kThermal ? "tir" : "rgb"},
+          {"model", "pinhole-" + std::string(c.model == Distortion::kRadtan ? "radtan" : "equi")},
+          {"frames", c.frames},
+          {"views_detected", c.views.size()},
+          {"views_used", c.used_views()},
+          {"detection_failures", c.rejected},
+          {"dropped_views", dropped},
+          {"reprojection_rms_px", c.rms_px},
+          {"intrinsics", {m.fx, m.fy, m.cx, m.cy}},
+          {"distortion_coeffs", m.coeffs},
+          {"baseline_to_reference_m", c.T_c_ref.translation().norm()}};
+}
+
+}  // namespace
+
+CameraModelChoice parse_model(const std::string& name) {
+  if (name == "pinhole-radtan") return CameraModelChoice::kRadtan;
+  if (name == "pinhole-equi") return CameraModelChoice::kEquidistant;
+  throw Error("unknown camera model '" + name + "' (pinhole-radtan, pinhole-equi)", {"", 0, "--model"});
+}
+
+CalibResult calibrate(const CalibRequest& q, Logger& log) {
+  io::DatasetOptions dopt;
+  dopt.require_imu = false;
+  const io::Dataset ds = io::Dataset::open(q.sequence_dir, dopt);
+  const std::string target_path = (fs::path(q.sequence_dir) / "calib/target.yaml").string();
+  require(fs::exists(target_path), "missing calibration target file (calib/target.yaml)", {target_path});
+  const io::CircleGridTarget target = io::read_circle_grid_target(target_path);
+  std::vector<std::string> labels = q.cameras.empty() ? ds.camera_labels() : q.cameras;
+  for (const auto& l : labels)
+    require(ds.calibration().has_camera(l) && !ds.frames(l).empty(), "no camera '" + l + "' with images in the sequence",
+            {q.sequence_dir, 0, "--cameras"});
+
+  std::vector<CameraData> cams =
+      detect_views(ds, labels, models_for(ds, labels, q.model), target, q.options, log, q.quiet);
+  check_views(cams, q.options, q.sequence_dir);
+  for (auto& c : cams) calibrate_camera(c, target, q.options);
+  BoardPoses boards = init_rig(cams);
+  log.info("calibrate: joint adjustment {}", solve_joint(cams, boards, target, q.options));
+  int dropped = drop_outlier_views(cams, q.options);
+  for (int it = 0; it < q.options.bias_iterations; ++it) {
+    correct_bias(cams, boards, target);
+    log.info("calibrate: bias round {}: {}", it + 1, solve_joint(cams, boards, target, q.options));
+  }
+  // Outliers once more with the corrected centres, and a final solve without them.
+  const int late = drop_outlier_views(cams, q.options);
+  if (late > 0) log.info("calibrate: after dropping {} views: {}", late, solve_joint(cams, boards, target, q.options));
+  dropped += late;
+  check_views(cams, q.options, q.sequence_dir);  // still enough views after the drops?
+
+  CalibResult result;
+  result.calibration = output_calibration(ds.calibration(), cams);
+  fs::create_directories(q.out_dir);
+  const std::string camchain = (fs::path(q.out_dir) / "camchain.yaml").string();
+  io::write_kalibr(camchain, (fs::path(q.out_dir) / "imu.yaml").string(), result.calibration);
+
+  nlohmann::json& rep = result.report;
+  rep["sequence"] = q.sequence_dir;
+  rep["reference_camera"] = labels.front();
+  rep["target"] = {{"cols", target.cols}, {"rows", target.rows}, {"spacing_m", target.spacing_m},
+                   {"diameter_m", target.diameter_m}, {"asymmetric", target.asymmetric}};
+  rep["note"] = "camera-IMU extrinsics: the reference camera keeps the input T_cam_imu; the others are derived from it "
+                "and the estimated camera-camera poses (the board does not observe the IMU)";
+  for (const auto& c : cams) rep["cameras"][c.label] = camera_json(c);
+  rep["views_dropped"] = dropped;
+  rep["epipolar"] = epipolar_errors(cams, estimated_geometry(cams));
+  // The first RGB-TIR pair gets the figure (cam0-cam2 on the standard rig).
+  for (const auto& r : cams)
+    for (const auto& t : cams)
+      if (r.modality == Modality::kRgb && t.modality == Modality::kThermal && !rep.contains("figure")) {
+        const std::string png = (fs::path(q.out_dir) / ("epipolar_" + r.label + "_" + t.label + ".png")).string();
+        const int64_t stamp = write_epipolar_figure(png, ds, cams, estimated_geometry(cams), r.label, t.label);
+        if (stamp >= 0) rep["figure"] = {{"path", png}, {"t_ns", stamp}};
+      }
+  if (!q.check_calib.empty()) {
+    const fs::path p(q.check_calib);
+    const Calibration truth = io::read_kalibr(p.string(), (p.parent_path() / "imu.yaml").string());
+    std::map<std::string, double> rms;
+    for (const auto& c : cams) rms[c.label] = c.rms_px;
+    rep["check"]["items"] = check_calibration(result.calibration, rms, truth, labels, &result.check_passed);
+    rep["check"]["passed"] = result.check_passed;
+    rep["check"]["truth"] = q.check_calib;
+    rep["epipolar_under_truth"] = epipolar_errors(cams, calibration_geometry(truth, labels));
+  }
+  std::ofstream f((fs::path(q.out_dir) / "report.json").string());
+  require(f.good(), "cannot write report.json", {q.out_dir});
+  f << rep.dump(2) << '\n';
+  return result;
+}
+
+}  // namespace vti::calib
