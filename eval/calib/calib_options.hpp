@@ -13,6 +13,7 @@ struct CalibOptions {
   double detection_fit_px = 3.0;   ///< a detection whose homography fit RMS exceeds this is rejected
   int max_iterations = 100;        ///< Ceres iterations per solve
   double min_circle_area_px = 6.0; ///< blob detector's smallest circle area
+  double detector_blur_px = 1.0;   ///< Gaussian sigma on the 8-bit detector image (not on the refinement)
   bool refine_centres = true;      ///< intensity-weighted centroids instead of the blob centres
 
   template <class V>
@@ -27,6 +28,7 @@ struct CalibOptions {
     v.field("detection_fit_px", detection_fit_px, "reject a detection whose homography fit RMS exceeds this [px]", 0.1, 1000.0);
     v.field("max_iterations", max_iterations, "Ceres iterations per solve", 1, 10000);
     v.field("min_circle_area_px", min_circle_area_px, "smallest circle area the blob detector accepts [px^2]", 1.0, 10000.0);
+    v.field("detector_blur_px", detector_blur_px, "Gaussian sigma on the detector image [px]", 0.1, 20.0);
     v.field("refine_centres", refine_centres, "intensity-weighted circle centroids instead of the blob centres");
   }
 };

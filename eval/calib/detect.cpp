@@ -86,11 +86,16 @@ cv::Mat detector_image(const cv::Mat& image, Modality modality) {
 
 std::optional<Detection> detect_grid(const cv::Mat& image, Modality modality, const io::CircleGridTarget& t,
                                      const CalibOptions& o, std::string* why) {
-  const cv::Mat g = detector_image(image, modality);
+  cv::Mat g = detector_image(image, modality);
+  // Fieldscale stretches the noise of a plain background into speckle that the blob detector
+  // would hand to the grid search (which slows down and fails with many false blobs).
+  cv::GaussianBlur(g, g, cv::Size(0, 0), o.detector_blur_px);
   cv::SimpleBlobDetector::Params bp;
   bp.minArea = static_cast<float>(o.min_circle_area_px);
   bp.maxArea = static_cast<float>(0.05 * g.total());
   bp.minDistBetweenBlobs = 2.0f;
+  bp.filterByCircularity = true;
+  bp.minCircularity = 0.6f;  // an ellipse at 60 deg tilt is still above 0.8; speckle is not
   const auto blobs = cv::SimpleBlobDetector::create(bp);
   const cv::Size pattern(t.cols, t.rows);
   const int flags = t.asymmetric ? cv::CALIB_CB_ASYMMETRIC_GRID : cv::CALIB_CB_SYMMETRIC_GRID;
@@ -146,3 +151,4 @@ std::optional<Detection> detect_grid(const cv::Mat& image, Modality modality, co
 }
 
 }  // namespace vti::calib
+
