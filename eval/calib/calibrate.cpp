@@ -30,9 +30,12 @@ std::vector<Distortion> models_for(const io::Dataset& ds, const std::vector<std:
 }
 
 nlohmann::json camera_json(const CameraData& c) {
-  nlohmann::json dropped = nlohmann::json::array();
-  for (const auto& v : c.views)
+  nlohmann::json dropped = nlohmann::json::array(), views = nlohmann::json::array(), failed = nlohmann::json::array();
+  for (const auto& v : c.views) {
     if (!v.used) dropped.push_back({{"t_ns", v.t_ns}, {"reason", v.dropped}});
+    views.push_back({{"t_ns", v.t_ns}, {"used", v.used}, {"rms_px", v.rms_px}, {"tilt_deg", v.tilt_deg}});
+  }
+  for (const auto& [t_ns, why] : c.failures) failed.push_back({{"t_ns", t_ns}, {"reason", why}});
   const CameraModel& m = c.estimate;
   return {{"modality", c.modality == Modality::kThermal ? "tir" : "rgb"},
           {"model", "pinhole-" + std::string(c.model == Distortion::kRadtan ? "radtan" : "equi")},
@@ -41,6 +44,8 @@ nlohmann::json camera_json(const CameraData& c) {
           {"views_used", c.used_views()},
           {"detection_failures", c.rejected},
           {"dropped_views", dropped},
+          {"views", views},
+          {"failed_frames", failed},
           {"reprojection_rms_px", c.rms_px},
           {"intrinsics", {m.fx, m.fy, m.cx, m.cy}},
           {"distortion_coeffs", m.coeffs},

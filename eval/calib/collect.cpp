@@ -82,6 +82,7 @@ std::vector<CameraData> detect_views(const io::Dataset& ds, const std::vector<st
     for (size_t k = 0; k < frames.size(); ++k) {
       if (!found[k]) {
         cam.rejected[why[k]]++;
+        cam.failures.emplace_back(frames[k].t_ns, why[k]);
         continue;
       }
       const auto it = frame_of.find(found[k]->t_ns);
@@ -103,15 +104,15 @@ void check_views(const std::vector<CameraData>& cams, const CalibOptions& o, con
     std::string reasons;
     for (const auto& [why, n] : c.rejected) reasons += fmt::format("{}{}: {}", reasons.empty() ? "" : ", ", why, n);
     require(static_cast<int>(c.views.size()) >= o.min_views,
-            fmt::format("{}: circle grid found in {} of {} frames, need at least {} views{}", c.label, c.views.size(),
+            fmt::format("circle grid found in {} of {} frames, need at least {} views{}", c.views.size(),
                         c.frames, o.min_views, reasons.empty() ? "" : " (" + reasons + ")"),
             {seq, 0, c.label});
     double max_tilt = 0;
     for (const auto& v : c.views) max_tilt = std::max(max_tilt, v.tilt_deg);
     require(max_tilt > o.min_tilt_deg,
-            fmt::format("{}: all {} views are within {:.1f} deg of fronto-parallel, need one tilted by more than {:.0f} "
+            fmt::format("all {} views are within {:.1f} deg of fronto-parallel, need one tilted by more than {:.0f} "
                         "deg (the focal length is not observable otherwise)",
-                        c.label, c.views.size(), max_tilt, o.min_tilt_deg),
+                        c.views.size(), max_tilt, o.min_tilt_deg),
             {seq, 0, c.label});
   }
   std::set<int> ref_frames;
@@ -120,7 +121,7 @@ void check_views(const std::vector<CameraData>& cams, const CalibOptions& o, con
     int shared = 0;
     for (const auto& v : cams[i].views) shared += ref_frames.count(v.frame);
     require(shared >= o.min_shared_views,
-            fmt::format("{}: shares {} views with {}, need at least {} for its relative pose", cams[i].label, shared,
+            fmt::format("shares {} views with {}, need at least {} for its relative pose", shared,
                         cams.front().label, o.min_shared_views),
             {seq, 0, cams[i].label});
   }

@@ -28,6 +28,7 @@ struct CameraData {
   std::vector<View> views;       ///< detected views
   int frames = 0;                ///< frames the camera has
   std::map<std::string, int> rejected;  ///< detection failures by reason
+  std::vector<std::pair<int64_t, std::string>> failures;  ///< stamp and reason of each failed frame
   SE3 T_c_ref;                   ///< pose relative to the reference camera (identity for it)
   double rms_px = 0;             ///< over used views
   int used_views() const;

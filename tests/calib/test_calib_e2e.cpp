@@ -3,7 +3,9 @@
 
 #include <opencv2/core.hpp>
 
+#include <cstdio>
 #include <filesystem>
+#include <memory>
 
 #include "core/common/error.hpp"
 #include "core/io/image_io.hpp"
@@ -77,14 +79,29 @@ TEST(CalibEndToEnd, BoardNeverFoundInOneCamera) {
   for (const auto& f : fs::directory_iterator(seq + "/mav0/cam3/data"))
     io::write_png(f.path().string(), cv::Mat(256, 320, CV_16U, cv::Scalar(3000)), 1);
   const std::string msg = error_of(request(seq, vti::test::temp_dir("calib_blind_out")));
-  EXPECT_NE(msg.find("cam3: circle grid found in 0 of 10 frames, need at least 8 views"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("field 'cam3': circle grid found in 0 of 10 frames, need at least 8 views"), std::string::npos) << msg;
   EXPECT_EQ(msg.find('\n'), std::string::npos);
+}
+
+TEST(CalibEndToEnd, CliPrintsOneLineAndExitsWithOne) {
+  const std::string vti = vti::test::vti_binary();
+  if (!fs::exists(vti)) GTEST_SKIP() << "vti program not built: " << vti;
+  const std::string seq = test::make_calib_sequence("calib_cli_few", test::tiny_profile(3));
+  const std::string cmd = vti + " calibrate --quiet --log-level off --sequence " + seq + " --out " +
+                          vti::test::temp_dir("calib_cli_out") + " 2>&1";
+  std::unique_ptr<FILE, int (*)(FILE*)> p(popen(cmd.c_str(), "r"), pclose);
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof(buf), p.get())) out.append(buf, n);
+  EXPECT_EQ(WEXITSTATUS(pclose(p.release())), 1) << out;
+  EXPECT_EQ(out.find('\n'), out.size() - 1) << out;
+  EXPECT_NE(out.find("circle grid found in"), std::string::npos) << out;
 }
 
 TEST(CalibEndToEnd, TooFewViews) {
   const std::string seq = test::make_calib_sequence("calib_few", test::tiny_profile(5));
   const std::string msg = error_of(request(seq, vti::test::temp_dir("calib_few_out")));
-  EXPECT_NE(msg.find("of 5 frames, need at least 8 views"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("circle grid found in 5 of 5 frames, need at least 8 views"), std::string::npos) << msg;
 }
 
 TEST(CalibEndToEnd, AllFrontoParallel) {
@@ -95,6 +112,7 @@ TEST(CalibEndToEnd, AllFrontoParallel) {
   CalibRequest q = request(seq, vti::test::temp_dir("calib_flat_out"));
   q.options.min_views = 5;
   const std::string msg = error_of(q);
+  EXPECT_NE(msg.find("field 'cam0': all 10 views are within"), std::string::npos) << msg;
   EXPECT_NE(msg.find("of fronto-parallel, need one tilted by more than 10 deg"), std::string::npos) << msg;
 }
 
