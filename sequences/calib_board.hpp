@@ -17,7 +17,7 @@ struct BoardAppearance {
   Vec3 print_rgb{0.80, 0.78, 0.74};   ///< reflectance of the light print
   Vec3 circle_rgb{0.06, 0.05, 0.045}; ///< reflectance of the dark circles
   Vec3 wall_rgb{0.36, 0.34, 0.31};    ///< the wall behind the board
-  double margin_m = 0.05;             ///< print around the outer circle centres
+  double margin_m = 0.04;             ///< print around the outer circle centres
   double board_k = 297.0;             ///< board temperature [K]
   double circle_k = 312.0;            ///< heated circles [K]
   double wall_k = 294.5;              ///< background [K]

@@ -46,9 +46,12 @@ Mat3 facing(const Vec3& z) {
 std::vector<BoardView> board_views(const CalibProfile& p, const Calibration& calib, const io::CircleGridTarget& t,
                                    uint64_t seed) {
   // The board is aimed at a point between the two TIR cameras (the narrowest view; the RGB
-  // cameras see it anyway), moved sideways between their optical axes.
+  // cameras see it anyway), moved sideways between their optical axes. Near the rig the board
+  // fills one camera's view and leaves the others', so a near view is aimed at one camera.
   const SE3 T_c0_b = calib.cameras[0].T_b_c.inverse();
-  const Vec3 p2 = (T_c0_b * calib.cameras[2].T_b_c).translation(), p3 = (T_c0_b * calib.cameras[3].T_b_c).translation();
+  std::vector<Vec3> centres;
+  for (const auto& c : calib.cameras) centres.push_back((T_c0_b * c.T_b_c).translation());
+  const Vec3 p2 = centres[2], p3 = centres[3];
   SeqRng rng(hash_combine(seed, 0xCA11B));
   const Vec3 board_centre(0.5 * t.width(), 0.5 * t.height(), 0.0);
   std::vector<BoardView> out;
@@ -58,7 +61,10 @@ std::vector<BoardView> board_views(const CalibProfile& p, const Calibration& cal
     const double ax = rng.uniform(-p.max_offset_deg, p.max_offset_deg) * kDeg;
     const double ay = rng.uniform(-0.75 * p.max_offset_deg, 0.75 * p.max_offset_deg) * kDeg;
     const Vec3 dir = Vec3(std::tan(ax), std::tan(ay), 1.0).normalized();
-    const Vec3 P = p2 + rng.uniform() * (p3 - p2) + v.distance_m * dir;
+    const double along = rng.uniform();
+    const int aimed_at = rng.integer(0, static_cast<int>(centres.size()) - 1);
+    const Vec3 origin = v.distance_m < p.near_aim_m ? centres[aimed_at] : Vec3(p2 + along * (p3 - p2));
+    const Vec3 P = origin + v.distance_m * dir;
     v.tilt_deg = rng.uniform(0.0, p.max_tilt_deg);
     const double tilt_axis = rng.uniform(0.0, 2.0 * M_PI);
     const double roll = rng.uniform(-p.max_roll_deg, p.max_roll_deg) * kDeg;

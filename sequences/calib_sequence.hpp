@@ -25,6 +25,7 @@ struct CalibProfile {
   double max_tilt_deg = 50.0;   ///< board normal against the line of sight; 0: all fronto-parallel
   double max_roll_deg = 25.0;   ///< in-plane rotation
   double max_offset_deg = 9.0;  ///< direction of the board centre off the rig's forward axis
+  double near_aim_m = 1.2;      ///< nearer views are aimed at one camera (drawn at random), not the TIR pair
   int samples = 4;              ///< samples per pixel side when rendering the board
   double nuc_at_view = 0.5;     ///< a NUC after this share of the views (FPN offsets re-drawn)
 };

@@ -15,8 +15,8 @@ namespace vti::io {
 struct CircleGridTarget {
   int cols = 4;              ///< circles per row (OpenCV's pattern width)
   int rows = 11;             ///< rows (OpenCV's pattern height)
-  double spacing_m = 0.05;   ///< row pitch; circles in one row are 2 * spacing apart (asymmetric)
-  double diameter_m = 0.04;
+  double spacing_m = 0.04;   ///< row pitch; circles in one row are 2 * spacing apart (asymmetric)
+  double diameter_m = 0.032;
   bool asymmetric = true;
 
   int size() const { return cols * rows; }

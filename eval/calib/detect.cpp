@@ -151,4 +151,3 @@ std::optional<Detection> detect_grid(const cv::Mat& image, Modality modality, co
 }
 
 }  // namespace vti::calib
-

@@ -27,7 +27,7 @@ std::vector<CameraData> projected_views(const Calibration& rig, int views, doubl
   for (int k = 0; k < views; ++k) {
     const double a = 0.6 * std::sin(1.3 * k), b = 0.5 * std::cos(0.7 * k);
     const Mat3 R = (Eigen::AngleAxisd(a, Vec3::UnitX()) * Eigen::AngleAxisd(b, Vec3::UnitY())).toRotationMatrix();
-    const SE3 T_c0_board(R, Vec3(-0.05 + 0.02 * (k % 3), -0.45, 1.6 + 0.1 * (k % 4)) - R * Vec3(0.1, 0.25, 0) + Vec3(-0.1, 0.2, 0));
+    const SE3 T_c0_board(R, Vec3(-0.05 + 0.02 * (k % 3), -0.45, 1.0 + 0.1 * (k % 4)) - R * Vec3(0.1, 0.25, 0) + Vec3(-0.1, 0.2, 0));
     for (size_t ci = 0; ci < cams.size(); ++ci) {
       const CameraCalibration& cal = rig.camera(cams[ci].label);
       const SE3 T_c_board = cal.T_b_c.inverse() * rig.cameras[0].T_b_c * T_c0_board;
@@ -36,6 +36,7 @@ std::vector<CameraData> projected_views(const Calibration& rig, int views, doubl
       for (int i = 0; i < t.size(); ++i) {
         Vec2 uv;
         EXPECT_TRUE(cal.model.project(T_c_board * t.point(i), &uv));
+        EXPECT_TRUE(cal.model.in_image(uv)) << cams[ci].label << " view " << k;
         const double s = (k == corrupt_view && ci == 1) ? 3.0 : noise_px;
         v.measured.push_back(uv + s * Vec2(n(rng), n(rng)));
       }

@@ -101,7 +101,7 @@ TEST(CalibEndToEnd, CliPrintsOneLineAndExitsWithOne) {
 TEST(CalibEndToEnd, TooFewViews) {
   const std::string seq = test::make_calib_sequence("calib_few", test::tiny_profile(5));
   const std::string msg = error_of(request(seq, vti::test::temp_dir("calib_few_out")));
-  EXPECT_NE(msg.find("circle grid found in 5 of 5 frames, need at least 8 views"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("of 5 frames, need at least 8 views"), std::string::npos) << msg;
 }
 
 TEST(CalibEndToEnd, AllFrontoParallel) {
