@@ -29,10 +29,13 @@ Vec2 apply_h(const cv::Matx33d& H, const Vec2& p) {
 }
 
 // Intensity-weighted centroid of circle i inside a window that is a disc on the board (mapped
-// by H), with the median of the window's outer ring as the background. Weights are signed so
-// that background noise averages out instead of pulling the centroid towards the window centre.
+// by H). The background is a plane fitted to the window's outer ring, so that shading across the
+// window (vignetting, a wall's temperature gradient) does not pull the centroid towards the
+// brighter side; RGB weights are relative to it (1 - I / background), which also cancels a
+// multiplicative shading of the circle itself. Weights are signed so that background noise
+// averages out instead of pulling the centroid towards the window centre.
 std::optional<Vec2> weighted_centroid(const cv::Mat& f, const cv::Matx33d& H, const cv::Matx33d& Hinv,
-                                      const io::CircleGridTarget& t, int i, double sign) {
+                                      const io::CircleGridTarget& t, int i, double sign, bool relative) {
   const double R = 0.5 * t.diameter_m;
   const double nn = t.asymmetric ? std::sqrt(2.0) * t.spacing_m : t.spacing_m;
   const double rw = R + 0.45 * (nn - 2 * R), ring_in = R + 0.6 * (rw - R);
@@ -46,24 +49,29 @@ std::optional<Vec2> weighted_centroid(const cv::Mat& f, const cv::Matx33d& H, co
   const int ua = std::max(0, static_cast<int>(std::floor(u0))), ub = std::min(f.cols - 1, static_cast<int>(std::ceil(u1)));
   const int va = std::max(0, static_cast<int>(std::floor(v0))), vb = std::min(f.rows - 1, static_cast<int>(std::ceil(v1)));
   if (ua >= ub || va >= vb || ua == 0 || va == 0 || ub == f.cols - 1 || vb == f.rows - 1) return std::nullopt;
-  std::vector<float> ring;
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Vec3 b = Vec3::Zero();
+  int ring = 0;
   std::vector<std::pair<Vec2, float>> inside;
   for (int v = va; v <= vb; ++v)
     for (int u = ua; u <= ub; ++u) {
       const double d = (apply_h(Hinv, Vec2(u, v)) - X).norm();
       if (d > rw) continue;
       const float val = f.at<float>(v, u);
-      if (d >= ring_in) ring.push_back(val);
+      if (d >= ring_in) {
+        const Vec3 x(1.0, u - u0, v - v0);  // relative to the window corner for conditioning
+        A += x * x.transpose(), b += x * val, ++ring;
+      }
       inside.emplace_back(Vec2(u, v), val);
     }
-  if (ring.size() < 8) return std::nullopt;
-  std::nth_element(ring.begin(), ring.begin() + ring.size() / 2, ring.end());
-  const double bg = ring[ring.size() / 2];
+  if (ring < 12) return std::nullopt;
+  const Vec3 plane = A.ldlt().solve(b);
   Vec2 sum = Vec2::Zero();
   double wsum = 0;
   for (const auto& [p, val] : inside) {
-    const double w = sign * (val - bg);
-    sum += w * p, wsum += w;
+    const double bg = plane.dot(Vec3(1.0, p.x() - u0, p.y() - v0));
+    const double w = relative ? (bg > 1e-6 ? val / bg - 1.0 : 0.0) : val - bg;
+    sum += sign * w * p, wsum += sign * w;
   }
   if (wsum <= 0) return std::nullopt;
   return Vec2(sum / wsum);
@@ -138,7 +146,7 @@ std::optional<Detection> detect_grid(const cv::Mat& image, Modality modality, co
   for (int i = 0; i < t.size(); ++i) {
     Vec2 p(found[i].x, found[i].y);
     if (o.refine_centres) {
-      const auto w = weighted_centroid(f, H, Hinv, t, i, sign);
+      const auto w = weighted_centroid(f, H, Hinv, t, i, sign, modality == Modality::kRgb);
       if (!w) {
         *why = "a circle too close to the image border";
         return std::nullopt;

@@ -6,6 +6,7 @@
 #include "eval/calib/bias.hpp"
 #include "eval/calib/detect.hpp"
 #include "sequences/calib_board.hpp"
+#include "sequences/rgb_sensor.hpp"
 #include "sequences/rig.hpp"
 
 namespace vti::calib {
@@ -59,6 +60,37 @@ TEST(CalibBias, CorrectionRemovesTheOffsetOfTiltedCircles) {
   std::printf("mean centre error: raw %.4f px, bias-corrected %.4f px\n", e.raw, e.corrected);
   EXPECT_GT(e.raw, 0.05);
   EXPECT_LT(e.corrected, 0.5 * e.raw);
+}
+
+}  // namespace
+}  // namespace vti::calib
+
+namespace vti::calib {
+namespace {
+
+// Through the RGB sensor (vignetting, veil, noise, response curve) the refined centres of a near
+// board must not drift outwards: the shading across each circle's window is modelled.
+TEST(CalibBias, SensorShadingDoesNotShiftTheCentres) {
+  const CameraCalibration cam = sequences::make_rig(1.0).cameras[0];
+  const io::CircleGridTarget t;
+  const SE3 T(Mat3::Identity(), Vec3(0.1, 0.05, 0.7) - Vec3(0.5 * t.width(), 0.5 * t.height(), 0));
+  const cv::Mat radiance = sequences::BoardRenderer(cam, 4).render(t, sequences::BoardAppearance{}, T);
+  const sequences::RgbSensorOptions ro;
+  const sequences::RgbSensor sensor(cam.model, ro);
+  sequences::Exposure e;
+  for (int i = 0; i < 40; ++i) e = sequences::auto_exposure_step(e, sensor.predicted_mean(radiance, e), ro);
+  std::string why;
+  const auto d = detect_grid(sensor.capture(radiance, e, 7), Modality::kRgb, t, CalibOptions{}, &why);
+  ASSERT_TRUE(d) << why;
+  const std::vector<Vec2> bias = centre_bias(cam.model, T, t);
+  double radial = 0;  // mean error along the direction away from the principal point
+  for (int i = 0; i < t.size(); ++i) {
+    Vec2 proj;
+    ASSERT_TRUE(cam.model.project(T * t.point(i), &proj));
+    radial += (d->centres[i] - bias[i] - proj).dot((proj - Vec2(cam.model.cx, cam.model.cy)).normalized()) / t.size();
+  }
+  std::printf("mean radial centre error through the sensor: %.4f px\n", radial);
+  EXPECT_LT(std::abs(radial), 0.01);
 }
 
 }  // namespace
