@@ -29,16 +29,17 @@ Vec2 apply_h(const cv::Matx33d& H, const Vec2& p) {
 }
 
 // Intensity-weighted centroid of circle i inside a window that is a disc on the board (mapped
-// by H). The background is a plane fitted to the window's outer ring, so that shading across the
-// window (vignetting, a wall's temperature gradient) does not pull the centroid towards the
-// brighter side; RGB weights are relative to it (1 - I / background), which also cancels a
-// multiplicative shading of the circle itself. Weights are signed so that background noise
-// averages out instead of pulling the centroid towards the window centre.
+// by H), against the background of the window's outer ring. RGB (`shaded`): a plane fitted to the
+// ring, and weights relative to it (I / background - 1), so that vignetting and veil across the
+// window neither pull the centroid towards the brighter side nor weight the circle unevenly.
+// TIR: the ring's median, which the blurred tails of the neighbouring circles do not tilt.
+// Weights are signed so that background noise averages out instead of pulling the centroid
+// towards the window centre.
 std::optional<Vec2> weighted_centroid(const cv::Mat& f, const cv::Matx33d& H, const cv::Matx33d& Hinv,
-                                      const io::CircleGridTarget& t, int i, double sign, bool relative) {
+                                      const io::CircleGridTarget& t, int i, double sign, bool shaded) {
   const double R = 0.5 * t.diameter_m;
   const double nn = t.asymmetric ? std::sqrt(2.0) * t.spacing_m : t.spacing_m;
-  const double rw = R + 0.45 * (nn - 2 * R), ring_in = R + 0.6 * (rw - R);
+  const double rw = R + 0.45 * (nn - 2 * R), ring_in = R + 0.4 * (rw - R);
   const Vec2 X = t.point(i).head<2>();
   double u0 = 1e9, u1 = -1e9, v0 = 1e9, v1 = -1e9;
   for (int k = 0; k < 16; ++k) {
@@ -51,7 +52,7 @@ std::optional<Vec2> weighted_centroid(const cv::Mat& f, const cv::Matx33d& H, co
   if (ua >= ub || va >= vb || ua == 0 || va == 0 || ub == f.cols - 1 || vb == f.rows - 1) return std::nullopt;
   Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
   Vec3 b = Vec3::Zero();
-  int ring = 0;
+  std::vector<float> ring;
   std::vector<std::pair<Vec2, float>> inside;
   for (int v = va; v <= vb; ++v)
     for (int u = ua; u <= ub; ++u) {
@@ -60,17 +61,19 @@ std::optional<Vec2> weighted_centroid(const cv::Mat& f, const cv::Matx33d& H, co
       const float val = f.at<float>(v, u);
       if (d >= ring_in) {
         const Vec3 x(1.0, u - u0, v - v0);  // relative to the window corner for conditioning
-        A += x * x.transpose(), b += x * val, ++ring;
+        A += x * x.transpose(), b += x * val;
+        ring.push_back(val);
       }
       inside.emplace_back(Vec2(u, v), val);
     }
-  if (ring < 12) return std::nullopt;
-  const Vec3 plane = A.ldlt().solve(b);
+  if (ring.size() < 8) return std::nullopt;
+  std::nth_element(ring.begin(), ring.begin() + ring.size() / 2, ring.end());
+  const Vec3 plane = shaded ? Vec3(A.ldlt().solve(b)) : Vec3(ring[ring.size() / 2], 0.0, 0.0);
   Vec2 sum = Vec2::Zero();
   double wsum = 0;
   for (const auto& [p, val] : inside) {
     const double bg = plane.dot(Vec3(1.0, p.x() - u0, p.y() - v0));
-    const double w = relative ? (bg > 1e-6 ? val / bg - 1.0 : 0.0) : val - bg;
+    const double w = shaded ? (bg > 1e-6 ? val / bg - 1.0 : 0.0) : val - bg;
     sum += sign * w * p, wsum += sign * w;
   }
   if (wsum <= 0) return std::nullopt;
@@ -148,7 +151,7 @@ std::optional<Detection> detect_grid(const cv::Mat& image, Modality modality, co
     if (o.refine_centres) {
       const auto w = weighted_centroid(f, H, Hinv, t, i, sign, modality == Modality::kRgb);
       if (!w) {
-        *why = "a circle too close to the image border";
+        *why = "a circle too close to the image border (or too small for its window)";
         return std::nullopt;
       }
       p = *w;

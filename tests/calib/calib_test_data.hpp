@@ -14,6 +14,7 @@ inline sequences::CalibProfile tiny_profile(int views = 16) {
   p.samples = 2;
   p.min_distance_m = 1.0;
   p.max_distance_m = 1.7;
+  p.near_aim_m = 0;  // every view aimed between the TIR cameras: all four see most views
   return p;
 }
 

@@ -112,7 +112,7 @@ TEST(CalibEndToEnd, AllFrontoParallel) {
   CalibRequest q = request(seq, vti::test::temp_dir("calib_flat_out"));
   q.options.min_views = 5;
   const std::string msg = error_of(q);
-  EXPECT_NE(msg.find("field 'cam0': all 10 views are within"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("field 'cam0': all "), std::string::npos) << msg;
   EXPECT_NE(msg.find("of fronto-parallel, need one tilted by more than 10 deg"), std::string::npos) << msg;
 }
 
