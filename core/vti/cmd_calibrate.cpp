@@ -1,6 +1,7 @@
 // vti calibrate --sequence SEQ --out DIR [--cameras cam0,cam1,...] [--model pinhole-radtan|pinhole-equi]
 // [--check TRUE_CAMCHAIN] [--config JSON]: calibrates the rig from a circle-grid sequence
 // (docs/calibration.md); writes DIR/camchain.yaml, imu.yaml, report.json, epipolar_*.png.
+// vti calibrate --out DIR --check TRUE_CAMCHAIN: checks the camchain already in DIR.
 #include <cstdio>
 #include <sstream>
 
@@ -18,8 +19,9 @@ void add_calibrate_command(CLI::App& app, Action* action) {
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("calibrate", "Calibrate the rig from a heated circle-grid sequence (docs/calibration.md)");
-  cmd->add_option("--sequence", a->q.sequence_dir, "calibration sequence (calib/target.yaml + images), e.g. vti generate --sequence CALIB")
-      ->required();
+  cmd->add_option("--sequence", a->q.sequence_dir,
+                  "calibration sequence (calib/target.yaml + images), e.g. vti generate --sequence CALIB; without it, "
+                  "--check compares the camchain already in --out");
   cmd->add_option("--out", a->q.out_dir, "output folder: camchain.yaml, imu.yaml, report.json, epipolar figure")->required();
   cmd->add_option("--cameras", a->cameras, "comma-separated cameras, the first is the reference (default: all)");
   cmd->add_option("--model", a->model, "pinhole-radtan or pinhole-equi for every camera (default: radtan RGB, equi TIR)");
@@ -35,7 +37,10 @@ void add_calibrate_command(CLI::App& app, Action* action) {
       for (std::string l; std::getline(ss, l, ',');)
         if (!l.empty()) a->q.cameras.push_back(l);
       Logger log(parse_log_level(a->log_level));
-      const auto r = calib::calibrate(a->q, log);
+      require(!a->q.sequence_dir.empty() || !a->q.check_calib.empty(), "give --sequence (calibrate) or --check",
+              {"", 0, "--sequence"});
+      const auto r = a->q.sequence_dir.empty() ? calib::check_existing(a->q.out_dir, a->q.check_calib)
+                                               : calib::calibrate(a->q, log);
       const auto& rep = r.report;
       for (const auto& [label, c] : rep["cameras"].items())
         std::printf("%s %s %s: %d/%d views used (%d detected), RMS %.3f px, f %.2f %.2f, c %.2f %.2f\n", label.c_str(),
@@ -60,7 +65,8 @@ void add_calibrate_command(CLI::App& app, Action* action) {
         }
         std::printf("check against %s: %s\n", a->q.check_calib.c_str(), r.check_passed ? "PASS" : "FAIL");
       }
-      std::printf("wrote %s/camchain.yaml, report.json\n", a->q.out_dir.c_str());
+      if (a->q.sequence_dir.empty()) std::printf("updated %s/report.json\n", a->q.out_dir.c_str());
+      else std::printf("wrote %s/camchain.yaml, report.json\n", a->q.out_dir.c_str());
       return 0;
     };
   });

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "core/common/error.hpp"
+#include "core/config/config.hpp"
 #include "core/io/calib_target.hpp"
 #include "core/io/dataset.hpp"
 #include "core/io/kalibr.hpp"
@@ -50,6 +51,25 @@ nlohmann::json camera_json(const CameraData& c) {
           {"intrinsics", {m.fx, m.fy, m.cx, m.cy}},
           {"distortion_coeffs", m.coeffs},
           {"baseline_to_reference_m", c.T_c_ref.translation().norm()}};
+}
+
+Calibration read_truth(const std::string& camchain) {
+  const fs::path p(camchain);
+  return io::read_kalibr(p.string(), (p.parent_path() / "imu.yaml").string());
+}
+
+void add_check(nlohmann::json& rep, CalibResult& result, const std::map<std::string, double>& rms,
+               const Calibration& truth, const std::vector<std::string>& labels, const std::string& truth_path) {
+  rep["check"]["items"] = check_calibration(result.calibration, rms, truth, labels, &result.check_passed);
+  rep["check"]["passed"] = result.check_passed;
+  rep["check"]["truth"] = truth_path;
+}
+
+void write_report(const std::string& out_dir, const nlohmann::json& rep) {
+  const std::string path = (fs::path(out_dir) / "report.json").string();
+  std::ofstream f(path);
+  require(f.good(), "cannot write file", {path});
+  f << rep.dump(2) << '\n';
 }
 
 }  // namespace
@@ -114,18 +134,33 @@ CalibResult calibrate(const CalibRequest& q, Logger& log) {
         if (stamp >= 0) rep["figure"] = {{"path", png}, {"t_ns", stamp}};
       }
   if (!q.check_calib.empty()) {
-    const fs::path p(q.check_calib);
-    const Calibration truth = io::read_kalibr(p.string(), (p.parent_path() / "imu.yaml").string());
+    const Calibration truth = read_truth(q.check_calib);
     std::map<std::string, double> rms;
     for (const auto& c : cams) rms[c.label] = c.rms_px;
-    rep["check"]["items"] = check_calibration(result.calibration, rms, truth, labels, &result.check_passed);
-    rep["check"]["passed"] = result.check_passed;
-    rep["check"]["truth"] = q.check_calib;
+    add_check(rep, result, rms, truth, labels, q.check_calib);
     rep["epipolar_under_truth"] = epipolar_errors(cams, calibration_geometry(truth, labels));
   }
-  std::ofstream f((fs::path(q.out_dir) / "report.json").string());
-  require(f.good(), "cannot write report.json", {q.out_dir});
-  f << rep.dump(2) << '\n';
+  write_report(q.out_dir, rep);
+  return result;
+}
+
+CalibResult check_existing(const std::string& out_dir, const std::string& truth_camchain) {
+  const fs::path dir(out_dir);
+  const std::string report_path = (dir / "report.json").string();
+  require(fs::exists(report_path), "no report.json: run vti calibrate with --sequence first", {report_path});
+  CalibResult result;
+  result.report = config::read_json_file(report_path);
+  result.calibration = io::read_kalibr((dir / "camchain.yaml").string(), (dir / "imu.yaml").string());
+  require(result.report.contains("cameras") && result.report.contains("reference_camera"),
+          "not a vti calibrate report (no cameras / reference_camera)", {report_path});
+  std::vector<std::string> labels{result.report["reference_camera"].get<std::string>()};
+  std::map<std::string, double> rms;
+  for (const auto& [label, c] : result.report["cameras"].items()) {
+    if (label != labels.front()) labels.push_back(label);
+    rms[label] = c["reprojection_rms_px"].get<double>();
+  }
+  add_check(result.report, result, rms, read_truth(truth_camchain), labels, truth_camchain);
+  write_report(out_dir, result.report);
   return result;
 }
 

@@ -37,4 +37,8 @@ struct CalibResult {
 
 CalibResult calibrate(const CalibRequest& request, Logger& log);
 
+/// --check without --sequence: compares <out_dir>/camchain.yaml (with the RMS and cameras of
+/// <out_dir>/report.json) against the truth and adds the items to report.json.
+CalibResult check_existing(const std::string& out_dir, const std::string& truth_camchain);
+
 }  // namespace vti::calib

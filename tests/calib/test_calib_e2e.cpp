@@ -68,6 +68,14 @@ TEST(CalibEndToEnd, RecoversTheTrueRig) {
     else if (name.find("RMS") != std::string::npos) EXPECT_TRUE(item["pass"].get<bool>()) << name;
   }
   EXPECT_EQ(all, r.check_passed);
+  // Checking the written camchain later gives the same items.
+  const CalibResult again = check_existing(out, seq + "/calib/camchain-imucam.yaml");
+  ASSERT_EQ(again.report["check"]["items"].size(), r.report["check"]["items"].size());
+  for (size_t i = 0; i < again.report["check"]["items"].size(); ++i)
+    EXPECT_NEAR(again.report["check"]["items"][i]["value"].get<double>(),
+                r.report["check"]["items"][i]["value"].get<double>(), 1e-6)
+        << again.report["check"]["items"][i]["item"];
+  EXPECT_EQ(again.check_passed, r.check_passed);
   const auto& epi = r.report["epipolar"]["cam0-cam2"];
   EXPECT_GT(epi["points"].get<int>(), 0);
   EXPECT_LT(epi["mean_px"].get<double>(), 0.3);
