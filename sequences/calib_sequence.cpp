@@ -83,6 +83,57 @@ std::ofstream open_text(const std::string& path) {
   return f;
 }
 
+// The rig at the profile's resolution with the driving sequences' camera-IMU time offset
+// (generate.cpp): the rig is the same.
+Calibration calib_rig(const CalibProfile& profile, const TirSensorOptions& tir_opts) {
+  Calibration calib = make_rig(profile.image_scale);
+  const auto shift = static_cast<int64_t>(std::llround(TimeKernel::exponential(tir_opts.time_constant_s).centroid() * 1e9));
+  for (auto& c : calib.cameras)
+    if (c.modality == Modality::kThermal) c.time_offset_ns = shift;
+  return calib;
+}
+
+// Empty sequence folder with the calibration, the target and the per-camera sensor.yaml.
+void start_folder(const fs::path& root, const Calibration& calib, const io::CircleGridTarget& target) {
+  std::error_code ec;
+  fs::remove_all(root, ec);
+  for (const char* d : {"calib", "mav0/cam0/data", "mav0/cam1/data", "mav0/cam2/data", "mav0/cam3/data", "mav0/board_gt"}) {
+    fs::create_directories(root / d, ec);
+    require(!ec, "cannot create directory: " + ec.message(), {(root / d).string()});
+  }
+  io::write_kalibr((root / "calib/camchain-imucam.yaml").string(), (root / "calib/imu.yaml").string(), calib);
+  io::write_circle_grid_target((root / "calib/target.yaml").string(), target);
+  for (const auto& c : calib.cameras) io::write_asl_camera_yaml((root / "mav0" / c.label / "sensor.yaml").string(), c);
+}
+
+std::string pose_row(int64_t t_ns, const SE3& T) {
+  return std::to_string(t_ns) + fmt::format(",{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f}\n", T.translation().x(),
+                                            T.translation().y(), T.translation().z(), T.so3().w(), T.so3().x(),
+                                            T.so3().y(), T.so3().z());
+}
+
+nlohmann::json sequence_info(const CalibProfile& profile, uint64_t seed, int views, int nuc_view,
+                             const io::CircleGridTarget& target, const BoardAppearance& look) {
+  nlohmann::json info;
+  info["name"] = kCalibSequenceName;
+  info["kind"] = "calibration";
+  info["profile"] = profile.name;
+  info["seed"] = seed;
+  info["generator_version"] = kCalibGeneratorVersion;
+  info["duration_s"] = views * kViewNs * 1e-9;
+  info["views"] = views;
+  info["distance_m"] = {profile.min_distance_m, profile.max_distance_m};
+  info["max_tilt_deg"] = profile.max_tilt_deg;
+  info["nuc_events"] = nlohmann::json::array();
+  if (nuc_view > 0 && nuc_view < views)
+    info["nuc_events"].push_back({{"start_ns", kEpochNs + nuc_view * kViewNs}, {"end_ns", kEpochNs + nuc_view * kViewNs}});
+  info["board"] = {{"cols", target.cols},          {"rows", target.rows},           {"spacing_m", target.spacing_m},
+                   {"diameter_m", target.diameter_m}, {"asymmetric", target.asymmetric}, {"board_k", look.board_k},
+                   {"circle_k", look.circle_k},      {"heat_spread_m", look.heat_spread_m}};
+  info["rates_hz"] = {{"camera", 1e9 / kViewNs}};
+  return info;
+}
+
 }  // namespace
 
 CalibProfile calib_profile(const std::string& name) {
@@ -104,26 +155,13 @@ CalibProfile calib_profile(const std::string& name) {
 GenerateResult generate_calib(const CalibProfile& profile, const std::string& out_root, uint64_t seed, Logger& log,
                               bool quiet, const io::CircleGridTarget& target, const BoardAppearance& look) {
   const double t_start_ms = now_ms();
-  Calibration calib = make_rig(profile.image_scale);
-  // Same camera-IMU time offset as the driving sequences (generate.cpp): the rig is the same.
   const TirSensorOptions tir_opts;
-  const auto shift = static_cast<int64_t>(std::llround(TimeKernel::exponential(tir_opts.time_constant_s).centroid() * 1e9));
-  for (auto& c : calib.cameras)
-    if (c.modality == Modality::kThermal) c.time_offset_ns = shift;
+  const Calibration calib = calib_rig(profile, tir_opts);
   const std::vector<BoardView> views = board_views(profile, calib, target, seed);
-
   GenerateResult result;
   result.path = (fs::path(out_root) / kCalibSequenceName).string();
   const fs::path root(result.path);
-  std::error_code ec;
-  fs::remove_all(root, ec);
-  for (const char* d : {"calib", "mav0/cam0/data", "mav0/cam1/data", "mav0/cam2/data", "mav0/cam3/data", "mav0/board_gt"}) {
-    fs::create_directories(root / d, ec);
-    require(!ec, "cannot create directory: " + ec.message(), {(root / d).string()});
-  }
-  io::write_kalibr((root / "calib/camchain-imucam.yaml").string(), (root / "calib/imu.yaml").string(), calib);
-  io::write_circle_grid_target((root / "calib/target.yaml").string(), target);
-  for (const auto& c : calib.cameras) io::write_asl_camera_yaml((root / "mav0" / c.label / "sensor.yaml").string(), c);
+  start_folder(root, calib, target);
   log.info("generate {} ({} profile, seed {}): {} board poses, {:.1f}-{:.1f} m, tilt <= {:.0f} deg", kCalibSequenceName,
            profile.name, seed, views.size(), profile.min_distance_m, profile.max_distance_m, profile.max_tilt_deg);
 
@@ -170,34 +208,15 @@ GenerateResult generate_calib(const CalibProfile& profile, const std::string& ou
     }
     exposure_csv << t_ns << ',' << fmt::format("{:.3f},{:.4f}", exposure.exposure_s * 1e6, exposure.gain) << '\n';
     exposure = auto_exposure_step(exposure, mean_intensity(images[0]), rgb_opts);
-    const SE3& T = views[k].T_c0_board;
-    gt << t_ns << ',' << fmt::format("{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f}", T.translation().x(),
-                                     T.translation().y(), T.translation().z(), T.so3().w(), T.so3().x(), T.so3().y(),
-                                     T.so3().z())
-       << '\n';
+    gt << pose_row(t_ns, views[k].T_c0_board);
     bar.update(k + 1);
   }
   bar.finish();
   for (int c = 0; c < 4; ++c)
     io::write_camera_csv((root / "mav0" / calib.cameras[c].label / "data.csv").string(), rec[c]);
 
-  nlohmann::json info;
-  info["name"] = kCalibSequenceName;
-  info["kind"] = "calibration";
-  info["profile"] = profile.name;
-  info["seed"] = seed;
-  info["generator_version"] = kCalibGeneratorVersion;
-  info["duration_s"] = views.size() * kViewNs * 1e-9;
-  info["views"] = views.size();
-  info["distance_m"] = {profile.min_distance_m, profile.max_distance_m};
-  info["max_tilt_deg"] = profile.max_tilt_deg;
-  info["nuc_events"] = nlohmann::json::array();
-  if (nuc_view > 0 && nuc_view < static_cast<int>(views.size()))
-    info["nuc_events"].push_back({{"start_ns", kEpochNs + nuc_view * kViewNs}, {"end_ns", kEpochNs + nuc_view * kViewNs}});
-  info["board"] = {{"cols", target.cols},          {"rows", target.rows},           {"spacing_m", target.spacing_m},
-                   {"diameter_m", target.diameter_m}, {"asymmetric", target.asymmetric}, {"board_k", look.board_k},
-                   {"circle_k", look.circle_k},      {"heat_spread_m", look.heat_spread_m}};
-  info["rates_hz"] = {{"camera", 1e9 / kViewNs}};
+  const nlohmann::json info =
+      sequence_info(profile, seed, static_cast<int>(views.size()), nuc_view, target, look);
   {
     auto f = open_text((root / "sequence.json").string());
     f << info.dump(2) << '\n';
