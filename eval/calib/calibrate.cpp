@@ -65,6 +65,37 @@ void add_check(nlohmann::json& rep, CalibResult& result, const std::map<std::str
   rep["check"]["truth"] = truth_path;
 }
 
+// Per-camera intrinsics, the joint adjustment, the bias rounds and the outlier drops. Returns the
+// number of views dropped.
+int estimate(std::vector<CameraData>& cams, const io::CircleGridTarget& target, const CalibRequest& q, Logger& log) {
+  for (auto& c : cams) calibrate_camera(c, target, q.options);
+  BoardPoses boards = init_rig(cams);
+  log.info("calibrate: joint adjustment {}", solve_joint(cams, boards, target, q.options));
+  int dropped = drop_outlier_views(cams, q.options);
+  for (int it = 0; it < q.options.bias_iterations; ++it) {
+    correct_bias(cams, boards, target);
+    log.info("calibrate: bias round {}: {}", it + 1, solve_joint(cams, boards, target, q.options));
+  }
+  // Outliers once more with the corrected centres, and a final solve without them.
+  const int late = drop_outlier_views(cams, q.options);
+  if (late > 0) log.info("calibrate: after dropping {} views: {}", late, solve_joint(cams, boards, target, q.options));
+  check_views(cams, q.options, q.sequence_dir);  // still enough views after the drops?
+  return dropped + late;
+}
+
+// The first RGB-TIR pair gets the figure (cam0-cam2 on the standard rig).
+void add_figure(nlohmann::json& rep, const io::Dataset& ds, const std::vector<CameraData>& cams, const std::string& out_dir) {
+  for (const auto& r : cams)
+    for (const auto& t : cams) {
+      if (r.modality != Modality::kRgb || t.modality != Modality::kThermal) continue;
+      const std::string png = (fs::path(out_dir) / ("epipolar_" + r.label + "_" + t.label + ".png")).string();
+      const int64_t stamp = write_epipolar_figure(png, ds, cams, estimated_geometry(cams), r.label, t.label);
+      if (stamp < 0) continue;
+      rep["figure"] = {{"path", png}, {"t_ns", stamp}};
+      return;
+    }
+}
+
 void write_report(const std::string& out_dir, const nlohmann::json& rep) {
   const std::string path = (fs::path(out_dir) / "report.json").string();
   std::ofstream f(path);
@@ -95,19 +126,7 @@ CalibResult calibrate(const CalibRequest& q, Logger& log) {
   std::vector<CameraData> cams =
       detect_views(ds, labels, models_for(ds, labels, q.model), target, q.options, log, q.quiet);
   check_views(cams, q.options, q.sequence_dir);
-  for (auto& c : cams) calibrate_camera(c, target, q.options);
-  BoardPoses boards = init_rig(cams);
-  log.info("calibrate: joint adjustment {}", solve_joint(cams, boards, target, q.options));
-  int dropped = drop_outlier_views(cams, q.options);
-  for (int it = 0; it < q.options.bias_iterations; ++it) {
-    correct_bias(cams, boards, target);
-    log.info("calibrate: bias round {}: {}", it + 1, solve_joint(cams, boards, target, q.options));
-  }
-  // Outliers once more with the corrected centres, and a final solve without them.
-  const int late = drop_outlier_views(cams, q.options);
-  if (late > 0) log.info("calibrate: after dropping {} views: {}", late, solve_joint(cams, boards, target, q.options));
-  dropped += late;
-  check_views(cams, q.options, q.sequence_dir);  // still enough views after the drops?
+  const int dropped = estimate(cams, target, q, log);
 
   CalibResult result;
   result.calibration = output_calibration(ds.calibration(), cams);
@@ -125,14 +144,7 @@ CalibResult calibrate(const CalibRequest& q, Logger& log) {
   for (const auto& c : cams) rep["cameras"][c.label] = camera_json(c);
   rep["views_dropped"] = dropped;
   rep["epipolar"] = epipolar_errors(cams, estimated_geometry(cams));
-  // The first RGB-TIR pair gets the figure (cam0-cam2 on the standard rig).
-  for (const auto& r : cams)
-    for (const auto& t : cams)
-      if (r.modality == Modality::kRgb && t.modality == Modality::kThermal && !rep.contains("figure")) {
-        const std::string png = (fs::path(q.out_dir) / ("epipolar_" + r.label + "_" + t.label + ".png")).string();
-        const int64_t stamp = write_epipolar_figure(png, ds, cams, estimated_geometry(cams), r.label, t.label);
-        if (stamp >= 0) rep["figure"] = {{"path", png}, {"t_ns", stamp}};
-      }
+  add_figure(rep, ds, cams, q.out_dir);
   if (!q.check_calib.empty()) {
     const Calibration truth = read_truth(q.check_calib);
     std::map<std::string, double> rms;
