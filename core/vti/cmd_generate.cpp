@@ -38,6 +38,8 @@ void add_generate_command(CLI::App& app, Action* action) {
       if (out->count() == 0) args->out = "sequences/" + args->profile;
       Logger log(parse_log_level(args->log_level));
       if (args->sequence == sequences::kCalibSequenceName) {
+        require(args->effects_off.empty(), "does not apply to CALIB (a still board under room light)",
+                {"", 0, "--effects-off"});
         const auto r = sequences::generate_calib(sequences::calib_profile(args->profile), args->out, args->seed, log,
                                                  args->quiet);
         std::printf("%-13s %5d frame sets  -> %s  (%.1f s wall)\n", sequences::kCalibSequenceName, r.frames,

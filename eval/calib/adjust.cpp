@@ -47,8 +47,12 @@ std::vector<Vec2> view_residuals(const CameraData& cam, const View& v, const SE3
   return out;
 }
 
-void calibrate_camera(CameraData& cam, const io::CircleGridTarget& t, const CalibOptions& o) {
-  // OpenCV's planar (Zhang) calibration for the start: pinhole + k1 k2 p1 p2.
+namespace {
+
+// OpenCV's planar (Zhang) calibration: pinhole + k1 k2 p1 p2 into cam.estimate (the radtan
+// coefficients only for a radtan camera; an equidistant one starts undistorted), and the
+// per-view board poses (angle-axis, translation).
+std::vector<std::array<double, 6>> opencv_start(CameraData& cam, const io::CircleGridTarget& t) {
   std::vector<std::vector<cv::Point3f>> object;
   std::vector<std::vector<cv::Point2f>> image;
   for (const auto& v : cam.views) {
@@ -70,20 +74,21 @@ void calibrate_camera(CameraData& cam, const io::CircleGridTarget& t, const Cali
   cam.estimate.coeffs = {0, 0, 0, 0};
   if (cam.model == Distortion::kRadtan)
     for (int i = 0; i < 4; ++i) cam.estimate.coeffs[i] = dist.at<double>(i);
-  // The chosen model, refined over the same views (an equidistant model starts undistorted).
+  std::vector<std::array<double, 6>> poses(rvecs.size());
+  for (size_t n = 0; n < rvecs.size(); ++n)
+    for (int j = 0; j < 3; ++j) poses[n][j] = rvecs[n].at<double>(j), poses[n][3 + j] = tvecs[n].at<double>(j);
+  return poses;
+}
+
+}  // namespace
+
+void calibrate_camera(CameraData& cam, const io::CircleGridTarget& t, const CalibOptions& o) {
+  std::vector<std::array<double, 6>> poses = opencv_start(cam, t);
+  // The chosen model, refined over the same views.
   std::array<double, kIntrinsics> k;
   model_to_block(cam.estimate, k.data());
-  std::vector<std::array<double, 6>> poses;
-  size_t n = 0;
-  for (auto& v : cam.views) {
-    if (!v.used) continue;
-    std::array<double, 6> p;
-    for (int j = 0; j < 3; ++j) p[j] = rvecs[n].at<double>(j), p[3 + j] = tvecs[n].at<double>(j);
-    poses.push_back(p);
-    ++n;
-  }
   ceres::Problem problem;
-  n = 0;
+  size_t n = 0;
   for (auto& v : cam.views) {
     if (!v.used) continue;
     for (int i = 0; i < t.size(); ++i) {
