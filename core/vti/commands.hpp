@@ -25,5 +25,6 @@ void add_oracle_command(CLI::App& app, Action* action);      // estimator diagno
 void add_map_command(CLI::App& app, Action* action);         // eval/map: the 3D map of a run
 void add_import_bag_command(CLI::App& app, Action* action);  // bag: ROS1 bag -> sequence
 void add_export_bag_command(CLI::App& app, Action* action);  // bag: sequence -> ROS1 bag
+void add_calibrate_command(CLI::App& app, Action* action);   // eval/calib: rig calibration
 
 }  // namespace vti::cli
