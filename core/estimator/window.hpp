@@ -80,8 +80,12 @@ class SlidingWindow {
   /// in their camera; returns how many joined (0 when the keyframe left the window).
   int add_points(int kf_id, std::vector<MapPoint> points, int cap);
   /// After a solve: removes each metric prior further than max_sigmas from its point's depth
-  /// (a wrong match must not hold a point the images disagree with); returns how many.
+  /// once the window's common scale ratio is factored out (a wrong match must not hold a point
+  /// the images disagree with; a scale error is what the priors are there to correct); returns
+  /// how many.
   int check_metric_priors(double max_sigmas);
+  /// Fewer priors than this in the window: no common ratio, each is judged as it is.
+  static constexpr int kMinPriorConsensus = 5;
   /// The keyframe with this id, or null when it left the window.
   const Keyframe* find(int kf_id) const;
   Keyframe* find(int kf_id) { return const_cast<Keyframe*>(std::as_const(*this).find(kf_id)); }

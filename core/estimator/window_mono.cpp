@@ -62,11 +62,28 @@ const Keyframe* SlidingWindow::find(int kf_id) const {
 }
 
 int SlidingWindow::check_metric_priors(double max_sigmas) {
+  // A wrong match disagrees alone; a window whose scale is off makes every prior disagree the same
+  // way. So each prior is judged after the window's common ratio rho / rho_prior (the median over
+  // its priors) is factored out: the priors that measure a scale error stay to correct it.
+  auto judged = [](const MapPoint& p) {
+    return !p.dropped && p.metric_prior && p.prior_sigma > 0 && p.good_residuals > 0 && p.rho > 0;
+  };
+  std::vector<double> log_ratio;
+  for (const auto& kf : kfs_)
+    for (const auto& p : kf->points)
+      if (judged(p)) log_ratio.push_back(std::log(p.rho / p.rho_prior));
+  double common = 1.0;
+  if (static_cast<int>(log_ratio.size()) >= kMinPriorConsensus) {
+    auto mid = log_ratio.begin() + static_cast<std::ptrdiff_t>(log_ratio.size() / 2);
+    std::nth_element(log_ratio.begin(), mid, log_ratio.end());
+    common = std::exp(*mid);
+  }
+  if (log_) log_->debug("priors check: {} judged, common rho/rho_prior {:.3f}", log_ratio.size(), common);
   int removed = 0;
   for (auto& kf : kfs_)
     for (auto& p : kf->points) {
-      if (p.dropped || !p.metric_prior || p.prior_sigma <= 0 || p.good_residuals == 0) continue;
-      if (std::abs(p.rho - p.rho_prior) <= max_sigmas * p.prior_sigma) continue;
+      if (!judged(p)) continue;
+      if (std::abs(p.rho - common * p.rho_prior) <= max_sigmas * common * p.prior_sigma) continue;
       p.prior_sigma = 0;  // the point stays, measured by its photometric residuals alone
       p.metric_prior = false;
       ++removed;

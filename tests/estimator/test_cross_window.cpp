@@ -252,5 +252,29 @@ TEST(CrossWindow, SeedsNarrowStartOrLeaveTheTracersImmaturePoints) {
   EXPECT_NEAR((*got)[0].rho(), rho_a, 0.05 * rho_a);
 }
 
+TEST(CrossWindow, PriorsThatAgreeOnAScaleErrorStayAndAnOutlierGoes) {
+  PlaneWindow w({"cam0", "cam3"});
+  Keyframe& kf0 = w.add(0, SE3());
+  w.add_points(kf0, 0, 0.7, 40);  // the window's depths: 30 % off in scale
+  ASSERT_GE(kf0.points.size(), 12u);
+  auto give_priors = [&](size_t count) {
+    for (size_t i = 0; i < kf0.points.size(); ++i) {
+      MapPoint& p = kf0.points[i];
+      p.metric_prior = i < count;
+      p.rho_prior = p.rho / 0.7;  // the truth
+      p.prior_sigma = i < count ? 0.02 * p.rho_prior : 0;
+      p.good_residuals = 3;
+    }
+  };
+  give_priors(12);
+  kf0.points[3].rho_prior *= 1.5;  // one wrong match
+  EXPECT_EQ(w.window->check_metric_priors(4.0), 1) << "only the prior off the common ratio goes";
+  EXPECT_FALSE(kf0.points[3].metric_prior);
+  EXPECT_TRUE(kf0.points[0].metric_prior);
+  // Too few priors for a common ratio: each is judged against its point as it is.
+  give_priors(SlidingWindow::kMinPriorConsensus - 1);
+  EXPECT_EQ(w.window->check_metric_priors(4.0), SlidingWindow::kMinPriorConsensus - 1);
+}
+
 }  // namespace
 }  // namespace vti::estimator
