@@ -10,6 +10,7 @@
 #include "core/common/latency_stats.hpp"
 #include "core/common/progress.hpp"
 #include "core/io/asl.hpp"
+#include "core/io/csv.hpp"
 #include "core/io/image_io.hpp"
 #include "core/io/kalibr.hpp"
 #include "sequences/figures.hpp"
@@ -75,12 +76,6 @@ std::vector<BoardView> board_views(const CalibProfile& p, const Calibration& cal
     out.push_back(v);
   }
   return out;
-}
-
-std::ofstream open_text(const std::string& path) {
-  std::ofstream f(path);
-  require(f.good(), "cannot open file for writing", {path});
-  return f;
 }
 
 // The rig at the profile's resolution with the driving sequences' camera-IMU time offset
@@ -175,9 +170,9 @@ GenerateResult generate_calib(const CalibProfile& profile, const std::string& ou
   double last_nuc_s = 0;
 
   std::vector<ImageRecord> rec[4];
-  auto gt = open_text((root / "mav0/board_gt/data.csv").string());
+  auto gt = io::open_for_writing((root / "mav0/board_gt/data.csv").string());
   gt << "#timestamp [ns],p_x [m],p_y [m],p_z [m],q_w,q_x,q_y,q_z  (T_c0_board)\n";
-  auto exposure_csv = open_text((root / "mav0/cam0/exposure.csv").string());
+  auto exposure_csv = io::open_for_writing((root / "mav0/cam0/exposure.csv").string());
   exposure_csv << "#timestamp [ns],exposure_us,gain\n";
   Exposure exposure;
   ProgressBar bar(std::string("generate ") + kCalibSequenceName, views.size(), quiet);
@@ -218,7 +213,7 @@ GenerateResult generate_calib(const CalibProfile& profile, const std::string& ou
   const nlohmann::json info =
       sequence_info(profile, seed, static_cast<int>(views.size()), nuc_view, target, look);
   {
-    auto f = open_text((root / "sequence.json").string());
+    auto f = io::open_for_writing((root / "sequence.json").string());
     f << info.dump(2) << '\n';
   }
   result.frames = static_cast<int>(views.size());

@@ -19,6 +19,7 @@
 #include "core/common/latency_stats.hpp"
 #include "core/common/progress.hpp"
 #include "core/io/asl.hpp"
+#include "core/io/csv.hpp"
 #include "core/io/image_io.hpp"
 #include "core/io/kalibr.hpp"
 #include "core/io/tum.hpp"
@@ -45,12 +46,6 @@ namespace {
 
 constexpr int64_t kEpochNs = 1'000'000'000;  // stamps start at 1 s (no zero stamps)
 constexpr int64_t kFrameNs = 40'000'000;     // 25 Hz hardware trigger
-
-std::ofstream open_text(const std::string& path) {
-  std::ofstream f(path);
-  require(f.good(), "cannot open file for writing", {path});
-  return f;
-}
 
 // Value at quantile q of a list, 0 when empty.
 double quantile_of(std::vector<double> v, double q) {
@@ -295,11 +290,11 @@ GenerateResult generate(const SequenceSpec& spec_full, const Profile& profile, c
   const int n_frames = static_cast<int>(std::floor(traj.duration_s() / 0.04 + 1e-9)) + 1;
   const std::vector<FramePlan> plan = plan_frames(n_frames, nucs, traj, route, spec);
   std::vector<ImageRecord> rec[4], depth_rec[2];
-  std::ofstream exposure_csv[2] = {open_text((root / "mav0/cam0/exposure.csv").string()),
-                                   open_text((root / "mav0/cam1/exposure.csv").string())};
+  std::ofstream exposure_csv[2] = {io::open_for_writing((root / "mav0/cam0/exposure.csv").string()),
+                                   io::open_for_writing((root / "mav0/cam1/exposure.csv").string())};
   for (auto& f : exposure_csv) f << "#timestamp [ns],exposure_us,gain\n";
-  std::ofstream frozen_csv[2] = {open_text((root / "mav0/cam2/frozen.csv").string()),
-                                 open_text((root / "mav0/cam3/frozen.csv").string())};
+  std::ofstream frozen_csv[2] = {io::open_for_writing((root / "mav0/cam2/frozen.csv").string()),
+                                 io::open_for_writing((root / "mav0/cam3/frozen.csv").string())};
   for (auto& f : frozen_csv) f << "#timestamp [ns]\n";
 
   std::vector<int> sheet_frames;
@@ -498,7 +493,7 @@ GenerateResult generate(const SequenceSpec& spec_full, const Profile& profile, c
 
   {
     // Per-frame challenge figures of cam0 (and the cam2 blur), in frame order.
-    auto f = open_text((root / "frame_figures.csv").string());
+    auto f = io::open_for_writing((root / "frame_figures.csv").string());
     f << "#timestamp [ns],saturated_fraction,contrast_loss,snr,exposure_us,gain_db,rgb_blur_px,tir_blur_px,"
          "angular_rate_dps\n";
     for (int k = 0; k < n_frames; ++k) {
@@ -520,7 +515,7 @@ GenerateResult generate(const SequenceSpec& spec_full, const Profile& profile, c
   for (int i = 0; i < 2; ++i)
     io::write_camera_csv((root / "mav0/depth" / (i == 0 ? "cam0" : "cam2") / "data.csv").string(), depth_rec[i]);
   for (const char* cam : {"cam2", "cam3"}) {
-    auto f = open_text((root / "mav0" / cam / "nuc.csv").string());
+    auto f = io::open_for_writing((root / "mav0" / cam / "nuc.csv").string());
     f << "#start [ns],end [ns]\n";
     for (const auto& e : nucs)
       f << kEpochNs + std::llround(e.start_s * 1e9) << ',' << kEpochNs + std::llround(e.end_s * 1e9) << '\n';
@@ -606,7 +601,7 @@ GenerateResult generate(const SequenceSpec& spec_full, const Profile& profile, c
   info["rates_hz"] = {{"camera", 25}, {"imu", imu_noise.rate_hz}, {"lidar_gt", 10}};
   info["depth_every_n_frames"] = profile.depth_every;
   {
-    auto f = open_text((root / "sequence.json").string());
+    auto f = io::open_for_writing((root / "sequence.json").string());
     f << info.dump(2) << '\n';
   }
   result.wall_s = (now_ms() - t_start_ms) / 1000.0;

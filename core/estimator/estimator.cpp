@@ -89,11 +89,7 @@ EstimatorStatus Estimator::status() const {
   EstimatorStatus s = status_;
   s.keyframes = backend_->keyframes();
   s.priors = backend_->prior_counters();
-  const SeedCounters traced = frontend_.seed_counters();
-  s.priors.seeds.narrowed = traced.narrowed;
-  s.priors.seeds.created = traced.created;
-  s.priors.seeds.disagreeing = traced.disagreeing;
-  s.priors.seeds.host_gone = traced.host_gone;
+  s.priors.seeds += frontend_.seed_counters();  // the tracers' share of the seeds' fates
   s.marginalised_out_of_order = backend_->marginalised_out_of_order();
   s.initialised = init_.initialised();
   const Timestamp t_init = init_.machine().initialised_at();

@@ -60,13 +60,7 @@ PendingFramePtr Frontend::preprocess(const FrameSet& fs) {
 
 SeedCounters Frontend::seed_counters() const {
   SeedCounters n;
-  for (const auto& tr : tracers_) {
-    const SeedCounters& c = tr.seed_counters();
-    n.narrowed += c.narrowed;
-    n.created += c.created;
-    n.disagreeing += c.disagreeing;
-    n.host_gone += c.host_gone;
-  }
+  for (const auto& tr : tracers_) n += tr.seed_counters();
   return n;
 }
 

@@ -33,7 +33,7 @@ class Frontend {
   /// Consecutive frame sets in which some camera repeated its image.
   int frozen_run() const { return frozen_run_; }
   Timestamp first_frame_t() const { return first_frame_t_; }
-  /// The tracers' share of the seed counters, summed over the hosting cameras.
+  /// The tracers' seed counters (narrowed, created, disagreeing, host_gone), summed over cameras.
   SeedCounters seed_counters() const;
 
   /// Tracks `pf` against `ref` and submits a keyframe job to `backend` when one is due. The

@@ -20,13 +20,24 @@ MapPoint* point_near(Keyframe& kf, const Vec2& uv, double radius) {
   }
   return best;
 }
+
+/// The match's host pixel on the undistorted level 0, when it has a depth and the pattern fits.
+bool usable_pixel(const CameraStream& host, const photometric::GradientImage& L0, const matching::MatchPoint& m,
+                  Vec2* uv) {
+  const double border = photometric::kPatternRadius + 3.0;
+  return m.rho_hat > 0 && host.undistorter.to_pinhole(m.uv_rgb, uv) && L0.inside(uv->x(), uv->y(), border);
+}
+
+/// The match's inverse-depth sigma, floored relative to its depth (the calibration's own error).
+double match_sigma(const matching::MatchPoint& m, const EstimatorOptions& o) {
+  return std::max(m.sigma_rho, o.priors.min_rel_sigma * m.rho_hat);
+}
 }  // namespace
 
 bool prior_point(const CameraStream& host, const photometric::GradientImage& L0, const matching::MatchPoint& m,
                  const EstimatorOptions& o, MapPoint* p, PriorCounters* n) {
-  const double border = photometric::kPatternRadius + 3.0;
   Vec2 uv;
-  if (!(m.rho_hat > 0) || !host.undistorter.to_pinhole(m.uv_rgb, &uv) || !L0.inside(uv.x(), uv.y(), border)) {
+  if (!usable_pixel(host, L0, m, &uv)) {
     ++n->rejected_outside;
     return false;
   }
@@ -34,7 +45,7 @@ bool prior_point(const CameraStream& host, const photometric::GradientImage& L0,
   p->cam = 0;
   p->rho = m.rho_hat;
   p->rho_prior = m.rho_hat;
-  p->prior_sigma = std::max(m.sigma_rho, o.priors.min_rel_sigma * m.rho_hat);
+  p->prior_sigma = match_sigma(m, o);
   p->metric_prior = true;
   return true;
 }
@@ -89,17 +100,15 @@ std::vector<DepthSeed> seed_intervals(const SlidingWindow& window, const CameraS
     return out;
   }
   const auto& L0 = kf->frame->cams[0].pyramid.level(0);
-  const double border = photometric::kPatternRadius + 3.0;
   for (const auto& m : r.seeds) {
     const bool imprecise =
         m.reason == matching::RejectReason::kDisparityRange || m.reason == matching::RejectReason::kDepthRange;
     Vec2 uv;
-    if (!imprecise || !(m.rho_hat > 0) || !host.undistorter.to_pinhole(m.uv_rgb, &uv) ||
-        !L0.inside(uv.x(), uv.y(), border)) {
+    if (!imprecise || !usable_pixel(host, L0, m, &uv)) {
       ++c.unusable;
       continue;
     }
-    const double half = o.priors.seed_sigmas * std::max(m.sigma_rho, o.priors.min_rel_sigma * m.rho_hat);
+    const double half = o.priors.seed_sigmas * match_sigma(m, o);
     DepthSeed s;
     s.kf_id = kf->id;
     s.uv = uv;

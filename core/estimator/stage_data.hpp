@@ -61,6 +61,18 @@ struct SeedCounters {
   int created = 0;      ///< a new immature point at the seed's pixel, with the seed's interval
   int disagreeing = 0;  ///< disjoint from the point's interval: the point keeps its own
   int host_gone = 0;    ///< the host keyframe was no longer traced
+
+  /// Adds another stage's counts (each stage fills only its own fields).
+  SeedCounters& operator+=(const SeedCounters& o) {
+    received += o.received;
+    unusable += o.unusable;
+    sent += o.sent;
+    narrowed += o.narrowed;
+    created += o.created;
+    disagreeing += o.disagreeing;
+    host_gone += o.host_gone;
+    return *this;
+  }
 };
 
 /// What became of the priors (status.json "priors").

@@ -13,13 +13,6 @@ namespace fs = std::filesystem;
 namespace vti::io {
 
 namespace {
-std::ofstream open_for_writing(const std::string& path) {
-  ensure_parent_dir(path);
-  std::ofstream out(path, std::ios::trunc);
-  require(out.good(), "cannot open file for writing", {path});
-  return out;
-}
-
 // %.17g round-trips every double; the files are read back by our own tests bit-exactly.
 void put(std::ofstream& out, double v) {
   char buf[40];

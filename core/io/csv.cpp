@@ -115,4 +115,11 @@ void ensure_parent_dir(const std::string& path) {
   require(!ec, "cannot create folder '" + parent.string() + "': " + ec.message(), {path});
 }
 
+std::ofstream open_for_writing(const std::string& path) {
+  ensure_parent_dir(path);
+  std::ofstream out(path, std::ios::trunc);
+  require(out.good(), "cannot open file for writing", {path});
+  return out;
+}
+
 }  // namespace vti::io

@@ -3,6 +3,7 @@
 // columns, every number must parse completely and be finite, and stamps must increase.
 // Errors name the file, the 1-based line and the column.
 #include <cstdint>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -44,7 +45,9 @@ std::string parent_dir(const std::string& path);
 /// a + "/" + b unless a is empty or b is absolute.
 std::string join_path(const std::string& a, const std::string& b);
 
-/// Opens a file for writing, creating the parent folders; errors name the file.
+/// Creates the parent folders of a file about to be written; errors name the file.
 void ensure_parent_dir(const std::string& path);
+/// Opens a file for writing (truncated), creating the parent folders; errors name the file.
+std::ofstream open_for_writing(const std::string& path);
 
 }  // namespace vti::io

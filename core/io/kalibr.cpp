@@ -205,9 +205,7 @@ void emit_flow(YAML::Emitter& out, It begin, It end) {
 }
 
 void write_text(const std::string& path, const std::string& text) {
-  ensure_parent_dir(path);
-  std::ofstream f(path, std::ios::trunc);
-  require(f.good(), "cannot open file for writing", {path});
+  std::ofstream f = open_for_writing(path);
   f << text;
   require(f.good(), "write failed", {path});
 }
